@@ -1,0 +1,13 @@
+# Micro-benchmarks (Google Benchmark) and benchmark drivers: bench/<name>.cpp -> voxprm_bench_<name>.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src IN LISTS bench_sources)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(voxprm_bench_${name} ${src})
+  target_link_libraries(voxprm_bench_${name} PRIVATE benchmark::benchmark voxprm_warnings)
+  foreach(dep IN LISTS VOXPRM_LAYERS)
+    if(TARGET voxprm_${dep})
+      target_link_libraries(voxprm_bench_${name} PRIVATE voxprm::${dep})
+    endif()
+  endforeach()
+  target_compile_definitions(voxprm_bench_${name} PRIVATE VOXPRM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endforeach()

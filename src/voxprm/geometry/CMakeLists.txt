@@ -1,0 +1,4 @@
+voxprm_add_layer(geometry
+  SOURCES mesh.cpp mesh_io.cpp
+  PUBLIC_DEPS voxprm::core
+  PRIVATE_DEPS assimp::assimp)

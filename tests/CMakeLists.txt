@@ -1,0 +1,22 @@
+include(GoogleTest)
+# One gtest executable per layer: tests/<layer>/*_test.cpp -> voxprm_<layer>_test.
+# Tests read data only from this repository's data/ (VOXPRM_DATA_DIR) and tests/data/.
+foreach(layer IN LISTS VOXPRM_LAYERS ITEMS cli)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  set(target voxprm_${layer}_test)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE GTest::gtest_main GTest::gmock voxprm_warnings)
+  foreach(dep IN LISTS VOXPRM_LAYERS)
+    if(TARGET voxprm_${dep})
+      target_link_libraries(${target} PRIVATE voxprm::${dep})
+    endif()
+  endforeach()
+  target_compile_definitions(${target} PRIVATE
+    VOXPRM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    VOXPRM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    VOXPRM_CLI_PATH="$<TARGET_FILE:voxprm>")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+endforeach()
