@@ -28,8 +28,8 @@ namespace detail {
 }  // namespace voxprm
 
 /// Always-on invariant check: throws voxprm::InternalError with the condition and location.
-#define VOXPRM_DEMAND(condition, message)                                           \
-  do {                                                                              \
-    if (!(condition)) [[unlikely]]                                                  \
-      ::voxprm::detail::demandFailed(#condition, __FILE__, __LINE__, (message));    \
+#define VOXPRM_DEMAND(condition, message)                                        \
+  do {                                                                           \
+    if (!(condition)) [[unlikely]]                                               \
+      ::voxprm::detail::demandFailed(#condition, __FILE__, __LINE__, (message)); \
   } while (false)

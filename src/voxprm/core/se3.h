@@ -39,7 +39,8 @@ class Se3Space {
   [[nodiscard]] const Se3Weights& weights() const { return weights_; }
   /// Weighted sum of translation and rotation distance (OMPL's CompoundStateSpace::distance).
   [[nodiscard]] double distance(const Pose& a, const Pose& b) const {
-    return weights_.translation * (a.p - b.p).norm() + weights_.rotation * rotationDistance(a.q, b.q);
+    return weights_.translation * (a.p - b.p).norm() +
+           weights_.rotation * rotationDistance(a.q, b.q);
   }
   /// Lerp of the position, slerp of the rotation; t in [0, 1].
   [[nodiscard]] Pose interpolate(const Pose& a, const Pose& b, double t) const;

@@ -58,8 +58,8 @@ struct Walker {
 
 LoadedMesh fromScene(const aiScene* scene, const std::string& name, const char* error) {
   if (scene == nullptr)
-    throw InputError("cannot read mesh file '" + name + "': " +
-                     (error && *error ? error : "unknown format"));
+    throw InputError("cannot read mesh file '" + name +
+                     "': " + (error && *error ? error : "unknown format"));
   if (scene->mRootNode == nullptr || scene->mNumMeshes == 0)
     throw InputError("mesh file '" + name + "' has no meshes");
   Walker w{scene, name, {}};

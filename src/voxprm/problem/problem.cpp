@@ -23,9 +23,9 @@ std::string trim(const std::string& s) {
 // The keys this reader understands; everything else is reported as unknown.
 const std::map<std::string, bool>& problemKeys() {  // key -> required
   static const std::map<std::string, bool> keys = [] {
-    std::map<std::string, bool> k{{"robot", true}, {"world", true}, {"name", false},
-                                  {"sampler", false}, {"objective", false},
-                                  {"objective.threshold", false}};
+    std::map<std::string, bool> k{{"robot", true},      {"world", true},
+                                  {"name", false},      {"sampler", false},
+                                  {"objective", false}, {"objective.threshold", false}};
     for (const char* pose : {"start", "goal"}) {
       for (const char* c : {".x", ".y", ".z", ".theta", ".axis.x", ".axis.y", ".axis.z"})
         k[std::string(pose) + c] = true;
@@ -148,8 +148,8 @@ Problem problemFromCfg(const std::vector<CfgEntry>& entries, const std::string& 
     }
   }
   const CfgEntry* name = in.find("problem", "name");
-  pb.name = name && !name->value.empty() ? name->value
-                                         : std::filesystem::path(cfg_name).stem().string();
+  pb.name =
+      name && !name->value.empty() ? name->value : std::filesystem::path(cfg_name).stem().string();
   if (const CfgEntry* s = in.find("problem", "sampler")) pb.sampler_hint = s->value;
 
   pb.start = readPose(in, "start");

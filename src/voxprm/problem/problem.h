@@ -44,9 +44,9 @@ struct Problem {
   /// The state-space position bounds: volume grown to contain start and goal (as OMPL.app).
   Aabb bounds;
 
-  double time_limit_s{0.0};  ///< [benchmark] time_limit (0 when absent)
-  int run_count{0};          ///< [benchmark] run_count (0 when absent)
-  std::string sampler_hint;  ///< [problem] sampler, when given (e.g. obstacle_based)
+  double time_limit_s{0.0};           ///< [benchmark] time_limit (0 when absent)
+  int run_count{0};                   ///< [benchmark] run_count (0 when absent)
+  std::string sampler_hint;           ///< [problem] sampler, when given (e.g. obstacle_based)
   std::vector<std::string> planners;  ///< [planner] keys, for reference
 
   /// Keys this reader does not use, as "file:line: unknown key 'section.key'".

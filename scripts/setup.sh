@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages voxprm needs (as root, or with sudo), then configures and
+# builds it. Usage: scripts/setup.sh [build-dir]   (default: build)
+# Environment: VOXPRM_CMAKE_ARGS adds CMake options (e.g. -DVOXPRM_WERROR=ON).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-$here/build}
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libfcl-dev libccd-dev libassimp-dev libnanoflann-dev libcli11-dev
+  nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
+  libpng-dev libstb-dev python3 python3-numpy python3-scipy
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+# shellcheck disable=SC2086
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${VOXPRM_CMAKE_ARGS:-} >&2
+cmake --build "$build" -j "$(nproc)" >&2
