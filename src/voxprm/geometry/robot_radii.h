@@ -1,0 +1,34 @@
+#pragma once
+// Robot-aware clearance radii about the reference point (the origin of the robot's frame).
+// With d the clearance of the reference point (distance to the nearest obstacle):
+//   d > R  : no orientation of the robot can touch an obstacle (R = circumscribed radius);
+//   d < r  : every orientation overlaps the obstacle region (r = inscribed radius), provided the
+//            nearest obstacle point is inside a solid (surface contact needs the surface, so the
+//            voxel sampler applies this only where the obstacle is solid).
+#include "voxprm/geometry/mesh.h"
+
+namespace voxprm {
+
+struct RobotRadii {
+  /// Largest distance from the reference point to the robot's surface (to any vertex).
+  double circumscribed{0.0};
+  /// Largest ball about the reference point inside the robot: distance to the nearest surface
+  /// point when the reference point is inside the (closed) mesh, else 0.
+  double inscribed{0.0};
+  /// Whether the reference point is inside the mesh (generalized winding number >= 0.5).
+  bool reference_inside{false};
+};
+
+/// O(triangles). @pre the mesh is in the robot frame (reference point at the origin).
+[[nodiscard]] RobotRadii robotRadii(const TriangleMesh& robot);
+
+/// Exact distance from p to the triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
+[[nodiscard]] double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b,
+                                           const Vec3& c);
+
+/// Generalized winding number of the mesh about p (Jacobson et al. 2013): 1 inside a closed,
+/// outward-oriented mesh, 0 outside, fractional for open meshes. Orientation-independent in
+/// magnitude (we return |w|).
+[[nodiscard]] double windingNumber(const TriangleMesh& mesh, const Vec3& p);
+
+}  // namespace voxprm
