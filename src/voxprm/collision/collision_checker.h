@@ -16,6 +16,16 @@ namespace voxprm {
 /// Why a pose is invalid.
 enum class Validity { kValid, kOutOfBounds, kInContact };
 
+/// The first invalid state of a motion a -> b, scanning the states i/n (i = 1..n) in order.
+struct MotionFault {
+  bool valid{true};      ///< no state of the motion is invalid
+  unsigned segments{1};  ///< n, the motion's segment count at the scale used
+  unsigned index{0};     ///< i of the first invalid state (0 when valid)
+  double t{1.0};         ///< i / n, the fraction along the motion (1 when valid)
+  Pose pose;             ///< the first invalid state (identity when valid)
+  Validity reason{Validity::kValid};
+};
+
 class CollisionChecker {
  public:
   /// @param robot robot mesh in its frame (reference point at the origin)
@@ -41,6 +51,16 @@ class CollisionChecker {
   /// invalid state in order along the segment (1 when the motion is valid), scanning in order.
   [[nodiscard]] double firstInvalidFraction(const Pose& a, const Pose& b,
                                             double segment_scale = 1.0) const;
+  /// Scans the states i/n (i = 1..n, n = segmentCount(a, b, segment_scale)) in order along the
+  /// motion and reports the first invalid one with its reason. `a` is not checked. Counts one
+  /// motion check and one state check per state visited.
+  [[nodiscard]] MotionFault firstInvalid(const Pose& a, const Pose& b,
+                                         double segment_scale = 1.0) const;
+  /// The motion's segment count: space().validSegmentCount(a, b) at scale 1, else
+  /// max over components of ceil(d_i / (segment_scale * lvs_i)), at least 1.
+  /// @pre segment_scale > 0 and finite
+  [[nodiscard]] unsigned segmentCount(const Pose& a, const Pose& b,
+                                      double segment_scale = 1.0) const;
 
   [[nodiscard]] const Se3Space& space() const { return space_; }
   /// Pose checks (isValid/classify) and FCL calls so far.

@@ -1,0 +1,4 @@
+voxprm_add_layer(collision
+  SOURCES collision_checker.cpp
+  PUBLIC_DEPS voxprm::geometry
+  PRIVATE_DEPS fcl)

@@ -1,0 +1,161 @@
+// Collision checking as OMPL.app does it (omplapp FCLStateValidityChecker with OMPL 1.5's
+// DiscreteMotionValidator), so that validity means the same thing here and in OMPL.
+//
+// Poses: FCL 0.7 tests the posed robot's BVHModel<OBBRSS> against the world's (both triangle
+// soups, built once). fcl::collide is called on the geometries with a transform built on the
+// stack, never through a CollisionObject: constructing one recomputes the geometry's local
+// AABB (an O(vertices) write into the shared model, which would also race between threads).
+// The OBBRSS mesh-mesh path (orientedMeshCollide) only reads the models, so concurrent calls
+// are safe. Cost: one BVH-BVH traversal, O(log n) per overlap pair found.
+//
+// Motions: DiscreteMotionValidator::checkMotion. The end state is checked first; then the n-1
+// interior states i/n, n = max over components of ceil(d_i / lvs_i), are visited breadth-first
+// over the bisection tree of [1, n-1] (mid = (first + last) / 2, then the left and the right
+// halves), stopping at the first invalid one. The answer equals "all n states valid" (every
+// index in [1, n-1] is visited exactly once); the order only decides how soon a collision is
+// found, and it is kept because check counts are compared with OMPL's.
+#include "voxprm/collision/collision_checker.h"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <cmath>
+#include <utility>
+
+#include "voxprm/core/error.h"
+
+namespace voxprm {
+
+namespace {
+
+using Model = fcl::BVHModel<fcl::OBBRSSd>;
+
+/// A triangle soup (three fresh vertices per triangle), as OMPL.app builds its models.
+std::shared_ptr<Model> buildModel(const TriangleMesh& mesh, const char* what) {
+  VOXPRM_DEMAND(!mesh.empty(), std::string("collision model without triangles: ") + what);
+  std::vector<fcl::Vector3d> points;
+  std::vector<fcl::Triangle> triangles;
+  points.reserve(3 * mesh.size());
+  triangles.reserve(mesh.size());
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    const auto c = mesh.corners(t);
+    const std::size_t base = points.size();
+    for (const Vec3& v : c) points.emplace_back(v.x(), v.y(), v.z());
+    triangles.emplace_back(base, base + 1, base + 2);
+  }
+  auto model = std::make_shared<Model>();
+  VOXPRM_DEMAND(model->beginModel() == fcl::BVH_OK, "fcl beginModel failed");
+  VOXPRM_DEMAND(model->addSubModel(points, triangles) == fcl::BVH_OK, "fcl addSubModel failed");
+  VOXPRM_DEMAND(model->endModel() == fcl::BVH_OK, "fcl endModel failed");
+  model->computeLocalAABB();
+  return model;
+}
+
+/// A FIFO of bisection ranges that keeps its storage between calls on the same thread.
+std::vector<std::pair<unsigned, unsigned>>& bisectionQueue() {
+  thread_local std::vector<std::pair<unsigned, unsigned>> queue;
+  return queue;
+}
+
+}  // namespace
+
+struct CollisionChecker::Impl {
+  std::shared_ptr<const Model> robot;
+  std::shared_ptr<const Model> world;
+  fcl::Transform3d world_tf{fcl::Transform3d::Identity()};
+};
+
+CollisionChecker::CollisionChecker(const TriangleMesh& robot, const TriangleMesh& world,
+                                   const Se3Space& space)
+    : impl_(std::make_unique<Impl>()), space_(space) {
+  impl_->robot = buildModel(robot, "robot");
+  impl_->world = buildModel(world, "world");
+}
+
+CollisionChecker::~CollisionChecker() = default;
+
+void CollisionChecker::resetCounters() {
+  state_checks_.store(0);
+  fcl_calls_.store(0);
+  motion_checks_.store(0);
+}
+
+bool CollisionChecker::inContact(const Pose& x) const {
+  fcl_calls_.fetch_add(1, std::memory_order_relaxed);
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.linear() = x.q.toRotationMatrix();
+  tf.translation() = x.p;
+  const fcl::CollisionRequestd request;  // defaults, as OMPL.app: one contact, no cost
+  fcl::CollisionResultd result;
+  fcl::collide(impl_->robot.get(), tf, impl_->world.get(), impl_->world_tf, request, result);
+  return result.isCollision();
+}
+
+Validity CollisionChecker::classify(const Pose& x) const {
+  state_checks_.fetch_add(1, std::memory_order_relaxed);
+  if (!space_.satisfiesBounds(x)) return Validity::kOutOfBounds;
+  return inContact(x) ? Validity::kInContact : Validity::kValid;
+}
+
+bool CollisionChecker::isValid(const Pose& x) const { return classify(x) == Validity::kValid; }
+
+unsigned CollisionChecker::segmentCount(const Pose& a, const Pose& b, double segment_scale) const {
+  VOXPRM_DEMAND(segment_scale > 0 && std::isfinite(segment_scale),
+                "motion segment scale must be positive and finite");
+  if (segment_scale == 1.0) return space_.validSegmentCount(a, b);
+  const double nt = std::ceil((a.p - b.p).norm() / (space_.translationSegment() * segment_scale));
+  const double nr =
+      std::ceil(rotationDistance(a.q, b.q) / (space_.rotationSegment() * segment_scale));
+  const double n = std::max({nt, nr, 1.0});
+  VOXPRM_DEMAND(n < 1e9, "motion needs more than 1e9 segments (non-finite pose?)");
+  return static_cast<unsigned>(n);
+}
+
+bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_scale) const {
+  motion_checks_.fetch_add(1, std::memory_order_relaxed);
+  if (!isValid(b)) return false;
+  const unsigned n = segmentCount(a, b, segment_scale);
+  if (n < 2) return true;
+  auto& queue = bisectionQueue();
+  queue.clear();
+  queue.emplace_back(1u, n - 1);
+  // Every range pushed is non-empty and ranges never overlap, so at most n - 1 are pushed.
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto [first, last] = queue[head];
+    const unsigned mid = (first + last) / 2;
+    if (!isValid(space_.interpolate(a, b, static_cast<double>(mid) / n))) return false;
+    if (first < mid) queue.emplace_back(first, mid - 1);
+    if (last > mid) queue.emplace_back(mid + 1, last);
+  }
+  return true;
+}
+
+MotionFault CollisionChecker::firstInvalid(const Pose& a, const Pose& b,
+                                           double segment_scale) const {
+  motion_checks_.fetch_add(1, std::memory_order_relaxed);
+  const unsigned n = segmentCount(a, b, segment_scale);
+  MotionFault fault;
+  fault.segments = n;
+  for (unsigned i = 1; i <= n; ++i) {
+    const Pose x = i == n ? b : space_.interpolate(a, b, static_cast<double>(i) / n);
+    const Validity v = classify(x);
+    if (v != Validity::kValid) {
+      fault.valid = false;
+      fault.index = i;
+      fault.t = static_cast<double>(i) / n;
+      fault.pose = x;
+      fault.reason = v;
+      return fault;
+    }
+  }
+  return fault;
+}
+
+double CollisionChecker::firstInvalidFraction(const Pose& a, const Pose& b,
+                                              double segment_scale) const {
+  const MotionFault f = firstInvalid(a, b, segment_scale);
+  return f.valid ? 1.0 : static_cast<double>(f.index - 1) / f.segments;
+}
+
+}  // namespace voxprm
