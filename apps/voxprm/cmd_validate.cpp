@@ -1,0 +1,174 @@
+// voxprm validate: re-checks a path against a problem at a chosen motion resolution and says
+// where the first collision is. Every state is classified (out of bounds / in contact), every
+// consecutive pair goes through OMPL's discrete motion check, and the first invalid state in
+// order along the path is located by scanning the failing motion's states in order.
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/error.h"
+#include "voxprm/problem/problem.h"
+
+namespace voxprm::cli {
+namespace {
+
+constexpr int kExitPathInvalid = 1;
+
+struct ValidateOptions {
+  std::string cfg;
+  std::string path;
+  double resolution_scale{1.0};
+  bool json{false};
+};
+
+/// The first invalid state along the path: on motion `segment` at fraction t (t = 0 is the
+/// motion's first state; a path state i is segment i at t = 0, the last one segment n-2 at 1).
+struct Collision {
+  std::size_t segment{0};
+  double t{0.0};
+  std::optional<std::size_t> state;  ///< set when the invalid state is a path state
+  Pose pose;
+  Validity reason{Validity::kInContact};
+};
+
+const char* reasonName(Validity v) {
+  switch (v) {
+    case Validity::kValid:
+      return "valid";
+    case Validity::kOutOfBounds:
+      return "out_of_bounds";
+    case Validity::kInContact:
+      return "in_contact";
+  }
+  return "?";
+}
+
+std::string poseText(const Pose& x) {
+  std::ostringstream s;
+  s << std::setprecision(10) << x.p.x() << ' ' << x.p.y() << ' ' << x.p.z() << ' ' << x.q.x() << ' '
+    << x.q.y() << ' ' << x.q.z() << ' ' << x.q.w();
+  return s.str();
+}
+
+int runValidate(const ValidateOptions& o) {
+  if (!(o.resolution_scale > 0 && o.resolution_scale <= 1e6)) {
+    std::ostringstream m;
+    m << "--resolution-scale: must be in (0, 1e6], got " << o.resolution_scale;
+    throw InputError(m.str());
+  }
+  const Problem pb = loadProblem(o.cfg);
+  const std::vector<Pose> path = readPath(o.path);
+  const Se3Space space(pb.bounds);
+  const CollisionChecker checker(pb.robot, pb.world, space);
+  const double scale = o.resolution_scale;
+
+  std::size_t invalid_states = 0, invalid_motions = 0;
+  std::optional<Collision> first;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Validity v = checker.classify(path[i]);
+    if (v == Validity::kValid) continue;
+    if (invalid_states++ == 0) {
+      const bool last = i + 1 == path.size() && i > 0;
+      first = Collision{last ? i - 1 : i, last ? 1.0 : 0.0, i, path[i], v};
+    }
+  }
+  std::optional<std::size_t> first_bad_motion;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (checker.checkMotion(path[i], path[i + 1], scale)) continue;
+    if (invalid_motions++ == 0) first_bad_motion = i;
+  }
+  const std::uint64_t state_checks = checker.stateChecks(), fcl_calls = checker.fclCalls(),
+                      motion_checks = checker.motionChecks();
+  if (first_bad_motion) {
+    const std::size_t m = *first_bad_motion;
+    const MotionFault f = checker.firstInvalid(path[m], path[m + 1], scale);
+    VOXPRM_DEMAND(!f.valid, "checkMotion and firstInvalid disagree");
+    const bool earlier = !first || m + f.t < first->segment + first->t;
+    if (earlier) {
+      std::optional<std::size_t> state;
+      if (f.index == f.segments) state = m + 1;
+      first = Collision{m, f.t, state, f.pose, f.reason};
+    }
+  }
+  const bool valid = !first;
+
+  if (o.json) {
+    nlohmann::json j;
+    j["problem"] = pb.name;
+    j["cfg"] = o.cfg;
+    j["path"] = o.path;
+    j["resolution_scale"] = scale;
+    j["translation_segment"] = space.translationSegment() * scale;
+    j["rotation_segment"] = space.rotationSegment() * scale;
+    j["states"] = path.size();
+    j["invalid_states"] = invalid_states;
+    j["motions"] = path.size() - 1;
+    j["invalid_motions"] = invalid_motions;
+    j["motion_checks"] = motion_checks;
+    j["state_checks"] = state_checks;
+    j["fcl_calls"] = fcl_calls;
+    j["start_distance"] = space.distance(path.front(), pb.start);
+    j["goal_distance"] = space.distance(path.back(), pb.goal);
+    j["valid"] = valid;
+    if (first) {
+      const Pose& x = first->pose;
+      j["first_collision"] = {
+          {"segment", first->segment},
+          {"t", first->t},
+          {"state", first->state ? nlohmann::json(*first->state) : nlohmann::json(nullptr)},
+          {"reason", reasonName(first->reason)},
+          {"pose", {x.p.x(), x.p.y(), x.p.z(), x.q.x(), x.q.y(), x.q.z(), x.q.w()}}};
+    } else {
+      j["first_collision"] = nullptr;
+    }
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "problem:    " << pb.name << " (" << o.cfg << ")\n"
+              << "path:       " << o.path << ": " << path.size() << " states, " << path.size() - 1
+              << " motions\n"
+              << "resolution: scale " << scale << ": longest valid segment "
+              << space.translationSegment() * scale << " (translation), "
+              << space.rotationSegment() * scale << " rad (rotation)\n"
+              << "states:     " << path.size() << " checked, " << invalid_states << " invalid\n"
+              << "motions:    " << motion_checks << " checked, " << invalid_motions << " invalid ("
+              << state_checks << " state checks, " << fcl_calls << " FCL calls)\n"
+              << "ends:       start gap " << space.distance(path.front(), pb.start) << ", goal gap "
+              << space.distance(path.back(), pb.goal) << "\n";
+    if (first) {
+      std::cout << "first collision: segment " << first->segment << " (states " << first->segment
+                << " -> " << first->segment + 1 << ") at t = " << first->t;
+      if (first->state) std::cout << " (path state " << *first->state << ")";
+      std::cout << ": "
+                << (first->reason == Validity::kOutOfBounds ? "out of bounds" : "in contact")
+                << " at pose " << poseText(first->pose) << "\n";
+    }
+    std::cout << (valid ? "valid" : "INVALID") << "\n";
+  }
+  return valid ? kExitSolved : kExitPathInvalid;
+}
+
+const Registrar reg(
+    "validate",
+    "Re-check a path against a problem (every state, every motion) at a chosen resolution", 30,
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<ValidateOptions>();
+      sub.add_option("cfg", o->cfg, "OMPL.app problem (.cfg)")->required();
+      sub.add_option("path", o->path, "path file: one 'x y z qx qy qz qw' line per state")
+          ->required();
+      sub.add_option("--resolution-scale", o->resolution_scale,
+                     "scale of OMPL's longest valid segment (1 = OMPL's default, 0.1 = 10x finer)")
+          ->capture_default_str();
+      sub.add_flag("--json", o->json, "print one JSON object");
+      sub.footer("Exit status: 0 the path is valid, 1 it is not, 2 bad input.");
+      return [o] { return runValidate(*o); };
+    });
+
+}  // namespace
+}  // namespace voxprm::cli
