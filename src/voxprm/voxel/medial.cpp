@@ -1,0 +1,87 @@
+// Medial voxels as relaxed local maxima of the distance field (the design report's definition:
+// a voxel is kept when at most k of its 26 neighbours are at least as far from obstacles).
+// One pass over the grid; each voxel reads its neighbours until k + 1 of them are >= its own
+// value, which in a smooth field happens after a handful of reads, so the cost is close to a
+// streaming pass. Interior voxels use a fixed offset table; border voxels check bounds.
+#include "voxprm/voxel/medial.h"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "voxprm/core/error.h"
+#include "voxprm/core/parallel.h"
+#include "voxprm/voxel/grid.h"
+
+namespace voxprm {
+
+std::size_t markMedial(std::span<const float> distance, const Vec3i& dims, int relaxation,
+                       std::span<std::uint8_t> flags, unsigned threads) {
+  const int nx = dims.x(), ny = dims.y(), nz = dims.z();
+  const std::size_t n =
+      static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  VOXPRM_DEMAND(distance.size() == n && flags.size() == n, "one distance and flag per voxel");
+  VOXPRM_DEMAND(relaxation >= 0 && relaxation <= 26, "relaxation must be in 0..26");
+  const std::ptrdiff_t sy = nx, sz = static_cast<std::ptrdiff_t>(nx) * ny;
+  // Face neighbours first: they are the likeliest to be uphill, so the early exit comes sooner.
+  struct Off {
+    int di, dj, dk;
+  };
+  std::vector<Off> offs;
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if (std::abs(di) + std::abs(dj) + std::abs(dk) == 1) offs.push_back({di, dj, dk});
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if (std::abs(di) + std::abs(dj) + std::abs(dk) > 1) offs.push_back({di, dj, dk});
+  std::ptrdiff_t delta[26];
+  for (int o = 0; o < 26; ++o) delta[o] = offs[o].dk * sz + offs[o].dj * sy + offs[o].di;
+
+  const float* D = distance.data();
+  std::uint8_t* F = flags.data();
+  threads = resolveThreads(threads);
+  std::vector<std::size_t> counts(threads, 0);
+  parallelBlocks(static_cast<std::size_t>(nz), threads,
+                 [&](std::size_t k_begin, std::size_t k_end, unsigned t) {
+                   std::size_t count = 0;
+                   for (int k = static_cast<int>(k_begin); k < static_cast<int>(k_end); ++k)
+                     for (int j = 0; j < ny; ++j) {
+                       const bool inner_row = k > 0 && k < nz - 1 && j > 0 && j < ny - 1;
+                       const std::ptrdiff_t row = k * sz + j * sy;
+                       for (int i = 0; i < nx; ++i) {
+                         const std::ptrdiff_t v = row + i;
+                         const float d = D[v];
+                         bool medial = false;
+                         if (d > 0.0f && d != std::numeric_limits<float>::infinity()) {
+                           int uphill = 0;
+                           if (inner_row && i > 0 && i < nx - 1) {
+                             for (int o = 0; o < 26 && uphill <= relaxation; ++o)
+                               uphill += D[v + delta[o]] >= d;
+                           } else {
+                             for (int o = 0; o < 26 && uphill <= relaxation; ++o) {
+                               const int a = i + offs[o].di, b = j + offs[o].dj, c = k + offs[o].dk;
+                               if (a < 0 || a >= nx || b < 0 || b >= ny || c < 0 || c >= nz)
+                                 continue;
+                               uphill += D[v + delta[o]] >= d;
+                             }
+                           }
+                           medial = uphill <= relaxation;
+                         }
+                         if (medial) {
+                           F[v] |= kVoxelMedial;
+                           ++count;
+                         } else {
+                           F[v] &= static_cast<std::uint8_t>(~kVoxelMedial);
+                         }
+                       }
+                     }
+                   counts[t] = count;
+                 });
+  std::size_t total = 0;
+  for (auto c : counts) total += c;
+  return total;
+}
+
+}  // namespace voxprm

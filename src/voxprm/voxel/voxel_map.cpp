@@ -1,0 +1,162 @@
+#include "voxprm/voxel/voxel_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "voxprm/core/error.h"
+#include "voxprm/core/parallel.h"
+#include "voxprm/core/timer.h"
+#include "voxprm/voxel/medial.h"
+#include "voxprm/voxel/voxelize.h"
+
+namespace voxprm {
+
+void VoxelConfig::validate() const {
+  if (!std::isfinite(voxel_size_m) || voxel_size_m < 0.0) {
+    std::ostringstream s;
+    s << "voxel config: voxel_size_m " << voxel_size_m << " is not a positive number";
+    throw InputError(s.str());
+  }
+  if (voxel_size_m == 0.0 && cells_longest_axis < 1)
+    throw InputError("voxel config: cells_longest_axis " + std::to_string(cells_longest_axis) +
+                     " is not a positive integer");
+  if (relaxation < 0 || relaxation > 26)
+    throw InputError("voxel config: relaxation " + std::to_string(relaxation) +
+                     " is outside 0..26");
+}
+
+std::uint64_t VoxelConfig::bytesPerVoxel() const {
+  return 1 + 4 + (nearest_obstacle ? 4 : 0) + (medial_distance ? 4 : 0);
+}
+
+std::uint64_t voxelMapBytes(const GridGeometry& grid, const VoxelConfig& cfg) {
+  return static_cast<std::uint64_t>(grid.voxelCount()) * cfg.bytesPerVoxel();
+}
+
+GridGeometry voxelGridFor(const Aabb& box, const VoxelConfig& cfg) {
+  cfg.validate();
+  return cfg.voxel_size_m > 0.0 ? GridGeometry::fromVoxelSize(box, cfg.voxel_size_m)
+                                : GridGeometry::fromCellsLongestAxis(box, cfg.cells_longest_axis);
+}
+
+VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelConfig& cfg) {
+  Stopwatch total;
+  VoxelMap map(voxelGridFor(box, cfg));
+  const GridGeometry& grid = map.grid_;
+  const std::size_t n = grid.voxelCount();
+  const std::uint64_t bytes = voxelMapBytes(grid, cfg);
+  requireMemory(
+      bytes, cfg.memory_limit_bytes, "voxel map",
+      grid.dimsString() + " voxels at " + std::to_string(cfg.bytesPerVoxel()) + " B per voxel");
+  if (cfg.nearest_obstacle && n >= kNoVoxel)
+    throw InputError("voxel map: nearest_obstacle needs fewer than 2^32 voxels, the grid has " +
+                     grid.dimsString());
+  const unsigned threads = resolveThreads(cfg.threads);
+  map.metric_ = cfg.metric;
+  map.relaxation_ = cfg.relaxation;
+  VoxelMapStats& st = map.stats_;
+  st.buffer_bytes = bytes;
+
+  Stopwatch sw;
+  map.flags_.assign(n, 0);
+  st.surface_voxels = voxelizeSurface(world, grid, map.flags_, threads);
+  st.voxelize_s = sw.seconds();
+  sw.reset();
+  if (cfg.fill_solid) st.filled_voxels = fillSolid(grid, map.flags_, cfg.free_seeds_world);
+  if (cfg.border_as_obstacle) st.border_voxels = markBorderOccupied(grid, map.flags_);
+  st.fill_s = sw.seconds();
+  st.occupied_voxels = st.surface_voxels + st.filled_voxels + st.border_voxels;
+  st.free_voxels = n - st.occupied_voxels;
+
+  sw.reset();
+  map.distance_m_.resize(n);  // every pass overwrites it; no need to zero first
+  if (cfg.nearest_obstacle) map.nearest_.resize(n);
+  const DistanceOptions dopt{.metric = cfg.metric,
+                             .threads = threads,
+                             .squared = false,
+                             .scale = static_cast<float>(grid.voxelSize())};
+  distanceTransform(map.flags_, kVoxelOccupied, grid.dims(), dopt, map.distance_m_, map.nearest_);
+  st.distance_s = sw.seconds();
+
+  sw.reset();
+  st.medial_voxels = markMedial(map.distance_m_, grid.dims(), cfg.relaxation, map.flags_, threads);
+  // The largest clearance, as a parallel reduction.
+  std::vector<float> best(threads, 0.0f);
+  parallelBlocks(n, threads, [&](std::size_t b, std::size_t e, unsigned t) {
+    float m = 0.0f;
+    for (std::size_t v = b; v < e; ++v) m = std::max(m, map.distance_m_[v]);
+    best[t] = m;
+  });
+  st.max_clearance_m = *std::max_element(best.begin(), best.end());
+  st.medial_s = sw.seconds();
+
+  if (cfg.medial_distance) {
+    sw.reset();
+    map.medial_distance_m_.resize(n);
+    distanceTransform(map.flags_, kVoxelMedial, grid.dims(), dopt, map.medial_distance_m_);
+    st.medial_distance_s = sw.seconds();
+  }
+  st.total_s = total.seconds();
+  return map;
+}
+
+double VoxelMap::clearanceAt(const Vec3& p_world) const {
+  const auto id = grid_.linearAt(p_world);
+  return id ? static_cast<double>(distance_m_[*id]) : 0.0;
+}
+
+double VoxelMap::medialDistanceAt(const Vec3& p_world) const {
+  VOXPRM_DEMAND(!medial_distance_m_.empty(), "the map was built without medial_distance");
+  const auto id = grid_.linearAt(p_world);
+  return id ? static_cast<double>(medial_distance_m_[*id])
+            : std::numeric_limits<double>::infinity();
+}
+
+bool VoxelMap::occupiedAt(const Vec3& p_world) const {
+  const auto id = grid_.linearAt(p_world);
+  return !id || occupied(*id);
+}
+
+std::vector<std::size_t> VoxelMap::select(const VoxelQuery& q) const {
+  const bool use_md = q.max_medial_distance_m < std::numeric_limits<double>::infinity();
+  VOXPRM_DEMAND(!use_md || !medial_distance_m_.empty(),
+                "max_medial_distance_m needs a map built with medial_distance");
+  Vec3i lo = Vec3i::Zero(), hi = grid_.dims() - Vec3i::Ones();
+  if (q.box_world) {
+    // Voxels whose centre origin + (c + 0.5) h lies in [min, max].
+    const Vec3 a = grid_.toIndexSpace(q.box_world->min).array() - 0.5;
+    const Vec3 b = grid_.toIndexSpace(q.box_world->max).array() - 0.5;
+    for (int ax = 0; ax < 3; ++ax) {
+      const double first = std::ceil(a[ax]), last = std::floor(b[ax]);
+      lo[ax] = static_cast<int>(std::clamp(first, 0.0, static_cast<double>(grid_.dims()[ax])));
+      hi[ax] = static_cast<int>(std::clamp(last, -1.0, static_cast<double>(grid_.dims()[ax] - 1)));
+      if (!(first <= last) || lo[ax] > hi[ax]) return {};
+    }
+  }
+  std::vector<std::size_t> out;
+  const std::uint8_t need = static_cast<std::uint8_t>(q.medial_only ? kVoxelMedial : 0);
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j) {
+      const std::size_t row = grid_.linear(Vec3i(0, j, k));
+      for (int i = lo.x(); i <= hi.x(); ++i) {
+        const std::size_t v = row + static_cast<std::size_t>(i);
+        const std::uint8_t f = flags_[v];
+        if ((f & need) != need) continue;
+        if (q.free_only && (f & kVoxelOccupied)) continue;
+        const double d = distance_m_[v];
+        if (d < q.min_clearance_m || d > q.max_clearance_m) continue;
+        if (use_md && !(medial_distance_m_[v] <= q.max_medial_distance_m)) continue;
+        out.push_back(v);
+      }
+    }
+  return out;
+}
+
+std::vector<std::size_t> VoxelMap::medialVoxels() const {
+  VoxelQuery q;
+  q.medial_only = true;
+  return select(q);
+}
+
+}  // namespace voxprm

@@ -1,0 +1,265 @@
+// Surface voxelization by the separating-axis triangle/box test.
+//
+// Akenine-Moller, "Fast 3D Triangle-Box Overlap Testing", JGT 6(1), 2001: a triangle and a box
+// are disjoint iff they are separated along one of 13 axes (the box's 3 face normals, the
+// triangle's normal, and the 9 cross products of box and triangle edges); that is the
+// separating-axis theorem for two convex polytopes. The test is done in index space (voxel
+// edge 1) relative to the voxel centre, in double precision.
+//
+// Candidates: for each triangle, for each z slab k of its bounding box, the triangle is clipped
+// to the slab (Sutherland-Hodgman), then for each y row j of the clipped polygon it is clipped
+// again; the voxels of row (j, k) that touch the triangle are exactly those whose x interval
+// meets the x range of the twice-clipped polygon, because the triangle's part inside the row's
+// slab is that polygon. Slabs are widened by 1e-9 voxel and the x range by one voxel, so the
+// clipping only prunes and the SAT decides. Cost: O(rows crossed + voxels touched) per triangle.
+//
+// Solid fill: scanline flood fill (Smith 1979, 3D spans along x) of the free voxels
+// 26-connected to the border and seeds; everything free and unreached becomes occupied.
+#include "voxprm/voxel/voxelize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "voxprm/core/error.h"
+#include "voxprm/core/parallel.h"
+
+namespace voxprm {
+
+bool triangleBoxOverlap(const Vec3& box_centre, const Vec3& half,
+                        const std::array<Vec3, 3>& triangle) {
+  const Vec3 v0 = triangle[0] - box_centre, v1 = triangle[1] - box_centre,
+             v2 = triangle[2] - box_centre;
+  // Box face normals: the triangle's bounding box against the box.
+  for (int a = 0; a < 3; ++a) {
+    const double lo = std::min({v0[a], v1[a], v2[a]}), hi = std::max({v0[a], v1[a], v2[a]});
+    if (lo > half[a] || hi < -half[a]) return false;
+  }
+  const Vec3 e[3] = {v1 - v0, v2 - v1, v0 - v2};
+  // The nine edge x box-axis cross products.
+  for (int i = 0; i < 3; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      Vec3 unit = Vec3::Zero();
+      unit[a] = 1.0;
+      const Vec3 axis = unit.cross(e[i]);
+      const double p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
+      const double r = half.dot(axis.cwiseAbs());
+      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r) return false;
+    }
+  }
+  // Triangle plane against the box: the box's projection radius on the normal.
+  const Vec3 n = e[0].cross(e[1]);
+  const double r = half.dot(n.cwiseAbs());
+  const double s = n.dot(v0);
+  return std::abs(s) <= r;
+}
+
+namespace {
+
+struct Poly {
+  int n{0};
+  Vec3 p[9];
+};
+
+// Keeps the part of `in` with lo <= p[axis] <= hi (Sutherland-Hodgman, two half-spaces).
+void clipAxis(const Poly& in, int axis, double lo, double hi, Poly& out) {
+  Poly tmp;
+  auto clipOne = [axis](const Poly& src, double bound, bool keep_above, Poly& dst) {
+    dst.n = 0;
+    for (int i = 0; i < src.n; ++i) {
+      const Vec3& a = src.p[i];
+      const Vec3& b = src.p[(i + 1) % src.n];
+      const double da = keep_above ? a[axis] - bound : bound - a[axis];
+      const double db = keep_above ? b[axis] - bound : bound - b[axis];
+      if (da >= 0) dst.p[dst.n++] = a;
+      if ((da >= 0) != (db >= 0)) dst.p[dst.n++] = a + (b - a) * (da / (da - db));
+    }
+  };
+  clipOne(in, lo, true, tmp);
+  if (tmp.n == 0) {
+    out.n = 0;
+    return;
+  }
+  clipOne(tmp, hi, false, out);
+}
+
+void rangeOf(const Poly& poly, int axis, double& lo, double& hi) {
+  lo = hi = poly.p[0][axis];
+  for (int i = 1; i < poly.n; ++i) {
+    lo = std::min(lo, poly.p[i][axis]);
+    hi = std::max(hi, poly.p[i][axis]);
+  }
+}
+
+// Cells [first, last] of an axis whose closed interval [c, c+1] may meet [lo, hi] (widened by
+// one cell on each side: clipping is conservative, the SAT decides).
+void cellRange(double lo, double hi, int cells, int& first, int& last) {
+  const double f = std::floor(lo) - 1.0, l = std::floor(hi) + 1.0;
+  first = static_cast<int>(std::clamp(f, -1.0, static_cast<double>(cells)));
+  last = static_cast<int>(std::clamp(l, -1.0, static_cast<double>(cells)));
+  first = std::max(first, 0);
+  last = std::min(last, cells - 1);
+}
+
+constexpr double kSlabEps = 1e-9;
+
+}  // namespace
+
+std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
+                            std::span<std::uint8_t> flags, unsigned threads) {
+  VOXPRM_DEMAND(flags.size() == grid.voxelCount(), "flags must have one byte per voxel");
+  std::vector<Vec3> verts(mesh.vertices.size());
+  for (std::size_t v = 0; v < verts.size(); ++v) verts[v] = grid.toIndexSpace(mesh.vertices[v]);
+  const Vec3i dims = grid.dims();
+  const std::size_t sy = grid.strideY(), sz = grid.strideZ();
+  threads = resolveThreads(threads);
+  std::vector<std::size_t> set_count(threads, 0);
+  const Vec3 half = Vec3::Constant(0.5);
+
+  parallelBlocks(static_cast<std::size_t>(dims.z()), threads,
+                 [&](std::size_t k_begin, std::size_t k_end, unsigned t) {
+                   std::size_t count = 0;
+                   Poly tri, slab, row;
+                   for (const auto& f : mesh.triangles) {
+                     const std::array<Vec3, 3> c = {verts[f[0]], verts[f[1]], verts[f[2]]};
+                     tri.n = 3;
+                     tri.p[0] = c[0];
+                     tri.p[1] = c[1];
+                     tri.p[2] = c[2];
+                     double zlo, zhi;
+                     rangeOf(tri, 2, zlo, zhi);
+                     int k0, k1;
+                     cellRange(zlo, zhi, dims.z(), k0, k1);
+                     k0 = std::max<int>(k0, static_cast<int>(k_begin));
+                     k1 = std::min<int>(k1, static_cast<int>(k_end) - 1);
+                     for (int k = k0; k <= k1; ++k) {
+                       clipAxis(tri, 2, k - kSlabEps, k + 1 + kSlabEps, slab);
+                       if (slab.n == 0) continue;
+                       double ylo, yhi;
+                       rangeOf(slab, 1, ylo, yhi);
+                       int j0, j1;
+                       cellRange(ylo, yhi, dims.y(), j0, j1);
+                       for (int j = j0; j <= j1; ++j) {
+                         clipAxis(slab, 1, j - kSlabEps, j + 1 + kSlabEps, row);
+                         if (row.n == 0) continue;
+                         double xlo, xhi;
+                         rangeOf(row, 0, xlo, xhi);
+                         int i0, i1;
+                         cellRange(xlo, xhi, dims.x(), i0, i1);
+                         std::uint8_t* line = flags.data() + static_cast<std::size_t>(k) * sz +
+                                              static_cast<std::size_t>(j) * sy;
+                         for (int i = i0; i <= i1; ++i) {
+                           if (line[i] & kVoxelOccupied) continue;
+                           if (triangleBoxOverlap(Vec3(i + 0.5, j + 0.5, k + 0.5), half, c)) {
+                             line[i] |= kVoxelOccupied;
+                             ++count;
+                           }
+                         }
+                       }
+                     }
+                   }
+                   set_count[t] = count;
+                 });
+  std::size_t total = 0;
+  for (auto c : set_count) total += c;
+  return total;
+}
+
+std::size_t fillSolid(const GridGeometry& grid, std::span<std::uint8_t> flags,
+                      std::span<const Vec3> free_seeds_world) {
+  VOXPRM_DEMAND(flags.size() == grid.voxelCount(), "flags must have one byte per voxel");
+  const int nx = grid.dims().x(), ny = grid.dims().y(), nz = grid.dims().z();
+  const std::size_t sy = grid.strideY(), sz = grid.strideZ();
+  struct Span {
+    int i0, i1, j, k;
+  };
+  std::vector<Span> stack;
+  // Claims the maximal runs of unvisited free voxels of row (j, k) that meet [lo, hi].
+  auto claim = [&](int j, int k, int lo, int hi) {
+    std::uint8_t* line =
+        flags.data() + static_cast<std::size_t>(k) * sz + static_cast<std::size_t>(j) * sy;
+    int i = lo;
+    while (i <= hi) {
+      if (line[i] != 0) {
+        ++i;
+        continue;
+      }
+      int a = i, b = i;
+      while (a > 0 && line[a - 1] == 0) --a;
+      while (b + 1 < nx && line[b + 1] == 0) ++b;
+      std::memset(line + a, kVoxelVisited, static_cast<std::size_t>(b - a + 1));
+      stack.push_back({a, b, j, k});
+      i = b + 2;
+    }
+  };
+  auto drain = [&] {
+    while (!stack.empty()) {
+      const Span s = stack.back();
+      stack.pop_back();
+      const int lo = std::max(s.i0 - 1, 0), hi = std::min(s.i1 + 1, nx - 1);
+      for (int dk = -1; dk <= 1; ++dk) {
+        const int k = s.k + dk;
+        if (k < 0 || k >= nz) continue;
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int j = s.j + dj;
+          if (j < 0 || j >= ny || (dj == 0 && dk == 0)) continue;
+          claim(j, k, lo, hi);
+        }
+      }
+    }
+  };
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      if (j == 0 || j == ny - 1 || k == 0 || k == nz - 1) {
+        claim(j, k, 0, nx - 1);
+      } else {
+        claim(j, k, 0, 0);
+        claim(j, k, nx - 1, nx - 1);
+      }
+      drain();
+    }
+  }
+  for (const Vec3& p : free_seeds_world) {
+    const auto id = grid.linearAt(p);
+    if (!id) continue;
+    const Vec3i ijk = grid.voxel(*id);
+    claim(ijk.y(), ijk.z(), ijk.x(), ijk.x());
+    drain();
+  }
+  std::size_t filled = 0;
+  for (auto& f : flags) {
+    if (f == 0) {
+      f = kVoxelOccupied;
+      ++filled;
+    } else {
+      f &= static_cast<std::uint8_t>(~kVoxelVisited);
+    }
+  }
+  return filled;
+}
+
+std::size_t markBorderOccupied(const GridGeometry& grid, std::span<std::uint8_t> flags) {
+  VOXPRM_DEMAND(flags.size() == grid.voxelCount(), "flags must have one byte per voxel");
+  const int nx = grid.dims().x(), ny = grid.dims().y(), nz = grid.dims().z();
+  std::size_t marked = 0;
+  auto mark = [&](std::size_t id) {
+    if (!(flags[id] & kVoxelOccupied)) {
+      flags[id] |= kVoxelOccupied;
+      ++marked;
+    }
+  };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t row = grid.linear(Vec3i(0, j, k));
+      if (j == 0 || j == ny - 1 || k == 0 || k == nz - 1) {
+        for (int i = 0; i < nx; ++i) mark(row + static_cast<std::size_t>(i));
+      } else {
+        mark(row);
+        mark(row + static_cast<std::size_t>(nx - 1));
+      }
+    }
+  return marked;
+}
+
+}  // namespace voxprm

@@ -1,0 +1,51 @@
+#pragma once
+// Exact surface voxelization of triangle meshes, solid fill by flood fill, grid border marking.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "voxprm/geometry/mesh.h"
+#include "voxprm/voxel/grid.h"
+
+namespace voxprm {
+
+/// Exact triangle / axis-aligned box overlap by the separating-axis test (Akenine-Moller 2001,
+/// "Fast 3D triangle-box overlap testing"): 13 axes (3 box normals, the triangle normal, 9 edge
+/// cross products). The box is closed, so touching counts as overlap.
+/// @param box_centre centre of the box, @param half half of its edge lengths (>= 0), same
+///        frame and units as the triangle corners.
+[[nodiscard]] bool triangleBoxOverlap(const Vec3& box_centre, const Vec3& half,
+                                      const std::array<Vec3, 3>& triangle);
+
+/// Sets kVoxelOccupied on every voxel of `grid` whose closed box a triangle of `mesh` touches
+/// (exact by triangleBoxOverlap; triangles partly or wholly outside the grid are clipped to
+/// it). Only candidate voxels are tested: each triangle is clipped to each z slab and y row of
+/// its bounding box and the voxels of the clipped polygon's x range are tested, so thin walls
+/// and triangles much larger than a voxel are never missed and huge triangles cost what they
+/// cover. Parallel over z slabs; the result does not depend on `threads`.
+/// @param flags one byte per voxel (linear order of `grid`); other bits are kept.
+/// @pre flags.size() == grid.voxelCount()
+/// @return the number of voxels that became occupied.
+std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
+                            std::span<std::uint8_t> flags, unsigned threads);
+
+/// Solid fill: flood-fills the free voxels 26-connected to the grid border (the outside) and to
+/// the voxels containing `free_seeds_world` (seeds outside the grid or in occupied voxels are
+/// ignored), then marks every free voxel that was not reached as occupied. An exact surface
+/// voxelization of a closed (watertight) mesh separates its inside from the outside in
+/// 26-connectivity (a path between two 26-adjacent voxel centres stays inside the two voxels,
+/// so it cannot cross the surface without one of them being touched), so closed shells get
+/// filled. An open mesh's "inside" leaks through its holes, is reached, and stays free. Free
+/// pockets enclosed by occupied voxels become occupied even when not inside any mesh.
+/// Scanline (span) flood fill, single-threaded, O(voxels).
+/// @pre flags.size() == grid.voxelCount(); no bit other than kVoxelOccupied is set.
+/// @return the number of voxels that became occupied.
+std::size_t fillSolid(const GridGeometry& grid, std::span<std::uint8_t> flags,
+                      std::span<const Vec3> free_seeds_world = {});
+
+/// Marks every voxel on the grid's six faces as occupied (the report's "stage two": the
+/// workspace border is an obstacle). @return the number of voxels that became occupied.
+std::size_t markBorderOccupied(const GridGeometry& grid, std::span<std::uint8_t> flags);
+
+}  // namespace voxprm

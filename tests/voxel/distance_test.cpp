@@ -1,0 +1,154 @@
+#include "voxprm/voxel/distance.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "voxprm/core/error.h"
+#include "voxprm/core/rng.h"
+
+namespace voxprm {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Grid {
+  Vec3i dims;
+  std::vector<std::uint8_t> flags;
+  [[nodiscard]] std::size_t size() const { return flags.size(); }
+  [[nodiscard]] Vec3i ijk(std::size_t v) const {
+    return {static_cast<int>(v % dims.x()), static_cast<int>((v / dims.x()) % dims.y()),
+            static_cast<int>(v / (static_cast<std::size_t>(dims.x()) * dims.y()))};
+  }
+};
+
+Grid randomGrid(const Vec3i& dims, double density, std::uint64_t seed) {
+  Grid g{dims, std::vector<std::uint8_t>(static_cast<std::size_t>(dims.prod()), 0)};
+  Rng rng(seed);
+  for (auto& f : g.flags) f = rng.uniform01() < density ? 1 : 0;
+  return g;
+}
+
+// O(n * sites) references: squared Euclidean and max-norm distance to the nearest site.
+std::vector<double> bruteForce(const Grid& g, bool chessboard) {
+  std::vector<Vec3i> sites;
+  for (std::size_t v = 0; v < g.size(); ++v)
+    if (g.flags[v]) sites.push_back(g.ijk(v));
+  std::vector<double> out(g.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    const Vec3i p = g.ijk(v);
+    for (const Vec3i& s : sites) {
+      const Vec3i d = (p - s).cwiseAbs();
+      const double m = chessboard ? d.maxCoeff() : static_cast<double>(d.squaredNorm());
+      out[v] = std::min(out[v], m);
+    }
+  }
+  return out;
+}
+
+const Vec3i kShapes[] = {{1, 1, 1},  {7, 5, 3},   {16, 9, 11}, {20, 1, 13},
+                         {1, 17, 6}, {33, 17, 5}, {18, 18, 18}};
+const double kDensities[] = {0.0, 0.003, 0.05, 0.4, 1.0};
+
+TEST(DistanceTransform, EuclideanEqualsBruteForceExactly) {
+  std::uint64_t seed = 1;
+  for (const Vec3i& dims : kShapes)
+    for (double density : kDensities) {
+      const Grid g = randomGrid(dims, density, seed++);
+      const auto ref = bruteForce(g, false);
+      for (unsigned threads : {1u, 2u, 3u}) {
+        std::vector<float> d2(g.size());
+        std::vector<std::uint32_t> nearest(g.size());
+        distanceTransform(g.flags, 1, dims, {.threads = threads, .squared = true}, d2, nearest);
+        for (std::size_t v = 0; v < g.size(); ++v) {
+          ASSERT_EQ(static_cast<double>(d2[v]), ref[v])
+              << "dims " << dims.transpose() << " density " << density << " voxel " << v;
+          if (ref[v] == std::numeric_limits<double>::infinity()) {
+            ASSERT_EQ(nearest[v], kNoVoxel);
+          } else {
+            ASSERT_LT(nearest[v], g.size());
+            ASSERT_TRUE(g.flags[nearest[v]]) << "nearest is not a site";
+            ASSERT_EQ((g.ijk(v) - g.ijk(nearest[v])).squaredNorm(), ref[v]);
+          }
+        }
+      }
+    }
+}
+
+TEST(DistanceTransform, EuclideanMetresIsSqrtTimesScale) {
+  const Grid g = randomGrid({13, 11, 9}, 0.02, 99);
+  const auto ref = bruteForce(g, false);
+  std::vector<float> d(g.size());
+  distanceTransform(g.flags, 1, g.dims, {.threads = 2, .scale = 0.25f}, d);
+  for (std::size_t v = 0; v < g.size(); ++v)
+    ASSERT_EQ(d[v], std::sqrt(static_cast<float>(ref[v])) * 0.25f);
+}
+
+TEST(DistanceTransform, ChessboardEqualsBruteForceMaxNorm) {
+  std::uint64_t seed = 100;
+  for (const Vec3i& dims : kShapes)
+    for (double density : kDensities) {
+      const Grid g = randomGrid(dims, density, seed++);
+      const auto ref = bruteForce(g, true);
+      std::vector<float> d(g.size());
+      std::vector<std::uint32_t> nearest(g.size());
+      distanceTransform(g.flags, 1, dims, {.metric = Metric::chessboard, .scale = 2.0f}, d,
+                        nearest);
+      for (std::size_t v = 0; v < g.size(); ++v) {
+        ASSERT_EQ(static_cast<double>(d[v]), 2.0 * ref[v])
+            << "dims " << dims.transpose() << " density " << density << " voxel " << v;
+        if (ref[v] != std::numeric_limits<double>::infinity()) {
+          ASSERT_TRUE(g.flags[nearest[v]]);
+          ASSERT_EQ((g.ijk(v) - g.ijk(nearest[v])).cwiseAbs().maxCoeff(), ref[v]);
+        } else {
+          ASSERT_EQ(nearest[v], kNoVoxel);
+        }
+      }
+    }
+}
+
+TEST(DistanceTransform, SiteBitsSelectTheSites) {
+  Grid g = randomGrid({9, 8, 7}, 0.1, 5);
+  std::vector<std::uint8_t> other(g.size());
+  for (std::size_t v = 0; v < g.size(); ++v) other[v] = g.flags[v] ? 4 : 1;  // sites under bit 4
+  std::vector<float> a(g.size()), b(g.size());
+  distanceTransform(g.flags, 1, g.dims, {.squared = true}, a);
+  distanceTransform(other, 4, g.dims, {.squared = true}, b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(DistanceTransform, EmptyGridIsInfinite) {
+  const Grid g = randomGrid({5, 6, 7}, 0.0, 1);
+  for (Metric m : {Metric::euclidean, Metric::chessboard}) {
+    std::vector<float> d(g.size(), 3.0f);
+    distanceTransform(g.flags, 1, g.dims, {.metric = m}, d);
+    for (float x : d) ASSERT_EQ(x, kInf);
+  }
+}
+
+TEST(DistanceTransform, LargerGridThreadCountsAgree) {
+  const Grid g = randomGrid({70, 41, 37}, 0.0005, 77);
+  std::vector<float> a(g.size()), b(g.size());
+  std::vector<std::uint32_t> fa(g.size()), fb(g.size());
+  distanceTransform(g.flags, 1, g.dims, {.threads = 1}, a, fa);
+  distanceTransform(g.flags, 1, g.dims, {.threads = 2}, b, fb);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(fa, fb);
+}
+
+TEST(Metric, ParseAndName) {
+  EXPECT_EQ(parseMetric("euclidean"), Metric::euclidean);
+  EXPECT_EQ(parseMetric("chessboard"), Metric::chessboard);
+  EXPECT_EQ(metricName(Metric::chessboard), "chessboard");
+  try {
+    (void)parseMetric("manhattan");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "unknown metric 'manhattan' (expected euclidean or chessboard)");
+  }
+}
+
+}  // namespace
+}  // namespace voxprm
