@@ -13,7 +13,9 @@ namespace voxprm {
 /// neighbours have distance >= d; neighbours outside the grid count as obstacles (distance 0,
 /// so they never count). relaxation 0 keeps only strict peaks; 2 keeps the centre lines of
 /// corridors; larger values keep more. A grid without obstacles (distance +inf) has no medial
-/// voxels. O(26 voxels) worst case, usually far less (a voxel stops at relaxation + 1 hits);
+/// voxels. Ties count as "at least as far": a ridge two voxels wide (an even-width corridor) or
+/// a medial sheet (between parallel walls) has many tied neighbours and needs a larger k.
+/// O(26 voxels) worst case, usually far less (a voxel stops at relaxation + 1 hits);
 /// parallel over z slabs, independent of `threads`.
 /// @param distance one value per voxel, linear index i + nx (j + ny k), any unit.
 /// @pre 0 <= relaxation <= 26; distance.size() == flags.size() == nx ny nz.
