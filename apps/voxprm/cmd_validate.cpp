@@ -145,9 +145,7 @@ int runValidate(const ValidateOptions& o) {
       std::cout << "first collision: segment " << first->segment << " (states " << first->segment
                 << " -> " << first->segment + 1 << ") at t = " << first->t;
       if (first->state) std::cout << " (path state " << *first->state << ")";
-      std::cout << ": "
-                << (first->reason == Validity::kOutOfBounds ? "out of bounds" : "in contact")
-                << " at pose " << poseText(first->pose) << "\n";
+      std::cout << ": " << describe(first->reason) << " at pose " << poseText(first->pose) << "\n";
     }
     std::cout << (valid ? "valid" : "INVALID") << "\n";
   }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "voxprm/core/error.h"
 #include "voxprm/core/parallel.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/mesh.h"
@@ -241,6 +242,14 @@ TEST(CollisionChecker, SegmentCountFollowsOmplAndScales) {
   EXPECT_EQ(c.segmentCount(a, r, 0.1), 319u);
   EXPECT_EQ(c.segmentCount(a, a), 1u);
   EXPECT_EQ(c.segmentCount(a, a, 0.1), 1u);
+  EXPECT_THROW((void)c.checkMotion(a, b, 0.0), InternalError);
+  EXPECT_THROW((void)c.segmentCount(a, b, -1.0), InternalError);
+}
+
+TEST(CollisionChecker, DescribesValidity) {
+  EXPECT_STREQ(describe(Validity::kValid), "valid");
+  EXPECT_STREQ(describe(Validity::kOutOfBounds), "out of bounds");
+  EXPECT_STREQ(describe(Validity::kInContact), "in contact");
 }
 
 // A thin wall (0.01 thick, spanning y, z in [-4, 4]) at x = x0 and a tiny box robot.

@@ -60,6 +60,18 @@ std::vector<std::pair<unsigned, unsigned>>& bisectionQueue() {
 
 }  // namespace
 
+const char* describe(Validity v) {
+  switch (v) {
+    case Validity::kValid:
+      return "valid";
+    case Validity::kOutOfBounds:
+      return "out of bounds";
+    case Validity::kInContact:
+      return "in contact";
+  }
+  return "unknown validity";
+}
+
 struct CollisionChecker::Impl {
   std::shared_ptr<const Model> robot;
   std::shared_ptr<const Model> world;
@@ -87,7 +99,9 @@ bool CollisionChecker::inContact(const Pose& x) const {
   tf.linear() = x.q.toRotationMatrix();
   tf.translation() = x.p;
   const fcl::CollisionRequestd request;  // defaults, as OMPL.app: one contact, no cost
-  fcl::CollisionResultd result;
+  // Reused per thread: a contact is pushed into its vector, whose storage clear() keeps.
+  thread_local fcl::CollisionResultd result;
+  result.clear();
   fcl::collide(impl_->robot.get(), tf, impl_->world.get(), impl_->world_tf, request, result);
   return result.isCollision();
 }

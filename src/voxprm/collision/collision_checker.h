@@ -16,6 +16,9 @@ namespace voxprm {
 /// Why a pose is invalid.
 enum class Validity { kValid, kOutOfBounds, kInContact };
 
+/// "valid", "out of bounds" or "in contact" (for messages).
+[[nodiscard]] const char* describe(Validity v);
+
 /// The first invalid state of a motion a -> b, scanning the states i/n (i = 1..n) in order.
 struct MotionFault {
   bool valid{true};      ///< no state of the motion is invalid
