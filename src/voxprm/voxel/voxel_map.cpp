@@ -57,6 +57,10 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
   map.relaxation_ = cfg.relaxation;
   VoxelMapStats& st = map.stats_;
   st.buffer_bytes = bytes;
+  st.flags_bytes = n;
+  st.distance_bytes = 4 * static_cast<std::uint64_t>(n);
+  st.nearest_bytes = cfg.nearest_obstacle ? 4 * static_cast<std::uint64_t>(n) : 0;
+  st.medial_distance_bytes = cfg.medial_distance ? 4 * static_cast<std::uint64_t>(n) : 0;
 
   Stopwatch sw;
   map.flags_.assign(n, 0);

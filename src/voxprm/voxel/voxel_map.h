@@ -61,6 +61,9 @@ struct VoxelMapStats {
   /// Bytes of the map's buffers (computed before allocating; also the peak of the build:
   /// every pass works in place, with per-thread scratch of a few cache lines per row).
   std::uint64_t buffer_bytes{0};
+  /// The part of buffer_bytes each stage allocates: flags (voxelize), distance and
+  /// nearest-obstacle (distance), medial distance. The medial stage allocates nothing.
+  std::uint64_t flags_bytes{0}, distance_bytes{0}, nearest_bytes{0}, medial_distance_bytes{0};
 };
 
 /// Selection criteria of VoxelMap::select; all given criteria must hold.

@@ -1,0 +1,258 @@
+// voxprm voxelize: builds the voxel map of a problem's world (or of a mesh file) and reports
+// grid size, occupied/free/medial counts, the largest clearance, time and memory per stage;
+// writes PNG slices and, with --npy, the grids as NumPy files.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "voxprm/core/error.h"
+#include "voxprm/core/memory.h"
+#include "voxprm/geometry/mesh_io.h"
+#include "voxprm/problem/problem.h"
+#include "voxprm/viz/npy.h"
+#include "voxprm/viz/slice_png.h"
+#include "voxprm/voxel/voxel_map.h"
+
+namespace voxprm::cli {
+namespace {
+
+struct VoxelizeOptions {
+  std::string input;
+  int resolution{128};
+  std::optional<double> voxel_size;
+  std::string metric{"euclidean"};
+  int relaxation{2};
+  bool border_obstacle{false};
+  bool no_fill{false};
+  bool medial_distance{false};
+  unsigned threads{0};
+  std::optional<double> max_memory_mb;
+  std::string out_dir;
+  std::vector<double> slice_at;
+  bool npy{false};
+  bool json{false};
+};
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// The world to voxelize and the box to grid.
+struct Input {
+  std::string kind;  // "cfg" or "mesh"
+  std::string name;
+  TriangleMesh world;
+  Aabb box;
+  bool pad{false};  // mesh files: pad the box by one voxel
+};
+
+Input readInput(const std::string& file) {
+  Input in;
+  const std::filesystem::path path(file);
+  if (path.extension() == ".cfg") {
+    Problem pb = loadProblem(path);
+    in.kind = "cfg";
+    in.name = pb.name;
+    in.world = std::move(pb.world);
+    in.box = pb.volume_cfg;
+  } else {
+    LoadedMesh m = loadMesh(path);
+    in.kind = "mesh";
+    in.name = path.stem().string();
+    in.world = std::move(m.mesh);
+    in.box = in.world.bounds();
+    in.pad = true;
+  }
+  return in;
+}
+
+void checkOptions(const VoxelizeOptions& o) {
+  if (o.resolution < 1)
+    throw InputError("--resolution: must be a positive integer, got " +
+                     std::to_string(o.resolution));
+  if (o.voxel_size && !(*o.voxel_size > 0.0 && std::isfinite(*o.voxel_size)))
+    throw InputError("--voxel-size: must be a positive number of metres, got " +
+                     number(*o.voxel_size));
+  if (o.relaxation < 0 || o.relaxation > 26)
+    throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
+  if (o.metric != "euclidean" && o.metric != "chessboard")
+    throw InputError("--metric: unknown metric '" + o.metric +
+                     "' (expected euclidean or chessboard)");
+  if (o.max_memory_mb && !(*o.max_memory_mb > 0.0 && std::isfinite(*o.max_memory_mb)))
+    throw InputError("--max-memory-mb: must be a positive number, got " + number(*o.max_memory_mb));
+}
+
+nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+int runVoxelize(const VoxelizeOptions& o) {
+  checkOptions(o);
+  const Input in = readInput(o.input);
+
+  VoxelConfig cfg;
+  cfg.metric = parseMetric(o.metric);
+  cfg.relaxation = o.relaxation;
+  cfg.border_as_obstacle = o.border_obstacle;
+  cfg.fill_solid = !o.no_fill;
+  cfg.medial_distance = o.medial_distance;
+  cfg.threads = o.threads;
+  if (o.max_memory_mb)
+    cfg.memory_limit_bytes = static_cast<std::uint64_t>(*o.max_memory_mb * 1024.0 * 1024.0);
+  Aabb box = in.box;
+  if (o.voxel_size) {
+    cfg.voxel_size_m = *o.voxel_size;
+  } else if (in.pad) {
+    // The voxel size comes from the mesh's own box; the padding adds a voxel on each side.
+    VoxelConfig unpadded;
+    unpadded.cells_longest_axis = o.resolution;
+    cfg.voxel_size_m = voxelGridFor(box, unpadded).voxelSize();
+  } else {
+    cfg.cells_longest_axis = o.resolution;
+  }
+  if (in.pad && cfg.voxel_size_m > 0.0) {
+    box.min.array() -= cfg.voxel_size_m;
+    box.max.array() += cfg.voxel_size_m;
+  }
+  const VoxelMap map = buildVoxelMap(in.world, box, cfg);
+  const VoxelMapStats& st = map.stats();
+  const GridGeometry& g = map.grid();
+
+  const std::filesystem::path out_dir = o.out_dir.empty()
+                                            ? std::filesystem::path("voxprm-out") / in.name
+                                            : std::filesystem::path(o.out_dir);
+  std::optional<Vec3> at;
+  if (o.slice_at.size() == 3) at = Vec3(o.slice_at[0], o.slice_at[1], o.slice_at[2]);
+  std::vector<std::filesystem::path> files = writeSlicePngs(map, out_dir, in.name, at);
+  if (o.npy) {
+    files.push_back(out_dir / (in.name + "_occupancy.npy"));
+    writeOccupancyNpy(files.back(), map);
+    files.push_back(out_dir / (in.name + "_distance.npy"));
+    writeDistanceNpy(files.back(), map);
+    files.push_back(out_dir / (in.name + "_medial.npy"));
+    writeMedialNpy(files.back(), map);
+  }
+  const bool finite = std::isfinite(st.max_clearance_m);
+  struct Stage {
+    const char* name;
+    double seconds;
+    std::uint64_t bytes;
+  };
+  std::vector<Stage> stages = {{"voxelize", st.voxelize_s, st.flags_bytes},
+                               {"fill", st.fill_s, 0},
+                               {"distance", st.distance_s, st.distance_bytes + st.nearest_bytes},
+                               {"medial", st.medial_s, 0}};
+  if (cfg.medial_distance)
+    stages.push_back({"medial_distance", st.medial_distance_s, st.medial_distance_bytes});
+  const double bpv = static_cast<double>(st.buffer_bytes) / static_cast<double>(g.voxelCount());
+
+  if (o.json) {
+    nlohmann::json j;
+    j["input"] = o.input;
+    j["kind"] = in.kind;
+    j["name"] = in.name;
+    j["triangles"] = in.world.size();
+    j["grid"] = {{"dims", {g.dims().x(), g.dims().y(), g.dims().z()}},
+                 {"voxels", g.voxelCount()},
+                 {"voxel_size_m", g.voxelSize()},
+                 {"min", vec(g.bounds().min)},
+                 {"max", vec(g.bounds().max)}};
+    j["metric"] = std::string(metricName(cfg.metric));
+    j["relaxation"] = cfg.relaxation;
+    j["fill_solid"] = cfg.fill_solid;
+    j["border_obstacle"] = cfg.border_as_obstacle;
+    j["surface_voxels"] = st.surface_voxels;
+    j["filled_voxels"] = st.filled_voxels;
+    j["border_voxels"] = st.border_voxels;
+    j["occupied_voxels"] = st.occupied_voxels;
+    j["free_voxels"] = st.free_voxels;
+    j["medial_voxels"] = st.medial_voxels;
+    j["max_clearance_m"] = finite ? nlohmann::json(st.max_clearance_m) : nlohmann::json(nullptr);
+    nlohmann::json js = nlohmann::json::array();
+    for (const Stage& s : stages)
+      js.push_back({{"name", s.name}, {"seconds", s.seconds}, {"bytes", s.bytes}});
+    j["stages"] = js;
+    j["total_seconds"] = st.total_s;
+    j["buffer_bytes"] = st.buffer_bytes;
+    j["bytes_per_voxel"] = bpv;
+    j["peak_rss_bytes"] = peakRssBytes();
+    nlohmann::json jf = nlohmann::json::array();
+    for (const auto& f : files) jf.push_back(f.string());
+    j["files"] = jf;
+    std::cout << j.dump() << "\n";
+    return kExitSolved;
+  }
+  std::cout << "input:     " << o.input << " (" << in.kind << " '" << in.name << "', "
+            << in.world.size() << " triangles)\n"
+            << "grid:      " << g.dimsString() << " = " << g.voxelCount() << " voxels of "
+            << g.voxelSize() << " m over [" << g.bounds().min.transpose() << "] .. ["
+            << g.bounds().max.transpose() << "]\n"
+            << "occupied:  " << st.occupied_voxels << " (surface " << st.surface_voxels
+            << ", filled " << st.filled_voxels << ", border " << st.border_voxels << ")\n"
+            << "free:      " << st.free_voxels << "\n"
+            << "medial:    " << st.medial_voxels << " (relaxation " << cfg.relaxation << ", "
+            << metricName(cfg.metric) << " distance)\n"
+            << "clearance: max "
+            << (finite ? number(st.max_clearance_m) + " m" : "inf (no obstacle)") << "\n";
+  std::cout << "stages:   ";
+  for (const Stage& s : stages)
+    std::cout << " " << s.name << " " << std::fixed << std::setprecision(3) << s.seconds << " s"
+              << (s.bytes ? " (+" + formatBytes(s.bytes) + ")" : "") << ";";
+  std::cout << std::defaultfloat << " total " << std::setprecision(3) << st.total_s << " s\n"
+            << std::setprecision(6) << "memory:    " << formatBytes(st.buffer_bytes) << " ("
+            << std::setprecision(3) << bpv << " B per voxel), peak RSS "
+            << formatBytes(peakRssBytes()) << "\n";
+  for (std::size_t i = 0; i < files.size(); ++i)
+    std::cout << (i == 0 ? "wrote:     " : "           ") << files[i].string() << "\n";
+  return kExitSolved;
+}
+
+const Registrar reg(
+    "voxelize",
+    "Voxelize a problem's world or a mesh: occupancy, distance field, medial voxels, images", 10,
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<VoxelizeOptions>();
+      sub.add_option("input", o->input,
+                     "OMPL.app problem (.cfg: grid over its volume) or a mesh file (grid over its "
+                     "bounding box padded by one voxel on each side)")
+          ->required();
+      auto* res = sub.add_option("--resolution", o->resolution,
+                                 "voxels along the longest axis of the box (a mesh file's box "
+                                 "before padding, so its grid has 2 more)")
+                      ->capture_default_str();
+      auto* vs = sub.add_option("--voxel-size", o->voxel_size, "voxel edge in metres");
+      res->excludes(vs);
+      sub.add_option("--metric", o->metric, "euclidean or chessboard (26-neighbour steps)")
+          ->capture_default_str();
+      sub.add_option("--relaxation", o->relaxation,
+                     "medial voxel: at most K of its 26 neighbours at least as far (0..26)")
+          ->capture_default_str();
+      sub.add_flag("--border-obstacle", o->border_obstacle, "the grid's faces are obstacles");
+      sub.add_flag("--no-fill", o->no_fill, "do not fill the inside of closed meshes");
+      sub.add_flag("--medial-distance", o->medial_distance,
+                   "also compute the distance from the medial voxels");
+      sub.add_option("--threads", o->threads, "worker threads (0 = all cores)")
+          ->capture_default_str();
+      sub.add_option("--max-memory-mb", o->max_memory_mb,
+                     "refuse grids whose buffers need more (MiB; default 8192)");
+      sub.add_option("--out-dir", o->out_dir, "where to write files (default voxprm-out/<name>)");
+      sub.add_option("--slice-at", o->slice_at,
+                     "world point X Y Z the slices pass through (default: the grid's middle)")
+          ->expected(3);
+      sub.add_flag("--npy", o->npy,
+                   "also write <name>_{occupancy,distance,medial}.npy, shape (nz, ny, nx)");
+      sub.add_flag("--json", o->json, "print one JSON object and nothing else on stdout");
+      sub.footer("Exit status: 0 done, 2 bad input.");
+      return [o] { return runVoxelize(*o); };
+    });
+
+}  // namespace
+}  // namespace voxprm::cli
