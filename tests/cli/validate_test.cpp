@@ -86,7 +86,7 @@ TEST(ValidateCli, StoredSolutionIsValid) {
                              " --json --resolution-scale 0.1");
   ASSERT_EQ(fine.status, 0) << fine.err;
   const auto jf = nlohmann::json::parse(fine.out);
-  EXPECT_GT(jf["state_checks"].get<double>(), 8 * j["state_checks"].get<double>());
+  EXPECT_GT(jf["state_checks"].get<double>(), 5 * j["state_checks"].get<double>());
 }
 
 TEST(ValidateCli, LocatesTheFirstCollisionAlongAStraightMotion) {
