@@ -224,7 +224,7 @@ function main() {
   if (bounds.isEmpty()) bounds.set(new Vector3(-1, -1, -1), new Vector3(1, 1, 1));
   const center = bounds.getCenter(new Vector3());
   const radius = Math.max(bounds.getSize(new Vector3()).length() / 2, 1e-6);
-  camera.position.copy(center).add(new Vector3(0.55, 0.6, 1.0).normalize().multiplyScalar(radius * 2.3));
+  camera.position.copy(center).add(new Vector3(0.55, 0.6, 1.0).normalize().multiplyScalar(radius * 2.6));
   camera.near = radius / 1000;
   camera.far = radius * 100;
   camera.updateProjectionMatrix();

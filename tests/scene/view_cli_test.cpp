@@ -1,0 +1,105 @@
+// `voxprm view` end to end: the files it writes and its errors.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "voxprm/core/file_io.h"
+#include "voxprm/geometry/mesh_io.h"
+#include "voxprm/scene/html_viewer.h"
+
+namespace voxprm {
+namespace {
+
+const std::string kData = VOXPRM_DATA_DIR "/omplapp";
+
+struct CliRun {
+  int status;
+  std::string out;  // stdout and stderr
+};
+
+CliRun voxprm(const std::string& args) {
+  const std::string cmd = std::string("'") + VOXPRM_CLI_PATH + "' " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  std::string out;
+  std::array<char, 4096> buf;
+  while (const std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::filesystem::path tempDir() {
+  auto dir = std::filesystem::path(::testing::TempDir()) / "voxprm_view_cli";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(ViewCli, WritesGlbAndPlyOfEasyWithItsPath) {
+  const auto dir = tempDir();
+  const CliRun r =
+      voxprm("view " + kData + "/Easy.cfg --path " + kData + "/Easy.path --glb '" +
+             (dir / "e.glb").string() + "' --ply '" + (dir / "e.ply").string() + "' --poses 3");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("scene 'Easy': world 174 triangles, robot 56 triangles, path 40 states\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("wrote " + (dir / "e.glb").string() + " (glTF binary, "), std::string::npos);
+  EXPECT_NE(r.out.find("wrote " + (dir / "e.ply").string() + " (PLY, "), std::string::npos);
+  // 3 path copies + start + goal.
+  EXPECT_EQ(loadMesh(dir / "e.glb").file_triangles, 174u + 5u * 56u);
+  EXPECT_EQ(loadMesh(dir / "e.ply").file_triangles, 174u + 5u * 56u);
+  const std::string ply = readFile(dir / "e.ply", "ply");
+  EXPECT_NE(ply.find("element face " + std::to_string(174 + 5 * 56) + "\n"), std::string::npos);
+}
+
+TEST(ViewCli, WritesTheViewerWhenBundled) {
+  const auto file = tempDir() / "e.html";
+  const CliRun r = voxprm("view " + kData + "/Easy.cfg --html '" + file.string() + "'");
+  if (!htmlViewerAvailable()) {
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.out,
+              "voxprm: error: voxprm was built without the web viewer (npm not found at build "
+              "time)\n");
+    GTEST_SKIP() << "built without the viewer bundle";
+  }
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string page = readFile(file, "page");
+  EXPECT_NE(page.find("<title>Easy - voxprm</title>"), std::string::npos);
+  EXPECT_NE(page.find("\"path\":null"), std::string::npos);  // no --path given
+}
+
+TEST(ViewCli, BadInputExitsTwoWithOneLine) {
+  const std::string easy = kData + "/Easy.cfg";
+  const std::string out = (tempDir() / "x.glb").string();
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c : {
+           Case{"view " + easy,
+                "voxprm: error: view: nothing to write: give --html, --glb and/or --ply\n"},
+           Case{"view " + easy + " --glb " + out + " --poses -1",
+                "voxprm: error: --poses: must be in [0, 10000], got -1\n"},
+           Case{"view " + easy + " --glb " + out + " --duration 0",
+                "voxprm: error: --duration: must be in (0, 1e6] seconds, got 0.000000\n"},
+           Case{"view /nonexistent.cfg --glb " + out,
+                "voxprm: error: cannot read problem file '/nonexistent.cfg': no such file\n"},
+           Case{"view " + easy + " --glb /nonexistent-dir/x.glb",
+                "voxprm: error: cannot write '/nonexistent-dir/x.glb': No such file or "
+                "directory\n"},
+       }) {
+    const CliRun r = voxprm(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    // The first line is the scene summary when the problem loaded; the error is last.
+    EXPECT_TRUE(r.out.size() >= c.message.size() &&
+                r.out.compare(r.out.size() - c.message.size(), c.message.size(), c.message) == 0)
+        << c.args << "\n got: " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace voxprm
