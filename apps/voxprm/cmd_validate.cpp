@@ -1,7 +1,5 @@
 // voxprm validate: re-checks a path against a problem at a chosen motion resolution and says
-// where the first collision is. Every state is classified (out of bounds / in contact), every
-// consecutive pair goes through OMPL's discrete motion check, and the first invalid state in
-// order along the path is located by scanning the failing motion's states in order.
+// where the first collision is (collision/path_check.h does the work).
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -13,6 +11,7 @@
 
 #include "command.h"
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/path_check.h"
 #include "voxprm/core/error.h"
 #include "voxprm/problem/problem.h"
 
@@ -26,16 +25,6 @@ struct ValidateOptions {
   std::string path;
   double resolution_scale{1.0};
   bool json{false};
-};
-
-/// The first invalid state along the path: on motion `segment` at fraction t (t = 0 is the
-/// motion's first state; a path state i is segment i at t = 0, the last one segment n-2 at 1).
-struct Collision {
-  std::size_t segment{0};
-  double t{0.0};
-  std::optional<std::size_t> state;  ///< set when the invalid state is a path state
-  Pose pose;
-  Validity reason{Validity::kInContact};
 };
 
 const char* reasonName(Validity v) {
@@ -69,35 +58,12 @@ int runValidate(const ValidateOptions& o) {
   const CollisionChecker checker(pb.robot, pb.world, space);
   const double scale = o.resolution_scale;
 
-  std::size_t invalid_states = 0, invalid_motions = 0;
-  std::optional<Collision> first;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const Validity v = checker.classify(path[i]);
-    if (v == Validity::kValid) continue;
-    if (invalid_states++ == 0) {
-      const bool last = i + 1 == path.size() && i > 0;
-      first = Collision{last ? i - 1 : i, last ? 1.0 : 0.0, i, path[i], v};
-    }
-  }
-  std::optional<std::size_t> first_bad_motion;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    if (checker.checkMotion(path[i], path[i + 1], scale)) continue;
-    if (invalid_motions++ == 0) first_bad_motion = i;
-  }
+  const PathCheck r = checkPath(checker, path, scale);
   const std::uint64_t state_checks = checker.stateChecks(), fcl_calls = checker.fclCalls(),
                       motion_checks = checker.motionChecks();
-  if (first_bad_motion) {
-    const std::size_t m = *first_bad_motion;
-    const MotionFault f = checker.firstInvalid(path[m], path[m + 1], scale);
-    VOXPRM_DEMAND(!f.valid, "checkMotion and firstInvalid disagree");
-    const bool earlier = !first || m + f.t < first->segment + first->t;
-    if (earlier) {
-      std::optional<std::size_t> state;
-      if (f.index == f.segments) state = m + 1;
-      first = Collision{m, f.t, state, f.pose, f.reason};
-    }
-  }
-  const bool valid = !first;
+  const std::size_t invalid_states = r.invalid_states, invalid_motions = r.invalid_motions;
+  const std::optional<PathFault>& first = r.first;
+  const bool valid = r.valid();
 
   if (o.json) {
     nlohmann::json j;
@@ -109,7 +75,7 @@ int runValidate(const ValidateOptions& o) {
     j["rotation_segment"] = space.rotationSegment() * scale;
     j["states"] = path.size();
     j["invalid_states"] = invalid_states;
-    j["motions"] = path.size() - 1;
+    j["motions"] = r.motions;
     j["invalid_motions"] = invalid_motions;
     j["motion_checks"] = motion_checks;
     j["state_checks"] = state_checks;
@@ -137,7 +103,7 @@ int runValidate(const ValidateOptions& o) {
               << space.translationSegment() * scale << " (translation), "
               << space.rotationSegment() * scale << " rad (rotation)\n"
               << "states:     " << path.size() << " checked, " << invalid_states << " invalid\n"
-              << "motions:    " << motion_checks << " checked, " << invalid_motions << " invalid ("
+              << "motions:    " << r.motions << " checked, " << invalid_motions << " invalid ("
               << state_checks << " state checks, " << fcl_calls << " FCL calls)\n"
               << "ends:       start gap " << space.distance(path.front(), pb.start) << ", goal gap "
               << space.distance(path.back(), pb.goal) << "\n";
