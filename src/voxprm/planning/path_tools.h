@@ -1,0 +1,31 @@
+#pragma once
+// Path post-processing: length, shortcutting that keeps the path valid, and re-validation.
+#include <cstddef>
+#include <vector>
+
+#include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/rng.h"
+
+namespace voxprm {
+
+/// Sum of the space's distances between consecutive states.
+[[nodiscard]] double pathLength(const Se3Space& space, const std::vector<Pose>& path);
+
+/// Random shortcutting (Geraerts & Overmars 2007, "Creating high-quality paths for motion
+/// planning"): `attempts` times pick two non-adjacent states at random and, when the straight
+/// motion between them passes checker.checkMotion, drop the states in between; then one greedy
+/// pass drops every state whose neighbours connect directly. Each accepted segment passed
+/// checkMotion and the kept states were valid, so the result is valid at the checker's
+/// resolution whenever the input was. Endpoints are kept. Deterministic in `rng`.
+[[nodiscard]] std::vector<Pose> shortcutPath(const CollisionChecker& checker,
+                                             std::vector<Pose> path, Rng& rng, unsigned attempts);
+
+/// Indices i of the segments path[i] -> path[i+1] that fail checkMotion(.., segment_scale),
+/// in increasing order; empty when the whole path is valid. The segments are checked on
+/// `threads` threads (the answer does not depend on it). The first state is not checked here
+/// (checkMotion assumes it valid; every later state is checked as some segment's end).
+[[nodiscard]] std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
+                                                       const std::vector<Pose>& path,
+                                                       double segment_scale, unsigned threads);
+
+}  // namespace voxprm

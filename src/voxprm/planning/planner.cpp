@@ -1,0 +1,48 @@
+#include "voxprm/planning/planner.h"
+
+#include "voxprm/core/error.h"
+#include "voxprm/planning/prm.h"
+
+namespace voxprm {
+
+std::string_view toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kInvalidStart:
+      return "invalid start";
+    case PlanStatus::kInvalidGoal:
+      return "invalid goal";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar"}; }
+
+std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,
+                                     const PlannerConfig& config) {
+  if (config.threads == 0) throw InputError("planner threads must be at least 1, got 0");
+  if (config.batch_size == 0) throw InputError("planner batch size must be at least 1, got 0");
+  if (!(config.revalidate_scale > 0.0 && config.revalidate_scale <= 1.0))
+    throw InputError("planner re-validation scale must be in (0, 1], got " +
+                     std::to_string(config.revalidate_scale));
+  VOXPRM_DEMAND(context.checker != nullptr, "a planner needs a collision checker");
+  VOXPRM_DEMAND(context.sampler != nullptr, "a planner needs a sampler allocator");
+  PrmVariant variant;
+  if (name == "prm") {
+    variant = PrmVariant::kPrm;
+  } else if (name == "lazyprm") {
+    variant = PrmVariant::kLazyPrm;
+  } else if (name == "prmstar") {
+    variant = PrmVariant::kPrmStar;
+  } else {
+    std::string valid;
+    for (const auto& n : plannerNames()) valid += (valid.empty() ? "" : ", ") + n;
+    throw InputError("unknown planner '" + std::string(name) + "' (valid: " + valid + ")");
+  }
+  return std::make_unique<Prm>(variant, std::move(context), config);
+}
+
+}  // namespace voxprm

@@ -1,0 +1,97 @@
+#pragma once
+// The planner plug point (OMPL's Planner: solve under a time limit, clear) and the result every
+// planner reports. Normal outcomes (time out, invalid start or goal) are statuses.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/timer.h"
+#include "voxprm/sampling/state_sampler.h"
+
+namespace voxprm {
+
+enum class PlanStatus { kSolved, kTimeout, kInvalidStart, kInvalidGoal };
+
+/// "solved", "timeout", "invalid start", "invalid goal".
+[[nodiscard]] std::string_view toString(PlanStatus status);
+
+/// What one solve() call did. Counters are deltas over the call.
+struct PlanStats {
+  std::uint64_t state_checks{0};    ///< CollisionChecker::stateChecks (pose validity queries)
+  std::uint64_t fcl_calls{0};       ///< CollisionChecker::fclCalls
+  std::uint64_t motion_checks{0};   ///< CollisionChecker::motionChecks
+  std::size_t roadmap_vertices{0};  ///< at the end of the call (start and goal included)
+  std::size_t roadmap_edges{0};
+  std::size_t batches{0};           ///< whole sample batches added in this call
+  std::uint64_t samples_drawn{0};   ///< sampler calls
+  std::uint64_t samples_failed{0};  ///< sampler calls that found no valid pose
+  std::size_t queries{0};           ///< A* searches on the roadmap
+  std::size_t rejected_paths{0};    ///< candidate paths that failed the fine re-validation
+  double preprocess_s{0.0};         ///< as handed in by the caller (sampler preparation)
+  double sampling_s{0.0};           ///< wall time drawing samples
+  double connect_s{0.0};            ///< wall time finding neighbours and checking edges
+  double query_s{0.0};      ///< wall time in A*, lazy edge checks, shortcutting, re-validation
+  double solve_s{0.0};      ///< wall time of the whole call
+  double path_length{0.0};  ///< sum of Se3Space distances along the path (0 when unsolved)
+  std::size_t path_states{0};
+};
+
+struct PlanResult {
+  PlanStatus status{PlanStatus::kTimeout};
+  /// For an invalid start/goal: "start pose is invalid: out of bounds" or
+  /// "goal pose is invalid: in contact with the world"; empty otherwise.
+  std::string message;
+  /// From start to goal; each segment passed checkMotion at the configured fine resolution.
+  std::vector<Pose> path;
+  PlanStats stats;
+
+  [[nodiscard]] bool solved() const { return status == PlanStatus::kSolved; }
+};
+
+/// A motion planner for one start/goal query on one checker.
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  Planner() = default;
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  /// Grows the current roadmap until solved or the deadline passes; a second call continues
+  /// from the roadmap the first one left. Returns at once (kTimeout) when the deadline has
+  /// already passed, after the start/goal validity check.
+  [[nodiscard]] virtual PlanResult solve(const Deadline& deadline) = 0;
+  /// Forgets the roadmap and restarts the random streams: the next solve() repeats the first.
+  virtual void clear() = 0;
+  [[nodiscard]] virtual std::string_view name() const = 0;
+};
+
+/// What a planner works on. The checker must outlive the planner.
+struct PlanningContext {
+  const CollisionChecker* checker{nullptr};
+  Pose start;
+  Pose goal;
+  StateSamplerAllocator sampler;
+  double preprocess_s{0.0};  ///< reported in PlanStats (time the caller spent on the sampler)
+};
+
+/// Planner options (defaults as OMPL where OMPL has one).
+struct PlannerConfig {
+  unsigned threads{2};  ///< sampling and edge-check threads. @pre > 0
+  std::uint64_t seed{1};
+  unsigned neighbors{0};            ///< k; 0 = the planner's default (PRM 10, LazyPRM 5, as OMPL)
+  std::size_t batch_size{32};       ///< samples drawn per batch (the unit of determinism)
+  unsigned shortcut_attempts{100};  ///< random shortcut tries per candidate path
+  double revalidate_scale{0.1};     ///< segment scale of the final path check (0.1 = 10x finer)
+};
+
+/// "prm", "lazyprm", "prmstar".
+[[nodiscard]] std::vector<std::string> plannerNames();
+/// @throws InputError "unknown planner '<name>' (valid: prm, lazyprm, prmstar)", or for
+///         threads == 0 / batch_size == 0 / revalidate_scale outside (0, 1].
+[[nodiscard]] std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,
+                                                   const PlannerConfig& config = {});
+
+}  // namespace voxprm

@@ -1,0 +1,61 @@
+#pragma once
+// The roadmap graph shared by the PRM variants: poses, undirected weighted edges that may be
+// unchecked (LazyPRM) or checked, union-find components, and A*.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "voxprm/core/se3.h"
+
+namespace voxprm {
+
+enum class EdgeState : std::uint8_t { kUnchecked, kValid };
+
+class Roadmap {
+ public:
+  explicit Roadmap(const Se3Space& space) : space_(space) {}
+
+  /// @return the new vertex's index
+  std::uint32_t addVertex(const Pose& x);
+  /// Adds edge u-v with weight distance(u, v), and unites the components.
+  void addEdge(std::uint32_t u, std::uint32_t v, EdgeState state);
+  /// Removes edge u-v (if present). Components become conservative until rebuildComponents().
+  void removeEdge(std::uint32_t u, std::uint32_t v);
+  void setEdgeState(std::uint32_t u, std::uint32_t v, EdgeState state);
+  [[nodiscard]] EdgeState edgeState(std::uint32_t u, std::uint32_t v) const;
+  void clear();
+
+  [[nodiscard]] std::size_t vertexCount() const { return poses_.size(); }
+  [[nodiscard]] std::size_t edgeCount() const { return edge_count_; }
+  [[nodiscard]] const Pose& pose(std::uint32_t v) const { return poses_[v]; }
+
+  /// Union-find connectivity. Exact while no edge was removed since the last rebuild;
+  /// afterwards it may say "connected" for vertices that no longer are (never the reverse).
+  [[nodiscard]] bool maybeConnected(std::uint32_t u, std::uint32_t v);
+  /// Recomputes the components from the current edges (O(V + E)).
+  void rebuildComponents();
+
+  /// A* from `from` to `to` with the SE(3) distance as heuristic (admissible and consistent:
+  /// it is a metric and the edge weights are that metric). Ties broken by vertex index, so the
+  /// result is deterministic. @return the vertex sequence, or nullopt when unreachable.
+  [[nodiscard]] std::optional<std::vector<std::uint32_t>> shortestPath(std::uint32_t from,
+                                                                       std::uint32_t to) const;
+
+ private:
+  struct Arc {
+    std::uint32_t to;
+    double weight;
+    EdgeState state;
+  };
+  [[nodiscard]] std::uint32_t find(std::uint32_t v);
+  Arc* arc(std::uint32_t u, std::uint32_t v);
+
+  Se3Space space_;
+  std::vector<Pose> poses_;
+  std::vector<std::vector<Arc>> adjacency_;
+  std::vector<std::uint32_t> parent_;  // union-find
+  std::vector<std::uint32_t> rank_;
+  std::size_t edge_count_{0};
+};
+
+}  // namespace voxprm

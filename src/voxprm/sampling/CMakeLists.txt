@@ -1,0 +1,3 @@
+voxprm_add_layer(sampling
+  SOURCES uniform_sampler.cpp sampler_registry.cpp
+  PUBLIC_DEPS voxprm::collision)

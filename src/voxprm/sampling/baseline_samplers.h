@@ -1,0 +1,81 @@
+#pragma once
+// OMPL 1.5's valid-state samplers, re-implemented on voxprm's sampler interface so that our
+// planner can be compared across samplers with everything else equal. Each follows the OMPL
+// source named in its comment, with OMPL's defaults: 100 attempts per call and a Gaussian
+// standard deviation of 0.1 x the space's maximum extent (magic::STD_DEV_AS_SPACE_EXTENT_FRACTION).
+#include "voxprm/sampling/state_sampler.h"
+
+namespace voxprm {
+
+/// Fraction of the space's maximum extent used as the Gaussian standard deviation (OMPL).
+inline constexpr double kGaussianStdDevFraction = 0.1;
+
+/// OMPL's CompoundStateSampler::sampleGaussian on SE(3): each coordinate N(near, sd) clamped to
+/// the bounds; the rotation is `near` times a random tangent rotation whose components are
+/// N(0, 2 sd / sqrt(3)) (SO3StateSampler::sampleGaussian).
+[[nodiscard]] Pose gaussianPose(const Se3Space& space, const Pose& near, double stddev, Rng& rng);
+
+/// Boor, Overmars, van der Stappen, "The Gaussian sampling strategy for probabilistic roadmap
+/// planners", ICRA 1999 (OMPL GaussianValidStateSampler): a uniform pose and a Gaussian
+/// neighbour; when exactly one is valid, that one is the sample.
+class GaussianSampler final : public StateSampler {
+ public:
+  explicit GaussianSampler(const CollisionChecker& checker,
+                           unsigned attempts = kDefaultSampleAttempts);
+  [[nodiscard]] bool sample(Rng& rng, Pose& out) override;
+  [[nodiscard]] std::string_view name() const override { return "gaussian"; }
+
+ private:
+  const CollisionChecker& checker_;
+  unsigned attempts_;
+  double stddev_;
+};
+
+/// Hsu, Jiang, Reif, Sun, "The bridge test for sampling narrow passages with probabilistic
+/// roadmap planners", ICRA 2003 (OMPL BridgeTestValidStateSampler): an invalid uniform pose and
+/// an invalid Gaussian neighbour whose midpoint is valid.
+class BridgeSampler final : public StateSampler {
+ public:
+  explicit BridgeSampler(const CollisionChecker& checker,
+                         unsigned attempts = kDefaultSampleAttempts);
+  [[nodiscard]] bool sample(Rng& rng, Pose& out) override;
+  [[nodiscard]] std::string_view name() const override { return "bridge"; }
+
+ private:
+  const CollisionChecker& checker_;
+  unsigned attempts_;
+  double stddev_;
+};
+
+/// Amato, Bayazit, Dale, Jones, Vallejo, "OBPRM: an obstacle-based PRM for 3D workspaces", WAFR
+/// 1998 (OMPL ObstacleBasedValidStateSampler): an invalid uniform pose, a valid uniform pose, and
+/// the last valid state on the motion from the valid one towards the invalid one.
+class ObstacleBasedSampler final : public StateSampler {
+ public:
+  explicit ObstacleBasedSampler(const CollisionChecker& checker,
+                                unsigned attempts = kDefaultSampleAttempts);
+  [[nodiscard]] bool sample(Rng& rng, Pose& out) override;
+  [[nodiscard]] std::string_view name() const override { return "obstacle"; }
+
+ private:
+  const CollisionChecker& checker_;
+  unsigned attempts_;
+};
+
+/// OMPL's MaximizeClearanceValidStateSampler: a valid uniform sample, then `improve_attempts`
+/// more, keeping the one with the largest clearance (FCL distance to the world).
+class MaxClearanceSampler final : public StateSampler {
+ public:
+  explicit MaxClearanceSampler(const CollisionChecker& checker, unsigned improve_attempts = 3,
+                               unsigned attempts = kDefaultSampleAttempts);
+  [[nodiscard]] bool sample(Rng& rng, Pose& out) override;
+  [[nodiscard]] std::string_view name() const override { return "maxclear"; }
+
+ private:
+  bool uniformValid(Rng& rng, Pose& out);
+  const CollisionChecker& checker_;
+  unsigned improve_attempts_;
+  unsigned attempts_;
+};
+
+}  // namespace voxprm

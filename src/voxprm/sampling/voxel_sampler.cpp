@@ -1,0 +1,193 @@
+#include "voxprm/sampling/voxel_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "voxprm/core/error.h"
+#include "voxprm/core/timer.h"
+#include "voxprm/sampling/uniform_sampler.h"
+
+namespace voxprm {
+
+std::string voxelModeName(VoxelSamplerMode mode) {
+  switch (mode) {
+    case VoxelSamplerMode::kMedial:
+      return "medial";
+    case VoxelSamplerMode::kMedialBand:
+      return "medial-band";
+    case VoxelSamplerMode::kVoxel:
+      return "voxel";
+  }
+  return "voxel";
+}
+
+VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
+  VoxelSamplerConfig c;
+  c.mode = mode;
+  if (mode == VoxelSamplerMode::kMedial || mode == VoxelSamplerMode::kMedialBand) {
+    // The report's sampler: medial voxels (or the band), thinned by clearance, nothing else.
+    c.robot_aware = false;
+    c.uniform_fraction = 0.0;
+    c.refine_attempts = 0;
+  } else {
+    c.refine_attempts = 4;
+  }
+  return c;
+}
+
+void VoxelSamplerConfig::validate() const {
+  auto bad = [](const std::string& field, double v, const std::string& why) {
+    throw InputError("voxel sampler: " + field + " = " + std::to_string(v) + " " + why);
+  };
+  if (cells_longest_axis < 2) bad("resolution", cells_longest_axis, "must be at least 2");
+  if (relaxation < 0 || relaxation > 26) bad("relaxation", relaxation, "must be in 0..26");
+  if (!(band_width_voxels >= 0) || !std::isfinite(band_width_voxels))
+    bad("band width", band_width_voxels, "must be a finite number >= 0");
+  if (!(clearance_alpha >= 0) || !std::isfinite(clearance_alpha))
+    bad("clearance alpha", clearance_alpha, "must be a finite number >= 0");
+  if (!(uniform_fraction >= 0 && uniform_fraction <= 1))
+    bad("uniform fraction", uniform_fraction, "must be in [0, 1]");
+  if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
+    bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
+  if (attempts == 0) bad("attempts", attempts, "must be positive");
+}
+
+double VoxelGuide::weight(double d) const {
+  const double h = map_->voxelSize();
+  const double e = 0.5 * std::sqrt(3.0) * h;
+  if (config_.robot_aware && radii_.inscribed > 0 && d < radii_.inscribed - e) return 0.0;
+  const double d_ref = std::max(h, config_.robot_aware ? radii_.inscribed : 0.0);
+  return std::pow(d_ref / std::max(d, d_ref), config_.clearance_alpha);
+}
+
+std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
+                                                    const TriangleMesh& robot, const Aabb& bounds,
+                                                    const VoxelSamplerConfig& config) {
+  config.validate();
+  Stopwatch watch;
+  auto guide = std::shared_ptr<VoxelGuide>(new VoxelGuide());
+  guide->config_ = config;
+  VoxelConfig vc;
+  vc.cells_longest_axis = config.cells_longest_axis;
+  vc.relaxation = config.relaxation;
+  vc.border_as_obstacle = config.border_as_obstacle;
+  vc.medial_distance = config.mode != VoxelSamplerMode::kMedial;
+  vc.threads = config.threads;
+  vc.memory_limit_bytes = config.memory_limit_bytes;
+  vc.free_seeds_world = config.free_seeds_world;
+  guide->map_ = std::make_shared<const VoxelMap>(buildVoxelMap(world, bounds, vc));
+  guide->radii_ = robotRadii(robot);
+
+  const VoxelMap& map = *guide->map_;
+  VoxelQuery q;
+  q.free_only = true;
+  if (config.mode == VoxelSamplerMode::kMedial)
+    q.medial_only = true;
+  else
+    q.max_medial_distance_m = config.band_width_voxels * map.voxelSize();
+  std::vector<std::size_t> selected = map.select(q);
+  guide->candidates_.reserve(selected.size());
+  guide->prefix_.reserve(selected.size());
+  double total = 0;
+  for (std::size_t id : selected) {
+    const double w = guide->weight(map.distance()[id]);
+    if (w <= 0) continue;
+    total += w;
+    guide->candidates_.push_back(id);
+    guide->prefix_.push_back(total);
+  }
+  guide->build_s_ = watch.seconds();
+  return guide;
+}
+
+std::size_t VoxelGuide::pickVoxel(Rng& rng) const {
+  VOXPRM_DEMAND(!candidates_.empty(), "pickVoxel without candidates");
+  const double u = rng.uniform01() * prefix_.back();
+  const auto it = std::upper_bound(prefix_.begin(), prefix_.end(), u);
+  const auto i =
+      std::min<std::size_t>(static_cast<std::size_t>(it - prefix_.begin()), candidates_.size() - 1);
+  return candidates_[i];
+}
+
+VoxelSampler::VoxelSampler(const CollisionChecker& checker, std::shared_ptr<const VoxelGuide> guide,
+                           std::string name)
+    : checker_(checker), guide_(std::move(guide)), name_(std::move(name)) {
+  VOXPRM_DEMAND(guide_ != nullptr, "voxel sampler needs a guide");
+}
+
+Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds) const {
+  const double h = map_->voxelSize();
+  const Vec3 c = map_->grid().centre(pickVoxel(rng));
+  const double sigma = config_.dither_sigma_voxels;
+  Vec3 p;
+  for (int i = 0; i < 3; ++i)
+    p[i] = sigma > 0 ? c[i] + sigma * h * rng.normal() : c[i] + h * (rng.uniform01() - 0.5);
+  Pose x;
+  x.p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
+  x.q = rng.rotation();
+  return x;
+}
+
+Pose VoxelGuide::perturb(const Pose& x, Rng& rng, const Aabb& bounds) const {
+  const double h = map_->voxelSize();
+  Pose y;
+  for (int k = 0; k < 3; ++k)
+    y.p[k] = std::clamp(x.p[k] + h * rng.normal(), bounds.min[k], bounds.max[k]);
+  const double s = config_.refine_rotation_rad;
+  const Vec3 w(s * rng.normal(), s * rng.normal(), s * rng.normal());
+  const double theta = w.norm();
+  y.q = theta > 0 ? (x.q * Quat(Eigen::AngleAxisd(theta, w / theta))).normalized() : x.q;
+  return y;
+}
+
+bool VoxelGuide::surelyInContact(const Vec3& p) const {
+  if (!config_.robot_aware || radii_.inscribed <= 0) return false;
+  const auto id = map_->grid().linearAt(p);
+  if (!id) return false;
+  // D(p) <= f(c) + h sqrt(3)/2 + |p - c| (see clearance_certifier.h for the lower bound).
+  const double upper = map_->distance()[*id] + 0.5 * std::sqrt(3.0) * map_->voxelSize() +
+                       (p - map_->grid().centre(*id)).norm();
+  return upper < radii_.inscribed;
+}
+
+bool VoxelSampler::accept(const Pose& x) {
+  ++stats_.attempts;
+  if (guide_->surelyInContact(x.p)) return false;
+  ++stats_.validity_checks;
+  return checker_.isValid(x);
+}
+
+bool VoxelSampler::sample(Rng& rng, Pose& out) {
+  ++stats_.calls;
+  const VoxelSamplerConfig& cfg = guide_->config();
+  const bool have_voxels = !guide_->candidates().empty();
+  const Aabb& b = checker_.space().bounds();
+  for (unsigned i = 0; i < cfg.attempts; ++i) {
+    // With no candidate voxel (an empty world has no medial axis) every draw is uniform.
+    if (!have_voxels || rng.uniform01() < cfg.uniform_fraction) {
+      out = UniformSampler::uniformPose(checker_.space(), rng);
+      if (accept(out)) {
+        ++stats_.successes;
+        return true;
+      }
+      continue;
+    }
+    const Pose x = guide_->candidate(rng, b);
+    if (accept(x)) {
+      out = x;
+      ++stats_.successes;
+      return true;
+    }
+    for (unsigned r = 0; r < cfg.refine_attempts; ++r) {
+      const Pose y = guide_->perturb(x, rng, b);
+      if (accept(y)) {
+        out = y;
+        ++stats_.successes;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace voxprm

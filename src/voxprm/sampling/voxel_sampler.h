@@ -1,0 +1,127 @@
+#pragma once
+// The voxel-guided sampler: the course report's "configuration generation" (cgen) and the fixes
+// its conclusion asks for.
+//
+// Preprocessing (once per problem, VoxelGuide::build): voxelize the world over the space's
+// bounds, exact Euclidean distance field, medial voxels with relaxation k, and (band modes) the
+// distance from the medial voxels. Candidate voxels get a weight from their clearance d:
+//   weight(d) = 0                          when d < r - e   (robot-aware: every orientation
+//   collides)
+//             = (d_ref / max(d, d_ref))^alpha  otherwise     (the report's thinning: narrow places
+//                                                             keep their samples, open space few)
+// with r the robot's inscribed radius about its reference point, e = h sqrt(3)/2 the voxel
+// error, d_ref = max(h, r). Picking a voxel by weight (binary search over the prefix sums,
+// O(log n)) is the report's "drop with a probability that grows with clearance" without the
+// wasted draws.
+//
+// A sample: with probability uniform_fraction a plain uniform pose (the mixture), else a
+// weighted voxel, its centre dithered uniformly within the voxel (or by a Gaussian of sigma
+// dither_sigma_voxels voxels), and a uniformly random rotation. When the candidate collides, up
+// to refine_attempts small perturbations of position (Gaussian, one voxel) and rotation
+// (Gaussian, refine_rotation_rad) are tried before it is dropped (the report's "local C-space"
+// idea). Modes:
+//   medial       - candidates are the medial voxels (the report's sampler, with dither)
+//   medial-band  - candidates are the voxels within band_width of the medial axis (the "fuzzy
+//                  band", so the entry and exit of a passage are covered)
+//   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "voxprm/collision/clearance_certifier.h"
+#include "voxprm/geometry/robot_radii.h"
+#include "voxprm/sampling/state_sampler.h"
+#include "voxprm/voxel/voxel_map.h"
+
+namespace voxprm {
+
+enum class VoxelSamplerMode { kMedial, kMedialBand, kVoxel };
+
+struct VoxelSamplerConfig {
+  VoxelSamplerMode mode{VoxelSamplerMode::kVoxel};
+  int cells_longest_axis{128};  ///< grid resolution along the bounds' longest axis
+  int relaxation{2};            ///< medial relaxation factor k (0..26)
+  bool border_as_obstacle{false};
+  double band_width_voxels{3.0};    ///< band modes: max distance from the medial axis, in voxels
+  double clearance_alpha{1.0};      ///< thinning exponent of weight(d)
+  bool robot_aware{true};           ///< weight 0 where every orientation collides
+  double uniform_fraction{0.1};     ///< mixture: share of plain uniform candidates
+  double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
+  unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
+  double refine_rotation_rad{0.3};
+  unsigned attempts{kDefaultSampleAttempts};
+  unsigned threads{1};
+  std::uint64_t memory_limit_bytes{kDefaultMemoryLimitBytes};
+  /// World points known to be free (start and goal): seeds of the solid fill, so that a world
+  /// whose walls enclose the whole grid is not filled solid.
+  std::vector<Vec3> free_seeds_world;
+
+  /// The defaults of each mode (the report's sampler has no mixture, no band, no refinement).
+  [[nodiscard]] static VoxelSamplerConfig forMode(VoxelSamplerMode mode);
+  /// @throws InputError naming the field and value.
+  void validate() const;
+};
+
+/// The shared, read-only preprocessing of a problem for the voxel samplers.
+class VoxelGuide {
+ public:
+  /// Builds the voxel map over the checker's bounds and the candidate voxels.
+  /// @throws InputError for an invalid config or a grid over the memory limit.
+  /// @param bounds the position bounds of the state space (the grid covers them)
+  static std::shared_ptr<const VoxelGuide> build(const TriangleMesh& world,
+                                                 const TriangleMesh& robot, const Aabb& bounds,
+                                                 const VoxelSamplerConfig& config);
+
+  [[nodiscard]] const VoxelMap& map() const { return *map_; }
+  [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }
+  [[nodiscard]] const RobotRadii& radii() const { return radii_; }
+  [[nodiscard]] const VoxelSamplerConfig& config() const { return config_; }
+  /// Candidate voxels (linear indices, ascending) and the prefix sums of their weights.
+  [[nodiscard]] const std::vector<std::size_t>& candidates() const { return candidates_; }
+  [[nodiscard]] std::size_t medialVoxels() const { return map_->stats().medial_voxels; }
+  /// Seconds spent building (voxel map + candidates).
+  [[nodiscard]] double buildSeconds() const { return build_s_; }
+  /// A candidate voxel drawn by weight. @pre !candidates().empty()
+  [[nodiscard]] std::size_t pickVoxel(Rng& rng) const;
+  /// Clearance weight of a voxel (see the file comment).
+  [[nodiscard]] double weight(double clearance_m) const;
+  /// One candidate pose, valid or not: a weighted voxel, dithered, clamped to `bounds`, with a
+  /// uniformly random rotation. @pre !candidates().empty()
+  [[nodiscard]] Pose candidate(Rng& rng, const Aabb& bounds) const;
+  /// A perturbation of x for local refinement: position N(0, h) per axis (clamped to bounds),
+  /// rotation by a random tangent vector N(0, refine_rotation_rad) per component.
+  [[nodiscard]] Pose perturb(const Pose& x, Rng& rng, const Aabb& bounds) const;
+  /// Robot-aware rejection without FCL: true when the robot's inscribed ball about the
+  /// reference point surely reaches the world's surface (only with robot_aware; a sampler's
+  /// choice, never a validity verdict).
+  [[nodiscard]] bool surelyInContact(const Vec3& p_world) const;
+
+ private:
+  VoxelGuide() = default;
+  std::shared_ptr<const VoxelMap> map_;
+  RobotRadii radii_;
+  VoxelSamplerConfig config_;
+  std::vector<std::size_t> candidates_;
+  std::vector<double> prefix_;  // prefix_[i] = sum of weights of candidates_[0..i]
+  double build_s_{0};
+};
+
+/// The voxel-guided valid-state sampler (one per planner thread, sharing a VoxelGuide).
+class VoxelSampler final : public StateSampler {
+ public:
+  VoxelSampler(const CollisionChecker& checker, std::shared_ptr<const VoxelGuide> guide,
+               std::string name);
+  [[nodiscard]] bool sample(Rng& rng, Pose& out) override;
+  [[nodiscard]] std::string_view name() const override { return name_; }
+
+ private:
+  bool accept(const Pose& x);
+  const CollisionChecker& checker_;
+  std::shared_ptr<const VoxelGuide> guide_;
+  std::string name_;
+};
+
+/// Registry names of the voxel modes: "medial", "medial-band", "voxel".
+[[nodiscard]] std::string voxelModeName(VoxelSamplerMode mode);
+
+}  // namespace voxprm

@@ -1,0 +1,61 @@
+#include "voxprm/planning/path_tools.h"
+
+#include <gtest/gtest.h>
+
+#include "synthetic_problems.h"
+
+namespace voxprm {
+namespace {
+
+using testing::at;
+
+TEST(PathTools, LengthIsTheSumOfDistances) {
+  const Se3Space space(testing::cube(0, 10));
+  const std::vector<Pose> path = {at(0, 0, 0), at(3, 4, 0), at(3, 4, 2)};
+  EXPECT_DOUBLE_EQ(pathLength(space, path), 7.0);
+  EXPECT_EQ(pathLength(space, {}), 0.0);
+}
+
+TEST(PathTools, ShortcutCollapsesAFreeZigZagAndKeepsEndpoints) {
+  const auto p = testing::wallWithHole();
+  std::vector<Pose> path;
+  for (int i = 0; i <= 8; ++i) path.push_back(at(1 + 0.3 * i, 2 + (i % 2), 2));  // x < 4.3: free
+  Rng rng(1);
+  const auto out = shortcutPath(*p.checker, path, rng, 20);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out.front().p, path.front().p);
+  EXPECT_EQ(out.back().p, path.back().p);
+}
+
+TEST(PathTools, ShortcutNeverCutsThroughTheWall) {
+  const auto p = testing::wallWithHole();
+  // Through the hole: start side -> hole centre -> goal side.
+  const std::vector<Pose> path = {at(2, 2, 2), at(3, 5, 5), at(5, 5, 5), at(7, 5, 5), at(8, 2, 2)};
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Rng rng(seed);
+    const auto out = shortcutPath(*p.checker, path, rng, 50);
+    ASSERT_GE(out.size(), 3u);
+    for (std::size_t i = 0; i + 1 < out.size(); ++i)
+      EXPECT_TRUE(p.checker->checkMotion(out[i], out[i + 1]));
+  }
+}
+
+TEST(PathTools, InvalidSegmentsNamesEachCrossingAndIgnoresThreadCount) {
+  const auto p = testing::wallWithHole();
+  const std::vector<Pose> path = {at(2, 2, 2), at(3, 2, 2), at(8, 2, 2), at(8, 5, 5), at(2, 8, 8)};
+  const std::vector<std::size_t> expected = {1, 3};
+  EXPECT_EQ(invalidSegments(*p.checker, path, 1.0, 1), expected);
+  EXPECT_EQ(invalidSegments(*p.checker, path, 0.1, 2), expected);
+  EXPECT_TRUE(invalidSegments(*p.checker, {at(2, 2, 2), at(3, 3, 3)}, 0.1, 2).empty());
+}
+
+TEST(PathTools, FineResolutionCatchesWhatTheCoarseOneTunnelsThrough) {
+  // Closed thin wall, tiny robot, coarse resolution (0.2 of the diagonal = 3.5 per step).
+  const auto p = testing::wallWithHole(0.0, 0.2, 0.1, 0.2);
+  const std::vector<Pose> path = {at(4.0, 5, 5), at(6.0, 5, 5)};
+  EXPECT_TRUE(p.checker->checkMotion(path[0], path[1]));  // tunnels: 1 segment, only ends
+  EXPECT_EQ(invalidSegments(*p.checker, path, 0.1, 1), std::vector<std::size_t>{0});
+}
+
+}  // namespace
+}  // namespace voxprm

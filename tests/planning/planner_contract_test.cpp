@@ -1,0 +1,180 @@
+// The contract every planner keeps (as OMPL's tests/base/PlannerTest.h, one parameterized test
+// for all): solve, solve again, clear and solve again, stop at once when the time is up; the
+// returned path starts and ends at the query and passes the 10x finer motion check; the same
+// seed gives the same path.
+#include <gtest/gtest.h>
+
+#include "synthetic_problems.h"
+#include "voxprm/core/error.h"
+#include "voxprm/planning/path_tools.h"
+#include "voxprm/planning/planner.h"
+#include "voxprm/sampling/uniform_sampler.h"
+
+namespace voxprm {
+namespace {
+
+using testing::SyntheticProblem;
+
+constexpr double kGenerous = 60.0;  // s; the problems solve in well under a second
+
+std::unique_ptr<Planner> plannerFor(const std::string& name, const SyntheticProblem& p,
+                                    PlannerConfig config = {}) {
+  const CollisionChecker* checker = p.checker.get();
+  PlanningContext ctx{checker, p.start, p.goal,
+                      [checker] { return std::make_unique<UniformSampler>(*checker); }};
+  return makePlanner(name, std::move(ctx), config);
+}
+
+void expectValidSolution(const PlanResult& r, const SyntheticProblem& p) {
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << toString(r.status);
+  ASSERT_GE(r.path.size(), 2u);
+  EXPECT_EQ(r.path.front().p, p.start.p);
+  EXPECT_EQ(r.path.back().p, p.goal.p);
+  EXPECT_TRUE(p.checker->isValid(r.path.front()));
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
+    EXPECT_TRUE(p.checker->checkMotion(r.path[i], r.path[i + 1], 0.1)) << "segment " << i;
+  EXPECT_EQ(r.stats.path_states, r.path.size());
+  EXPECT_DOUBLE_EQ(r.stats.path_length, pathLength(p.checker->space(), r.path));
+  EXPECT_GE(r.stats.roadmap_vertices, 2u);
+  EXPECT_GT(r.stats.state_checks, 0u);
+}
+
+bool samePath(const std::vector<Pose>& a, const std::vector<Pose>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].p != b[i].p || a[i].q.coeffs() != b[i].q.coeffs()) return false;
+  return true;
+}
+
+class PlannerContract : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlannerContract, SolveSolveAgainClearSolve) {
+  const auto p = testing::wallWithHole();
+  auto planner = plannerFor(GetParam(), p);
+  EXPECT_EQ(planner->name(), GetParam());
+  const PlanResult first = planner->solve(Deadline(kGenerous));
+  expectValidSolution(first, p);
+  EXPECT_GE(first.stats.batches, 1u);  // the wall blocks the straight line
+
+  const PlanResult again = planner->solve(Deadline(kGenerous));  // continues the roadmap
+  expectValidSolution(again, p);
+  EXPECT_EQ(again.stats.batches, 0u);
+  EXPECT_GE(again.stats.roadmap_vertices, first.stats.roadmap_vertices);
+
+  planner->clear();
+  const PlanResult third = planner->solve(Deadline(kGenerous));
+  expectValidSolution(third, p);
+  EXPECT_TRUE(samePath(first.path, third.path));
+  EXPECT_EQ(first.stats.roadmap_vertices, third.stats.roadmap_vertices);
+  EXPECT_EQ(first.stats.roadmap_edges, third.stats.roadmap_edges);
+}
+
+TEST_P(PlannerContract, StopsAtOnceWhenTheTimeIsUp) {
+  const auto p = testing::wallWithHole();
+  auto planner = plannerFor(GetParam(), p);
+  const PlanResult r = planner->solve(Deadline(0.0));
+  EXPECT_EQ(r.status, PlanStatus::kTimeout);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_EQ(r.stats.batches, 0u);
+  EXPECT_EQ(r.stats.samples_drawn, 0u);
+  EXPECT_EQ(r.stats.motion_checks, 0u);
+  // Still usable afterwards.
+  expectValidSolution(planner->solve(Deadline(kGenerous)), p);
+}
+
+TEST_P(PlannerContract, SolvesTheBoxWithASlot) {
+  const auto p = testing::boxWithSlot();
+  auto planner = plannerFor(GetParam(), p);
+  const PlanResult r = planner->solve(Deadline(kGenerous));
+  expectValidSolution(r, p);
+}
+
+TEST_P(PlannerContract, SameSeedSamePathForEachThreadCount) {
+  const auto p = testing::boxWithSlot();
+  std::vector<std::vector<Pose>> paths;
+  for (unsigned threads : {1u, 2u, 1u, 2u, 3u}) {
+    PlannerConfig config;
+    config.threads = threads;
+    config.seed = 7;
+    auto planner = plannerFor(GetParam(), p, config);
+    const PlanResult r = planner->solve(Deadline(kGenerous));
+    expectValidSolution(r, p);
+    paths.push_back(r.path);
+  }
+  // Same seed and thread count: same path; and the planners do not depend on the thread count.
+  EXPECT_TRUE(samePath(paths[0], paths[2]));
+  EXPECT_TRUE(samePath(paths[1], paths[3]));
+  EXPECT_TRUE(samePath(paths[0], paths[1]));
+  EXPECT_TRUE(samePath(paths[0], paths[4]));
+
+  PlannerConfig other;
+  other.seed = 8;
+  const PlanResult r8 = plannerFor(GetParam(), p, other)->solve(Deadline(kGenerous));
+  expectValidSolution(r8, p);
+  EXPECT_FALSE(samePath(paths[0], r8.path));
+}
+
+TEST_P(PlannerContract, ReportsWhichEndIsInvalidAndWhy) {
+  struct Case {
+    Pose start, goal;
+    PlanStatus status;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {testing::at(-1, 2, 2), testing::at(8, 2, 2), PlanStatus::kInvalidStart,
+       "start pose is invalid: out of bounds"},
+      {testing::at(5, 1, 1), testing::at(8, 2, 2), PlanStatus::kInvalidStart,
+       "start pose is invalid: in contact with the world"},
+      {testing::at(2, 2, 2), testing::at(8, 2, 10.5), PlanStatus::kInvalidGoal,
+       "goal pose is invalid: out of bounds"},
+      {testing::at(2, 2, 2), testing::at(5.3, 8, 8), PlanStatus::kInvalidGoal,
+       "goal pose is invalid: in contact with the world"},
+  };
+  for (const auto& c : cases) {
+    auto p = testing::wallWithHole();
+    p.start = c.start;
+    p.goal = c.goal;
+    const PlanResult r = plannerFor(GetParam(), p)->solve(Deadline(kGenerous));
+    EXPECT_EQ(r.status, c.status);
+    EXPECT_EQ(r.message, c.message);
+    EXPECT_TRUE(r.path.empty());
+  }
+}
+
+TEST_P(PlannerContract, NeverReturnsAPathThatFailsTheFineCheck) {
+  // A closed wall: no solution exists, but at the coarse resolution (0.2 of the extent) edges
+  // tunnel through it; the 10x finer re-validation must reject every such candidate.
+  const auto p = testing::wallWithHole(0.0, 0.5, 0.1, 0.2);
+  ASSERT_TRUE(p.checker->checkMotion(testing::at(4, 2, 2), testing::at(6, 2, 2)));
+  auto planner = plannerFor(GetParam(), p);
+  const PlanResult r = planner->solve(Deadline(1.0));
+  EXPECT_EQ(r.status, PlanStatus::kTimeout);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_GT(r.stats.rejected_paths, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract,
+                         ::testing::Values("prm", "lazyprm", "prmstar"),
+                         [](const auto& info) { return info.param; });
+
+TEST(PlannerFactory, NamesAndErrors) {
+  EXPECT_EQ(plannerNames(), (std::vector<std::string>{"prm", "lazyprm", "prmstar"}));
+  const auto p = testing::wallWithHole();
+  try {
+    (void)plannerFor("rrt", p);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)");
+  }
+  PlannerConfig zero;
+  zero.threads = 0;
+  try {
+    (void)plannerFor("prm", p, zero);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "planner threads must be at least 1, got 0");
+  }
+}
+
+}  // namespace
+}  // namespace voxprm
