@@ -319,6 +319,14 @@ function main() {
       }
       return { x0, y0, x1, y1 };
     },
+    /// Moves the camera towards (f > 1) or away from (f < 1) the orbit target.
+    zoom(f) {
+      const k = Number(f);
+      if (!(k > 0)) return;
+      camera.position.sub(controls.target).multiplyScalar(1 / k).add(controls.target);
+      controls.update();
+      render();
+    },
     render,
   };
   window.voxprmViewer = api;

@@ -24,7 +24,8 @@ struct ViewerOptions {
 /// and point/line sets as base64 little-endian float32/uint32/uint8 arrays, the path with the
 /// normalised arc length of each waypoint (pathParameters). In the page, `window.voxprmViewer`
 /// exposes { ready, objectCount, objects, setTime(u), time(), play(), pause(), setSpeed(s),
-/// setVisible(name, on), robotScreenBox(), render() } for scripts and tests.
+/// visible(name), setVisible(name, on), zoom(f), robotScreenBox(), render() } for scripts and
+/// tests.
 /// @pre checkScene(scene) holds (it is called).
 /// @throws InputError "voxprm was built without the web viewer (npm not found at build time)"
 ///         when htmlViewerAvailable() is false; InputError when duration_s is not in (0, 1e6].
