@@ -39,7 +39,8 @@ class CollisionChecker {
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
 
-  /// In bounds and not in contact. Counts one check.
+  /// In bounds and not in contact. Counts one state check, and one FCL call when in bounds
+  /// (out-of-bounds poses never reach FCL).
   [[nodiscard]] bool isValid(const Pose& x) const;
   /// Like isValid, with the reason.
   [[nodiscard]] Validity classify(const Pose& x) const;
@@ -48,7 +49,9 @@ class CollisionChecker {
 
   /// OMPL's DiscreteMotionValidator::checkMotion: `a` is assumed valid; `b` is checked first,
   /// then the interior states at i/n (n = space.validSegmentCount(a, b)) in bisection order,
-  /// stopping at the first invalid one. `segment_scale` < 1 checks finer (0.1 = 10x finer).
+  /// stopping at the first invalid one. `segment_scale` < 1 checks finer (0.1 = 10x finer; see
+  /// segmentCount). Counts one motion check plus the state checks it makes.
+  /// @pre segment_scale > 0 and finite (else InternalError)
   [[nodiscard]] bool checkMotion(const Pose& a, const Pose& b, double segment_scale = 1.0) const;
   /// Like checkMotion, but returns the largest valid fraction t in [0,1] before the first
   /// invalid state in order along the segment (1 when the motion is valid), scanning in order.
@@ -66,10 +69,12 @@ class CollisionChecker {
                                       double segment_scale = 1.0) const;
 
   [[nodiscard]] const Se3Space& space() const { return space_; }
-  /// Pose checks (isValid/classify) and FCL calls so far.
+  /// Pose checks (isValid/classify, including those inside motion checks), FCL calls and
+  /// motion checks (checkMotion/firstInvalid) so far, summed over threads.
   [[nodiscard]] std::uint64_t stateChecks() const { return state_checks_.load(); }
   [[nodiscard]] std::uint64_t fclCalls() const { return fcl_calls_.load(); }
   [[nodiscard]] std::uint64_t motionChecks() const { return motion_checks_.load(); }
+  /// Sets the three counters to 0 (not meant to race with checks in other threads).
   void resetCounters();
 
  private:
