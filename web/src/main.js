@@ -200,7 +200,12 @@ function main() {
     const g = new BufferGeometry();
     g.setAttribute('position', new BufferAttribute(decode(set.positions, Float32Array), 3));
     g.setAttribute('color', new BufferAttribute(decode(set.colors, Uint8Array), 3, true));
-    const m = new PointsMaterial({ size: set.sizePx, sizeAttenuation: false, vertexColors: true });
+    // Without attenuation the size is in framebuffer pixels: scale CSS pixels by the pixel ratio.
+    const m = new PointsMaterial({
+      size: set.sizePx * (window.devicePixelRatio || 1),
+      sizeAttenuation: false,
+      vertexColors: true,
+    });
     addLayer(set.name, 'points', set.count, new Points(g, m), set.visible);
   }
   for (const set of data.lineSets) {
