@@ -7,12 +7,15 @@
 // y and z passes compute, per line, the lower envelope of the parabolas (q - q')^2 + g(q') in
 // O(n) (FH Algorithm 1). Every value is an integer below 2^24, and the envelope's intersection
 // comparisons are done cross-multiplied in double (exact below 2^53), so the result is exact,
-// not just close. Nearest-site indices ride along: the parabola that wins at q carries the
-// site that produced its value in the previous pass.
-// Memory: in place in the output floats; the y and z passes gather blocks of kBlock adjacent x
-// columns into a per-thread scratch (one cache line per row read instead of one float), run the
-// 1D envelopes there, and scatter back. The x and y passes run fused per z slab (the slab stays
-// in cache), the z pass per y row; both parallel. Time O(voxels).
+// not just close; each parabola's first integer abscissa is floor(z) + 1 of a double quotient,
+// exact because a non-integer z = a / b with b <= 2^13 is at least 2^-13 from any integer.
+// Nearest-site indices ride along: the parabola that wins at q carries the site that produced
+// its value in the previous pass.
+// Memory: in place in the output floats; the y and z passes gather (transpose) blocks of kBlock
+// adjacent x columns into per-thread scratch lines (a cache line per grid row instead of one
+// float per row), run the 1D envelopes on the contiguous lines, and scatter back. The x and y
+// passes run fused per z slab (the slab stays in cache), the z pass per y row; both parallel,
+// each line's result independent of the partition. Time O(voxels).
 //
 // Chessboard: Rosenfeld & Pfaltz, "Sequential operations in digital picture processing", JACM
 // 13, 1966: a forward raster pass over the 13 already-visited neighbours and a backward pass over
@@ -45,21 +48,27 @@ Metric parseMetric(std::string_view name) {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr int kBlock = 16;
+constexpr int kBlock = 16;  // x columns per gathered block: one 64-byte cache line of floats
 
 struct Scratch {
   explicit Scratch(int n, bool feat)
-      : col(static_cast<std::size_t>(n) * kBlock),
-        featcol(feat ? static_cast<std::size_t>(n) * kBlock : 0),
+      : ld(n + 16 + (n % 16 ? 16 - n % 16 : 0)),
+        col(static_cast<std::size_t>(ld) * kBlock),
+        featcol(feat ? static_cast<std::size_t>(ld) * kBlock : 0),
         v(static_cast<std::size_t>(n)),
+        vd(static_cast<std::size_t>(n)),
         F(static_cast<std::size_t>(n)),
         fv(static_cast<std::size_t>(n)),
+        start(static_cast<std::size_t>(n) + 1),
         fe(feat ? static_cast<std::size_t>(n) : 0) {}
-  std::vector<float> col;
+  int ld;  // line stride in the scratch: n rounded up to 16, plus 16 against cache-set aliasing
+  std::vector<float> col;  // kBlock lines of n values each, line b at b * ld
   std::vector<std::uint32_t> featcol;
-  std::vector<int> v;     // envelope: the site q' of each parabola
-  std::vector<double> F;  // g(q') + q'^2
-  std::vector<float> fv;  // g(q')
+  std::vector<int> v;      // envelope: the site q' of each parabola
+  std::vector<double> vd;  // the same as double
+  std::vector<double> F;   // g(q') + q'^2
+  std::vector<float> fv;   // g(q')
+  std::vector<int> start;  // first q at which each parabola is the lowest
   std::vector<std::uint32_t> fe;
 };
 
@@ -68,57 +77,83 @@ struct Finish {
   float scale;
 };
 
-// Lower envelope of the parabolas (q - q')^2 + d[q' stride] over one line, in place.
+// Lower envelope of the parabolas (q - q')^2 + d[q'] over one contiguous line, in place.
 template <bool kFeat, bool kFinal>
-void envelope(float* d, std::uint32_t* feat, int n, int stride, Scratch& s, Finish fin) {
+void envelope(float* d, std::uint32_t* feat, int n, Scratch& s, Finish fin) {
   int* v = s.v.data();
+  double* vd = s.vd.data();
   double* F = s.F.data();
   float* fv = s.fv.data();
+  int* start = s.start.data();
   std::uint32_t* fe = s.fe.data();
   int k = -1;
   for (int q = 0; q < n; ++q) {
-    const float fq = d[q * stride];
+    const float fq = d[q];
     if (fq == kInf) continue;
     const double Fq = static_cast<double>(fq) + static_cast<double>(q) * q;
     // Pop while the new parabola's intersection with the top one lies left of the top one's
     // own left boundary (both fractions have positive denominators, so compare cross-products).
-    while (k > 0 && (Fq - F[k]) * (v[k] - v[k - 1]) <= (F[k] - F[k - 1]) * (q - v[k])) --k;
+    const double qd = q;
+    while (k > 0 && (Fq - F[k]) * (vd[k] - vd[k - 1]) <= (F[k] - F[k - 1]) * (qd - vd[k])) --k;
     ++k;
     v[k] = q;
+    vd[k] = qd;
     F[k] = Fq;
     fv[k] = fq;
-    if constexpr (kFeat) fe[k] = feat[q * stride];
+    if constexpr (kFeat) fe[k] = feat[q];
   }
   if (k < 0) return;  // no site on this line: all +inf (and kNoVoxel) already
-  int m = 0;
-  for (int q = 0; q < n; ++q) {
-    while (m < k && (F[m + 1] - F[m]) < 2.0 * q * (v[m + 1] - v[m])) ++m;
-    const int dq = q - v[m];
-    float val = static_cast<float>(dq * dq) + fv[m];
-    if constexpr (kFinal) {
-      if (!fin.squared) val = std::sqrt(val) * fin.scale;
+  // Parabola m is lowest for q > z(m-1, m) = (F[m] - F[m-1]) / (2 (v[m] - v[m-1])); that
+  // fraction is never within 1/8192 of an integer unless it is one, far more than the double
+  // rounding error, so floor() of the double quotient is exact.
+  start[0] = 0;
+  for (int m = 1; m <= k; ++m) {
+    const double z = (F[m] - F[m - 1]) / (2.0 * (vd[m] - vd[m - 1]));
+    start[m] = static_cast<int>(std::clamp(std::floor(z) + 1.0, 0.0, static_cast<double>(n)));
+  }
+  start[k + 1] = n;
+  for (int m = 0; m <= k; ++m) {
+    const float vm = static_cast<float>(v[m]);
+    const float f = fv[m];
+    for (int q = start[m]; q < start[m + 1]; ++q) {
+      const float dq = static_cast<float>(q) - vm;  // exact: |dq| < 2^12
+      d[q] = dq * dq + f;
     }
-    d[q * stride] = val;
-    if constexpr (kFeat) feat[q * stride] = fe[m];
+    if constexpr (kFeat)
+      for (int q = start[m]; q < start[m + 1]; ++q) feat[q] = fe[m];
+  }
+  if constexpr (kFinal) {
+    if (!fin.squared)
+      for (int q = 0; q < n; ++q) d[q] = std::sqrt(d[q]) * fin.scale;
   }
 }
 
 // Runs the envelope on a block of `w` adjacent x columns whose line elements are `step` apart
-// in `out` starting at `base`.
+// in `out` starting at `base`: gathered (transposed) into contiguous scratch lines, solved there,
+// and scattered back.
 template <bool kFeat, bool kFinal>
 void blockPass(float* out, std::uint32_t* nearest, std::size_t base, std::size_t step, int n, int w,
                Scratch& s, Finish fin) {
   float* col = s.col.data();
   std::uint32_t* fcol = s.featcol.data();
-  const std::size_t bytes = static_cast<std::size_t>(w) * sizeof(float);
+  const std::size_t ld = static_cast<std::size_t>(s.ld);
   for (int q = 0; q < n; ++q) {
-    std::memcpy(col + q * kBlock, out + base + q * step, bytes);
-    if constexpr (kFeat) std::memcpy(fcol + q * kBlock, nearest + base + q * step, bytes);
+    const float* src = out + base + q * step;
+    for (int b = 0; b < w; ++b) col[b * ld + q] = src[b];
+    if constexpr (kFeat) {
+      const std::uint32_t* fsrc = nearest + base + q * step;
+      for (int b = 0; b < w; ++b) fcol[b * ld + q] = fsrc[b];
+    }
   }
-  for (int b = 0; b < w; ++b) envelope<kFeat, kFinal>(col + b, fcol + b, n, kBlock, s, fin);
+  for (int b = 0; b < w; ++b)
+    envelope<kFeat, kFinal>(col + b * ld, kFeat ? fcol + b * ld : nullptr, n, s, fin);
   for (int q = 0; q < n; ++q) {
-    std::memcpy(out + base + q * step, col + q * kBlock, bytes);
-    if constexpr (kFeat) std::memcpy(nearest + base + q * step, fcol + q * kBlock, bytes);
+    float* dst = out + base + q * step;
+    for (int b = 0; b < w; ++b) dst[b] = col[b * ld + q];
+    if constexpr (kFeat) {
+      std::uint32_t* fdst = nearest + base + q * step;
+      for (int b = 0; b < w; ++b) fdst[b] = fcol[b * ld + q];
+    }
   }
 }
 

@@ -12,6 +12,7 @@
 #include "voxprm/geometry/mesh.h"
 #include "voxprm/voxel/distance.h"
 #include "voxprm/voxel/grid.h"
+#include "voxprm/voxel/huge_pages.h"
 
 namespace voxprm {
 
@@ -131,10 +132,12 @@ class VoxelMap {
   GridGeometry grid_;
   Metric metric_{Metric::euclidean};
   int relaxation_{0};
-  std::vector<std::uint8_t> flags_;
-  std::vector<float> distance_m_;
-  std::vector<float> medial_distance_m_;
-  std::vector<std::uint32_t> nearest_;
+  template <class T>
+  using Buffer = std::vector<T, HugePageAllocator<T>>;
+  Buffer<std::uint8_t> flags_;
+  Buffer<float> distance_m_;
+  Buffer<float> medial_distance_m_;
+  Buffer<std::uint32_t> nearest_;
   VoxelMapStats stats_;
 };
 
