@@ -1,0 +1,162 @@
+// voxprm plan: solves an OMPL.app problem with a roadmap planner and writes the path in
+// OMPL.app's .path format.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "command.h"
+#include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/error.h"
+#include "voxprm/core/timer.h"
+#include "voxprm/planning/planner.h"
+#include "voxprm/problem/problem.h"
+#include "voxprm/sampling/sampler_registry.h"
+
+namespace voxprm::cli {
+namespace {
+
+constexpr double kDefaultTimeLimitS = 60.0;  // when the cfg has no [benchmark] time_limit
+
+struct PlanOptions {
+  std::string cfg;
+  std::string planner{"prm"};
+  std::string sampler{"uniform"};
+  std::optional<double> time_limit_s;
+  std::uint64_t seed{1};
+  unsigned threads{2};
+  std::string out;
+  bool json{false};
+};
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+void requireKnown(const std::string& kind, const std::string& name,
+                  const std::vector<std::string>& valid) {
+  for (const auto& v : valid)
+    if (v == name) return;
+  throw InputError("unknown " + kind + " '" + name + "' (valid: " + joined(valid) + ")");
+}
+
+std::string validityText(Validity v) {
+  return v == Validity::kOutOfBounds ? "out of bounds" : "in contact with the world";
+}
+
+int runPlan(const PlanOptions& o) {
+  // Options first, so bad usage fails before any mesh is loaded.
+  if (o.time_limit_s && !(*o.time_limit_s > 0.0 && std::isfinite(*o.time_limit_s))) {
+    std::ostringstream m;
+    m << "--time-limit: must be a positive number of seconds, got " << *o.time_limit_s;
+    throw InputError(m.str());
+  }
+  if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
+  requireKnown("planner", o.planner, plannerNames());
+  requireKnown("sampler", o.sampler, samplerNames());
+
+  const Problem pb = loadProblem(o.cfg);
+  const double time_limit_s = o.time_limit_s
+                                  ? *o.time_limit_s
+                                  : (pb.time_limit_s > 0.0 ? pb.time_limit_s : kDefaultTimeLimitS);
+
+  const Stopwatch wall;  // everything after the problem is loaded
+  const Se3Space space(pb.bounds);
+  const CollisionChecker checker(pb.robot, pb.world, space);
+  for (const auto& [which, pose] : {std::pair{"start", pb.start}, std::pair{"goal", pb.goal}}) {
+    const Validity v = checker.classify(pose);
+    if (v != Validity::kValid)
+      throw InputError(o.cfg + ": " + which + " pose is invalid: " + validityText(v));
+  }
+  const SamplerContext sampler_context{checker, pb.robot, pb.world, o.threads};
+  StateSamplerAllocator sampler = makeSamplerAllocator(o.sampler, sampler_context);
+  const double preprocess_s = wall.seconds();
+
+  PlannerConfig config;
+  config.threads = o.threads;
+  config.seed = o.seed;
+  auto planner = makePlanner(
+      o.planner, PlanningContext{&checker, pb.start, pb.goal, sampler, preprocess_s}, config);
+  const PlanResult r = planner->solve(Deadline(time_limit_s - wall.seconds()));
+  // Start and goal were checked above, so the status is solved or timeout.
+  VOXPRM_DEMAND(r.status == PlanStatus::kSolved || r.status == PlanStatus::kTimeout,
+                "planner reported an invalid end after the CLI checked both");
+  if (r.solved() && !o.out.empty()) writePath(o.out, r.path);
+  const double time_s = wall.seconds();
+  const PlanStats& s = r.stats;
+
+  if (o.json) {
+    nlohmann::json j;
+    j["problem"] = pb.name;
+    j["cfg"] = o.cfg;
+    j["planner"] = o.planner;
+    j["sampler"] = o.sampler;
+    j["seed"] = o.seed;
+    j["threads"] = o.threads;
+    j["time_limit_s"] = time_limit_s;
+    j["solved"] = r.solved();
+    j["status"] = std::string(toString(r.status));
+    j["time_s"] = time_s;
+    j["preprocess_s"] = preprocess_s;
+    j["collision_checks"] = checker.stateChecks();
+    j["fcl_calls"] = checker.fclCalls();
+    j["motion_checks"] = checker.motionChecks();
+    j["roadmap_vertices"] = s.roadmap_vertices;
+    j["roadmap_edges"] = s.roadmap_edges;
+    j["samples"] = s.samples_drawn;
+    j["path_length"] = s.path_length;
+    j["path_states"] = s.path_states;
+    j["out"] = r.solved() && !o.out.empty() ? nlohmann::json(o.out) : nlohmann::json(nullptr);
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << std::fixed << std::setprecision(3);
+    std::cout << pb.name << ": " << o.planner << " with the " << o.sampler << " sampler, seed "
+              << o.seed << ", " << o.threads << " thread(s)\n";
+    if (r.solved())
+      std::cout << "solved in " << time_s << " s";
+    else
+      std::cout << "no solution within the time limit of " << time_limit_s << " s (ran " << time_s
+                << " s)";
+    std::cout << " (preprocessing " << preprocess_s << " s); roadmap " << s.roadmap_vertices
+              << " vertices, " << s.roadmap_edges << " edges; " << checker.stateChecks()
+              << " collision checks\n";
+    if (r.solved()) {
+      std::cout << "path: " << s.path_states << " states, length " << s.path_length;
+      if (!o.out.empty())
+        std::cout << ", written to " << o.out;
+      else
+        std::cout << " (not written: no --out)";
+      std::cout << "\n";
+    }
+  }
+  return r.solved() ? kExitSolved : kExitNoSolution;
+}
+
+const Registrar reg(
+    "plan", "Solve a problem with PRM, LazyPRM or PRM* and write the path", 20,
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<PlanOptions>();
+      sub.add_option("cfg", o->cfg, "OMPL.app problem (.cfg)")->required();
+      sub.add_option("--planner", o->planner, "planner: " + joined(plannerNames()))
+          ->capture_default_str();
+      sub.add_option("--sampler", o->sampler, "valid-state sampler: " + joined(samplerNames()))
+          ->capture_default_str();
+      sub.add_option("--time-limit", o->time_limit_s,
+                     "seconds for everything after loading (default: the cfg's [benchmark] "
+                     "time_limit, else 60)");
+      sub.add_option("--seed", o->seed, "random seed")->capture_default_str();
+      sub.add_option("--threads", o->threads, "sampling and edge-check threads")
+          ->capture_default_str();
+      sub.add_option("--out", o->out, "write the path here (OMPL.app .path format)");
+      sub.add_flag("--json", o->json, "print one JSON object");
+      sub.footer("Exit status: 0 solved, 1 no solution within the time limit, 2 bad input.");
+      return [o] { return runPlan(*o); };
+    });
+
+}  // namespace
+}  // namespace voxprm::cli

@@ -1,0 +1,217 @@
+// `voxprm plan`: solves Easy and writes a path that is valid at 10x finer resolution, the JSON
+// report is complete and consistent, the same seed gives the same path, no solution exits 1,
+// and bad options exit 2 with their exact message.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/file_io.h"
+#include "voxprm/problem/problem.h"
+
+namespace voxprm {
+namespace {
+
+const std::filesystem::path kData = VOXPRM_DATA_DIR "/omplapp";
+
+struct PlanRun {
+  int status{-1};
+  std::string out;
+  std::string err;
+};
+
+std::filesystem::path scratch() {
+  struct Dir {
+    std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                 ("voxprm_plan_cli_test_" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+std::string quoted(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s.append(p.string());
+  s.push_back('\'');
+  return s;
+}
+
+PlanRun plan(const std::string& args) {
+  const auto err_file = scratch() / "stderr.txt";
+  std::string cmd = quoted(VOXPRM_CLI_PATH);
+  cmd.append(" plan ").append(args).append(" 2>").append(quoted(err_file));
+  PlanRun r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(pipe);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+const std::string kEasy = quoted(kData / "Easy.cfg");
+
+TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
+  const auto out = scratch() / "easy.path";
+  const PlanRun r = plan(kEasy + " --seed 3 --time-limit 60 --out " + quoted(out) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"problem", "planner", "sampler", "seed", "threads", "solved", "time_s", "preprocess_s",
+        "collision_checks", "roadmap_vertices", "roadmap_edges", "path_length", "path_states"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["problem"], "Easy");
+  EXPECT_EQ(j["planner"], "prm");
+  EXPECT_EQ(j["sampler"], "uniform");
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_EQ(j["solved"], true);
+  EXPECT_EQ(j["time_limit_s"], 60.0);
+  EXPECT_GT(j["time_s"].get<double>(), 0.0);
+  EXPECT_LE(j["preprocess_s"].get<double>(), j["time_s"].get<double>());
+  EXPECT_GT(j["collision_checks"].get<int>(), 0);
+  EXPECT_GE(j["roadmap_vertices"].get<int>(), 2);
+  EXPECT_GE(j["roadmap_edges"].get<int>(), 1);
+
+  const Problem pb = loadProblem(kData / "Easy.cfg");
+  const std::vector<Pose> path = readPath(out);
+  ASSERT_EQ(static_cast<int>(path.size()), j["path_states"].get<int>());
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_EQ(path.front().p, pb.start.p);
+  EXPECT_EQ(path.back().p, pb.goal.p);
+  const Se3Space space(pb.bounds);
+  const CollisionChecker checker(pb.robot, pb.world, space);
+  double length = 0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    EXPECT_TRUE(checker.isValid(path[i])) << "state " << i;
+    if (i == 0) continue;
+    EXPECT_TRUE(checker.checkMotion(path[i - 1], path[i], 0.1)) << "motion " << i;
+    length += space.distance(path[i - 1], path[i]);
+  }
+  EXPECT_NEAR(length, j["path_length"].get<double>(), 1e-9 * length);
+}
+
+TEST(PlanCli, SameSeedSamePathFileAndHumanSummary) {
+  const auto a = scratch() / "a.path", b = scratch() / "b.path", c = scratch() / "c.path";
+  const std::string common = kEasy + " --planner lazyprm --seed 11 --out ";
+  const PlanRun ra = plan(common + quoted(a) + " --threads 2");
+  const PlanRun rb = plan(common + quoted(b) + " --threads 2");
+  const PlanRun rc = plan(common + quoted(c) + " --threads 1");
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  ASSERT_EQ(rb.status, 0) << rb.err;
+  ASSERT_EQ(rc.status, 0) << rc.err;
+  const std::string pa = readFile(a, "path"), pb = readFile(b, "path"), pc = readFile(c, "path");
+  EXPECT_EQ(pa, pb);
+  EXPECT_EQ(pa, pc);  // the planners do not depend on the thread count
+  EXPECT_NE(ra.out.find("Easy: lazyprm with the uniform sampler, seed 11, 2 thread(s)\nsolved in "),
+            std::string::npos)
+      << ra.out;
+  EXPECT_NE(ra.out.find(", written to " + a.string() + "\n"), std::string::npos) << ra.out;
+}
+
+// A cube robot outside a closed cube: the goal inside is valid (surfaces only) but unreachable.
+std::filesystem::path enclosedGoalCfg() {
+  const auto dir = scratch();
+  auto cubeObj = [](double lo, double hi) {
+    std::ostringstream s;
+    for (int i = 0; i < 8; ++i)
+      s << "v " << (i & 1 ? hi : lo) << ' ' << (i & 2 ? hi : lo) << ' ' << (i & 4 ? hi : lo)
+        << "\n";
+    // Faces of the cube with corners indexed by bits (x, y, z), 1-based.
+    s << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    return s.str();
+  };
+  writeFileAtomic(dir / "robot.obj", cubeObj(-0.5, 0.5));
+  writeFileAtomic(dir / "world.obj", cubeObj(4.0, 6.0));
+  std::ostringstream cfg;
+  cfg << "[problem]\nname = enclosed\nrobot = robot.obj\nworld = world.obj\n";
+  for (const char* end : {"start", "goal"}) {
+    const double v = std::string(end) == "start" ? 1.0 : 5.0;
+    cfg << end << ".x = " << v << "\n"
+        << end << ".y = " << v << "\n"
+        << end << ".z = " << v << "\n"
+        << end << ".theta = 0\n"
+        << end << ".axis.x = 0\n"
+        << end << ".axis.y = 0\n"
+        << end << ".axis.z = 1\n";
+  }
+  cfg << "volume.min.x = 0\nvolume.min.y = 0\nvolume.min.z = 0\n"
+      << "volume.max.x = 10\nvolume.max.y = 10\nvolume.max.z = 10\n";
+  writeFileAtomic(dir / "enclosed.cfg", cfg.str());
+  return dir / "enclosed.cfg";
+}
+
+TEST(PlanCli, NoSolutionExitsOneAndWritesNoPath) {
+  const auto cfg = enclosedGoalCfg();
+  const auto out = scratch() / "none.path";
+  const PlanRun r = plan(quoted(cfg) + " --time-limit 0.5 --json --out " + quoted(out));
+  ASSERT_EQ(r.status, 1) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["solved"], false);
+  EXPECT_EQ(j["path_states"], 0);
+  EXPECT_EQ(j["time_limit_s"], 0.5);
+  EXPECT_GT(j["roadmap_vertices"].get<int>(), 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {kEasy + " --time-limit 0", "--time-limit: must be a positive number of seconds, got 0"},
+      {kEasy + " --time-limit -2.5",
+       "--time-limit: must be a positive number of seconds, got -2.5"},
+      {kEasy + " --threads 0", "--threads: must be at least 1, got 0"},
+      {kEasy + " --planner rrt", "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)"},
+      {kEasy + " --sampler gaussian", "unknown sampler 'gaussian' (valid: uniform)"},
+  };
+  for (const auto& c : cases) {
+    const PlanRun r = plan(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_EQ(r.err, "voxprm: error: " + c.message + "\n") << c.args;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+  }
+}
+
+TEST(PlanCli, InvalidStartOrGoalSaysWhichAndWhy) {
+  // Start (or goal) on the wall of the closed cube: the robot straddles its surface.
+  const auto cfg = enclosedGoalCfg();
+  std::string text = readFile(cfg, "cfg");
+  for (const char* which : {"start", "goal"}) {
+    std::string t = text;
+    for (const auto& [axis, value] :
+         {std::pair{"x", "4"}, std::pair{"y", "5"}, std::pair{"z", "5"}}) {
+      const std::string key = std::string(which) + "." + axis + " = ";
+      const auto at = t.find(key) + key.size();
+      t.replace(at, t.find('\n', at) - at, value);
+    }
+    const auto bad = scratch() / (std::string(which) + "_bad.cfg");
+    writeFileAtomic(bad, t);
+    const PlanRun r = plan(quoted(bad) + " --time-limit 5");
+    EXPECT_EQ(r.status, 2) << which;
+    EXPECT_EQ(r.err, "voxprm: error: " + bad.string() + ": " + which +
+                         " pose is invalid: in contact with the world\n");
+  }
+}
+
+}  // namespace
+}  // namespace voxprm
