@@ -6,7 +6,8 @@
 // stack, never through a CollisionObject: constructing one recomputes the geometry's local
 // AABB (an O(vertices) write into the shared model, which would also race between threads).
 // The OBBRSS mesh-mesh path (orientedMeshCollide) only reads the models, so concurrent calls
-// are safe. Cost: one BVH-BVH traversal, O(log n) per overlap pair found.
+// are safe. Cost: one BVH-against-BVH traversal, O(n_robot * n_world) triangle pairs in the
+// worst case, far fewer in practice: 4-45 us a check on the bundled problems (docs/benchmarks.md).
 //
 // Motions: DiscreteMotionValidator::checkMotion. The end state is checked first; then the n-1
 // interior states i/n, n = max over components of ceil(d_i / lvs_i), are visited breadth-first
@@ -21,6 +22,7 @@
 #include <fcl/narrowphase/collision.h>
 
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "voxprm/core/error.h"
