@@ -1,19 +1,24 @@
 // Writes the browser test's synthetic page and what the page must show:
-//   voxprm_scene_fixture OUT.html OUT.json
+//   voxprm_scene_fixture OUT.html OUT.json [OUT_DIR]
+// With OUT_DIR it also writes synthetic.glb, synthetic.ply and empty.glb there (for the glTF
+// validator).
 // The scene: a floor and a wall (world), a box robot driving along x past the wall, a point set
 // coloured by a scalar, a point set with one colour, and a line set coloured by category.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "voxprm/core/file_io.h"
+#include "voxprm/scene/gltf_export.h"
 #include "voxprm/scene/html_viewer.h"
+#include "voxprm/scene/ply_export.h"
 #include "voxprm/scene/scene.h"
 
 int main(int argc, char** argv) {
   using namespace voxprm;
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: voxprm_scene_fixture OUT.html OUT.json\n");
+  if (argc != 3 && argc != 4) {
+    std::fprintf(stderr, "usage: voxprm_scene_fixture OUT.html OUT.json [OUT_DIR]\n");
     return 2;
   }
   try {
@@ -56,6 +61,12 @@ int main(int argc, char** argv) {
                                {{"name", "roadmap"}, {"kind", "lines"}, {"count", 20}}}},
                              {"hidden", {"samples"}}};
     writeFileAtomic(argv[2], expect.dump(2) + "\n");
+    if (argc == 4) {
+      const std::filesystem::path dir = argv[3];
+      writeGlb(dir / "synthetic.glb", s, {.robot_poses = 4});
+      writePly(dir / "synthetic.ply", s, {.robot_poses = 4});
+      writeGlb(dir / "empty.glb", Scene{});
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "voxprm_scene_fixture: %s\n", e.what());
     return 1;

@@ -176,7 +176,8 @@ TEST(GlbExport, MeshesNodesAndPrimitivesMatchTheScene) {
 TEST(GlbExport, EmptySceneIsAValidFile) {
   const Glb g = parseGlb(glbBytes(Scene{}));
   EXPECT_TRUE(g.bin.empty());
-  EXPECT_EQ(g.doc["scenes"][0]["nodes"], json::array());
+  EXPECT_FALSE(g.doc["scenes"][0].contains("nodes"));  // glTF arrays may not be empty
+  EXPECT_FALSE(g.doc.contains("nodes"));
   EXPECT_FALSE(g.doc.contains("buffers"));
 }
 

@@ -44,25 +44,32 @@ voxprm_add_layer(scene
   PUBLIC_DEPS voxprm::problem
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
-# The browser test (label "browser"): headless chromium via playwright-core loads pages made by
-# `voxprm view` and by a synthetic-scene fixture. Registered as skipped (exit 77) when node,
-# chromium or the bundle is missing.
+# Tests that need node (both skipped with exit 77, visibly, when a tool is missing):
+#  - browser.viewer (label "browser"): headless chromium via playwright-core loads pages made by
+#    `voxprm view` and by a synthetic-scene fixture;
+#  - scene.gltf_validator (label "scene"): the Khronos glTF validator checks the .glb files.
 if(VOXPRM_BUILD_TESTS)
   enable_testing()
   find_program(VOXPRM_CHROMIUM NAMES chromium chromium-browser)
   set(browser_dir ${PROJECT_SOURCE_DIR}/tests/browser)
-  if(VOXPRM_VIEWER_BUNDLED AND VOXPRM_CHROMIUM AND EXISTS ${browser_dir}/viewer_test.cjs)
+  set(test_out ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
+  if(VOXPRM_VIEWER_BUNDLED)
     add_executable(voxprm_scene_fixture ${browser_dir}/make_fixture.cpp)
     target_link_libraries(voxprm_scene_fixture PRIVATE voxprm::scene nlohmann_json::nlohmann_json
                           voxprm_warnings)
+    set(node_test ${CMAKE_COMMAND} -E env NODE_PATH=${web_work}/node_modules ${VOXPRM_NODE})
+    set(tools --voxprm $<TARGET_FILE:voxprm> --fixture $<TARGET_FILE:voxprm_scene_fixture>
+              --data ${PROJECT_SOURCE_DIR}/data/omplapp)
+    add_test(NAME scene.gltf_validator
+             COMMAND ${node_test} ${browser_dir}/gltf_validate.cjs ${tools} --out ${test_out}/gltf)
+  else()
+    add_test(NAME scene.gltf_validator
+             COMMAND sh -c "echo 'scene.gltf_validator skipped: node + npm not found at configure time'; exit 77")
+  endif()
+  if(VOXPRM_VIEWER_BUNDLED AND VOXPRM_CHROMIUM)
     add_test(NAME browser.viewer
-             COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${web_work}/node_modules
-                     ${VOXPRM_NODE} ${browser_dir}/viewer_test.cjs
-                     --chromium ${VOXPRM_CHROMIUM}
-                     --voxprm $<TARGET_FILE:voxprm>
-                     --fixture $<TARGET_FILE:voxprm_scene_fixture>
-                     --data ${PROJECT_SOURCE_DIR}/data/omplapp
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
+             COMMAND ${node_test} ${browser_dir}/viewer_test.cjs --chromium ${VOXPRM_CHROMIUM}
+                     ${tools} --out ${test_out})
   else()
     set(why "the HTML viewer bundle (node + npm at build time)")
     if(VOXPRM_VIEWER_BUNDLED)
@@ -72,4 +79,5 @@ if(VOXPRM_BUILD_TESTS)
              COMMAND sh -c "echo 'browser.viewer skipped: ${why} not found at configure time'; exit 77")
   endif()
   set_tests_properties(browser.viewer PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 300)
+  set_tests_properties(scene.gltf_validator PROPERTIES LABELS scene SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()

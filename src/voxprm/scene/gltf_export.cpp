@@ -225,10 +225,13 @@ std::string glbBytes(const Scene& scene, const ExportOptions& options) {
     roots.push_back(node({{"name", l.name}, {"mesh", m}}));
   }
 
+  // glTF arrays may not be empty: an empty scene has no "nodes" at all.
+  json root_scene = {{"name", scene.title}};
+  if (!roots.empty()) root_scene["nodes"] = roots;
   json doc = {{"asset", {{"version", "2.0"}, {"generator", "voxprm"}}},
               {"scene", 0},
-              {"scenes", json::array({{{"name", scene.title}, {"nodes", roots}}})},
-              {"nodes", nodes}};
+              {"scenes", json::array({std::move(root_scene)})}};
+  if (!nodes.empty()) doc["nodes"] = nodes;
   if (!meshes.empty()) {
     doc["meshes"] = meshes;
     doc["materials"] = materials;
@@ -239,7 +242,6 @@ std::string glbBytes(const Scene& scene, const ExportOptions& options) {
   while (bin.size() % 4 != 0) bin.push_back('\0');
   if (!bin.empty()) doc["buffers"] = json::array({{{"byteLength", bin.size()}}});
   if (used_unlit) doc["extensionsUsed"] = json::array({"KHR_materials_unlit"});
-  if (nodes.empty()) doc["scenes"][0]["nodes"] = json::array();
 
   std::string out;
   const std::string text = doc.dump();
