@@ -11,3 +11,17 @@ foreach(src IN LISTS bench_sources)
   endforeach()
   target_compile_definitions(voxprm_bench_${name} PRIVATE VOXPRM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endforeach()
+
+# Baseline programs bench/ompl_*.cpp also link OMPL. Only libompl itself: its Boost dependencies
+# come in as its own shared-library dependencies (the package's OMPL_LIBRARIES also names
+# libboost_serialization.so, a -dev symlink Debian does not install with libompl-dev).
+if(VOXPRM_HAVE_OMPL)
+  list(GET OMPL_LIBRARIES 0 voxprm_ompl_library)
+  foreach(src IN LISTS bench_sources)
+    get_filename_component(name ${src} NAME_WE)
+    if(name MATCHES "^ompl_")
+      target_include_directories(voxprm_bench_${name} SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+      target_link_libraries(voxprm_bench_${name} PRIVATE ${voxprm_ompl_library})
+    endif()
+  endforeach()
+endif()

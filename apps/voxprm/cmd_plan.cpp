@@ -109,6 +109,12 @@ int runPlan(const PlanOptions& o) {
     j["roadmap_vertices"] = s.roadmap_vertices;
     j["roadmap_edges"] = s.roadmap_edges;
     j["samples"] = s.samples_drawn;
+    j["batches"] = s.batches;
+    j["sampling_s"] = s.sampling_s;
+    j["connect_s"] = s.connect_s;
+    j["query_s"] = s.query_s;
+    j["queries"] = s.queries;
+    j["rejected_paths"] = s.rejected_paths;
     j["path_length"] = s.path_length;
     j["path_states"] = s.path_states;
     j["out"] = r.solved() && !o.out.empty() ? nlohmann::json(o.out) : nlohmann::json(nullptr);
