@@ -184,6 +184,17 @@ async function checkPage(context, file, expect, name) {
   const w = diffPixels(b.img, noWorld, [], { x0: -1, y0: -1, x1: -1, y1: -1 });
   assert.ok(w.elsewhere > 1000, `${name}: hiding the world changed only ${w.elsewhere} pixels`);
   await page.click('input[data-layer="world"]');
+  // Every point and line set that starts visible is drawn: hiding it changes the picture.
+  for (const o of expect.objects.filter((x) => x.kind === 'points' || x.kind === 'lines')) {
+    if ((expect.hidden || []).includes(o.name)) continue;
+    const before = decodePng(await page.screenshot());
+    await page.evaluate((n) => voxprmViewer.setVisible(n, false), o.name);
+    const after = decodePng(await page.screenshot());
+    await page.evaluate((n) => voxprmViewer.setVisible(n, true), o.name);
+    const changed = diffPixels(before, after, [], panel).elsewhere;
+    console.log(`${name}: hiding ${o.name} changed ${changed} pixels`);
+    assert.ok(changed > 3 * o.count, `${name}: ${o.name} is not drawn (${changed} pixels changed)`);
+  }
   await page.evaluate(() => voxprmViewer.setTime(0));
   await page.click('#voxprm-play');
   await page.waitForFunction(() => voxprmViewer.playing() && voxprmViewer.time() > 0.01, null, { timeout: 20000 });
