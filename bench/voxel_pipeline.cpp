@@ -2,9 +2,11 @@
 // worlds and on synthetic worlds, at several resolutions, times voxelize (+ solid fill), the
 // Euclidean distance transform (1 and 2 threads), the medial pass and the whole buildVoxelMap;
 // reports medians, nanoseconds per voxel and bytes per voxel (the buffers, and the measured peak
-// resident set growth). With --scipy it writes the occupancy as .npy, runs bench/scipy_edt.py
-// (scipy.ndimage.distance_transform_edt on the same grid, median of several runs), checks that
-// the distances agree, and prints the speed ratio measured in the same run.
+// resident set growth). 'cpu' is the process CPU time of buildVoxelMap (all threads): on a busy
+// machine it shows the work when wall-clock times are inflated by other processes. With --scipy it
+// writes the occupancy as .npy, runs bench/scipy_edt.py (scipy.ndimage.distance_transform_edt on
+// the same grid, median of several runs), checks that the distances agree, and prints the speed
+// ratio measured in the same run.
 //
 //   voxprm_bench_voxel_pipeline [--sizes 128,256,512] [--runs 5] [--threads 2]
 //       [--worlds Easy,cubicles,Apartment,soup,boxes] [--scipy 128,256] [--scipy-runs 3]
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -27,6 +30,7 @@
 #include "voxprm/geometry/mesh_io.h"
 #include "voxprm/viz/npy.h"
 #include "voxprm/voxel/distance.h"
+#include "voxprm/voxel/huge_pages.h"
 #include "voxprm/voxel/voxel_map.h"
 #include "voxprm/voxel/voxelize.h"
 
@@ -153,13 +157,16 @@ int run(const Args& args) {
       VoxelConfig cfg;
       cfg.cells_longest_axis = size;
       cfg.threads = args.threads;
-      std::vector<double> vox, fill, edt, edt1, med, total, peak;
+      std::vector<double> vox, fill, edt, edt1, med, total, peak, cpu;
       VoxelMapStats st;
       GridGeometry grid = voxelGridFor(w.box, cfg);
+      std::vector<float, HugePageAllocator<float>> out(grid.voxelCount());
       for (int r = 0; r < args.runs; ++r) {
         const bool reset = resetPeakRss();
         const std::uint64_t before = currentRssBytes();
+        const std::clock_t c0 = std::clock();
         const VoxelMap map = buildVoxelMap(w.mesh, w.box, cfg);
+        cpu.push_back(static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
         if (reset) peak.push_back(static_cast<double>(peakRssBytes() - before));
         st = map.stats();
         vox.push_back(st.voxelize_s);
@@ -168,7 +175,6 @@ int run(const Args& args) {
         med.push_back(st.medial_s);
         total.push_back(st.total_s);
         // The EDT alone on one thread, on the same occupancy.
-        std::vector<float> out(grid.voxelCount());
         Stopwatch sw;
         distanceTransform(map.flags(), kVoxelOccupied, grid.dims(), {.threads = 1}, out);
         edt1.push_back(sw.seconds());
@@ -194,10 +200,10 @@ int run(const Args& args) {
       }
       const double n = static_cast<double>(grid.voxelCount());
       std::printf(
-          "%-10s %-16s %11zu | %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f | %7.2f %7.2f %7.2f | %5.1f "
-          "%7.2f\n",
+          "%-10s %-16s %11zu | %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f | %7.2f %7.2f %7.2f | "
+          "%5.1f %7.2f\n",
           name.c_str(), grid.dimsString().c_str(), grid.voxelCount(), median(vox), median(fill),
-          median(edt1), median(edt), median(med), median(total), 1e9 * median(edt) / n,
+          median(edt1), median(edt), median(med), median(total), median(cpu), 1e9 * median(edt) / n,
           1e9 * median(total) / n, 1e9 * median(edt1) / n, static_cast<double>(st.buffer_bytes) / n,
           peak.empty() ? 0.0 : median(peak) / n);
       std::fflush(stdout);

@@ -190,6 +190,54 @@ TEST(FillSolid, DiagonalGapConnectsIn26Neighbourhood) {
   EXPECT_EQ(flags[g.linear(Vec3i(4, 4, 4))], kVoxelOccupied);
 }
 
+// Reference: breadth-first search over 26-neighbours from every free border voxel.
+std::vector<std::uint8_t> referenceFill(const GridGeometry& g, std::vector<std::uint8_t> flags) {
+  std::vector<char> reached(flags.size(), 0);
+  std::vector<std::size_t> queue;
+  for (std::size_t v = 0; v < flags.size(); ++v) {
+    const Vec3i p = g.voxel(v);
+    const bool border = (p.array() == 0).any() || (p.array() == g.dims().array() - 1).any();
+    if (border && !flags[v]) {
+      reached[v] = 1;
+      queue.push_back(v);
+    }
+  }
+  for (std::size_t at = 0; at < queue.size(); ++at) {
+    const Vec3i p = g.voxel(queue[at]);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Vec3i q = p + Vec3i(dx, dy, dz);
+          if (!g.contains(q)) continue;
+          const std::size_t n = g.linear(q);
+          if (flags[n] || reached[n]) continue;
+          reached[n] = 1;
+          queue.push_back(n);
+        }
+  }
+  for (std::size_t v = 0; v < flags.size(); ++v)
+    if (!reached[v]) flags[v] = kVoxelOccupied;
+  return flags;
+}
+
+TEST(FillSolid, EqualsBreadthFirstSearchOnRandomGrids) {
+  Rng rng(31);
+  for (const Vec3i& dims : {Vec3i(23, 17, 13), Vec3i(40, 3, 9), Vec3i(1, 12, 12), Vec3i(70, 9, 8)})
+    for (double density : {0.2, 0.45, 0.6}) {
+      const GridGeometry g(Vec3::Zero(), 1.0, dims);
+      std::vector<std::uint8_t> flags(g.voxelCount());
+      for (auto& f : flags) f = rng.uniform01() < density ? kVoxelOccupied : 0;
+      const auto expect = referenceFill(g, flags);
+      std::size_t added = 0;
+      for (std::size_t v = 0; v < flags.size(); ++v) added += expect[v] && !flags[v];
+      for (unsigned threads : {1u, 2u}) {
+        auto got = flags;
+        EXPECT_EQ(fillSolid(g, got, {}, threads), added);
+        ASSERT_EQ(got, expect) << dims.transpose() << " density " << density;
+      }
+    }
+}
+
 TEST(MarkBorder, MarksTheSixFaces) {
   const GridGeometry g(Vec3::Zero(), 1.0, Vec3i(6, 5, 4));
   std::vector<std::uint8_t> flags(g.voxelCount(), 0);

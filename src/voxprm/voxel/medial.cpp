@@ -1,11 +1,12 @@
 // Medial voxels as relaxed local maxima of the distance field (the design report's definition:
 // a voxel is kept when at most k of its 26 neighbours are at least as far from obstacles).
-// One pass over the grid; each voxel reads its neighbours until k + 1 of them are >= its own
-// value, which in a smooth field happens after a handful of reads, so the cost is close to a
-// streaming pass. Interior voxels use a fixed offset table; border voxels check bounds.
+// One pass over the grid. Interior voxels of a row count their 26 neighbours branch-free, one
+// neighbour offset at a time over the whole row (vectorized; the row and its 8 neighbour rows
+// stay in cache); voxels on the grid's faces check bounds and stop at k + 1 hits.
 #include "voxprm/voxel/medial.h"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -46,36 +47,55 @@ std::size_t markMedial(std::span<const float> distance, const Vec3i& dims, int r
   parallelBlocks(static_cast<std::size_t>(nz), threads,
                  [&](std::size_t k_begin, std::size_t k_end, unsigned t) {
                    std::size_t count = 0;
+                   std::vector<std::int32_t> uphill_row(static_cast<std::size_t>(nx));
+                   // Border voxels (and everything in thin grids): neighbour by neighbour with
+                   // bounds checks.
+                   auto scalar = [&](int i, int j, int k) -> bool {
+                     const std::ptrdiff_t v = k * sz + j * sy + i;
+                     const float d = D[v];
+                     if (!(d > 0.0f) || d == std::numeric_limits<float>::infinity()) return false;
+                     int uphill = 0;
+                     for (int o = 0; o < 26 && uphill <= relaxation; ++o) {
+                       const int a = i + offs[o].di, b = j + offs[o].dj, c = k + offs[o].dk;
+                       if (a < 0 || a >= nx || b < 0 || b >= ny || c < 0 || c >= nz) continue;
+                       uphill += D[v + delta[o]] >= d;
+                     }
+                     return uphill <= relaxation;
+                   };
+                   auto set = [&](std::ptrdiff_t v, bool medial) {
+                     if (medial) {
+                       F[v] |= kVoxelMedial;
+                       ++count;
+                     } else {
+                       F[v] &= static_cast<std::uint8_t>(~kVoxelMedial);
+                     }
+                   };
                    for (int k = static_cast<int>(k_begin); k < static_cast<int>(k_end); ++k)
                      for (int j = 0; j < ny; ++j) {
-                       const bool inner_row = k > 0 && k < nz - 1 && j > 0 && j < ny - 1;
                        const std::ptrdiff_t row = k * sz + j * sy;
-                       for (int i = 0; i < nx; ++i) {
-                         const std::ptrdiff_t v = row + i;
-                         const float d = D[v];
-                         bool medial = false;
-                         if (d > 0.0f && d != std::numeric_limits<float>::infinity()) {
-                           int uphill = 0;
-                           if (inner_row && i > 0 && i < nx - 1) {
-                             for (int o = 0; o < 26 && uphill <= relaxation; ++o)
-                               uphill += D[v + delta[o]] >= d;
-                           } else {
-                             for (int o = 0; o < 26 && uphill <= relaxation; ++o) {
-                               const int a = i + offs[o].di, b = j + offs[o].dj, c = k + offs[o].dk;
-                               if (a < 0 || a >= nx || b < 0 || b >= ny || c < 0 || c >= nz)
-                                 continue;
-                               uphill += D[v + delta[o]] >= d;
-                             }
-                           }
-                           medial = uphill <= relaxation;
-                         }
-                         if (medial) {
-                           F[v] |= kVoxelMedial;
-                           ++count;
-                         } else {
-                           F[v] &= static_cast<std::uint8_t>(~kVoxelMedial);
-                         }
+                       const bool inner_row = k > 0 && k < nz - 1 && j > 0 && j < ny - 1 && nx > 2;
+                       if (!inner_row) {
+                         for (int i = 0; i < nx; ++i) set(row + i, scalar(i, j, k));
+                         continue;
                        }
+                       // Interior of the row: count all 26 neighbours branch-free, one offset at a
+                       // time over the whole row (the compiler vectorizes these loops); no early
+                       // exit needed.
+                       const float* d = D + row + 1;
+                       std::int32_t* up = uphill_row.data();
+                       const int m = nx - 2;
+                       for (int i = 0; i < m; ++i) up[i] = 0;
+                       for (int o = 0; o < 26; ++o) {
+                         const float* n = d + delta[o];
+                         for (int i = 0; i < m; ++i) up[i] += n[i] >= d[i] ? 1 : 0;
+                       }
+                       set(row, scalar(0, j, k));
+                       for (int i = 0; i < m; ++i) {
+                         const float x = d[i];
+                         set(row + 1 + i, x > 0.0f && x != std::numeric_limits<float>::infinity() &&
+                                              up[i] <= relaxation);
+                       }
+                       set(row + nx - 1, scalar(nx - 1, j, k));
                      }
                    counts[t] = count;
                  });

@@ -15,8 +15,7 @@ namespace voxprm {
 /// corridors; larger values keep more. A grid without obstacles (distance +inf) has no medial
 /// voxels. Ties count as "at least as far": a ridge two voxels wide (an even-width corridor) or
 /// a medial sheet (between parallel walls) has many tied neighbours and needs a larger k.
-/// O(26 voxels) worst case, usually far less (a voxel stops at relaxation + 1 hits);
-/// parallel over z slabs, independent of `threads`.
+/// O(26 voxels), vectorized over rows; parallel over z slabs, independent of `threads`.
 /// @param distance one value per voxel, linear index i + nx (j + ny k), any unit.
 /// @pre 0 <= relaxation <= 26; distance.size() == flags.size() == nx ny nz.
 /// @return the number of medial voxels.

@@ -63,18 +63,18 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
   st.medial_distance_bytes = cfg.medial_distance ? 4 * static_cast<std::uint64_t>(n) : 0;
 
   Stopwatch sw;
-  map.flags_.assign(n, 0);
+  map.flags_.resize(n);  // zeros: see HugePageAllocator
   st.surface_voxels = voxelizeSurface(world, grid, map.flags_, threads);
   st.voxelize_s = sw.seconds();
   sw.reset();
-  if (cfg.fill_solid) st.filled_voxels = fillSolid(grid, map.flags_, cfg.free_seeds_world);
+  if (cfg.fill_solid) st.filled_voxels = fillSolid(grid, map.flags_, cfg.free_seeds_world, threads);
   if (cfg.border_as_obstacle) st.border_voxels = markBorderOccupied(grid, map.flags_);
   st.fill_s = sw.seconds();
   st.occupied_voxels = st.surface_voxels + st.filled_voxels + st.border_voxels;
   st.free_voxels = n - st.occupied_voxels;
 
   sw.reset();
-  map.distance_m_.resize(n);  // every pass overwrites it; no need to zero first
+  map.distance_m_.resize(n);
   if (cfg.nearest_obstacle) map.nearest_.resize(n);
   const DistanceOptions dopt{.metric = cfg.metric,
                              .threads = threads,

@@ -166,8 +166,40 @@ std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
   return total;
 }
 
+namespace {
+
+constexpr std::uint64_t kOnes = 0x0101010101010101ULL, kHighs = 0x8080808080808080ULL;
+
+std::uint64_t load8(const std::uint8_t* p) {
+  std::uint64_t w;
+  std::memcpy(&w, p, 8);
+  return w;
+}
+
+// First index in [i, end) whose byte is zero, else end (eight bytes at a time).
+int findZero(const std::uint8_t* line, int i, int end) {
+  for (; i + 8 <= end; i += 8) {
+    const std::uint64_t w = load8(line + i);
+    if ((w - kOnes) & ~w & kHighs) break;
+  }
+  for (; i < end; ++i)
+    if (line[i] == 0) return i;
+  return end;
+}
+
+// First index in [i, end) whose byte is not zero, else end.
+int findNonZero(const std::uint8_t* line, int i, int end) {
+  for (; i + 8 <= end; i += 8)
+    if (load8(line + i) != 0) break;
+  for (; i < end; ++i)
+    if (line[i] != 0) return i;
+  return end;
+}
+
+}  // namespace
+
 std::size_t fillSolid(const GridGeometry& grid, std::span<std::uint8_t> flags,
-                      std::span<const Vec3> free_seeds_world) {
+                      std::span<const Vec3> free_seeds_world, unsigned threads) {
   VOXPRM_DEMAND(flags.size() == grid.voxelCount(), "flags must have one byte per voxel");
   const int nx = grid.dims().x(), ny = grid.dims().y(), nz = grid.dims().z();
   const std::size_t sy = grid.strideY(), sz = grid.strideZ();
@@ -180,14 +212,10 @@ std::size_t fillSolid(const GridGeometry& grid, std::span<std::uint8_t> flags,
     std::uint8_t* line =
         flags.data() + static_cast<std::size_t>(k) * sz + static_cast<std::size_t>(j) * sy;
     int i = lo;
-    while (i <= hi) {
-      if (line[i] != 0) {
-        ++i;
-        continue;
-      }
-      int a = i, b = i;
+    while ((i = findZero(line, i, hi + 1)) <= hi) {
+      int a = i;
       while (a > 0 && line[a - 1] == 0) --a;
-      while (b + 1 < nx && line[b + 1] == 0) ++b;
+      const int b = findNonZero(line, i + 1, nx) - 1;
       std::memset(line + a, kVoxelVisited, static_cast<std::size_t>(b - a + 1));
       stack.push_back({a, b, j, k});
       i = b + 2;
@@ -227,16 +255,20 @@ std::size_t fillSolid(const GridGeometry& grid, std::span<std::uint8_t> flags,
     claim(ijk.y(), ijk.z(), ijk.x(), ijk.x());
     drain();
   }
-  std::size_t filled = 0;
-  for (auto& f : flags) {
-    if (f == 0) {
-      f = kVoxelOccupied;
-      ++filled;
-    } else {
-      f &= static_cast<std::uint8_t>(~kVoxelVisited);
+  threads = resolveThreads(threads);
+  std::vector<std::size_t> filled(threads, 0);
+  parallelBlocks(flags.size(), threads, [&](std::size_t b, std::size_t e, unsigned t) {
+    std::size_t count = 0;
+    for (std::size_t v = b; v < e; ++v) {
+      const std::uint8_t f = flags[v];
+      count += f == 0;
+      flags[v] = f == 0 ? kVoxelOccupied : static_cast<std::uint8_t>(f & ~kVoxelVisited);
     }
-  }
-  return filled;
+    filled[t] = count;
+  });
+  std::size_t total = 0;
+  for (auto c : filled) total += c;
+  return total;
 }
 
 std::size_t markBorderOccupied(const GridGeometry& grid, std::span<std::uint8_t> flags) {

@@ -38,11 +38,12 @@ std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
 /// so it cannot cross the surface without one of them being touched), so closed shells get
 /// filled. An open mesh's "inside" leaks through its holes, is reached, and stays free. Free
 /// pockets enclosed by occupied voxels become occupied even when not inside any mesh.
-/// Scanline (span) flood fill, single-threaded, O(voxels).
+/// Scanline (span) flood fill, O(voxels): the flood is sequential, the final relabelling pass
+/// runs on `threads` (0 = all cores).
 /// @pre flags.size() == grid.voxelCount(); no bit other than kVoxelOccupied is set.
 /// @return the number of voxels that became occupied.
 std::size_t fillSolid(const GridGeometry& grid, std::span<std::uint8_t> flags,
-                      std::span<const Vec3> free_seeds_world = {});
+                      std::span<const Vec3> free_seeds_world = {}, unsigned threads = 0);
 
 /// Marks every voxel on the grid's six faces as occupied (the report's "stage two": the
 /// workspace border is an obstacle). @return the number of voxels that became occupied.
