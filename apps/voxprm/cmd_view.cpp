@@ -13,6 +13,8 @@
 #include "voxprm/scene/html_viewer.h"
 #include "voxprm/scene/ply_export.h"
 #include "voxprm/scene/scene.h"
+#include "voxprm/scene/voxel_sets.h"
+#include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm::cli {
 namespace {
@@ -25,6 +27,10 @@ struct ViewOptions {
   std::string ply;
   int poses{10};
   double duration_s{10.0};
+  bool medial{false};
+  int resolution{96};
+  int relaxation{6};
+  bool border_obstacle{false};
 };
 
 std::string sizeText(const std::filesystem::path& file) {
@@ -43,13 +49,29 @@ int runView(const ViewOptions& o) {
   if (!(o.duration_s > 0 && o.duration_s <= 1e6))
     throw InputError("--duration: must be in (0, 1e6] seconds, got " +
                      std::to_string(o.duration_s));
+  if (o.resolution < 1)
+    throw InputError("--resolution: must be a positive integer, got " +
+                     std::to_string(o.resolution));
+  if (o.relaxation < 0 || o.relaxation > 26)
+    throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
   // Fail before the (slow) mesh loading when the viewer cannot be written anyway.
   if (!o.html.empty() && !htmlViewerAvailable())
     throw InputError("voxprm was built without the web viewer (npm not found at build time)");
   const Problem problem = loadProblem(o.cfg);
   std::vector<Pose> path;
   if (!o.path.empty()) path = readPath(o.path);
-  const Scene scene = sceneFromProblem(problem, path);
+  Scene scene = sceneFromProblem(problem, path);
+  if (o.medial) {
+    // The same box and grid as `voxprm voxelize <cfg>`: the cfg's volume.
+    VoxelConfig cfg;
+    cfg.cells_longest_axis = o.resolution;
+    cfg.relaxation = o.relaxation;
+    cfg.border_as_obstacle = o.border_obstacle;
+    const VoxelMap map = buildVoxelMap(problem.world, problem.volume_cfg, cfg);
+    scene.point_sets.push_back(medialPointSet(map));
+    std::cout << "medial voxels: " << map.stats().medial_voxels << " of " << map.grid().dimsString()
+              << " voxels (" << map.voxelSize() << " per voxel)\n";
+  }
   const ExportOptions exports{.robot_poses = static_cast<std::size_t>(o.poses)};
 
   std::cout << "scene '" << scene.title << "': world " << scene.world.size() << " triangles, robot "
@@ -85,6 +107,15 @@ const Registrar reg(
           ->capture_default_str();
       sub.add_option("--duration", o->duration_s, "seconds of the viewer's animation at 1x")
           ->capture_default_str();
+      sub.add_flag("--medial", o->medial,
+                   "voxelize the world over the cfg's volume and add the medial voxels, coloured "
+                   "by clearance");
+      sub.add_option("--resolution", o->resolution, "voxels along the volume's longest axis")
+          ->capture_default_str();
+      sub.add_option("--relaxation", o->relaxation, "medial relaxation k in 0..26")
+          ->capture_default_str();
+      sub.add_flag("--border-obstacle", o->border_obstacle,
+                   "with --medial: the volume's faces count as obstacles");
       sub.footer("Exit status: 0 written, 2 bad input.");
       return [o] { return runView(*o); };
     });

@@ -9,7 +9,9 @@
 
 #include "voxprm/core/file_io.h"
 #include "voxprm/geometry/mesh_io.h"
+#include "voxprm/problem/problem.h"
 #include "voxprm/scene/html_viewer.h"
+#include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
 namespace {
@@ -56,6 +58,33 @@ TEST(ViewCli, WritesGlbAndPlyOfEasyWithItsPath) {
   EXPECT_NE(ply.find("element face " + std::to_string(174 + 5 * 56) + "\n"), std::string::npos);
 }
 
+TEST(ViewCli, MedialVoxelsAsPoints) {
+  const auto file = tempDir() / "m.ply";
+  const CliRun r =
+      voxprm("view " + kData + "/Easy.cfg --medial --border-obstacle --resolution 32 " +
+             "--relaxation 4 --poses 0 --ply '" + file.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.out;
+  // The same map, built here: the cfg's volume, 32 voxels along its longest axis.
+  const Problem pb = loadProblem(kData + "/Easy.cfg");
+  VoxelConfig cfg;
+  cfg.cells_longest_axis = 32;
+  cfg.relaxation = 4;
+  cfg.border_as_obstacle = true;
+  const std::size_t n = buildVoxelMap(pb.world, pb.volume_cfg, cfg).medialVoxels().size();
+  ASSERT_GT(n, 0u);
+  EXPECT_NE(r.out.find("medial voxels: " + std::to_string(n) + " of 32 x "), std::string::npos)
+      << r.out;
+  // World 174 triangles: 522 or fewer vertices, then start and goal copies, then the points.
+  const std::string ply = readFile(file, "ply");
+  const std::size_t at = ply.find("comment part points medial voxels vertices ");
+  ASSERT_NE(at, std::string::npos);
+  std::size_t begin = 0, end = 0;
+  ASSERT_EQ(std::sscanf(ply.c_str() + at, "comment part points medial voxels vertices %zu %zu",
+                        &begin, &end),
+            2);
+  EXPECT_EQ(end - begin, n);
+}
+
 TEST(ViewCli, WritesTheViewerWhenBundled) {
   const auto file = tempDir() / "e.html";
   const CliRun r = voxprm("view " + kData + "/Easy.cfg --html '" + file.string() + "'");
@@ -85,6 +114,10 @@ TEST(ViewCli, BadInputExitsTwoWithOneLine) {
                 "voxprm: error: --poses: must be in [0, 10000], got -1\n"},
            Case{"view " + easy + " --glb " + out + " --duration 0",
                 "voxprm: error: --duration: must be in (0, 1e6] seconds, got 0.000000\n"},
+           Case{"view " + easy + " --glb " + out + " --medial --relaxation 27",
+                "voxprm: error: --relaxation: must be in 0..26, got 27\n"},
+           Case{"view " + easy + " --glb " + out + " --medial --resolution 0",
+                "voxprm: error: --resolution: must be a positive integer, got 0\n"},
            Case{"view /nonexistent.cfg --glb " + out,
                 "voxprm: error: cannot read problem file '/nonexistent.cfg': no such file\n"},
            Case{"view " + easy + " --glb /nonexistent-dir/x.glb",

@@ -39,9 +39,9 @@ endif()
 message(STATUS "voxprm: HTML viewer bundled ${VOXPRM_VIEWER_BUNDLED}")
 
 voxprm_add_layer(scene
-  SOURCES scene.cpp export_parts.cpp ply_export.cpp gltf_export.cpp html_viewer.cpp
+  SOURCES scene.cpp export_parts.cpp ply_export.cpp gltf_export.cpp html_viewer.cpp voxel_sets.cpp
           ${bundle_source}
-  PUBLIC_DEPS voxprm::problem
+  PUBLIC_DEPS voxprm::problem voxprm::voxel
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # Tests that need node (both skipped with exit 77, visibly, when a tool is missing):
