@@ -55,6 +55,10 @@ TEST_P(PlannerContract, SolveSolveAgainClearSolve) {
   const PlanResult first = planner->solve(Deadline(kGenerous));
   expectValidSolution(first, p);
   EXPECT_GE(first.stats.batches, 1u);  // the wall blocks the straight line
+  EXPECT_EQ(first.stats.samples_drawn, first.stats.batches * PlannerConfig{}.batch_size);
+  EXPECT_EQ(first.stats.sampler.calls, first.stats.samples_drawn);
+  EXPECT_EQ(first.stats.sampler.calls - first.stats.sampler.successes, first.stats.samples_failed);
+  EXPECT_GE(first.stats.sampler.attempts, first.stats.sampler.calls);
 
   const PlanResult again = planner->solve(Deadline(kGenerous));  // continues the roadmap
   expectValidSolution(again, p);

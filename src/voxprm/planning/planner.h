@@ -28,11 +28,13 @@ struct PlanStats {
   std::size_t batches{0};           ///< whole sample batches added in this call
   std::uint64_t samples_drawn{0};   ///< sampler calls
   std::uint64_t samples_failed{0};  ///< sampler calls that found no valid pose
-  std::size_t queries{0};           ///< A* searches on the roadmap
-  std::size_t rejected_paths{0};    ///< candidate paths that failed the fine re-validation
-  double preprocess_s{0.0};         ///< as handed in by the caller (sampler preparation)
-  double sampling_s{0.0};           ///< wall time drawing samples
-  double connect_s{0.0};            ///< wall time finding neighbours and checking edges
+  /// The samplers' own counters, summed over threads (includes samples of discarded batches).
+  SamplerStats sampler;
+  std::size_t queries{0};         ///< A* searches on the roadmap
+  std::size_t rejected_paths{0};  ///< candidate paths that failed the fine re-validation
+  double preprocess_s{0.0};       ///< as handed in by the caller (sampler preparation)
+  double sampling_s{0.0};         ///< wall time drawing samples
+  double connect_s{0.0};          ///< wall time finding neighbours and checking edges
   double query_s{0.0};      ///< wall time in A*, lazy edge checks, shortcutting, re-validation
   double solve_s{0.0};      ///< wall time of the whole call
   double path_length{0.0};  ///< sum of Se3Space distances along the path (0 when unsolved)

@@ -261,12 +261,23 @@ PlanResult Prm::solve(const Deadline& deadline) {
                       motions0 = checker_.motionChecks();
   PlanResult result;
   result.stats.preprocess_s = context_.preprocess_s;
+  auto samplerTotals = [this] {
+    SamplerStats total;
+    for (const auto& s : samplers_) total += s->stats();
+    return total;
+  };
+  const SamplerStats sampler0 = samplerTotals();
   auto finish = [&](PlanStatus status) {
     result.status = status;
     PlanStats& s = result.stats;
     s.state_checks = checker_.stateChecks() - checks0;
     s.fcl_calls = checker_.fclCalls() - fcl0;
     s.motion_checks = checker_.motionChecks() - motions0;
+    const SamplerStats sampler1 = samplerTotals();
+    s.sampler.calls = sampler1.calls - sampler0.calls;
+    s.sampler.successes = sampler1.successes - sampler0.successes;
+    s.sampler.attempts = sampler1.attempts - sampler0.attempts;
+    s.sampler.validity_checks = sampler1.validity_checks - sampler0.validity_checks;
     s.roadmap_vertices = roadmap_.vertexCount();
     s.roadmap_edges = roadmap_.edgeCount();
     s.path_states = result.path.size();
