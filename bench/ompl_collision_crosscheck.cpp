@@ -3,9 +3,9 @@
 // CollisionChecker for states, so any difference is in the segment count, the interpolation or
 // the bisection order. For each motion (every stored-solution pair plus random motions) it
 // compares the answer, the number of states checked and the segment count; exits 1 on any
-// mismatch. Built only where the OMPL adapter layer (and so OMPL's headers) is available.
+// mismatch.
 //
-//   voxprm_bench_collision_vs_ompl [motions per problem, default 3000]
+//   voxprm_bench_ompl_collision_crosscheck [motions per problem, default 3000]
 #include <cstdio>
 #include <cstdlib>
 
@@ -122,7 +122,8 @@ int main(int argc, char** argv) {
 #else
 
 int main() {
-  std::puts("voxprm_bench_collision_vs_ompl: built without OMPL's headers; nothing to compare");
+  std::puts(
+      "voxprm_bench_ompl_collision_crosscheck: built without OMPL's headers; nothing to compare");
   return 0;
 }
 
