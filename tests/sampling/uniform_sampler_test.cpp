@@ -92,19 +92,12 @@ TEST(UniformSampler, DrawsUniformlyInTheBounds) {
   EXPECT_EQ(sampler.stats().attempts, static_cast<std::uint64_t>(n));
 }
 
-TEST(SamplerRegistry, KnowsUniformAndRejectsOthersWithTheList) {
+TEST(SamplerRegistry, MakesTheUniformSampler) {
   World w;
-  EXPECT_EQ(samplerNames(), std::vector<std::string>{"uniform"});
   const SamplerContext ctx{*w.checker, w.robot, w.world, 1};
   StateSamplerAllocator alloc = makeSamplerAllocator("uniform", ctx);
   auto s = alloc();
   EXPECT_EQ(s->name(), "uniform");
-  try {
-    (void)makeSamplerAllocator("gaussian", ctx);
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "unknown sampler 'gaussian' (valid: uniform)");
-  }
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 
 #include <cmath>
 #include <string>
@@ -93,6 +94,19 @@ void CollisionChecker::resetCounters() {
   state_checks_.store(0);
   fcl_calls_.store(0);
   motion_checks_.store(0);
+  certified_states_.store(0);
+  certified_motions_.store(0);
+}
+
+double CollisionChecker::clearance(const Pose& x) const {
+  fcl_calls_.fetch_add(1, std::memory_order_relaxed);
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.linear() = x.q.toRotationMatrix();
+  tf.translation() = x.p;
+  const fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  fcl::distance(impl_->robot.get(), tf, impl_->world.get(), impl_->world_tf, request, result);
+  return result.min_distance;
 }
 
 bool CollisionChecker::inContact(const Pose& x) const {
@@ -111,6 +125,10 @@ bool CollisionChecker::inContact(const Pose& x) const {
 Validity CollisionChecker::classify(const Pose& x) const {
   state_checks_.fetch_add(1, std::memory_order_relaxed);
   if (!space_.satisfiesBounds(x)) return Validity::kOutOfBounds;
+  if (certifier_ && certifier_->certifiesState(x.p)) {
+    certified_states_.fetch_add(1, std::memory_order_relaxed);
+    return Validity::kValid;
+  }
   return inContact(x) ? Validity::kInContact : Validity::kValid;
 }
 
@@ -130,6 +148,12 @@ unsigned CollisionChecker::segmentCount(const Pose& a, const Pose& b, double seg
 
 bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_scale) const {
   motion_checks_.fetch_add(1, std::memory_order_relaxed);
+  // a is valid (the validator's precondition) and the bounds are a box, so a certified segment
+  // with b in bounds is valid whole.
+  if (certifier_ && space_.satisfiesBounds(b) && certifier_->certifiesMotion(a.p, b.p)) {
+    certified_motions_.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
   if (!isValid(b)) return false;
   const unsigned n = segmentCount(a, b, segment_scale);
   if (n < 2) return true;

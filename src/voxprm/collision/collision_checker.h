@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/core/se3.h"
 #include "voxprm/geometry/mesh.h"
 
@@ -74,12 +75,30 @@ class CollisionChecker {
   [[nodiscard]] std::uint64_t stateChecks() const { return state_checks_.load(); }
   [[nodiscard]] std::uint64_t fclCalls() const { return fcl_calls_.load(); }
   [[nodiscard]] std::uint64_t motionChecks() const { return motion_checks_.load(); }
-  /// Sets the three counters to 0 (not meant to race with checks in other threads).
+  /// States found valid by the certifier without FCL, and motions certified whole.
+  [[nodiscard]] std::uint64_t certifiedStates() const { return certified_states_.load(); }
+  [[nodiscard]] std::uint64_t certifiedMotions() const { return certified_motions_.load(); }
+  /// Sets the counters to 0 (not meant to race with checks in other threads).
   void resetCounters();
+
+  /// Distance between the posed robot and the world (FCL distance; 0 or less in contact), as
+  /// OMPL.app's FCLStateValidityChecker::clearance. Counts one FCL call.
+  [[nodiscard]] double clearance(const Pose& x) const;
+
+  /// Lets isValid and checkMotion skip FCL where the voxel distance field proves a pose or a
+  /// whole motion collision-free (see clearance_certifier.h). Answers do not change: a certified
+  /// pose is one FCL would accept. Set before planning; not thread-safe against checks.
+  void setCertifier(std::shared_ptr<const ClearanceCertifier> certifier) {
+    certifier_ = std::move(certifier);
+  }
+  [[nodiscard]] const ClearanceCertifier* certifier() const { return certifier_.get(); }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  std::shared_ptr<const ClearanceCertifier> certifier_;
+  mutable std::atomic<std::uint64_t> certified_states_{0};
+  mutable std::atomic<std::uint64_t> certified_motions_{0};
   Se3Space space_;
   mutable std::atomic<std::uint64_t> state_checks_{0};
   mutable std::atomic<std::uint64_t> fcl_calls_{0};

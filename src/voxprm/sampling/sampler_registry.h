@@ -21,10 +21,28 @@ struct SamplerContext {
   const TriangleMesh& robot;  ///< robot frame, reference point at the origin
   const TriangleMesh& world;  ///< world frame
   unsigned threads{1};        ///< threads the factory may use for its preprocessing
+  /// World points known to be free (start and goal positions): seeds of the voxel solid fill.
+  std::vector<Vec3> free_seeds_world{};
+  /// Voxel samplers: grid cells along the longest axis (0 = the mode's default) and the medial
+  /// relaxation factor (-1 = the mode's default).
+  int resolution{0};
+  int relaxation{-1};
 };
 
-/// Prepares shared data (if any) and returns the per-thread allocator.
-using SamplerFactory = std::function<StateSamplerAllocator(const SamplerContext&)>;
+/// A sampler ready for planning: the per-thread allocator and what its preparation produced.
+struct PreparedSampler {
+  StateSamplerAllocator allocator;
+  /// For the voxel samplers: certifies states and motions collision-free from the distance
+  /// field; the caller installs it on its checker (CollisionChecker::setCertifier).
+  std::shared_ptr<const ClearanceCertifier> certifier;
+  /// Medial voxels of the voxel map (0 for samplers without one).
+  std::size_t medial_voxels{0};
+  /// Candidate voxels the sampler draws from (0 for samplers without a voxel map).
+  std::size_t candidate_voxels{0};
+};
+
+/// Prepares shared data (if any) and returns the sampler.
+using SamplerFactory = std::function<PreparedSampler(const SamplerContext&)>;
 
 struct SamplerInfo {
   std::string name;
@@ -37,6 +55,8 @@ struct SamplerInfo {
 /// The names, in registry order.
 [[nodiscard]] std::vector<std::string> samplerNames();
 /// Runs the named factory. @throws InputError "unknown sampler '<name>' (valid: uniform, ...)"
+[[nodiscard]] PreparedSampler prepareSampler(std::string_view name, const SamplerContext& context);
+/// prepareSampler(name, context).allocator.
 [[nodiscard]] StateSamplerAllocator makeSamplerAllocator(std::string_view name,
                                                          const SamplerContext& context);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/timer.h"
@@ -37,7 +38,9 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
 
 void VoxelSamplerConfig::validate() const {
   auto bad = [](const std::string& field, double v, const std::string& why) {
-    throw InputError("voxel sampler: " + field + " = " + std::to_string(v) + " " + why);
+    std::ostringstream m;
+    m << "voxel sampler: " << field << " = " << v << " " << why;
+    throw InputError(m.str());
   };
   if (cells_longest_axis < 2) bad("resolution", cells_longest_axis, "must be at least 2");
   if (relaxation < 0 || relaxation > 26) bad("relaxation", relaxation, "must be in 0..26");

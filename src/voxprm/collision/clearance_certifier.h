@@ -1,0 +1,53 @@
+#pragma once
+// Certified-free states and motions from a voxel distance field, without FCL calls.
+//
+// Let D(p) be the true distance from a world point p to the obstacle surface. D is 1-Lipschitz.
+// The voxel map stores f(c), the distance between the centre c of p's voxel and the centre of
+// the nearest occupied voxel (occupied = touched by a triangle, so a free voxel holds no
+// surface). The surface point s nearest to c lies in an occupied voxel whose centre is within
+// h sqrt(3)/2 of s, hence D(c) >= f(c) - h sqrt(3)/2 and
+//     D(p) >= L(p) := f(c) - h sqrt(3)/2 - |p - c|.
+// Obstacles outside the grid are farther than p's distance to the grid's box, so L also takes the
+// minimum with that distance unless the whole world lies inside the grid.
+// Every point of the robot is within its circumscribed radius R of the reference point, so a
+// pose whose reference point has L(p) > R is collision-free whatever its orientation.
+// A straight motion from a to b (length l) keeps min D >= (D(a) + D(b) - l) / 2 >= (L(a) + L(b)
+// - l) / 2 along the whole segment, whatever the rotation does; when that bound is not above R
+// the segment is bisected (L at the midpoint is one lookup) up to a depth limit.
+// Cost: O(1) per state, O(2^depth) lookups per motion in the worst case (usually 1-3).
+#include <memory>
+
+#include "voxprm/voxel/voxel_map.h"
+
+namespace voxprm {
+
+class ClearanceCertifier {
+ public:
+  /// @param map distance field over (a box containing) the space's bounds; shared, read-only
+  /// @param robot_radius_m circumscribed radius R of the robot about its reference point
+  /// @param world_bounds bounding box of the world mesh (to know whether all of it is gridded)
+  ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
+                     const Aabb& world_bounds);
+
+  /// A lower bound on the distance from p_world to the world's surface (may be negative).
+  [[nodiscard]] double clearanceLowerBound(const Vec3& p_world) const;
+  /// True when a robot with its reference point at p_world cannot touch the world.
+  [[nodiscard]] bool certifiesState(const Vec3& p_world) const {
+    return clearanceLowerBound(p_world) > robot_radius_;
+  }
+  /// True when every pose on the straight motion a -> b (any rotation) is collision-free.
+  [[nodiscard]] bool certifiesMotion(const Vec3& a_world, const Vec3& b_world) const;
+
+  [[nodiscard]] double robotRadius() const { return robot_radius_; }
+  [[nodiscard]] const VoxelMap& map() const { return *map_; }
+
+ private:
+  bool certifySegment(const Vec3& a, double la, const Vec3& b, double lb, int depth) const;
+  std::shared_ptr<const VoxelMap> map_;
+  double robot_radius_;
+  double half_diagonal_;
+  bool world_inside_grid_;
+  Aabb grid_box_;
+};
+
+}  // namespace voxprm

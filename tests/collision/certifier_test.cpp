@@ -1,0 +1,112 @@
+// Certified states and motions are never in collision: checked against FCL on many random poses
+// and motions, in a synthetic world and in a bundled OMPL.app problem.
+#include "voxprm/collision/clearance_certifier.h"
+
+#include <gtest/gtest.h>
+
+#include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/rng.h"
+#include "voxprm/geometry/robot_radii.h"
+#include "voxprm/problem/problem.h"
+
+namespace voxprm {
+namespace {
+
+struct Case {
+  TriangleMesh robot, world;
+  Aabb bounds;
+};
+
+Case boxes() {
+  Case c;
+  c.robot = makeBox(Vec3(-0.6, -0.2, -0.1), Vec3(0.6, 0.2, 0.1));
+  for (int i = 0; i < 6; ++i) {
+    const double x = 1 + 1.5 * i;
+    c.world.append(makeBox(Vec3(x, 1 + 0.5 * i, 0), Vec3(x + 0.5, 3 + 0.5 * i, 8)));
+  }
+  c.bounds = Aabb{Vec3::Zero(), Vec3(10, 8, 8)};
+  return c;
+}
+
+Case easy() {
+  const Problem pb = loadProblem(VOXPRM_DATA_DIR "/omplapp/Easy.cfg");
+  return Case{pb.robot, pb.world, pb.bounds};
+}
+
+void checkCertificates(const Case& c, int cells, int trials) {
+  const Se3Space space(c.bounds);
+  const CollisionChecker fcl(c.robot, c.world, space);  // no certifier: FCL only
+  VoxelConfig vc;
+  vc.cells_longest_axis = cells;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds());
+  Rng rng(17);
+  int certified_states = 0, certified_motions = 0;
+  for (int i = 0; i < trials; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    if (cert.certifiesState(a.p)) {
+      ++certified_states;
+      ASSERT_FALSE(fcl.inContact(a)) << "certified pose in contact at " << a.p.transpose();
+    }
+    // A motion to a nearby pose (any rotation change).
+    Pose b{a.p + 0.05 * c.bounds.extent().norm() *
+                     Vec3(rng.normal(), rng.normal(), rng.normal()).normalized(),
+           rng.rotation()};
+    b.p = b.p.cwiseMax(c.bounds.min).cwiseMin(c.bounds.max);
+    if (cert.certifiesMotion(a.p, b.p)) {
+      ++certified_motions;
+      ASSERT_TRUE(cert.certifiesState(a.p));
+      ASSERT_TRUE(fcl.isValid(a) && fcl.checkMotion(a, b, 0.05))
+          << "certified motion collides from " << a.p.transpose() << " to " << b.p.transpose();
+    }
+  }
+  // The certificates are not vacuous: a good share of the open space is certified.
+  EXPECT_GT(certified_states, trials / 20);
+  EXPECT_GT(certified_motions, trials / 40);
+}
+
+TEST(ClearanceCertifier, NeverCertifiesACollisionInASyntheticWorld) {
+  checkCertificates(boxes(), 96, 3000);
+}
+
+TEST(ClearanceCertifier, NeverCertifiesACollisionOnEasy) { checkCertificates(easy(), 96, 2000); }
+
+TEST(ClearanceCertifier, CoarseGridsStayConservative) { checkCertificates(boxes(), 24, 2000); }
+
+TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
+  const Case c = boxes();
+  const Se3Space space(c.bounds);
+  const CollisionChecker plain(c.robot, c.world, space);
+  CollisionChecker certified(c.robot, c.world, space);
+  VoxelConfig vc;
+  vc.cells_longest_axis = 64;
+  certified.setCertifier(std::make_shared<const ClearanceCertifier>(
+      std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc)),
+      robotRadii(c.robot).circumscribed, c.world.bounds()));
+  Rng rng(4);
+  for (int i = 0; i < 2000; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    const Pose b{rng.inBox(c.bounds), rng.rotation()};
+    ASSERT_EQ(plain.isValid(a), certified.isValid(a));
+    if (plain.isValid(a)) {
+      ASSERT_EQ(plain.checkMotion(a, b), certified.checkMotion(a, b));
+    }
+  }
+  EXPECT_GT(certified.certifiedStates(), 0u);
+  EXPECT_GT(certified.certifiedMotions(), 0u);
+  EXPECT_LT(certified.fclCalls(), plain.fclCalls());
+}
+
+TEST(ClearanceCertifier, OutsideTheGridNothingIsCertified) {
+  const Case c = boxes();
+  VoxelConfig vc;
+  vc.cells_longest_axis = 32;
+  const ClearanceCertifier cert(
+      std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc)), 0.0,
+      c.world.bounds());
+  EXPECT_FALSE(cert.certifiesState(Vec3(-1, 4, 4)));
+  EXPECT_FALSE(cert.certifiesMotion(Vec3(0.5, 0.5, 0.5), Vec3(-1, 0.5, 0.5)));
+}
+
+}  // namespace
+}  // namespace voxprm

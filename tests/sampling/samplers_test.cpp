@@ -1,0 +1,180 @@
+// The sampler contract for every registered sampler, and the voxel sampler's reason to exist:
+// it puts a clearly higher share of its samples in a narrow slot than uniform sampling does.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "voxprm/core/error.h"
+#include "voxprm/sampling/baseline_samplers.h"
+#include "voxprm/sampling/sampler_registry.h"
+#include "voxprm/sampling/voxel_sampler.h"
+
+namespace voxprm {
+namespace {
+
+// Two rooms, x in [0, 4] and [6, 10], joined through a 2 m thick wall by a square slot of side
+// 0.6 around (y, z) = (2, 2); the space is [0, 10] x [0, 4] x [0, 4]; a cube robot of side 0.3.
+struct TwoRooms {
+  static constexpr double kSlot0 = 1.7, kSlot1 = 2.3;
+  TriangleMesh robot = makeBox(Vec3::Constant(-0.15), Vec3::Constant(0.15));
+  TriangleMesh world;
+  Se3Space space{Aabb{Vec3::Zero(), Vec3(10, 4, 4)}};
+  std::unique_ptr<CollisionChecker> checker;
+  TwoRooms() {
+    world.append(makeBox({4, 0, 0}, {6, kSlot0, 4}));
+    world.append(makeBox({4, kSlot1, 0}, {6, 4, 4}));
+    world.append(makeBox({4, kSlot0, 0}, {6, kSlot1, kSlot0}));
+    world.append(makeBox({4, kSlot0, kSlot1}, {6, kSlot1, 4}));
+    // The rooms' outer walls, so the world encloses the space.
+    world.append(makeBox({-0.2, -0.2, -0.2}, {10.2, 4.2, 0}));
+    world.append(makeBox({-0.2, -0.2, 4}, {10.2, 4.2, 4.2}));
+    world.append(makeBox({-0.2, -0.2, 0}, {10.2, 0, 4}));
+    world.append(makeBox({-0.2, 4, 0}, {10.2, 4.2, 4}));
+    world.append(makeBox({-0.2, 0, 0}, {0, 4, 4}));
+    world.append(makeBox({10, 0, 0}, {10.2, 4, 4}));
+    checker = std::make_unique<CollisionChecker>(robot, world, space);
+  }
+  // In the slot proper (a robot wholly inside the solid wall is valid under OMPL.app's surface
+  // semantics, so "inside the wall's x range" is not enough).
+  static bool inSlot(const Vec3& p) {
+    return p.x() >= 4 && p.x() <= 6 && p.y() > kSlot0 && p.y() < kSlot1 && p.z() > kSlot0 &&
+           p.z() < kSlot1;
+  }
+  SamplerContext context() const {
+    return SamplerContext{*checker, robot, world, 1, {Vec3(2, 2, 2), Vec3(8, 2, 2)}, 64, -1};
+  }
+};
+
+class EverySampler : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EverySampler, ReturnsValidPosesDeterministically) {
+  TwoRooms w;
+  const PreparedSampler prepared = prepareSampler(GetParam(), w.context());
+  auto a = prepared.allocator(), b = prepared.allocator();
+  EXPECT_EQ(a->name(), GetParam());
+  int found = 0;
+  for (int i = 0; i < 60; ++i) {
+    Rng ra(1000 + i), rb(1000 + i);
+    Pose xa, xb;
+    const bool oka = a->sample(ra, xa), okb = b->sample(rb, xb);
+    ASSERT_EQ(oka, okb);
+    if (!oka) continue;
+    ++found;
+    ASSERT_TRUE(w.checker->isValid(xa)) << GetParam();
+    ASSERT_EQ(xa.p, xb.p);
+    ASSERT_EQ(xa.q.coeffs(), xb.q.coeffs());
+  }
+  EXPECT_GT(found, 30) << GetParam();
+  EXPECT_EQ(a->stats().calls, 60u);
+  EXPECT_EQ(a->stats().successes, static_cast<std::uint64_t>(found));
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EverySampler, ::testing::ValuesIn(samplerNames()),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+TEST(SamplerRegistry, UnknownNameListsTheValidOnes) {
+  TwoRooms w;
+  try {
+    (void)prepareSampler("magic", w.context());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "unknown sampler 'magic' (valid: uniform, gaussian, bridge, obstacle, maxclear, "
+                 "medial, medial-band, voxel)");
+  }
+}
+
+double slotShare(const std::string& name, int n) {
+  TwoRooms w;
+  const PreparedSampler prepared = prepareSampler(name, w.context());
+  auto sampler = prepared.allocator();
+  Rng rng(7);
+  int in_slot = 0, total = 0;
+  for (int i = 0; i < n; ++i) {
+    Pose x;
+    if (!sampler->sample(rng, x)) continue;
+    ++total;
+    in_slot += TwoRooms::inSlot(x.p);
+  }
+  return total > 0 ? static_cast<double>(in_slot) / total : 0.0;
+}
+
+TEST(VoxelSampler, PutsAClearlyHigherShareInTheSlotThanUniform) {
+  // Uniform: the slot is 0.72 of ~129 free cubic metres (0.6 %).
+  const double uniform = slotShare("uniform", 3000);
+  const double medial = slotShare("medial", 3000);
+  const double voxel = slotShare("voxel", 3000);
+  EXPECT_LT(uniform, 0.02);
+  EXPECT_GT(medial, 5 * std::max(uniform, 0.003));
+  EXPECT_GT(voxel, 5 * std::max(uniform, 0.003));
+}
+
+TEST(VoxelSampler, MedialModeDrawsOnlyNearMedialVoxels) {
+  TwoRooms w;
+  VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kMedial);
+  cfg.cells_longest_axis = 64;
+  cfg.free_seeds_world = {Vec3(2, 2, 2)};
+  const auto guide = VoxelGuide::build(w.world, w.robot, w.space.bounds(), cfg);
+  ASSERT_FALSE(guide->candidates().empty());
+  Rng rng(3);
+  const double h = guide->map().voxelSize();
+  for (int i = 0; i < 500; ++i) {
+    const Pose x = guide->candidate(rng, w.space.bounds());
+    const auto id = guide->map().grid().linearAt(x.p);
+    ASSERT_TRUE(id.has_value());
+    // Within the voxel of a medial voxel: the dither stays inside it.
+    const Vec3i v = guide->map().grid().voxelContaining(x.p);
+    const Vec3 c = guide->map().grid().centre(v);
+    ASSERT_LE((x.p - c).cwiseAbs().maxCoeff(), 0.5 * h + 1e-9);
+    ASSERT_TRUE(guide->map().medial(*id));
+  }
+}
+
+TEST(VoxelSampler, WeightThinsOpenSpaceAndDropsSureCollisions) {
+  TwoRooms w;
+  VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
+  cfg.cells_longest_axis = 64;
+  const auto guide = VoxelGuide::build(w.world, w.robot, w.space.bounds(), cfg);
+  const double h = guide->map().voxelSize();
+  EXPECT_DOUBLE_EQ(guide->weight(h), 1.0);
+  EXPECT_NEAR(guide->weight(10 * h), 0.1, 1e-12);  // alpha = 1: weight ~ 1 / clearance
+  EXPECT_GT(guide->radii().inscribed, 0.1);        // the cube's centre is inside it
+  EXPECT_EQ(guide->weight(0.0), 0.0);              // every orientation collides where d < r - e
+}
+
+TEST(VoxelSamplerConfig, RejectsBadValues) {
+  VoxelSamplerConfig c;
+  c.relaxation = 27;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "voxel sampler: relaxation = 27 must be in 0..26");
+  }
+  c = {};
+  c.uniform_fraction = 1.5;
+  EXPECT_THROW(c.validate(), InputError);
+}
+
+TEST(GaussianPose, StaysInBoundsAndNearForSmallDeviation) {
+  const Se3Space space(Aabb{Vec3::Zero(), Vec3::Constant(10)});
+  Rng rng(2);
+  const Pose near{Vec3(5, 5, 5), Quat::Identity()};
+  double mean_rot = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Pose x = gaussianPose(space, near, 0.1, rng);
+    ASSERT_TRUE(space.satisfiesBounds(x));
+    ASSERT_LT((x.p - near.p).norm(), 1.0);
+    mean_rot += rotationDistance(x.q, near.q) / 2000;
+  }
+  // OMPL scales the tangent deviation so that the expected quaternion distance is about sd.
+  EXPECT_NEAR(mean_rot, 0.1, 0.04);
+}
+
+}  // namespace
+}  // namespace voxprm
