@@ -148,9 +148,9 @@ ScipyResult runScipy(const Args& args, const VoxelMap& map, const std::string& s
 }
 
 int run(const Args& args) {
-  std::printf("%-10s %-16s %11s | %9s %9s %9s %9s %9s %9s | %7s %7s %7s | %5s %7s\n", "world",
-              "grid", "voxels", "voxelize", "fill", "edt_1t", "edt", "medial", "total", "edt_ns",
-              "all_ns", "(1t)", "B/vox", "peakB/v");
+  std::printf("%-10s %-16s %11s | %9s %9s %9s %9s %9s %9s %9s | %7s %7s %7s | %5s %7s\n",
+              "world", "grid", "voxels", "voxelize", "fill", "edt_1t", "edt", "medial", "total",
+              "cpu", "edt_ns", "all_ns", "(1t)", "B/vox", "peakB/v");
   for (const std::string& name : args.worlds) {
     const World w = makeWorld(name);
     for (int size : args.sizes) {

@@ -121,6 +121,19 @@ TEST(VoxelizeSurface, ThinWallAndHugeTriangle) {
   for (std::size_t v = 0; v < g.voxelCount(); ++v) ASSERT_EQ(flags[v] != 0, g.voxel(v).x() == 3);
 }
 
+TEST(VoxelizeSurface, WallOnAVoxelFaceTouchesBothSides) {
+  const GridGeometry g(Vec3(0.5, 0, 0), 0.25, Vec3i(10, 10, 10));
+  TriangleMesh m;  // the plane x = 1.25: the face between voxels i = 2 and i = 3
+  m.vertices = {{1.25, -5, -5}, {1.25, 5, -5}, {1.25, -5, 5}, {1.25, 5, 5}};
+  m.triangles = {{0, 1, 2}, {1, 3, 2}};
+  std::vector<std::uint8_t> flags(g.voxelCount(), 0);
+  EXPECT_EQ(voxelizeSurface(m, g, flags, 2), 200u);
+  for (std::size_t v = 0; v < g.voxelCount(); ++v) {
+    const int i = g.voxel(v).x();
+    ASSERT_EQ(flags[v] != 0, i == 2 || i == 3) << i;
+  }
+}
+
 TEST(VoxelizeSurface, TranslatingByWholeVoxelsTranslatesOccupancy) {
   const GridGeometry g(Vec3(0.5, -1.0, 0.0), 0.25, Vec3i(24, 20, 18));
   Rng rng(5);

@@ -4,7 +4,8 @@
 // are disjoint iff they are separated along one of 13 axes (the box's 3 face normals, the
 // triangle's normal, and the 9 cross products of box and triangle edges); that is the
 // separating-axis theorem for two convex polytopes. The test is done in index space (voxel
-// edge 1) relative to the voxel centre, in double precision.
+// edge 1), in double precision; per triangle the 13 axes and the triangle's projection intervals
+// are computed once (TriangleAxes), so a voxel costs 13 multiply-adds and comparisons.
 //
 // Candidates: for each triangle, for each z slab k of its bounding box, the triangle is clipped
 // to the slab (Sutherland-Hodgman), then for each y row j of the clipped polygon it is clipped
@@ -20,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "voxprm/core/error.h"
@@ -104,6 +106,105 @@ void cellRange(double lo, double hi, int cells, int& first, int& last) {
 
 constexpr double kSlabEps = 1e-9;
 
+// The separating-axis test of one triangle against unit voxels, with everything that does not
+// depend on the voxel computed once: for each of the 13 axes a, the triangle's projection
+// interval [min a.v, max a.v] widened by the voxel's projection radius r = 0.5 (|ax|+|ay|+|az|).
+// A voxel with centre c overlaps iff a.c lies in the widened interval for every axis: that is
+// the Akenine-Moller test (min(a.(v - c)) <= r and max(a.(v - c)) >= -r) rearranged.
+struct TriangleAxes {
+  static constexpr int kAxes = 13;
+  double ax[kAxes], ay[kAxes], az[kAxes], lo[kAxes], hi[kAxes];
+
+  explicit TriangleAxes(const std::array<Vec3, 3>& v) {
+    const Vec3 e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
+    Vec3 axes[kAxes];
+    int n = 0;
+    axes[n++] = e[0].cross(e[1]);  // the triangle's normal: rejects most voxels
+    for (const Vec3& edge : e)
+      for (int u = 0; u < 3; ++u) axes[n++] = Vec3::Unit(u).cross(edge);
+    for (int u = 0; u < 3; ++u) axes[n++] = Vec3::Unit(u);
+    for (int a = 0; a < kAxes; ++a) {
+      const Vec3& x = axes[a];
+      const double p0 = x.dot(v[0]), p1 = x.dot(v[1]), p2 = x.dot(v[2]);
+      const double r = 0.5 * x.cwiseAbs().sum();
+      ax[a] = x.x();
+      ay[a] = x.y();
+      az[a] = x.z();
+      lo[a] = std::min({p0, p1, p2}) - r;
+      hi[a] = std::max({p0, p1, p2}) + r;
+    }
+  }
+  // base[a] = ay (j + 0.5) + az (k + 0.5) for the row (j, k).
+  void rowBase(int j, int k, double* base) const {
+    for (int a = 0; a < kAxes; ++a) base[a] = ay[a] * (j + 0.5) + az[a] * (k + 0.5);
+  }
+  [[nodiscard]] bool overlaps(int i, const double* base) const {
+    const double x = i + 0.5;
+    for (int a = 0; a < kAxes; ++a) {
+      const double t = base[a] + ax[a] * x;
+      if (t < lo[a] || t > hi[a]) return false;
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+namespace {
+
+// Voxelizes every triangle into the z slabs [k_begin, k_end). Returns the voxels it set.
+std::size_t voxelizeSlabs(const TriangleMesh& mesh, const std::vector<Vec3>& verts,
+                          const Vec3i& dims, std::span<std::uint8_t> flags, int k_begin,
+                          int k_end) {
+  const std::size_t sy = static_cast<std::size_t>(dims.x()),
+                    sz = sy * static_cast<std::size_t>(dims.y());
+  std::size_t count = 0;
+  Poly tri, slab, row;
+  for (const auto& f : mesh.triangles) {
+    const std::array<Vec3, 3> c = {verts[f[0]], verts[f[1]], verts[f[2]]};
+    tri.n = 3;
+    tri.p[0] = c[0];
+    tri.p[1] = c[1];
+    tri.p[2] = c[2];
+    double zlo, zhi;
+    rangeOf(tri, 2, zlo, zhi);
+    int k0, k1;
+    cellRange(zlo, zhi, dims.z(), k0, k1);
+    k0 = std::max(k0, k_begin);
+    k1 = std::min(k1, k_end - 1);
+    std::optional<TriangleAxes> sat;  // built when the triangle meets a row of these slabs
+    for (int k = k0; k <= k1; ++k) {
+      clipAxis(tri, 2, k - kSlabEps, k + 1 + kSlabEps, slab);
+      if (slab.n == 0) continue;
+      double ylo, yhi;
+      rangeOf(slab, 1, ylo, yhi);
+      int j0, j1;
+      cellRange(ylo, yhi, dims.y(), j0, j1);
+      for (int j = j0; j <= j1; ++j) {
+        clipAxis(slab, 1, j - kSlabEps, j + 1 + kSlabEps, row);
+        if (row.n == 0) continue;
+        double xlo, xhi;
+        rangeOf(row, 0, xlo, xhi);
+        int i0, i1;
+        cellRange(xlo, xhi, dims.x(), i0, i1);
+        std::uint8_t* line =
+            flags.data() + static_cast<std::size_t>(k) * sz + static_cast<std::size_t>(j) * sy;
+        if (!sat) sat.emplace(c);
+        double base[TriangleAxes::kAxes];
+        sat->rowBase(j, k, base);
+        for (int i = i0; i <= i1; ++i) {
+          if (line[i] & kVoxelOccupied) continue;
+          if (sat->overlaps(i, base)) {
+            line[i] |= kVoxelOccupied;
+            ++count;
+          }
+        }
+      }
+    }
+  }
+  return count;
+}
+
 }  // namespace
 
 std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
@@ -111,55 +212,12 @@ std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
   VOXPRM_DEMAND(flags.size() == grid.voxelCount(), "flags must have one byte per voxel");
   std::vector<Vec3> verts(mesh.vertices.size());
   for (std::size_t v = 0; v < verts.size(); ++v) verts[v] = grid.toIndexSpace(mesh.vertices[v]);
-  const Vec3i dims = grid.dims();
-  const std::size_t sy = grid.strideY(), sz = grid.strideZ();
   threads = resolveThreads(threads);
   std::vector<std::size_t> set_count(threads, 0);
-  const Vec3 half = Vec3::Constant(0.5);
-
-  parallelBlocks(static_cast<std::size_t>(dims.z()), threads,
+  parallelBlocks(static_cast<std::size_t>(grid.dims().z()), threads,
                  [&](std::size_t k_begin, std::size_t k_end, unsigned t) {
-                   std::size_t count = 0;
-                   Poly tri, slab, row;
-                   for (const auto& f : mesh.triangles) {
-                     const std::array<Vec3, 3> c = {verts[f[0]], verts[f[1]], verts[f[2]]};
-                     tri.n = 3;
-                     tri.p[0] = c[0];
-                     tri.p[1] = c[1];
-                     tri.p[2] = c[2];
-                     double zlo, zhi;
-                     rangeOf(tri, 2, zlo, zhi);
-                     int k0, k1;
-                     cellRange(zlo, zhi, dims.z(), k0, k1);
-                     k0 = std::max<int>(k0, static_cast<int>(k_begin));
-                     k1 = std::min<int>(k1, static_cast<int>(k_end) - 1);
-                     for (int k = k0; k <= k1; ++k) {
-                       clipAxis(tri, 2, k - kSlabEps, k + 1 + kSlabEps, slab);
-                       if (slab.n == 0) continue;
-                       double ylo, yhi;
-                       rangeOf(slab, 1, ylo, yhi);
-                       int j0, j1;
-                       cellRange(ylo, yhi, dims.y(), j0, j1);
-                       for (int j = j0; j <= j1; ++j) {
-                         clipAxis(slab, 1, j - kSlabEps, j + 1 + kSlabEps, row);
-                         if (row.n == 0) continue;
-                         double xlo, xhi;
-                         rangeOf(row, 0, xlo, xhi);
-                         int i0, i1;
-                         cellRange(xlo, xhi, dims.x(), i0, i1);
-                         std::uint8_t* line = flags.data() + static_cast<std::size_t>(k) * sz +
-                                              static_cast<std::size_t>(j) * sy;
-                         for (int i = i0; i <= i1; ++i) {
-                           if (line[i] & kVoxelOccupied) continue;
-                           if (triangleBoxOverlap(Vec3(i + 0.5, j + 0.5, k + 0.5), half, c)) {
-                             line[i] |= kVoxelOccupied;
-                             ++count;
-                           }
-                         }
-                       }
-                     }
-                   }
-                   set_count[t] = count;
+                   set_count[t] = voxelizeSlabs(mesh, verts, grid.dims(), flags,
+                                                static_cast<int>(k_begin), static_cast<int>(k_end));
                  });
   std::size_t total = 0;
   for (auto c : set_count) total += c;
