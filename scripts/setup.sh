@@ -11,7 +11,7 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libnanoflann-dev libcli11-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
-  libpng-dev libstb-dev python3 python3-numpy python3-scipy
+  libpng-dev libstb-dev python3 python3-numpy python3-scipy nodejs npm chromium
 )
 missing=()
 for p in "${packages[@]}"; do

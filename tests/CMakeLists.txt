@@ -18,5 +18,8 @@ foreach(layer IN LISTS VOXPRM_LAYERS ITEMS cli)
     VOXPRM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     VOXPRM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     VOXPRM_CLI_PATH="$<TARGET_FILE:voxprm>")
+  if(layer STREQUAL "cli")
+    add_dependencies(${target} voxprm)  # CLI tests run the binary: keep it current
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
