@@ -69,7 +69,10 @@ Prm::Prm(PrmVariant variant, PlanningContext context, const PlannerConfig& confi
       query_root_(Rng(config.seed).fork(1)) {
   VOXPRM_DEMAND(context_.sampler != nullptr, "a planner needs a sampler allocator");
   VOXPRM_DEMAND(config_.threads > 0 && config_.batch_size > 0, "planner config not validated");
-  for (unsigned t = 0; t < config_.threads; ++t) samplers_.push_back(context_.sampler());
+  for (unsigned t = 0; t < config_.threads; ++t) {
+    samplers_.push_back(context_.sampler());
+    VOXPRM_DEMAND(samplers_.back() != nullptr, "the sampler allocator returned no sampler");
+  }
 }
 
 Prm::~Prm() = default;
