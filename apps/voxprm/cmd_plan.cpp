@@ -67,14 +67,19 @@ int runPlan(const PlanOptions& o) {
 
   const Stopwatch wall;  // everything after the problem is loaded
   const Se3Space space(pb.bounds);
-  const CollisionChecker checker(pb.robot, pb.world, space);
+  CollisionChecker checker(pb.robot, pb.world, space);
   for (const auto& [which, pose] : {std::pair{"start", pb.start}, std::pair{"goal", pb.goal}}) {
     const Validity v = checker.classify(pose);
     if (v != Validity::kValid)
       throw InputError(o.cfg + ": " + which + " pose is invalid: " + validityText(v));
   }
-  const SamplerContext sampler_context{checker, pb.robot, pb.world, o.threads};
-  StateSamplerAllocator sampler = makeSamplerAllocator(o.sampler, sampler_context);
+  // Start and goal are free: they seed the voxel samplers' solid fill.
+  const SamplerContext sampler_context{
+      checker, pb.robot, pb.world, o.threads, {pb.start.p, pb.goal.p}};
+  const PreparedSampler prepared = prepareSampler(o.sampler, sampler_context);
+  const StateSamplerAllocator& sampler = prepared.allocator;
+  // A voxel sampler's clearance certificate answers some checks without FCL (same answers).
+  checker.setCertifier(prepared.certifier);
   const double preprocess_s = wall.seconds();
 
   PlannerConfig config;
@@ -105,6 +110,8 @@ int runPlan(const PlanOptions& o) {
     j["preprocess_s"] = preprocess_s;
     j["collision_checks"] = checker.stateChecks();
     j["fcl_calls"] = checker.fclCalls();
+    j["certified_states"] = checker.certifiedStates();
+    j["certified_motions"] = checker.certifiedMotions();
     j["motion_checks"] = checker.motionChecks();
     j["roadmap_vertices"] = s.roadmap_vertices;
     j["roadmap_edges"] = s.roadmap_edges;

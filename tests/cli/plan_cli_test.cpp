@@ -16,6 +16,7 @@
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/problem/problem.h"
+#include "voxprm/sampling/sampler_registry.h"
 
 namespace voxprm {
 namespace {
@@ -67,6 +68,12 @@ PlanRun plan(const std::string& args) {
 }
 
 const std::string kEasy = quoted(kData / "Easy.cfg");
+
+std::string samplerList() {
+  std::string s;
+  for (const auto& n : samplerNames()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
 
 TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   const auto out = scratch() / "easy.path";
@@ -182,7 +189,7 @@ TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
        "--time-limit: must be a positive number of seconds, got -2.5"},
       {kEasy + " --threads 0", "--threads: must be at least 1, got 0"},
       {kEasy + " --planner rrt", "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)"},
-      {kEasy + " --sampler gaussian", "unknown sampler 'gaussian' (valid: uniform)"},
+      {kEasy + " --sampler magic", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
   };
   for (const auto& c : cases) {
     const PlanRun r = plan(c.args);
