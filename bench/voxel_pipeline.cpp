@@ -3,8 +3,13 @@
 // Euclidean distance transform (1 and 2 threads), the medial pass and the whole buildVoxelMap;
 // reports medians, nanoseconds per voxel and bytes per voxel (the buffers, and the measured peak
 // resident set growth). 'cpu' is the process CPU time of buildVoxelMap (all threads): on a busy
-// machine it shows the work when wall-clock times are inflated by other processes. With --scipy it
-// writes the occupancy as .npy, runs bench/scipy_edt.py (scipy.ndimage.distance_transform_edt on
+// machine it shows the work when wall-clock times are inflated by other processes. Columns:
+// seconds (medians) of voxelize, fill (solid fill + border), edt_1t (the EDT alone, 1 thread, on
+// a warm buffer), edt (the pipeline's distance stage, --threads, first touch of its buffer
+// included), medial (medial pass + max clearance), total (buildVoxelMap), cpu (its process CPU
+// time); nanoseconds per voxel of edt, total, and of the 1-thread EDT's CPU time (1t_cpu); bytes
+// per voxel of the buffers and of the measured peak RSS growth during buildVoxelMap. With --scipy
+// it writes the occupancy as .npy, runs bench/scipy_edt.py (scipy.ndimage.distance_transform_edt on
 // the same grid, median of several runs), checks that the distances agree, and prints the speed
 // ratio measured in the same run.
 //
@@ -148,16 +153,16 @@ ScipyResult runScipy(const Args& args, const VoxelMap& map, const std::string& s
 }
 
 int run(const Args& args) {
-  std::printf("%-10s %-16s %11s | %9s %9s %9s %9s %9s %9s %9s | %7s %7s %7s | %5s %7s\n",
-              "world", "grid", "voxels", "voxelize", "fill", "edt_1t", "edt", "medial", "total",
-              "cpu", "edt_ns", "all_ns", "(1t)", "B/vox", "peakB/v");
+  std::printf("%-10s %-16s %11s | %9s %9s %9s %9s %9s %9s %9s | %7s %7s %7s | %5s %7s\n", "world",
+              "grid", "voxels", "voxelize", "fill", "edt_1t", "edt", "medial", "total", "cpu",
+              "edt_ns", "all_ns", "1t_cpu", "B/vox", "peakB/v");
   for (const std::string& name : args.worlds) {
     const World w = makeWorld(name);
     for (int size : args.sizes) {
       VoxelConfig cfg;
       cfg.cells_longest_axis = size;
       cfg.threads = args.threads;
-      std::vector<double> vox, fill, edt, edt1, med, total, peak, cpu;
+      std::vector<double> vox, fill, edt, edt1, edt1_cpu, med, total, peak, cpu;
       VoxelMapStats st;
       GridGeometry grid = voxelGridFor(w.box, cfg);
       std::vector<float, HugePageAllocator<float>> out(grid.voxelCount());
@@ -176,8 +181,10 @@ int run(const Args& args) {
         total.push_back(st.total_s);
         // The EDT alone on one thread, on the same occupancy.
         Stopwatch sw;
+        const std::clock_t e0 = std::clock();
         distanceTransform(map.flags(), kVoxelOccupied, grid.dims(), {.threads = 1}, out);
         edt1.push_back(sw.seconds());
+        edt1_cpu.push_back(static_cast<double>(std::clock() - e0) / CLOCKS_PER_SEC);
         const bool scipy_here =
             r == 0 && std::find(args.scipy_sizes.begin(), args.scipy_sizes.end(), size) !=
                           args.scipy_sizes.end();
@@ -204,8 +211,8 @@ int run(const Args& args) {
           "%5.1f %7.2f\n",
           name.c_str(), grid.dimsString().c_str(), grid.voxelCount(), median(vox), median(fill),
           median(edt1), median(edt), median(med), median(total), median(cpu), 1e9 * median(edt) / n,
-          1e9 * median(total) / n, 1e9 * median(edt1) / n, static_cast<double>(st.buffer_bytes) / n,
-          peak.empty() ? 0.0 : median(peak) / n);
+          1e9 * median(total) / n, 1e9 * median(edt1_cpu) / n,
+          static_cast<double>(st.buffer_bytes) / n, peak.empty() ? 0.0 : median(peak) / n);
       std::fflush(stdout);
     }
   }
