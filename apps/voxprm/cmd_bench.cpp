@@ -159,7 +159,8 @@ int runBench(const BenchOptions& o) {
     throw InputError("--time-limit: must be positive, got " + fmt(o.time_limit));
   const auto valid_ours = samplerNames();
   for (const auto& s : o.ours)
-    if (std::find(valid_ours.begin(), valid_ours.end(), s) == valid_ours.end()) {
+    if (std::find(valid_ours.begin(), valid_ours.end(), s.substr(0, s.find(':'))) ==
+        valid_ours.end()) {
       std::string valid;
       for (const auto& n : valid_ours) valid += (valid.empty() ? "" : ", ") + n;
       throw InputError("--ours: unknown sampler '" + s + "' (valid: " + valid + ")");
@@ -279,8 +280,10 @@ const Registrar reg(
           ->capture_default_str();
       sub.add_option("--threads", o->threads, "Threads for voxprm's planner")
           ->capture_default_str();
-      sub.add_option("--ours", o->ours, "voxprm samplers to run")->delimiter(',');
-      sub.add_option("--ompl", o->ompl, "OMPL samplers to run with OMPL's PRM")->delimiter(',');
+      sub.add_option(
+          "--ours", o->ours,
+          "voxprm samplers to run (space-separated; voxel settings as voxel:uniform=0.3,band=4)");
+      sub.add_option("--ompl", o->ompl, "OMPL samplers to run with OMPL's PRM (space-separated)");
       sub.add_flag("--no-ompl", o->no_ompl, "Run only voxprm's planner");
       sub.add_option("--out-dir", o->out_dir, "Where to write runs.csv, summary.md, the plot")
           ->capture_default_str();

@@ -1,5 +1,8 @@
 #include "voxprm/sampling/sampler_registry.h"
 
+#include <charconv>
+#include <cmath>
+
 #include "voxprm/core/error.h"
 #include "voxprm/sampling/baseline_samplers.h"
 #include "voxprm/sampling/uniform_sampler.h"
@@ -8,6 +11,52 @@
 namespace voxprm {
 
 namespace {
+
+double optionNumber(const std::string& key, const std::string& value) {
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (value.empty() || ec != std::errc() || ptr != value.data() + value.size() || !std::isfinite(v))
+    throw InputError("voxel sampler setting '" + key + "' has a non-numeric value '" + value + "'");
+  return v;
+}
+
+void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
+  std::size_t start = 0;
+  while (start < options.size()) {
+    std::size_t end = options.find(',', start);
+    if (end == std::string::npos) end = options.size();
+    const std::string item = options.substr(start, end - start);
+    start = end + 1;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw InputError("voxel sampler setting '" + item + "' is not key=value");
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    const double v = optionNumber(key, value);
+    if (key == "resolution")
+      cfg.cells_longest_axis = static_cast<int>(v);
+    else if (key == "relaxation")
+      cfg.relaxation = static_cast<int>(v);
+    else if (key == "band")
+      cfg.band_width_voxels = v;
+    else if (key == "alpha")
+      cfg.clearance_alpha = v;
+    else if (key == "uniform")
+      cfg.uniform_fraction = v;
+    else if (key == "refine")
+      cfg.refine_attempts = static_cast<unsigned>(std::max(0.0, v));
+    else if (key == "dither")
+      cfg.dither_sigma_voxels = v;
+    else if (key == "robot_aware")
+      cfg.robot_aware = v != 0;
+    else if (key == "border")
+      cfg.border_as_obstacle = v != 0;
+    else
+      throw InputError("unknown voxel sampler setting '" + key +
+                       "' (valid: resolution, relaxation, band, alpha, uniform, refine, dither, "
+                       "robot_aware, border)");
+  }
+  cfg.validate();
+}
 
 template <class Sampler>
 SamplerFactory simple() {
@@ -25,6 +74,7 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
     cfg.free_seeds_world = ctx.free_seeds_world;
     if (ctx.resolution > 0) cfg.cells_longest_axis = ctx.resolution;
     if (ctx.relaxation >= 0) cfg.relaxation = ctx.relaxation;
+    applyOptions(cfg, ctx.options);
     const Aabb& bounds = ctx.checker.space().bounds();
     std::shared_ptr<const VoxelGuide> guide = VoxelGuide::build(ctx.world, ctx.robot, bounds, cfg);
     const CollisionChecker* checker = &ctx.checker;
@@ -77,9 +127,18 @@ StateSamplerAllocator makeSamplerAllocator(std::string_view name, const SamplerC
   return prepareSampler(name, context).allocator;
 }
 
-PreparedSampler prepareSampler(std::string_view name, const SamplerContext& context) {
+PreparedSampler prepareSampler(std::string_view full_name, const SamplerContext& context) {
+  const auto colon = full_name.find(':');
+  const std::string_view name = full_name.substr(0, colon);
+  SamplerContext ctx = context;
+  if (colon != std::string_view::npos) {
+    if (name != "medial" && name != "medial-band" && name != "voxel")
+      throw InputError("sampler '" + std::string(name) + "' takes no settings (got '" +
+                       std::string(full_name) + "')");
+    ctx.options = std::string(full_name.substr(colon + 1));
+  }
   for (const auto& s : samplerRegistry())
-    if (s.name == name) return s.factory(context);
+    if (s.name == name) return s.factory(ctx);
   std::string valid;
   for (const auto& n : samplerNames()) valid += (valid.empty() ? "" : ", ") + n;
   throw InputError("unknown sampler '" + std::string(name) + "' (valid: " + valid + ")");

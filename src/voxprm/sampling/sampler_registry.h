@@ -27,6 +27,9 @@ struct SamplerContext {
   /// relaxation factor (-1 = the mode's default).
   int resolution{0};
   int relaxation{-1};
+  /// Voxel samplers: "key=value" settings from a name such as "voxel:uniform=0.3,band=4"
+  /// (keys: resolution, relaxation, band, alpha, uniform, refine, dither, robot_aware, border).
+  std::string options{};
 };
 
 /// A sampler ready for planning: the per-thread allocator and what its preparation produced.
@@ -54,7 +57,9 @@ struct SamplerInfo {
 [[nodiscard]] const std::vector<SamplerInfo>& samplerRegistry();
 /// The names, in registry order.
 [[nodiscard]] std::vector<std::string> samplerNames();
-/// Runs the named factory. @throws InputError "unknown sampler '<name>' (valid: uniform, ...)"
+/// Runs the named factory. A voxel sampler's name may carry settings after a colon
+/// ("voxel:uniform=0.3,band=4"; see SamplerContext::options).
+/// @throws InputError "unknown sampler '<name>' (valid: uniform, ...)", or naming a bad setting.
 [[nodiscard]] PreparedSampler prepareSampler(std::string_view name, const SamplerContext& context);
 /// prepareSampler(name, context).allocator.
 [[nodiscard]] StateSamplerAllocator makeSamplerAllocator(std::string_view name,
