@@ -14,6 +14,7 @@
 
 #include "command.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/file_io.h"
 #include "voxprm/core/memory.h"
 #include "voxprm/geometry/mesh_io.h"
 #include "voxprm/problem/problem.h"
@@ -139,6 +140,10 @@ int runVoxelize(const VoxelizeOptions& o) {
     writeDistanceNpy(files.back(), map);
     files.push_back(out_dir / (in.name + "_medial.npy"));
     writeMedialNpy(files.back(), map);
+    if (cfg.medial_distance) {
+      files.push_back(out_dir / (in.name + "_medial_distance.npy"));
+      writeFileAtomic(files.back(), npyBytes(map.medialDistance(), npyShape(g)));
+    }
   }
   const bool finite = std::isfinite(st.max_clearance_m);
   struct Stage {
@@ -247,8 +252,10 @@ const Registrar reg(
       sub.add_option("--slice-at", o->slice_at,
                      "world point X Y Z the slices pass through (default: the grid's middle)")
           ->expected(3);
-      sub.add_flag("--npy", o->npy,
-                   "also write <name>_{occupancy,distance,medial}.npy, shape (nz, ny, nx)");
+      sub.add_flag(
+          "--npy", o->npy,
+          "also write <name>_{occupancy,distance,medial}.npy (and _medial_distance.npy), shape "
+          "(nz, ny, nx): arr[k, j, i] is voxel (i, j, k)");
       sub.add_flag("--json", o->json, "print one JSON object and nothing else on stdout");
       sub.footer("Exit status: 0 done, 2 bad input.");
       return [o] { return runVoxelize(*o); };

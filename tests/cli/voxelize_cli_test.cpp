@@ -94,7 +94,7 @@ TEST(VoxelizeCli, CfgJsonMatchesTheLibraryAndWritesFiles) {
 TEST(VoxelizeCli, MeshFileGridIsPaddedByOneVoxel) {
   const CliResult r = voxelize(kData +
                                "/cubicles_env.dae --resolution 20 --metric chessboard "
-                               "--border-obstacle --json");
+                               "--border-obstacle --medial-distance --npy --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["kind"], "mesh");
@@ -104,6 +104,9 @@ TEST(VoxelizeCli, MeshFileGridIsPaddedByOneVoxel) {
   EXPECT_EQ(j["occupied_voxels"].get<std::size_t>() + j["free_voxels"].get<std::size_t>(),
             j["grid"]["voxels"].get<std::size_t>());
   // Default output folder: voxprm-out/<name> under the current directory.
+  ASSERT_EQ(j["files"].size(), 7u);
+  EXPECT_EQ(j["files"][6], "voxprm-out/cubicles_env/cubicles_env_medial_distance.npy");
+  EXPECT_EQ(j["stages"].back()["name"], "medial_distance");
   EXPECT_TRUE(std::filesystem::is_regular_file(scratch() /
                                                "voxprm-out/cubicles_env/cubicles_env_slice_z.png"));
 }
