@@ -11,8 +11,13 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libnanoflann-dev libcli11-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
-  libpng-dev libstb-dev python3 python3-numpy python3-scipy nodejs npm chromium
+  libpng-dev libstb-dev python3 python3-numpy python3-scipy chromium
 )
+# Node.js and npm build the viewer's bundle; a machine may already have them from elsewhere
+# (NodeSource's nodejs ships npm and conflicts with Debian's npm package), so only the missing
+# commands are installed.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
