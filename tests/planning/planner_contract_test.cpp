@@ -161,6 +161,20 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract,
                          ::testing::Values("prm", "lazyprm", "prmstar"),
                          [](const auto& info) { return info.param; });
 
+TEST(LazyPrm, ChecksOnlyTheEdgesOfCandidatePaths) {
+  // PRM checks every one of its k = 10 candidate edges per vertex; LazyPRM only those on
+  // candidate paths, so on the same problem it makes far fewer motion checks per roadmap edge.
+  const auto p = testing::boxWithSlot();
+  const PlanResult prm = plannerFor("prm", p)->solve(Deadline(kGenerous));
+  const PlanResult lazy = plannerFor("lazyprm", p)->solve(Deadline(kGenerous));
+  expectValidSolution(prm, p);
+  expectValidSolution(lazy, p);
+  // PRM: at least one check per edge kept (rejected candidates add more).
+  EXPECT_GE(prm.stats.motion_checks, prm.stats.roadmap_edges);
+  EXPECT_LT(lazy.stats.motion_checks * 4, lazy.stats.roadmap_edges);
+  EXPECT_GE(lazy.stats.queries, 1u);
+}
+
 TEST(PlannerFactory, NamesAndErrors) {
   EXPECT_EQ(plannerNames(), (std::vector<std::string>{"prm", "lazyprm", "prmstar"}));
   const auto p = testing::wallWithHole();
