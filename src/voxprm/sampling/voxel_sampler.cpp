@@ -31,6 +31,12 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     c.uniform_fraction = 0.0;
     c.refine_attempts = 0;
   } else {
+    // Chosen from the sweep recorded in docs/benchmarks.md ("Choosing the voxel sampler's
+    // defaults"): the best geometric mean of time to solve over Easy, cubicles and Twistycool.
+    c.relaxation = 4;
+    c.band_width_voxels = 8.0;
+    c.uniform_fraction = 0.5;
+    c.clearance_alpha = 0.5;
     c.refine_attempts = 4;
   }
   return c;
