@@ -58,7 +58,8 @@ int runPlan(const PlanOptions& o) {
   }
   if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
   requireKnown("planner", o.planner, plannerNames());
-  requireKnown("sampler", o.sampler, samplerNames());
+  // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
+  requireKnown("sampler", o.sampler.substr(0, o.sampler.find(':')), samplerNames());
 
   const Problem pb = loadProblem(o.cfg);
   const double time_limit_s = o.time_limit_s
@@ -157,7 +158,9 @@ const Registrar reg(
       sub.add_option("cfg", o->cfg, "OMPL.app problem (.cfg)")->required();
       sub.add_option("--planner", o->planner, "planner: " + joined(plannerNames()))
           ->capture_default_str();
-      sub.add_option("--sampler", o->sampler, "valid-state sampler: " + joined(samplerNames()))
+      sub.add_option("--sampler", o->sampler,
+                     "valid-state sampler: " + joined(samplerNames()) +
+                         " (voxel samplers take settings: voxel:uniform=0.3,band=4)")
           ->capture_default_str();
       sub.add_option("--time-limit", o->time_limit_s,
                      "seconds for everything after loading (default: the cfg's [benchmark] "

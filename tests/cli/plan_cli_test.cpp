@@ -190,6 +190,9 @@ TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
       {kEasy + " --threads 0", "--threads: must be at least 1, got 0"},
       {kEasy + " --planner rrt", "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)"},
       {kEasy + " --sampler magic", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
+      {kEasy + " --sampler magic:band=2", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
+      {kEasy + " --sampler uniform:band=2",
+       "sampler 'uniform' takes no settings (got 'uniform:band=2')"},
   };
   for (const auto& c : cases) {
     const PlanRun r = plan(c.args);
