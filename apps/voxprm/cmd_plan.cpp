@@ -2,6 +2,7 @@
 // OMPL.app's .path format.
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -13,8 +14,11 @@
 #include "voxprm/core/error.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
+#include "voxprm/planning/prm.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
+#include "voxprm/scene/html_viewer.h"
+#include "voxprm/scene/voxel_sets.h"
 
 namespace voxprm::cli {
 namespace {
@@ -24,7 +28,10 @@ constexpr double kDefaultTimeLimitS = 60.0;  // when the cfg has no [benchmark] 
 struct PlanOptions {
   std::string cfg;
   std::string planner{"prm"};
-  std::string sampler{"uniform"};
+  std::string sampler{"voxel"};
+  int resolution{0};   // voxel samplers: cells along the longest axis (0 = the sampler's own)
+  int relaxation{-1};  // voxel samplers: medial relaxation (-1 = the sampler's own)
+  std::string html;
   std::optional<double> time_limit_s;
   std::uint64_t seed{1};
   unsigned threads{2};
@@ -49,6 +56,47 @@ std::string validityText(Validity v) {
   return v == Validity::kOutOfBounds ? "out of bounds" : "in contact with the world";
 }
 
+/// The HTML viewer of a run: the world and the robot along the path (when solved), the roadmap
+/// (edges coloured by connected component), its vertices, and the voxel sampler's medial voxels.
+void writePlanViewer(const std::string& file, const Problem& pb, const PlanResult& r,
+                     const Planner& planner, const PreparedSampler& prepared) {
+  Scene scene = sceneFromProblem(pb, r.solved() ? r.path : std::vector<Pose>{});
+  if (const auto* prm = dynamic_cast<const Prm*>(&planner)) {
+    const Roadmap& map = prm->roadmap();
+    // Components by a union-find over the edges (the roadmap's own may over-report).
+    std::vector<std::uint32_t> parent(map.vertexCount());
+    for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
+    auto find = [&](std::uint32_t v) {
+      while (parent[v] != v) v = parent[v] = parent[parent[v]];
+      return v;
+    };
+    map.forEachEdge(
+        [&](std::uint32_t u, std::uint32_t v, EdgeState) { parent[find(u)] = find(v); });
+    std::vector<std::uint32_t> label(map.vertexCount(), 0);
+    std::map<std::uint32_t, std::uint32_t> ids;
+    for (std::uint32_t v = 0; v < label.size(); ++v)
+      label[v] = ids.emplace(find(v), static_cast<std::uint32_t>(ids.size())).first->second;
+    LineSet edges{.name = "roadmap edges"};
+    map.forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState) {
+      edges.segments.push_back({map.pose(u).p, map.pose(v).p});
+      edges.colors.push_back(categoricalColor(label[u]));
+    });
+    PointSet vertices{.name = "roadmap vertices"};
+    for (std::uint32_t v = 0; v < map.vertexCount(); ++v) {
+      vertices.positions.push_back(map.pose(v).p);
+      vertices.colors.push_back(categoricalColor(label[v]));
+    }
+    scene.line_sets.push_back(std::move(edges));
+    scene.point_sets.push_back(std::move(vertices));
+  }
+  if (prepared.certifier) {
+    PointSet medial = medialPointSet(prepared.certifier->map());
+    medial.visible = false;
+    scene.point_sets.push_back(std::move(medial));
+  }
+  writeHtmlViewer(file, scene);
+}
+
 int runPlan(const PlanOptions& o) {
   // Options first, so bad usage fails before any mesh is loaded.
   if (o.time_limit_s && !(*o.time_limit_s > 0.0 && std::isfinite(*o.time_limit_s))) {
@@ -57,6 +105,10 @@ int runPlan(const PlanOptions& o) {
     throw InputError(m.str());
   }
   if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
+  if (o.resolution != 0 && (o.resolution < 2 || o.resolution > 2048))
+    throw InputError("--resolution: must be in 2..2048, got " + std::to_string(o.resolution));
+  if (o.relaxation != -1 && (o.relaxation < 0 || o.relaxation > 26))
+    throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
   requireKnown("planner", o.planner, plannerNames());
   // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
   requireKnown("sampler", o.sampler.substr(0, o.sampler.find(':')), samplerNames());
@@ -76,7 +128,7 @@ int runPlan(const PlanOptions& o) {
   }
   // Start and goal are free: they seed the voxel samplers' solid fill.
   const SamplerContext sampler_context{
-      checker, pb.robot, pb.world, o.threads, {pb.start.p, pb.goal.p}};
+      checker, pb.robot, pb.world, o.threads, {pb.start.p, pb.goal.p}, o.resolution, o.relaxation};
   const PreparedSampler prepared = prepareSampler(o.sampler, sampler_context);
   const StateSamplerAllocator& sampler = prepared.allocator;
   // A voxel sampler's clearance certificate answers some checks without FCL (same answers).
@@ -94,6 +146,7 @@ int runPlan(const PlanOptions& o) {
                 "planner reported an invalid end after the CLI checked both");
   if (r.solved() && !o.out.empty()) writePath(o.out, r.path);
   const double time_s = wall.seconds();
+  if (!o.html.empty()) writePlanViewer(o.html, pb, r, *planner, prepared);
   const PlanStats& s = r.stats;
 
   if (o.json) {
@@ -111,6 +164,8 @@ int runPlan(const PlanOptions& o) {
     j["preprocess_s"] = preprocess_s;
     j["collision_checks"] = checker.stateChecks();
     j["fcl_calls"] = checker.fclCalls();
+    j["fcl_checks"] = checker.fclCalls();
+    j["medial_voxels"] = prepared.medial_voxels;
     j["certified_states"] = checker.certifiedStates();
     j["certified_motions"] = checker.certifiedMotions();
     j["motion_checks"] = checker.motionChecks();
@@ -168,7 +223,13 @@ const Registrar reg(
       sub.add_option("--seed", o->seed, "random seed")->capture_default_str();
       sub.add_option("--threads", o->threads, "sampling and edge-check threads")
           ->capture_default_str();
+      sub.add_option("--resolution", o->resolution,
+                     "voxel samplers: grid cells along the bounds' longest axis");
+      sub.add_option("--relaxation", o->relaxation,
+                     "voxel samplers: medial relaxation factor k (0..26)");
       sub.add_option("--out", o->out, "write the path here (OMPL.app .path format)");
+      sub.add_option("--html", o->html,
+                     "write an offline HTML viewer: world, path, roadmap, samples, medial voxels");
       sub.add_flag("--json", o->json, "print one JSON object");
       sub.footer("Exit status: 0 solved, 1 no solution within the time limit, 2 bad input.");
       return [o] { return runPlan(*o); };

@@ -82,11 +82,17 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key :
        {"problem", "planner", "sampler", "seed", "threads", "solved", "time_s", "preprocess_s",
-        "collision_checks", "roadmap_vertices", "roadmap_edges", "path_length", "path_states"})
+        "collision_checks", "roadmap_vertices", "roadmap_edges", "path_length", "path_states",
+        "certified_states", "certified_motions", "fcl_checks", "medial_voxels"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["problem"], "Easy");
   EXPECT_EQ(j["planner"], "prm");
-  EXPECT_EQ(j["sampler"], "uniform");
+  EXPECT_EQ(j["sampler"], "voxel");  // the default
+  EXPECT_GT(j["medial_voxels"].get<int>(), 0);
+  // Certified states are decided without FCL: an in-bounds state check is one or the other.
+  EXPECT_GT(j["certified_states"].get<std::int64_t>(), 0);
+  EXPECT_GE(j["collision_checks"].get<std::int64_t>(),
+            j["fcl_checks"].get<std::int64_t>() + j["certified_states"].get<std::int64_t>());
   EXPECT_EQ(j["seed"], 3);
   EXPECT_EQ(j["threads"], 2);
   EXPECT_EQ(j["solved"], true);
@@ -127,7 +133,7 @@ TEST(PlanCli, SameSeedSamePathFileAndHumanSummary) {
   const std::string pa = readFile(a, "path"), pb = readFile(b, "path"), pc = readFile(c, "path");
   EXPECT_EQ(pa, pb);
   EXPECT_EQ(pa, pc);  // the planners do not depend on the thread count
-  EXPECT_NE(ra.out.find("Easy: lazyprm with the uniform sampler, seed 11, 2 thread(s)\nsolved in "),
+  EXPECT_NE(ra.out.find("Easy: lazyprm with the voxel sampler, seed 11, 2 thread(s)\nsolved in "),
             std::string::npos)
       << ra.out;
   EXPECT_NE(ra.out.find(", written to " + a.string() + "\n"), std::string::npos) << ra.out;
@@ -188,6 +194,8 @@ TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
       {kEasy + " --time-limit -2.5",
        "--time-limit: must be a positive number of seconds, got -2.5"},
       {kEasy + " --threads 0", "--threads: must be at least 1, got 0"},
+      {kEasy + " --relaxation 27", "--relaxation: must be in 0..26, got 27"},
+      {kEasy + " --resolution 1", "--resolution: must be in 2..2048, got 1"},
       {kEasy + " --planner rrt", "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)"},
       {kEasy + " --sampler magic", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
       {kEasy + " --sampler magic:band=2", "unknown sampler 'magic' (valid: " + samplerList() + ")"},

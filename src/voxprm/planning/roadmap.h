@@ -41,6 +41,14 @@ class Roadmap {
   [[nodiscard]] std::optional<std::vector<std::uint32_t>> shortestPath(std::uint32_t from,
                                                                        std::uint32_t to) const;
 
+  /// Calls f(u, v, state) once per edge (u < v), in vertex order.
+  template <class F>
+  void forEachEdge(F&& f) const {
+    for (std::uint32_t u = 0; u < adjacency_.size(); ++u)
+      for (const Arc& a : adjacency_[u])
+        if (u < a.to) f(u, a.to, a.state);
+  }
+
  private:
   struct Arc {
     std::uint32_t to;
