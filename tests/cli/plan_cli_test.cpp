@@ -18,54 +18,18 @@
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
 
+#include "cli_runner.h"
+
 namespace voxprm {
 namespace {
 
 const std::filesystem::path kData = VOXPRM_DATA_DIR "/omplapp";
 
-struct PlanRun {
-  int status{-1};
-  std::string out;
-  std::string err;
-};
+using PlanRun = testing::CliRun;
+using testing::quoted;
 
-std::filesystem::path scratch() {
-  struct Dir {
-    std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                 ("voxprm_plan_cli_test_" + std::to_string(::getpid()));
-    Dir() { std::filesystem::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-std::string quoted(const std::filesystem::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string());
-  s.push_back('\'');
-  return s;
-}
-
-PlanRun plan(const std::string& args) {
-  const auto err_file = scratch() / "stderr.txt";
-  std::string cmd = quoted(VOXPRM_CLI_PATH);
-  cmd.append(" plan ").append(args).append(" 2>").append(quoted(err_file));
-  PlanRun r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+std::filesystem::path scratch() { return testing::scratchDir(); }
+PlanRun plan(const std::string& args) { return testing::runVoxprm("plan " + args); }
 
 const std::string kEasy = quoted(kData / "Easy.cfg");
 

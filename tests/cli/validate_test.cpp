@@ -15,56 +15,19 @@
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/problem/problem.h"
 
+#include "cli_runner.h"
+
 namespace voxprm {
 namespace {
 
 const std::filesystem::path kData = VOXPRM_DATA_DIR "/omplapp";
 
-struct CliRun {
-  int status{-1};
-  std::string out;
-  std::string err;
-};
+using testing::CliRun;
+using testing::scratchDir;
 
-std::filesystem::path tempDir() {
-  // One folder per process, removed at exit.
-  struct Dir {
-    std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                 ("voxprm_validate_test_" + std::to_string(::getpid()));
-    Dir() { std::filesystem::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-CliRun voxprm(const std::string& args) {
-  const auto err_file = tempDir() / "stderr.txt";
-  const std::string cmd =
-      std::string("'") + VOXPRM_CLI_PATH + "' " + args + " 2>'" + err_file.string() + "'";
-  CliRun r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
-
-// Shell-quoted. (Built by appending: GCC 12's -Wrestrict misfires on "'" + s + "'".)
-std::string q(const std::filesystem::path& p) {
-  std::string s(1, '\'');
-  s.append(p.string());
-  s.push_back('\'');
-  return s;
-}
+CliRun voxprm(const std::string& args) { return testing::runVoxprm(args); }
+std::string q(const std::filesystem::path& p) { return testing::quoted(p); }
+std::filesystem::path tempDir() { return scratchDir(); }
 
 TEST(ValidateCli, StoredSolutionIsValid) {
   const CliRun r =

@@ -14,47 +14,17 @@
 #include "voxprm/problem/problem.h"
 #include "voxprm/voxel/voxel_map.h"
 
+#include "cli_runner.h"
+
 namespace voxprm {
 namespace {
 
 const std::string kData = VOXPRM_DATA_DIR "/omplapp";
 
-struct CliResult {
-  int status{-1};
-  std::string out;
-  std::string err;
-};
+using CliResult = testing::CliRun;
 
-std::filesystem::path scratch() {
-  struct Dir {
-    std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                 ("voxprm_voxelize_cli_test_" + std::to_string(::getpid()));
-    Dir() { std::filesystem::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-CliResult voxelize(const std::string& args) {
-  const auto err_file = scratch() / "stderr.txt";
-  const std::string cmd = std::string("cd '") + scratch().string() + "' && '" + VOXPRM_CLI_PATH +
-                          "' voxelize " + args + " 2>'" + err_file.string() + "'";
-  CliResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(pipe);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+std::filesystem::path scratch() { return testing::scratchDir(); }
+CliResult voxelize(const std::string& args) { return testing::runVoxprm("voxelize " + args); }
 
 TEST(VoxelizeCli, CfgJsonMatchesTheLibraryAndWritesFiles) {
   const auto out_dir = scratch() / "easy";

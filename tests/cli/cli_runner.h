@@ -1,0 +1,68 @@
+#pragma once
+// Runs the voxprm binary (VOXPRM_CLI_PATH) from the CLI tests: exit status, stdout, stderr.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace voxprm::testing {
+
+struct CliRun {
+  int status{-1};
+  std::string out;
+  std::string err;
+};
+
+/// A scratch folder for this test process, removed at exit.
+inline std::filesystem::path scratchDir() {
+  struct Dir {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("voxprm_cli_test_" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+/// Shell-quoted. (Built by appending: GCC 12's -Wrestrict misfires on "'" + s + "'".)
+inline std::string quoted(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s.append(p.string());
+  s.push_back('\'');
+  return s;
+}
+
+/// Runs `voxprm <args>` (args are passed to the shell as they are) in `cwd` (the scratch folder
+/// when empty).
+inline CliRun runVoxprm(const std::string& args, const std::filesystem::path& cwd = {}) {
+  const auto err_file = scratchDir() / "stderr.txt";
+  std::string cmd = "cd ";
+  cmd.append(quoted(cwd.empty() ? scratchDir() : cwd)).append(" && ");
+  cmd.append(quoted(VOXPRM_CLI_PATH))
+      .append(" ")
+      .append(args)
+      .append(" 2>")
+      .append(quoted(err_file));
+  CliRun r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(pipe);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+}  // namespace voxprm::testing
