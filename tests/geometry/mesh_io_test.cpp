@@ -35,6 +35,8 @@ struct BundledMesh {
   std::size_t degenerate;
 };
 
+void PrintTo(const BundledMesh& m, std::ostream* os) { *os << m.file; }
+
 class BundledMeshTest : public ::testing::TestWithParam<BundledMesh> {};
 
 TEST_P(BundledMeshTest, LoadsWithExpectedTriangleCount) {

@@ -125,6 +125,8 @@ struct BadCfg {
   const char* message;
 };
 
+void PrintTo(const BadCfg& c, std::ostream* os) { *os << c.label; }
+
 class BadCfgTest : public ::testing::TestWithParam<BadCfg> {};
 
 TEST_P(BadCfgTest, ExactMessage) {
