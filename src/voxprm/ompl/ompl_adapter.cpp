@@ -84,8 +84,8 @@ bool OmplVoxelSampler::sample(ob::State* state) {
   const bool have_voxels = !guide_->candidates().empty();
   for (unsigned i = 0; i < attempts_; ++i) {
     if (!have_voxels || rng_.uniform01() < cfg.uniform_fraction) {
-      uniform_->sampleUniform(state);
-      if (si_->isValid(state)) return true;
+      // Drawn from voxprm's stream (not OMPL's global RNG), so a seed gives the same states.
+      if (valid(Pose{rng_.inBox(bounds_), rng_.rotation()}, state)) return true;
       continue;
     }
     const Pose x = guide_->candidate(rng_, bounds_);
