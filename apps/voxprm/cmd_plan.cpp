@@ -12,6 +12,7 @@
 #include "command.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/progress.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
 #include "voxprm/planning/prm.h"
@@ -138,9 +139,12 @@ int runPlan(const PlanOptions& o) {
   PlannerConfig config;
   config.threads = o.threads;
   config.seed = o.seed;
+  Progress progress("roadmap samples", 0, !quiet() && !o.json);
+  config.progress = &progress;
   auto planner = makePlanner(
       o.planner, PlanningContext{&checker, pb.start, pb.goal, sampler, preprocess_s}, config);
   const PlanResult r = planner->solve(Deadline(time_limit_s - wall.seconds()));
+  progress.finish();
   // Start and goal were checked above, so the status is solved or timeout.
   VOXPRM_DEMAND(r.status == PlanStatus::kSolved || r.status == PlanStatus::kTimeout,
                 "planner reported an invalid end after the CLI checked both");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/progress.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/sampling/state_sampler.h"
 
@@ -87,6 +88,9 @@ struct PlannerConfig {
   std::size_t batch_size{32};       ///< samples drawn per batch (the unit of determinism)
   unsigned shortcut_attempts{100};  ///< random shortcut tries per candidate path
   double revalidate_scale{0.1};     ///< segment scale of the final path check (0.1 = 10x finer)
+  /// Counts the samples drawn as the roadmap grows (a progress bar on a terminal); not owned,
+  /// may be null. Never changes what is planned.
+  Progress* progress{nullptr};
 };
 
 /// "prm", "lazyprm", "prmstar".

@@ -193,6 +193,7 @@ bool Prm::addBatch(const Deadline& deadline, PlanStats& stats) {
     if (valid[i]) roadmap_.addEdge(candidates[i].from, candidates[i].to, state);
   next_sample_ += batch;
   ++stats.batches;
+  if (config_.progress != nullptr) config_.progress->add(batch);
   stats.samples_drawn += batch;
   stats.samples_failed += batch - fresh.size();
   stats.connect_s += connecting.seconds();
