@@ -102,6 +102,66 @@ std::string renderBoxPlotPng(const std::vector<BoxPlotGroup>& groups, const std:
   return cv.png();
 }
 
+std::string renderLinePlotPng(const std::vector<LineSeries>& series, const std::string& title,
+                              const std::string& x_label, const std::string& y_label) {
+  double x0 = 1e300, x1 = -1e300, lo = 1e300, hi = -1e300;
+  for (const auto& s : series)
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      x0 = std::min(x0, s.x[i]);
+      x1 = std::max(x1, s.x[i]);
+      if (s.y[i] > 0) {
+        lo = std::min(lo, s.y[i]);
+        hi = std::max(hi, s.y[i]);
+      }
+    }
+  if (x0 >= x1) x0 = 0, x1 = 1;
+  if (lo > hi) lo = 0.1, hi = 10;
+  const double lmin = std::floor(std::log10(lo)),
+               lmax = std::max(lmin + 1, std::ceil(std::log10(hi)));
+  int legend_w = 0;
+  for (const auto& s : series) legend_w = std::max(legend_w, Canvas::textWidth(s.name) + 30);
+  const int left = 70, top = 56, plot_w = 520, plot_h = 360;
+  Canvas cv(left + plot_w + 20 + legend_w, top + plot_h + 50);
+  const Rgb black{0, 0, 0}, grid{220, 220, 220};
+  cv.text(10, 12, title, black, 2);
+  auto px = [&](double x) {
+    return left + static_cast<int>(std::lround((x - x0) / (x1 - x0) * plot_w));
+  };
+  auto py = [&](double y) {
+    const double t = std::clamp((std::log10(y) - lmin) / (lmax - lmin), 0.0, 1.0);
+    return top + plot_h - static_cast<int>(std::lround(t * plot_h));
+  };
+  for (double d = lmin; d <= lmax + 1e-9; d += 1) {
+    const int y = py(std::pow(10.0, d));
+    cv.line(left, y, left + plot_w, y, grid);
+    char label[32];
+    std::snprintf(label, sizeof label, "%g", std::pow(10.0, d));
+    cv.text(left - 8 - Canvas::textWidth(label), y - 4, label, black);
+  }
+  for (int i = 0; i <= 4; ++i) {
+    const double x = x0 + (x1 - x0) * i / 4;
+    char label[32];
+    std::snprintf(label, sizeof label, "%.3g", x);
+    cv.text(px(x) - Canvas::textWidth(label) / 2, top + plot_h + 6, label, black);
+  }
+  cv.text(left + plot_w / 2 - Canvas::textWidth(x_label) / 2, top + plot_h + 24, x_label, black);
+  cv.text(4, top - 16, y_label, black);
+  cv.strokeRect(left, top, left + plot_w, top + plot_h, black);
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const Rgb col = kPalette[k % std::size(kPalette)];
+    const auto& s = series[k];
+    for (std::size_t i = 1; i < s.x.size() && i < s.y.size(); ++i)
+      if (s.y[i - 1] > 0 && s.y[i] > 0) {
+        cv.line(px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), col);
+        cv.line(px(s.x[i - 1]), py(s.y[i - 1]) + 1, px(s.x[i]), py(s.y[i]) + 1, col);
+      }
+    const int ly = top + static_cast<int>(k) * 16, lx = left + plot_w + 20;
+    cv.fillRect(lx, ly, lx + 12, ly + 10, col);
+    cv.text(lx + 18, ly + 1, s.name, black);
+  }
+  return cv.png();
+}
+
 void writeBoxPlotPng(const std::filesystem::path& file, const std::vector<BoxPlotGroup>& groups,
                      const std::string& title) {
   writeFileAtomic(file, renderBoxPlotPng(groups, title));

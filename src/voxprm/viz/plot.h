@@ -18,6 +18,19 @@ struct BoxPlotGroup {
 /// Values <= 0 are drawn at the axis minimum. @return PNG bytes.
 [[nodiscard]] std::string renderBoxPlotPng(const std::vector<BoxPlotGroup>& groups,
                                            const std::string& title);
+/// One line of a line plot.
+struct LineSeries {
+  std::string name;
+  std::vector<double> x;
+  std::vector<double> y;
+};
+
+/// Renders lines (one colour each, with a legend) on a linear x axis and a log10 y axis; points
+/// with y <= 0 break the line. @return PNG bytes.
+[[nodiscard]] std::string renderLinePlotPng(const std::vector<LineSeries>& series,
+                                            const std::string& title, const std::string& x_label,
+                                            const std::string& y_label);
+
 /// renderBoxPlotPng written atomically to `file`.
 void writeBoxPlotPng(const std::filesystem::path& file, const std::vector<BoxPlotGroup>& groups,
                      const std::string& title);
