@@ -24,6 +24,27 @@ constexpr Rgb kPalette[] = {{0, 114, 178},   {230, 159, 0}, {0, 158, 115},   {20
                             {148, 103, 189}, {140, 86, 75}, {127, 127, 127}, {188, 189, 34},
                             {23, 190, 207},  {214, 39, 40}};
 
+// A log10 y axis over decades [lmin, lmax] drawn from pixel row top (lmax) to top + height (lmin).
+struct LogAxis {
+  double lmin, lmax;
+  int top, height;
+  [[nodiscard]] int pixel(double v) const {
+    const double l = v > 0 ? std::log10(v) : lmin;
+    const double t = std::clamp((l - lmin) / (lmax - lmin), 0.0, 1.0);
+    return top + height - static_cast<int>(std::lround(t * height));
+  }
+  // A grid line and a label per decade, labels right-aligned left of `left`.
+  void draw(Canvas& cv, int left, int width) const {
+    for (double d = lmin; d <= lmax + 1e-9; d += 1) {
+      const int y = pixel(std::pow(10.0, d));
+      cv.line(left, y, left + width, y, {220, 220, 220});
+      char label[32];
+      std::snprintf(label, sizeof label, "%g", std::pow(10.0, d));
+      cv.text(left - 8 - Canvas::textWidth(label), y - 4, label, {0, 0, 0});
+    }
+  }
+};
+
 }  // namespace
 
 std::string renderBoxPlotPng(const std::vector<BoxPlotGroup>& groups, const std::string& title) {
@@ -58,21 +79,12 @@ std::string renderBoxPlotPng(const std::vector<BoxPlotGroup>& groups, const std:
   const int width = left + plot_w + 20 + legend_w + 10;
   const int height = top + plot_h + 60;
   Canvas cv(width, height);
-  const Rgb black{0, 0, 0}, grid{220, 220, 220};
+  const Rgb black{0, 0, 0};
   cv.text(left, 12, title, black, 2);
 
-  auto ypix = [&](double v) {
-    const double l = v > 0 ? std::log10(v) : lmin;
-    const double t = std::clamp((l - lmin) / (lmax - lmin), 0.0, 1.0);
-    return top + plot_h - static_cast<int>(std::lround(t * plot_h));
-  };
-  for (double d = lmin; d <= lmax + 1e-9; d += 1) {
-    const int y = ypix(std::pow(10.0, d));
-    cv.line(left, y, left + plot_w, y, grid);
-    char label[32];
-    std::snprintf(label, sizeof label, "%g", std::pow(10.0, d));
-    cv.text(left - 8 - Canvas::textWidth(label), y - 4, label, black);
-  }
+  const LogAxis axis{lmin, lmax, top, plot_h};
+  auto ypix = [&](double v) { return axis.pixel(v); };
+  axis.draw(cv, left, plot_w);
   cv.strokeRect(left, top, left + plot_w, top + plot_h, black);
 
   for (const auto& g : groups) {
@@ -122,22 +134,14 @@ std::string renderLinePlotPng(const std::vector<LineSeries>& series, const std::
   for (const auto& s : series) legend_w = std::max(legend_w, Canvas::textWidth(s.name) + 30);
   const int left = 70, top = 56, plot_w = 520, plot_h = 360;
   Canvas cv(left + plot_w + 20 + legend_w, top + plot_h + 50);
-  const Rgb black{0, 0, 0}, grid{220, 220, 220};
+  const Rgb black{0, 0, 0};
   cv.text(10, 12, title, black, 2);
   auto px = [&](double x) {
     return left + static_cast<int>(std::lround((x - x0) / (x1 - x0) * plot_w));
   };
-  auto py = [&](double y) {
-    const double t = std::clamp((std::log10(y) - lmin) / (lmax - lmin), 0.0, 1.0);
-    return top + plot_h - static_cast<int>(std::lround(t * plot_h));
-  };
-  for (double d = lmin; d <= lmax + 1e-9; d += 1) {
-    const int y = py(std::pow(10.0, d));
-    cv.line(left, y, left + plot_w, y, grid);
-    char label[32];
-    std::snprintf(label, sizeof label, "%g", std::pow(10.0, d));
-    cv.text(left - 8 - Canvas::textWidth(label), y - 4, label, black);
-  }
+  const LogAxis axis{lmin, lmax, top, plot_h};
+  auto py = [&](double y) { return axis.pixel(y); };
+  axis.draw(cv, left, plot_w);
   for (int i = 0; i <= 4; ++i) {
     const double x = x0 + (x1 - x0) * i / 4;
     char label[32];
