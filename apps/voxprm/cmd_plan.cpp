@@ -18,7 +18,9 @@
 #include "voxprm/planning/prm.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
+#include "voxprm/scene/gltf_export.h"
 #include "voxprm/scene/html_viewer.h"
+#include "voxprm/scene/ply_export.h"
 #include "voxprm/scene/voxel_sets.h"
 
 namespace voxprm::cli {
@@ -33,6 +35,8 @@ struct PlanOptions {
   int resolution{0};   // voxel samplers: cells along the longest axis (0 = the sampler's own)
   int relaxation{-1};  // voxel samplers: medial relaxation (-1 = the sampler's own)
   std::string html;
+  std::string glb;
+  std::string ply;
   std::optional<double> time_limit_s;
   std::uint64_t seed{1};
   unsigned threads{2};
@@ -57,10 +61,10 @@ std::string validityText(Validity v) {
   return v == Validity::kOutOfBounds ? "out of bounds" : "in contact with the world";
 }
 
-/// The HTML viewer of a run: the world and the robot along the path (when solved), the roadmap
-/// (edges coloured by connected component), its vertices, and the voxel sampler's medial voxels.
-void writePlanViewer(const std::string& file, const Problem& pb, const PlanResult& r,
-                     const Planner& planner, const PreparedSampler& prepared) {
+/// The scene of a run: the world and the robot along the path (when solved), the roadmap (edges
+/// coloured by connected component), its vertices, and the voxel sampler's medial voxels.
+Scene planScene(const Problem& pb, const PlanResult& r, const Planner& planner,
+                const PreparedSampler& prepared) {
   Scene scene = sceneFromProblem(pb, r.solved() ? r.path : std::vector<Pose>{});
   if (const auto* prm = dynamic_cast<const Prm*>(&planner)) {
     const Roadmap& map = prm->roadmap();
@@ -95,7 +99,7 @@ void writePlanViewer(const std::string& file, const Problem& pb, const PlanResul
     medial.visible = false;
     scene.point_sets.push_back(std::move(medial));
   }
-  writeHtmlViewer(file, scene);
+  return scene;
 }
 
 int runPlan(const PlanOptions& o) {
@@ -150,7 +154,12 @@ int runPlan(const PlanOptions& o) {
                 "planner reported an invalid end after the CLI checked both");
   if (r.solved() && !o.out.empty()) writePath(o.out, r.path);
   const double time_s = wall.seconds();
-  if (!o.html.empty()) writePlanViewer(o.html, pb, r, *planner, prepared);
+  if (!o.html.empty() || !o.glb.empty() || !o.ply.empty()) {
+    const Scene scene = planScene(pb, r, *planner, prepared);
+    if (!o.html.empty()) writeHtmlViewer(o.html, scene);
+    if (!o.glb.empty()) writeGlb(o.glb, scene);
+    if (!o.ply.empty()) writePly(o.ply, scene);
+  }
   const PlanStats& s = r.stats;
 
   if (o.json) {
@@ -234,6 +243,8 @@ const Registrar reg(
       sub.add_option("--out", o->out, "write the path here (OMPL.app .path format)");
       sub.add_option("--html", o->html,
                      "write an offline HTML viewer: world, path, roadmap, samples, medial voxels");
+      sub.add_option("--glb", o->glb, "write the same scene as glTF 2.0 binary (.glb)");
+      sub.add_option("--ply", o->ply, "write the same scene as binary PLY");
       sub.add_flag("--json", o->json, "print one JSON object");
       sub.footer("Exit status: 0 solved, 1 no solution within the time limit, 2 bad input.");
       return [o] { return runPlan(*o); };

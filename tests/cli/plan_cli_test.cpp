@@ -197,3 +197,21 @@ TEST(PlanCli, InvalidStartOrGoalSaysWhichAndWhy) {
 
 }  // namespace
 }  // namespace voxprm
+
+namespace voxprm {
+namespace {
+
+TEST(PlanCli, WritesTheRunAsViewerGlbAndPly) {
+  const auto html = scratch() / "run.html", glb = scratch() / "run.glb", ply = scratch() / "run.ply";
+  const PlanRun r = plan(kEasy + " --seed 2 --quiet --html " + quoted(html) + " --glb " +
+                         quoted(glb) + " --ply " + quoted(ply));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string g = readFile(glb, "glb"), p = readFile(ply, "ply"), h = readFile(html, "html");
+  EXPECT_EQ(g.substr(0, 4), "glTF");
+  EXPECT_EQ(p.substr(0, 4), "ply\n");
+  EXPECT_NE(h.find("roadmap edges"), std::string::npos);
+  EXPECT_NE(h.find("roadmap vertices"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace voxprm
