@@ -12,6 +12,7 @@
 #include "command.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/file_io.h"
 #include "voxprm/core/progress.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
@@ -22,6 +23,7 @@
 #include "voxprm/scene/html_viewer.h"
 #include "voxprm/scene/ply_export.h"
 #include "voxprm/scene/voxel_sets.h"
+#include "voxprm/viz/plot.h"
 
 namespace voxprm::cli {
 namespace {
@@ -37,6 +39,7 @@ struct PlanOptions {
   std::string html;
   std::string glb;
   std::string ply;
+  std::string slices;
   std::optional<double> time_limit_s;
   std::uint64_t seed{1};
   unsigned threads{2};
@@ -102,6 +105,41 @@ Scene planScene(const Problem& pb, const PlanResult& r, const Planner& planner,
   return scene;
 }
 
+/// Slices through the start position of the voxel map (the voxel sampler's own, else one built
+/// at 128 cells) with the roadmap and the path projected onto them.
+void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const PlanResult& r,
+                     const Planner& planner, const PreparedSampler& prepared) {
+  std::shared_ptr<const VoxelMap> map;
+  if (prepared.certifier) {
+    map = prepared.certifier->sharedMap();
+  } else {
+    VoxelConfig vc;
+    vc.free_seeds_world = {pb.start.p, pb.goal.p};
+    map = std::make_shared<const VoxelMap>(buildVoxelMap(pb.world, pb.bounds, vc));
+  }
+  std::vector<Vec3> points, path;
+  std::vector<std::array<Vec3, 2>> segments;
+  if (const auto* prm = dynamic_cast<const Prm*>(&planner)) {
+    const Roadmap& rm = prm->roadmap();
+    for (std::uint32_t v = 0; v < rm.vertexCount(); ++v) points.push_back(rm.pose(v).p);
+    rm.forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState) {
+      segments.push_back({rm.pose(u).p, rm.pose(v).p});
+    });
+  }
+  for (const Pose& x : r.path) path.push_back(x.p);
+  std::filesystem::create_directories(dir);
+  const Vec3i at = map->grid()
+                       .voxelContaining(pb.start.p)
+                       .cwiseMax(0)
+                       .cwiseMin(map->grid().dims() - Vec3i::Ones());
+  static constexpr const char* kAxis[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const auto file = dir / (pb.name + "_roadmap_" + kAxis[a] + ".png");
+    writeFileAtomic(file, renderSliceWithRoadmapPng(*map, static_cast<SliceAxis>(a), at[a], points,
+                                                    segments, path));
+  }
+}
+
 int runPlan(const PlanOptions& o) {
   // Options first, so bad usage fails before any mesh is loaded.
   if (o.time_limit_s && !(*o.time_limit_s > 0.0 && std::isfinite(*o.time_limit_s))) {
@@ -160,6 +198,7 @@ int runPlan(const PlanOptions& o) {
     if (!o.glb.empty()) writeGlb(o.glb, scene);
     if (!o.ply.empty()) writePly(o.ply, scene);
   }
+  if (!o.slices.empty()) writePlanSlices(o.slices, pb, r, *planner, prepared);
   const PlanStats& s = r.stats;
 
   if (o.json) {
@@ -245,6 +284,9 @@ const Registrar reg(
                      "write an offline HTML viewer: world, path, roadmap, samples, medial voxels");
       sub.add_option("--glb", o->glb, "write the same scene as glTF 2.0 binary (.glb)");
       sub.add_option("--ply", o->ply, "write the same scene as binary PLY");
+      sub.add_option("--slices", o->slices,
+                     "write distance-field slices through the start with the roadmap and path "
+                     "projected onto them into this folder");
       sub.add_flag("--json", o->json, "print one JSON object");
       sub.footer("Exit status: 0 solved, 1 no solution within the time limit, 2 bad input.");
       return [o] { return runPlan(*o); };

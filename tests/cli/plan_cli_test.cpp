@@ -202,15 +202,22 @@ namespace voxprm {
 namespace {
 
 TEST(PlanCli, WritesTheRunAsViewerGlbAndPly) {
-  const auto html = scratch() / "run.html", glb = scratch() / "run.glb", ply = scratch() / "run.ply";
+  const auto html = scratch() / "run.html", glb = scratch() / "run.glb",
+             ply = scratch() / "run.ply";
+  const auto slices = scratch() / "slices";
   const PlanRun r = plan(kEasy + " --seed 2 --quiet --html " + quoted(html) + " --glb " +
-                         quoted(glb) + " --ply " + quoted(ply));
+                         quoted(glb) + " --ply " + quoted(ply) + " --slices " + quoted(slices));
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string g = readFile(glb, "glb"), p = readFile(ply, "ply"), h = readFile(html, "html");
   EXPECT_EQ(g.substr(0, 4), "glTF");
   EXPECT_EQ(p.substr(0, 4), "ply\n");
   EXPECT_NE(h.find("roadmap edges"), std::string::npos);
   EXPECT_NE(h.find("roadmap vertices"), std::string::npos);
+  for (const char* axis : {"x", "y", "z"}) {
+    const std::string png =
+        readFile(slices / (std::string("Easy_roadmap_") + axis + ".png"), "png");
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+  }
 }
 
 }  // namespace

@@ -40,6 +40,7 @@ class ClearanceCertifier {
 
   [[nodiscard]] double robotRadius() const { return robot_radius_; }
   [[nodiscard]] const VoxelMap& map() const { return *map_; }
+  [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }
 
  private:
   bool certifySegment(const Vec3& a, double la, const Vec3& b, double lb, int depth) const;

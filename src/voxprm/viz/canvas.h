@@ -11,6 +11,8 @@ namespace voxprm {
 class Canvas {
  public:
   Canvas(int width, int height, Rgb background = {255, 255, 255});
+  /// Draws over an existing image (e.g. a rendered slice).
+  explicit Canvas(SliceImage image) : image_(std::move(image)) {}
 
   [[nodiscard]] int width() const { return image_.width; }
   [[nodiscard]] int height() const { return image_.height; }

@@ -166,6 +166,37 @@ std::string renderLinePlotPng(const std::vector<LineSeries>& series, const std::
   return cv.png();
 }
 
+std::string renderSliceWithRoadmapPng(const VoxelMap& map, SliceAxis axis, int index,
+                                      const std::vector<Vec3>& points,
+                                      const std::vector<std::array<Vec3, 2>>& segments,
+                                      const std::vector<Vec3>& path) {
+  Canvas cv(renderSlice(map, axis, index));
+  const SliceImage& img = cv.image();
+  // The slice's (u, v) axes as in renderSlice: (i, j) for z, (i, k) for y, (j, k) for x.
+  const int a = static_cast<int>(axis);
+  const int ua = a == 0 ? 1 : 0, va = a == 2 ? 1 : 2;
+  auto pixel = [&](const Vec3& p) {
+    const Vec3 q = map.grid().toIndexSpace(p);
+    const int x = img.slice_x + static_cast<int>(std::lround(q[ua] * img.voxel_px));
+    const int y = img.slice_y + static_cast<int>(std::lround((img.rows - q[va]) * img.voxel_px));
+    return std::array<int, 2>{x, y};
+  };
+  const Rgb edge{255, 140, 0}, vertex{255, 255, 0}, route{255, 0, 255};
+  for (const auto& s : segments) {
+    const auto p0 = pixel(s[0]), p1 = pixel(s[1]);
+    cv.line(p0[0], p0[1], p1[0], p1[1], edge);
+  }
+  for (const Vec3& p : points) {
+    const auto c = pixel(p);
+    cv.fillRect(c[0] - 1, c[1] - 1, c[0] + 1, c[1] + 1, vertex);
+  }
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const auto p0 = pixel(path[i - 1]), p1 = pixel(path[i]);
+    for (int d = -1; d <= 1; ++d) cv.line(p0[0] + d, p0[1], p1[0] + d, p1[1], route);
+  }
+  return cv.png();
+}
+
 void writeBoxPlotPng(const std::filesystem::path& file, const std::vector<BoxPlotGroup>& groups,
                      const std::string& title) {
   writeFileAtomic(file, renderBoxPlotPng(groups, title));

@@ -1,10 +1,20 @@
 #pragma once
 // Benchmark plots: time to solve per problem, one box per configuration, log scale.
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "voxprm/viz/slice_png.h"
+
 namespace voxprm {
+
+/// A slice of the voxel map (renderSlice) with points and segments projected onto it along the
+/// slice's axis: roadmap vertices as 3 x 3 squares, edges as lines, `path` as a thick line.
+/// @throws InputError as renderSlice.
+[[nodiscard]] std::string renderSliceWithRoadmapPng(
+    const VoxelMap& map, SliceAxis axis, int index, const std::vector<Vec3>& points,
+    const std::vector<std::array<Vec3, 2>>& segments, const std::vector<Vec3>& path);
 
 /// One box: the values of one configuration on one problem.
 struct BoxPlotGroup {
