@@ -16,6 +16,7 @@
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/memory.h"
+#include "voxprm/core/progress.h"
 #include "voxprm/geometry/mesh_io.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/viz/npy.h"
@@ -123,7 +124,13 @@ int runVoxelize(const VoxelizeOptions& o) {
     box.min.array() -= cfg.voxel_size_m;
     box.max.array() += cfg.voxel_size_m;
   }
+  Progress progress(
+      "voxel map",
+      voxelGridFor(box, cfg).voxelCount() * static_cast<std::uint64_t>(cfg.stageCount()),
+      !quiet() && !o.json);
+  cfg.progress = &progress;
   const VoxelMap map = buildVoxelMap(in.world, box, cfg);
+  progress.finish();
   const VoxelMapStats& st = map.stats();
   const GridGeometry& g = map.grid();
 

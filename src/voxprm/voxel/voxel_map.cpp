@@ -62,14 +62,19 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
   st.nearest_bytes = cfg.nearest_obstacle ? 4 * static_cast<std::uint64_t>(n) : 0;
   st.medial_distance_bytes = cfg.medial_distance ? 4 * static_cast<std::uint64_t>(n) : 0;
 
+  auto stageDone = [&] {
+    if (cfg.progress != nullptr) cfg.progress->add(n);
+  };
   Stopwatch sw;
   map.flags_.resize(n);  // zeros: see HugePageAllocator
   st.surface_voxels = voxelizeSurface(world, grid, map.flags_, threads);
   st.voxelize_s = sw.seconds();
+  stageDone();
   sw.reset();
   if (cfg.fill_solid) st.filled_voxels = fillSolid(grid, map.flags_, cfg.free_seeds_world, threads);
   if (cfg.border_as_obstacle) st.border_voxels = markBorderOccupied(grid, map.flags_);
   st.fill_s = sw.seconds();
+  stageDone();
   st.occupied_voxels = st.surface_voxels + st.filled_voxels + st.border_voxels;
   st.free_voxels = n - st.occupied_voxels;
 
@@ -82,6 +87,7 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
                              .scale = static_cast<float>(grid.voxelSize())};
   distanceTransform(map.flags_, kVoxelOccupied, grid.dims(), dopt, map.distance_m_, map.nearest_);
   st.distance_s = sw.seconds();
+  stageDone();
 
   sw.reset();
   st.medial_voxels = markMedial(map.distance_m_, grid.dims(), cfg.relaxation, map.flags_, threads);
@@ -94,12 +100,14 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
   });
   st.max_clearance_m = *std::max_element(best.begin(), best.end());
   st.medial_s = sw.seconds();
+  stageDone();
 
   if (cfg.medial_distance) {
     sw.reset();
     map.medial_distance_m_.resize(n);
     distanceTransform(map.flags_, kVoxelMedial, grid.dims(), dopt, map.medial_distance_m_);
     st.medial_distance_s = sw.seconds();
+    stageDone();
   }
   st.total_s = total.seconds();
   return map;

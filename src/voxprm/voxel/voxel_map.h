@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "voxprm/core/memory.h"
+#include "voxprm/core/progress.h"
 #include "voxprm/geometry/mesh.h"
 #include "voxprm/voxel/distance.h"
 #include "voxprm/voxel/grid.h"
@@ -37,12 +38,18 @@ struct VoxelConfig {
   bool medial_distance{false};
   /// Worker threads, 0 = all hardware threads. Results do not depend on it.
   unsigned threads{0};
+  /// Counts voxels x stages as the build goes (a progress bar on a terminal); not owned, may be
+  /// null. Stages: voxelize, fill, distance, medial, and the medial distance when asked for, so
+  /// the total is voxels x stageCount().
+  Progress* progress{nullptr};
   /// The map is refused (InputError) when its buffers would need more than this.
   std::uint64_t memory_limit_bytes{kDefaultMemoryLimitBytes};
 
   /// @throws InputError naming the field and value: voxel_size_m negative or not finite,
   ///         cells_longest_axis < 1, relaxation outside 0..26.
   void validate() const;
+  /// Build stages counted by `progress`.
+  [[nodiscard]] int stageCount() const { return medial_distance ? 5 : 4; }
   /// Bytes per voxel of the map's buffers: 1 (flags) + 4 (distance) + 4 per option.
   [[nodiscard]] std::uint64_t bytesPerVoxel() const;
 };
