@@ -39,9 +39,42 @@ struct VoxelizeOptions {
   std::optional<double> max_memory_mb;
   std::string out_dir;
   std::vector<double> slice_at;
+  std::vector<std::string> slices;  // "z=0.4": one slice per entry, at a world coordinate
   bool npy{false};
   bool json{false};
 };
+
+struct SliceSpec {
+  SliceAxis axis;
+  double position;
+  std::string text;
+};
+
+// "z=0.4" -> (z, 0.4). @throws InputError naming the option and value.
+std::vector<SliceSpec> parseSlices(const std::vector<std::string>& specs) {
+  std::vector<SliceSpec> out;
+  for (const auto& t : specs) {
+    const bool ok_axis = t.size() > 2 && t[1] == '=' && (t[0] == 'x' || t[0] == 'y' || t[0] == 'z');
+    double v = 0;
+    std::size_t used = 0;
+    bool ok_value = false;
+    if (ok_axis) {
+      try {
+        v = std::stod(t.substr(2), &used);
+        ok_value = used == t.size() - 2 && std::isfinite(v);
+      } catch (const std::exception&) {
+        ok_value = false;
+      }
+    }
+    if (!ok_axis || !ok_value)
+      throw InputError(
+          "--slice: expected AXIS=POSITION such as z=0.4 (axis x, y or z, position in "
+          "metres), got '" +
+          t + "'");
+    out.push_back({static_cast<SliceAxis>(t[0] - 'x'), v, t});
+  }
+  return out;
+}
 
 std::string number(double v) {
   std::ostringstream s;
@@ -139,7 +172,26 @@ int runVoxelize(const VoxelizeOptions& o) {
                                             : std::filesystem::path(o.out_dir);
   std::optional<Vec3> at;
   if (o.slice_at.size() == 3) at = Vec3(o.slice_at[0], o.slice_at[1], o.slice_at[2]);
-  std::vector<std::filesystem::path> files = writeSlicePngs(map, out_dir, in.name, at);
+  std::vector<std::filesystem::path> files;
+  if (o.slices.empty()) {
+    files = writeSlicePngs(map, out_dir, in.name, at);
+  } else {
+    std::filesystem::create_directories(out_dir);
+    for (const auto& [axis, pos, text] : parseSlices(o.slices)) {
+      Vec3 p = g.bounds().center();
+      p[static_cast<int>(axis)] = pos;
+      const int index = g.voxelContaining(p)[static_cast<int>(axis)];
+      if (index < 0 || index >= g.dims()[static_cast<int>(axis)]) {
+        std::ostringstream m;
+        m << "--slice " << text << ": outside the grid, which spans "
+          << g.bounds().min[static_cast<int>(axis)] << " .. "
+          << g.bounds().max[static_cast<int>(axis)] << " along that axis";
+        throw InputError(m.str());
+      }
+      files.push_back(out_dir / (in.name + "_slice_" + text + ".png"));
+      writeFileAtomic(files.back(), encodePng(renderSlice(map, axis, index)));
+    }
+  }
   if (o.npy) {
     files.push_back(out_dir / (in.name + "_occupancy.npy"));
     writeOccupancyNpy(files.back(), map);
@@ -259,6 +311,9 @@ const Registrar reg(
       sub.add_option("--slice-at", o->slice_at,
                      "world point X Y Z the slices pass through (default: the grid's middle)")
           ->expected(3);
+      sub.add_option("--slice", o->slices,
+                     "write only these slices: AXIS=POSITION in world metres, e.g. z=-300 "
+                     "(repeatable)");
       sub.add_flag(
           "--npy", o->npy,
           "also write <name>_{occupancy,distance,medial}.npy (and _medial_distance.npy), shape "

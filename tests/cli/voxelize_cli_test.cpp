@@ -119,3 +119,31 @@ TEST(VoxelizeCli, BadOptionsExitTwoWithOneLine) {
 
 }  // namespace
 }  // namespace voxprm
+
+namespace voxprm {
+namespace {
+
+TEST(VoxelizeCli, SliceAtAWorldCoordinateOfAnyAxis) {
+  const auto dir = testing::scratchDir() / "slices";
+  const auto r = testing::runVoxprm("voxelize " + testing::quoted(kData + "/Easy.cfg") +
+                                    " --resolution 32 --quiet --slice z=-300 --slice x=200"
+                                    " --out-dir " +
+                                    testing::quoted(dir));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "Easy_slice_z=-300.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "Easy_slice_x=200.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "Easy_slice_y.png"));  // only the asked ones
+  const auto bad = testing::runVoxprm("voxelize " + testing::quoted(kData + "/Easy.cfg") +
+                                      " --resolution 32 --slice w=1");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err,
+            "voxprm: error: --slice: expected AXIS=POSITION such as z=0.4 (axis x, y or z, "
+            "position in metres), got 'w=1'\n");
+  const auto outside = testing::runVoxprm("voxelize " + testing::quoted(kData + "/Easy.cfg") +
+                                          " --resolution 32 --slice z=9");
+  EXPECT_EQ(outside.status, 2);
+  EXPECT_NE(outside.err.find("--slice z=9: outside the grid"), std::string::npos) << outside.err;
+}
+
+}  // namespace
+}  // namespace voxprm
