@@ -18,7 +18,9 @@
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/core/names.h"
 #include "voxprm/core/progress.h"
+#include "voxprm/core/stats.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
 #include "voxprm/problem/problem.h"
@@ -136,15 +138,6 @@ Run runOmpl(const Problem& pb, CollisionChecker& checker, const std::string& sam
 }
 #endif
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 std::string fmt(double v, int prec = 3) {
   if (std::isnan(v)) return "-";
   std::ostringstream s;
@@ -157,23 +150,12 @@ int runBench(const BenchOptions& o) {
   if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
   if (o.time_limit < 0 || !std::isfinite(o.time_limit))
     throw InputError("--time-limit: must be positive, got " + fmt(o.time_limit));
-  const auto valid_ours = samplerNames();
   for (const auto& s : o.ours)
-    if (std::find(valid_ours.begin(), valid_ours.end(), s.substr(0, s.find(':'))) ==
-        valid_ours.end()) {
-      std::string valid;
-      for (const auto& n : valid_ours) valid += (valid.empty() ? "" : ", ") + n;
-      throw InputError("--ours: unknown sampler '" + s + "' (valid: " + valid + ")");
-    }
+    requireKnown("sampler", s.substr(0, s.find(':')), samplerNames(), "--ours: ");
   std::vector<Config> configs;
 #ifdef VOXPRM_HAVE_OMPL
   for (const auto& s : o.no_ompl ? std::vector<std::string>{} : o.ompl) {
-    const auto& names = omplSamplerNames();
-    if (std::find(names.begin(), names.end(), s) == names.end()) {
-      std::string valid;
-      for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
-      throw InputError("--ompl: unknown OMPL sampler '" + s + "' (valid: " + valid + ")");
-    }
+    requireKnown("OMPL sampler", s, omplSamplerNames(), "--ompl: ");
     configs.push_back({"ompl-prm", s});
   }
 #else

@@ -13,6 +13,7 @@
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/core/names.h"
 #include "voxprm/core/progress.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
@@ -46,19 +47,6 @@ struct PlanOptions {
   std::string out;
   bool json{false};
 };
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
-void requireKnown(const std::string& kind, const std::string& name,
-                  const std::vector<std::string>& valid) {
-  for (const auto& v : valid)
-    if (v == name) return;
-  throw InputError("unknown " + kind + " '" + name + "' (valid: " + joined(valid) + ")");
-}
 
 std::string validityText(Validity v) {
   return v == Validity::kOutOfBounds ? "out of bounds" : "in contact with the world";
@@ -263,10 +251,10 @@ const Registrar reg(
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<PlanOptions>();
       sub.add_option("cfg", o->cfg, "OMPL.app problem (.cfg)")->required();
-      sub.add_option("--planner", o->planner, "planner: " + joined(plannerNames()))
+      sub.add_option("--planner", o->planner, "planner: " + joinNames(plannerNames()))
           ->capture_default_str();
       sub.add_option("--sampler", o->sampler,
-                     "valid-state sampler: " + joined(samplerNames()) +
+                     "valid-state sampler: " + joinNames(samplerNames()) +
                          " (voxel samplers take settings: voxel:uniform=0.3,band=4)")
           ->capture_default_str();
       sub.add_option("--time-limit", o->time_limit_s,

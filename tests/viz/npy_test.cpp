@@ -14,13 +14,6 @@
 namespace voxprm {
 namespace {
 
-Aabb box(const Vec3& lo, const Vec3& hi) {
-  Aabb b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
-
 TEST(Npy, HeaderAndDataBytes) {
   const std::vector<float> data = {1.5f, -2.0f, 0.0f, 3.25f, 4.0f, 5.0f};
   const std::vector<std::size_t> shape = {2, 3};
@@ -53,7 +46,7 @@ VoxelMap smallMap() {
   VoxelConfig cfg;
   cfg.voxel_size_m = 0.5;
   return buildVoxelMap(makeBox(Vec3(1, 0.6, 0.2), Vec3(2, 1.4, 1.1)),
-                       box(Vec3::Zero(), Vec3(3, 2, 1.5)), cfg);
+                       Aabb(Vec3::Zero(), Vec3(3, 2, 1.5)), cfg);
 }
 
 TEST(Npy, VoxelArraysAreZyxCOrder) {

@@ -10,13 +10,6 @@
 namespace voxprm {
 namespace {
 
-Aabb box(const Vec3& lo, const Vec3& hi) {
-  Aabb b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
-
 // A 21 x 9 x 9 room with the border as obstacle and a wall at i = 6; the bigger room's
 // centre line (j = k = 4, i = 10..16) is medial.
 VoxelMap room() {
@@ -24,8 +17,8 @@ VoxelMap room() {
   cfg.voxel_size_m = 1.0;
   cfg.border_as_obstacle = true;
   cfg.relaxation = 2;
-  return buildVoxelMap(makeBox(Vec3(6.2, 0, 0), Vec3(6.8, 9, 9)), box(Vec3::Zero(), Vec3(21, 9, 9)),
-                       cfg);
+  return buildVoxelMap(makeBox(Vec3(6.2, 0, 0), Vec3(6.8, 9, 9)),
+                       Aabb(Vec3::Zero(), Vec3(21, 9, 9)), cfg);
 }
 
 TEST(HeatColour, EndsAndMonotoneRed) {

@@ -8,13 +8,6 @@
 namespace voxprm {
 namespace {
 
-Aabb box(const Vec3& lo, const Vec3& hi) {
-  Aabb b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
-
 std::string errorOf(auto&& f) {
   try {
     f();
@@ -25,7 +18,7 @@ std::string errorOf(auto&& f) {
 }
 
 TEST(GridGeometry, CellsAlongLongestAxis) {
-  const auto g = GridGeometry::fromCellsLongestAxis(box({-1, 0, 2}, {3, 1, 2.5}), 8);
+  const auto g = GridGeometry::fromCellsLongestAxis(Aabb({-1, 0, 2}, {3, 1, 2.5}), 8);
   EXPECT_DOUBLE_EQ(g.voxelSize(), 0.5);
   EXPECT_EQ(g.dims(), Vec3i(8, 2, 1));
   EXPECT_EQ(g.voxelCount(), 16u);
@@ -35,13 +28,13 @@ TEST(GridGeometry, CellsAlongLongestAxis) {
 }
 
 TEST(GridGeometry, VoxelSizeRoundsUpPerAxis) {
-  const auto g = GridGeometry::fromVoxelSize(box({0, 0, 0}, {1.0, 0.35, 0.3}), 0.1);
+  const auto g = GridGeometry::fromVoxelSize(Aabb({0, 0, 0}, {1.0, 0.35, 0.3}), 0.1);
   EXPECT_EQ(g.dims(), Vec3i(10, 4, 3));  // 0.35 / 0.1 -> 4; 1.0 / 0.1 and 0.3 / 0.1 exact
   EXPECT_GE(g.bounds().max.y(), 0.35);
 }
 
 TEST(GridGeometry, IndexAndWorldRoundTrip) {
-  const auto g = GridGeometry::fromVoxelSize(box({-2, 1, 0.5}, {1, 3, 2}), 0.25);
+  const auto g = GridGeometry::fromVoxelSize(Aabb({-2, 1, 0.5}, {1, 3, 2}), 0.25);
   Rng rng(3);
   for (std::size_t v = 0; v < g.voxelCount(); ++v) {
     const Vec3i ijk = g.voxel(v);
@@ -68,21 +61,21 @@ TEST(GridGeometry, IndexAndWorldRoundTrip) {
 
 TEST(GridGeometry, BadInputMessages) {
   EXPECT_EQ(errorOf([] {
-              (void)GridGeometry::fromVoxelSize(box({0, 0, 0}, {1, 1, 1}), -0.5);
+              (void)GridGeometry::fromVoxelSize(Aabb({0, 0, 0}, {1, 1, 1}), -0.5);
             }),
             "voxel grid: voxel size -0.5 m is not a positive finite number");
   EXPECT_EQ(errorOf([] {
-              (void)GridGeometry::fromCellsLongestAxis(box({0, 0, 0}, {1, 1, 1}), 0);
+              (void)GridGeometry::fromCellsLongestAxis(Aabb({0, 0, 0}, {1, 1, 1}), 0);
             }),
             "voxel grid: cells along the longest axis 0 is not a positive integer");
   EXPECT_EQ(errorOf([] { (void)GridGeometry::fromCellsLongestAxis(Aabb{}, 4); }),
             "voxel grid: box [inf inf inf] .. [-inf -inf -inf] is not finite");
   EXPECT_EQ(errorOf([] {
-              (void)GridGeometry::fromCellsLongestAxis(box({0, 0, 0}, {-1, 1, 1}), 4);
+              (void)GridGeometry::fromCellsLongestAxis(Aabb({0, 0, 0}, {-1, 1, 1}), 4);
             }),
             "voxel grid: box [0 0 0] .. [-1 1 1] is empty");
   EXPECT_EQ(errorOf([] {
-              (void)GridGeometry::fromCellsLongestAxis(box({1, 1, 1}, {1, 1, 1}), 4);
+              (void)GridGeometry::fromCellsLongestAxis(Aabb({1, 1, 1}, {1, 1, 1}), 4);
             }),
             "voxel grid: box [1 1 1] .. [1 1 1] has zero extent on every axis");
   EXPECT_EQ(errorOf([] { (void)GridGeometry(Vec3::Zero(), 1.0, Vec3i(3000, 3000, 10)); }),

@@ -13,13 +13,6 @@
 namespace voxprm {
 namespace {
 
-Aabb box(const Vec3& lo, const Vec3& hi) {
-  Aabb b;
-  b.min = lo;
-  b.max = hi;
-  return b;
-}
-
 // A grid with one voxel of edge 1 per unit, origin 0, and the border as the only obstacle.
 VoxelMap emptyRoom(const Vec3i& dims, int relaxation, Metric metric = Metric::euclidean) {
   VoxelConfig cfg;
@@ -27,7 +20,7 @@ VoxelMap emptyRoom(const Vec3i& dims, int relaxation, Metric metric = Metric::eu
   cfg.relaxation = relaxation;
   cfg.border_as_obstacle = true;
   cfg.metric = metric;
-  return buildVoxelMap(TriangleMesh{}, box(Vec3::Zero(), dims.cast<double>()), cfg);
+  return buildVoxelMap(TriangleMesh{}, Aabb(Vec3::Zero(), dims.cast<double>()), cfg);
 }
 
 TEST(Medial, BoxRoomCentreIsTheOnlyStrictPeak) {
@@ -67,7 +60,7 @@ TEST(Medial, TwoRoomsJoinedByANarrowSlot) {
   cfg.border_as_obstacle = true;
   cfg.relaxation = 2;
   cfg.medial_distance = true;
-  const VoxelMap map = buildVoxelMap(wall, box(Vec3::Zero(), Vec3(31, 13, 13)), cfg);
+  const VoxelMap map = buildVoxelMap(wall, Aabb(Vec3::Zero(), Vec3(31, 13, 13)), cfg);
   const GridGeometry& g = map.grid();
   for (int j = 0; j < 13; ++j)
     for (int k = 0; k < 13; ++k)
@@ -125,7 +118,7 @@ TEST(VoxelMap, MemoryRefusalMessage) {
   cfg.cells_longest_axis = 10;
   cfg.memory_limit_bytes = 1000;
   try {
-    (void)buildVoxelMap(TriangleMesh{}, box(Vec3::Zero(), Vec3::Ones()), cfg);
+    (void)buildVoxelMap(TriangleMesh{}, Aabb(Vec3::Zero(), Vec3::Ones()), cfg);
     FAIL() << "no throw";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
@@ -161,7 +154,7 @@ TEST(VoxelMap, ThreadCountDoesNotChangeTheResult) {
   TriangleMesh soup;
   for (int t = 0; t < 300; ++t) {
     const auto u = static_cast<std::uint32_t>(soup.vertices.size());
-    const Vec3 a = rng.inBox(box(Vec3::Zero(), Vec3(4, 3, 2)));
+    const Vec3 a = rng.inBox(Aabb(Vec3::Zero(), Vec3(4, 3, 2)));
     for (int c = 0; c < 3; ++c)
       soup.vertices.push_back(a + 0.3 * Vec3(rng.normal(), rng.normal(), rng.normal()));
     soup.triangles.push_back({u, u + 1, u + 2});
@@ -197,12 +190,12 @@ TEST(VoxelMap, QueriesMatchAScan) {
   cfg.medial_distance = true;
   TriangleMesh world = makeBox(Vec3(1, 1, 1), Vec3(2, 3, 2));
   world.append(makeBox(Vec3(3, 0, 0), Vec3(3.2, 4, 4)));
-  const VoxelMap map = buildVoxelMap(world, box(Vec3::Zero(), Vec3(5, 4, 4)), cfg);
+  const VoxelMap map = buildVoxelMap(world, Aabb(Vec3::Zero(), Vec3(5, 4, 4)), cfg);
   const auto& g = map.grid();
   VoxelQuery q;
   q.min_clearance_m = 0.7;
   q.max_clearance_m = 1.2;
-  q.box_world = box(Vec3(0.3, 0.2, -1), Vec3(2.6, 3.9, 2.75));
+  q.box_world = Aabb(Vec3(0.3, 0.2, -1), Vec3(2.6, 3.9, 2.75));
   q.max_medial_distance_m = 1.0;
   std::vector<std::size_t> expect;
   for (std::size_t v = 0; v < g.voxelCount(); ++v) {

@@ -1,4 +1,5 @@
 #include "voxprm/ompl/ompl_adapter.h"
+#include "voxprm/core/names.h"
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/samplers/BridgeTestValidStateSampler.h>
@@ -80,20 +81,10 @@ bool OmplVoxelSampler::valid(const Pose& x, ob::State* state) {
 }
 
 bool OmplVoxelSampler::sample(ob::State* state) {
-  const VoxelSamplerConfig& cfg = guide_->config();
-  const bool have_voxels = !guide_->candidates().empty();
-  for (unsigned i = 0; i < attempts_; ++i) {
-    if (!have_voxels || rng_.uniform01() < cfg.uniform_fraction) {
-      // Drawn from voxprm's stream (not OMPL's global RNG), so a seed gives the same states.
-      if (valid(Pose{rng_.inBox(bounds_), rng_.rotation()}, state)) return true;
-      continue;
-    }
-    const Pose x = guide_->candidate(rng_, bounds_);
-    if (valid(x, state)) return true;
-    for (unsigned r = 0; r < cfg.refine_attempts; ++r)
-      if (valid(guide_->perturb(x, rng_, bounds_), state)) return true;
-  }
-  return false;
+  // voxprm's stream (not OMPL's global RNG), so a seed gives the same states.
+  Pose x;
+  return guide_->drawValid(
+      rng_, bounds_, attempts_, [&](const Pose& p) { return valid(p, state); }, x);
 }
 
 bool OmplVoxelSampler::sampleNear(ob::State* state, const ob::State* near, double distance) {
@@ -172,9 +163,8 @@ ob::ValidStateSamplerAllocator omplAllocator(std::string_view name,
     VOXPRM_DEMAND(guide != nullptr, "OMPL run with the voxel sampler needs a guide");
     return omplVoxelSamplerAllocator(std::move(guide), seed);
   }
-  std::string valid;
-  for (const auto& n : omplSamplerNames()) valid += (valid.empty() ? "" : ", ") + n;
-  throw InputError("unknown OMPL sampler '" + std::string(name) + "' (valid: " + valid + ")");
+  requireKnown("OMPL sampler", name, omplSamplerNames());
+  VOXPRM_DEMAND(false, "requireKnown accepted an OMPL sampler without an allocator");
 }
 
 }  // namespace

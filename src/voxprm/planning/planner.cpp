@@ -1,4 +1,5 @@
 #include "voxprm/planning/planner.h"
+#include "voxprm/core/names.h"
 
 #include "voxprm/core/error.h"
 #include "voxprm/planning/prm.h"
@@ -30,17 +31,14 @@ std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext cont
                      std::to_string(config.revalidate_scale));
   VOXPRM_DEMAND(context.checker != nullptr, "a planner needs a collision checker");
   VOXPRM_DEMAND(context.sampler != nullptr, "a planner needs a sampler allocator");
-  PrmVariant variant;
+  requireKnown("planner", name, plannerNames());
+  PrmVariant variant = PrmVariant::kPrm;
   if (name == "prm") {
     variant = PrmVariant::kPrm;
   } else if (name == "lazyprm") {
     variant = PrmVariant::kLazyPrm;
   } else if (name == "prmstar") {
     variant = PrmVariant::kPrmStar;
-  } else {
-    std::string valid;
-    for (const auto& n : plannerNames()) valid += (valid.empty() ? "" : ", ") + n;
-    throw InputError("unknown planner '" + std::string(name) + "' (valid: " + valid + ")");
   }
   return std::make_unique<Prm>(variant, std::move(context), config);
 }

@@ -1,4 +1,5 @@
 #include "voxprm/sampling/sampler_registry.h"
+#include "voxprm/core/names.h"
 
 #include <charconv>
 #include <cmath>
@@ -139,9 +140,8 @@ PreparedSampler prepareSampler(std::string_view full_name, const SamplerContext&
   }
   for (const auto& s : samplerRegistry())
     if (s.name == name) return s.factory(ctx);
-  std::string valid;
-  for (const auto& n : samplerNames()) valid += (valid.empty() ? "" : ", ") + n;
-  throw InputError("unknown sampler '" + std::string(name) + "' (valid: " + valid + ")");
+  requireKnown("sampler", name, samplerNames());
+  VOXPRM_DEMAND(false, "requireKnown accepted a sampler that is not in the registry");
 }
 
 }  // namespace voxprm

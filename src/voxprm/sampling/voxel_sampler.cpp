@@ -6,7 +6,6 @@
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/timer.h"
-#include "voxprm/sampling/uniform_sampler.h"
 
 namespace voxprm {
 
@@ -168,35 +167,11 @@ bool VoxelSampler::accept(const Pose& x) {
 
 bool VoxelSampler::sample(Rng& rng, Pose& out) {
   ++stats_.calls;
-  const VoxelSamplerConfig& cfg = guide_->config();
-  const bool have_voxels = !guide_->candidates().empty();
-  const Aabb& b = checker_.space().bounds();
-  for (unsigned i = 0; i < cfg.attempts; ++i) {
-    // With no candidate voxel (an empty world has no medial axis) every draw is uniform.
-    if (!have_voxels || rng.uniform01() < cfg.uniform_fraction) {
-      out = UniformSampler::uniformPose(checker_.space(), rng);
-      if (accept(out)) {
-        ++stats_.successes;
-        return true;
-      }
-      continue;
-    }
-    const Pose x = guide_->candidate(rng, b);
-    if (accept(x)) {
-      out = x;
-      ++stats_.successes;
-      return true;
-    }
-    for (unsigned r = 0; r < cfg.refine_attempts; ++r) {
-      const Pose y = guide_->perturb(x, rng, b);
-      if (accept(y)) {
-        out = y;
-        ++stats_.successes;
-        return true;
-      }
-    }
-  }
-  return false;
+  const bool ok = guide_->drawValid(
+      rng, checker_.space().bounds(), guide_->config().attempts,
+      [this](const Pose& x) { return accept(x); }, out);
+  if (ok) ++stats_.successes;
+  return ok;
 }
 
 }  // namespace voxprm

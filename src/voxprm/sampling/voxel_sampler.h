@@ -98,6 +98,30 @@ class VoxelGuide {
   /// choice, never a validity verdict).
   [[nodiscard]] bool surelyInContact(const Vec3& p_world) const;
 
+  /// The voxel samplers' draw loop, shared by VoxelSampler and the OMPL adapter: up to
+  /// `attempts` times, a uniform pose (share uniform_fraction, or always without candidates) or
+  /// a weighted candidate followed by refine_attempts perturbations, until `valid(pose)` accepts
+  /// one. @return false when none was accepted (out is then unspecified).
+  template <class Valid>
+  bool drawValid(Rng& rng, const Aabb& bounds, unsigned attempts, Valid&& valid, Pose& out) const {
+    const bool have_voxels = !candidates_.empty();
+    for (unsigned i = 0; i < attempts; ++i) {
+      if (!have_voxels || rng.uniform01() < config_.uniform_fraction) {
+        out = Pose{rng.inBox(bounds), rng.rotation()};  // braces: position drawn first
+        if (valid(out)) return true;
+        continue;
+      }
+      const Pose x = candidate(rng, bounds);
+      out = x;
+      if (valid(out)) return true;
+      for (unsigned r = 0; r < config_.refine_attempts; ++r) {
+        out = perturb(x, rng, bounds);
+        if (valid(out)) return true;
+      }
+    }
+    return false;
+  }
+
  private:
   VoxelGuide() = default;
   std::shared_ptr<const VoxelMap> map_;

@@ -5,18 +5,11 @@
 #include <map>
 
 #include "voxprm/core/file_io.h"
+#include "voxprm/core/stats.h"
 #include "voxprm/viz/canvas.h"
 
 namespace voxprm {
 namespace {
-
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 // A qualitative palette (Okabe-Ito, then Tableau) that stays distinguishable in print.
 constexpr Rgb kPalette[] = {{0, 114, 178},   {230, 159, 0}, {0, 158, 115},   {204, 121, 167},
