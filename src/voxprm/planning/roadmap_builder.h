@@ -1,0 +1,83 @@
+#pragma once
+// The roadmap construction and query steps of the PRM family, shared by Prm (one start/goal
+// query) and multi-query roadmaps (built once, saved, queried many times).
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "voxprm/planning/nearest_neighbors.h"
+#include "voxprm/planning/planner.h"
+#include "voxprm/planning/roadmap.h"
+
+namespace voxprm {
+
+enum class PrmVariant {
+  kPrm,      ///< k nearest (default 10), every edge checked when added (OMPL's PRM)
+  kPrmStar,  ///< k = ceil(e (1 + 1/6) log(n + 1)) nearest, as OMPL's PRM* (KStarStrategy)
+  kLazyPrm,  ///< k nearest (default 5), edges checked only when on a candidate path
+};
+
+/// Grows a roadmap in deterministic batches and answers queries on it. See roadmap_builder.cpp
+/// for the algorithm and what is deterministic. The checker must outlive the builder.
+class RoadmapBuilder {
+ public:
+  /// @pre sampler != nullptr, config validated (makePlanner's checks)
+  RoadmapBuilder(PrmVariant variant, const CollisionChecker& checker,
+                 const StateSamplerAllocator& sampler, const PlannerConfig& config);
+  ~RoadmapBuilder();
+  RoadmapBuilder(const RoadmapBuilder&) = delete;
+  RoadmapBuilder& operator=(const RoadmapBuilder&) = delete;
+
+  /// Draws one batch of config.batch_size samples and connects them. Returns false, leaving the
+  /// roadmap as it was, when the deadline passes during the batch.
+  [[nodiscard]] bool addBatch(const Deadline& deadline, PlanStats& stats);
+
+  /// Adds a vertex to the roadmap and the neighbour index, without edges.
+  std::uint32_t addVertex(const Pose& x);
+
+  enum class QueryOutcome { kFound, kDisconnected, kAborted };
+  /// A* from `from` to `to`; LazyPRM edges on the path are checked (invalid ones removed, A*
+  /// repeats); the path is shortcut and re-validated at the fine resolution; a path that fails
+  /// loses its failing edges and A* repeats. On kFound `path` holds the validated path.
+  /// kDisconnected: no path on the graph (components are rebuilt, exact again).
+  [[nodiscard]] QueryOutcome findPath(std::uint32_t from, std::uint32_t to,
+                                      const Deadline& deadline, PlanStats& stats,
+                                      std::vector<Pose>& path);
+
+  /// k for a new vertex when `existing` vertices are in the roadmap.
+  [[nodiscard]] std::size_t neighborCount(std::size_t existing) const;
+  [[nodiscard]] PrmVariant variant() const { return variant_; }
+  [[nodiscard]] const CollisionChecker& checker() const { return checker_; }
+  [[nodiscard]] const PlannerConfig& config() const { return config_; }
+
+  [[nodiscard]] Roadmap& roadmap() { return roadmap_; }
+  [[nodiscard]] const Roadmap& roadmap() const { return roadmap_; }
+  [[nodiscard]] const Se3NearestNeighbors& neighbors() const { return nn_; }
+  /// The samplers' counters summed over threads.
+  [[nodiscard]] SamplerStats samplerTotals() const;
+
+  /// Samples drawn so far (whole batches): sample j of the run comes from its own stream, so a
+  /// roadmap restored with setSamplesDrawn(n) grows on exactly as the original would have.
+  [[nodiscard]] std::uint64_t samplesDrawn() const { return next_sample_; }
+  void setSamplesDrawn(std::uint64_t n) { next_sample_ = n; }
+  /// Queries answered so far (each takes its own shortcut stream).
+  [[nodiscard]] std::uint64_t queriesRun() const { return next_query_; }
+  void setQueriesRun(std::uint64_t n) { next_query_ = n; }
+
+  /// Empties the roadmap and restarts the random streams.
+  void clear();
+
+ private:
+  PrmVariant variant_;
+  const CollisionChecker& checker_;
+  PlannerConfig config_;
+  std::vector<std::unique_ptr<StateSampler>> samplers_;  // one per thread
+  Roadmap roadmap_;
+  Se3NearestNeighbors nn_;
+  Rng sample_root_;
+  Rng query_root_;
+  std::uint64_t next_sample_{0};
+  std::uint64_t next_query_{0};
+};
+
+}  // namespace voxprm
