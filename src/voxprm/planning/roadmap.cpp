@@ -105,6 +105,65 @@ void Roadmap::rebuildComponents() {
     }
 }
 
+void Roadmap::truncate(std::size_t n, const ComponentState* saved) {
+  VOXPRM_DEMAND(n <= poses_.size(), "roadmap truncate beyond its size");
+  VOXPRM_DEMAND(saved == nullptr || (saved->parent.size() == n && saved->rank.size() == n),
+                "roadmap component state of another size");
+  for (std::size_t w = n; w < poses_.size(); ++w)
+    for (const Arc& a : adjacency_[w]) {
+      if (a.to < w && a.to >= n) continue;  // both removed: counted once, from the larger end
+      --edge_count_;
+      if (a.to >= n) continue;
+      // A temporary vertex's arcs were added last, so search from the back.
+      auto& list = adjacency_[a.to];
+      for (auto it = list.end(); it != list.begin();) {
+        --it;
+        if (it->to == w) {
+          list.erase(it);
+          break;
+        }
+      }
+    }
+  poses_.resize(n);
+  adjacency_.resize(n);
+  if (saved != nullptr) {
+    parent_ = saved->parent;
+    rank_ = saved->rank;
+  } else {
+    parent_.resize(n);
+    rank_.resize(n);
+    rebuildComponents();
+  }
+}
+
+std::vector<std::uint32_t> Roadmap::componentLabels() const {
+  constexpr std::uint32_t kNone = UINT32_MAX;
+  std::vector<std::uint32_t> label(poses_.size(), kNone);
+  std::vector<std::uint32_t> stack;
+  for (std::uint32_t s = 0; s < poses_.size(); ++s) {
+    if (label[s] != kNone) continue;
+    label[s] = s;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const std::uint32_t u = stack.back();
+      stack.pop_back();
+      for (const Arc& a : adjacency_[u])
+        if (label[a.to] == kNone) {
+          label[a.to] = s;
+          stack.push_back(a.to);
+        }
+    }
+  }
+  return label;
+}
+
+std::size_t Roadmap::componentCount() const {
+  const auto label = componentLabels();
+  std::size_t count = 0;
+  for (std::uint32_t v = 0; v < label.size(); ++v) count += label[v] == v ? 1 : 0;
+  return count;
+}
+
 std::optional<std::vector<std::uint32_t>> Roadmap::shortestPath(std::uint32_t from,
                                                                 std::uint32_t to) const {
   const std::size_t n = poses_.size();

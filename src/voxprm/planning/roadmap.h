@@ -35,6 +35,24 @@ class Roadmap {
   /// Recomputes the components from the current edges (O(V + E)).
   void rebuildComponents();
 
+  /// The union-find state, to undo temporary vertices with truncate().
+  struct ComponentState {
+    std::vector<std::uint32_t> parent;
+    std::vector<std::uint32_t> rank;
+  };
+  /// A copy of the union-find state (O(V)).
+  [[nodiscard]] ComponentState componentState() const { return {parent_, rank_}; }
+  /// Removes the vertices n.. and every edge that touches them. The components are restored
+  /// from `saved` (taken when the roadmap had n vertices: O(n + edges removed)), or rebuilt
+  /// without it (O(V + E)). Either way they are never less exact than before the vertices were
+  /// added. @pre n <= vertexCount(), saved (when given) has n entries (else InternalError)
+  void truncate(std::size_t n, const ComponentState* saved = nullptr);
+  /// Exact component labels from the current edges: each vertex gets the smallest vertex index
+  /// of its component (O(V + E)).
+  [[nodiscard]] std::vector<std::uint32_t> componentLabels() const;
+  /// The number of connected components of the current edges (O(V + E)).
+  [[nodiscard]] std::size_t componentCount() const;
+
   /// A* from `from` to `to` with the SE(3) distance as heuristic (admissible and consistent:
   /// it is a metric and the edge weights are that metric). Ties broken by vertex index, so the
   /// result is deterministic. @return the vertex sequence, or nullopt when unreachable.

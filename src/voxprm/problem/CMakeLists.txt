@@ -1,3 +1,3 @@
 voxprm_add_layer(problem
-  SOURCES problem.cpp
-  PUBLIC_DEPS voxprm::geometry)
+  SOURCES problem.cpp roadmap_file.cpp
+  PUBLIC_DEPS voxprm::geometry voxprm::planning)

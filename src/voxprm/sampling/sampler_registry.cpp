@@ -77,7 +77,8 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
     if (ctx.relaxation >= 0) cfg.relaxation = ctx.relaxation;
     applyOptions(cfg, ctx.options);
     const Aabb& bounds = ctx.checker.space().bounds();
-    std::shared_ptr<const VoxelGuide> guide = VoxelGuide::build(ctx.world, ctx.robot, bounds, cfg);
+    std::shared_ptr<const VoxelGuide> guide =
+        VoxelGuide::build(ctx.world, ctx.robot, bounds, cfg, ctx.prebuilt_map);
     const CollisionChecker* checker = &ctx.checker;
     const std::string name = voxelModeName(mode);
     PreparedSampler out;
@@ -90,6 +91,7 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
           guide->sharedMap(), guide->radii().circumscribed, ctx.world.bounds());
     out.medial_voxels = guide->medialVoxels();
     out.candidate_voxels = guide->candidates().size();
+    out.voxel_map = guide->sharedMap();
     return out;
   };
 }

@@ -10,6 +10,7 @@
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/geometry/mesh.h"
 #include "voxprm/sampling/state_sampler.h"
+#include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
 
@@ -30,6 +31,9 @@ struct SamplerContext {
   /// Voxel samplers: "key=value" settings from a name such as "voxel:uniform=0.3,band=4"
   /// (keys: resolution, relaxation, band, alpha, uniform, refine, dither, robot_aware, border).
   std::string options{};
+  /// Voxel samplers: a voxel map built earlier for this world, bounds and settings (a roadmap
+  /// file's), used instead of voxelizing; null builds one. Ignored by the other samplers.
+  std::shared_ptr<const VoxelMap> prebuilt_map{};
 };
 
 /// A sampler ready for planning: the per-thread allocator and what its preparation produced.
@@ -42,6 +46,8 @@ struct PreparedSampler {
   std::size_t medial_voxels{0};
   /// Candidate voxels the sampler draws from (0 for samplers without a voxel map).
   std::size_t candidate_voxels{0};
+  /// The voxel samplers' map (null for the others), e.g. to save it with a roadmap.
+  std::shared_ptr<const VoxelMap> voxel_map{};
 };
 
 /// Prepares shared data (if any) and returns the sampler.

@@ -70,7 +70,8 @@ double VoxelGuide::weight(double d) const {
 
 std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
                                                     const TriangleMesh& robot, const Aabb& bounds,
-                                                    const VoxelSamplerConfig& config) {
+                                                    const VoxelSamplerConfig& config,
+                                                    std::shared_ptr<const VoxelMap> prebuilt) {
   config.validate();
   Stopwatch watch;
   auto guide = std::shared_ptr<VoxelGuide>(new VoxelGuide());
@@ -83,7 +84,21 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
   vc.threads = config.threads;
   vc.memory_limit_bytes = config.memory_limit_bytes;
   vc.free_seeds_world = config.free_seeds_world;
-  guide->map_ = std::make_shared<const VoxelMap>(buildVoxelMap(world, bounds, vc));
+  if (prebuilt != nullptr) {
+    auto refuse = [](const std::string& what) {
+      throw InputError("prebuilt voxel map does not fit the sampler settings (" + what + ")");
+    };
+    const GridGeometry expected = voxelGridFor(bounds, vc);
+    if (!(prebuilt->grid() == expected))
+      refuse("grid " + prebuilt->grid().dimsString() + " != " + expected.dimsString());
+    if (prebuilt->relaxation() != vc.relaxation)
+      refuse("relaxation " + std::to_string(prebuilt->relaxation()) +
+             " != " + std::to_string(vc.relaxation));
+    if (vc.medial_distance && prebuilt->medialDistance().empty()) refuse("no medial distance");
+    guide->map_ = std::move(prebuilt);
+  } else {
+    guide->map_ = std::make_shared<const VoxelMap>(buildVoxelMap(world, bounds, vc));
+  }
   guide->radii_ = robotRadii(robot);
 
   const VoxelMap& map = *guide->map_;

@@ -70,9 +70,14 @@ class VoxelGuide {
   /// Builds the voxel map over the checker's bounds and the candidate voxels.
   /// @throws InputError for an invalid config or a grid over the memory limit.
   /// @param bounds the position bounds of the state space (the grid covers them)
+  /// @param prebuilt a map built earlier for this world, bounds and config (a roadmap file's),
+  ///        used instead of voxelizing; null builds one. @throws InputError "prebuilt voxel map
+  ///        does not fit the sampler settings (<what>)" when its grid, relaxation or medial
+  ///        distance field is not what `config` would build.
   static std::shared_ptr<const VoxelGuide> build(const TriangleMesh& world,
                                                  const TriangleMesh& robot, const Aabb& bounds,
-                                                 const VoxelSamplerConfig& config);
+                                                 const VoxelSamplerConfig& config,
+                                                 std::shared_ptr<const VoxelMap> prebuilt = {});
 
   [[nodiscard]] const VoxelMap& map() const { return *map_; }
   [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }

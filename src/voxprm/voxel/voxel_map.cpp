@@ -40,6 +40,36 @@ GridGeometry voxelGridFor(const Aabb& box, const VoxelConfig& cfg) {
                                 : GridGeometry::fromCellsLongestAxis(box, cfg.cells_longest_axis);
 }
 
+VoxelMap VoxelMap::fromFields(const GridGeometry& grid, Metric metric, int relaxation,
+                              std::span<const std::uint8_t> flags,
+                              std::span<const float> distance_m,
+                              std::span<const float> medial_distance_m) {
+  const std::size_t n = grid.voxelCount();
+  VOXPRM_DEMAND(flags.size() == n && distance_m.size() == n &&
+                    (medial_distance_m.empty() || medial_distance_m.size() == n),
+                "voxel map fields do not match the grid");
+  VoxelMap map(grid);
+  map.metric_ = metric;
+  map.relaxation_ = relaxation;
+  map.flags_.assign(flags.begin(), flags.end());
+  map.distance_m_.assign(distance_m.begin(), distance_m.end());
+  map.medial_distance_m_.assign(medial_distance_m.begin(), medial_distance_m.end());
+  VoxelMapStats& st = map.stats_;
+  double best = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (flags[i] & kVoxelOccupied) ++st.occupied_voxels;
+    if (flags[i] & kVoxelMedial) ++st.medial_voxels;
+    best = std::max(best, static_cast<double>(distance_m[i]));
+  }
+  st.free_voxels = n - st.occupied_voxels;
+  st.max_clearance_m = best;
+  st.flags_bytes = n;
+  st.distance_bytes = 4 * static_cast<std::uint64_t>(n);
+  st.medial_distance_bytes = 4 * static_cast<std::uint64_t>(medial_distance_m.size());
+  st.buffer_bytes = st.flags_bytes + st.distance_bytes + st.medial_distance_bytes;
+  return map;
+}
+
 VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelConfig& cfg) {
   Stopwatch total;
   VoxelMap map(voxelGridFor(box, cfg));

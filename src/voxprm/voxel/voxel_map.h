@@ -132,6 +132,16 @@ class VoxelMap {
   /// Linear indices (ascending) of the medial voxels.
   [[nodiscard]] std::vector<std::size_t> medialVoxels() const;
 
+  /// A map from fields saved earlier (a roadmap file): flags (kVoxelOccupied, kVoxelMedial),
+  /// distance and, optionally, the medial distance (empty span: none). The stats' counts and
+  /// max clearance are recomputed; build times and the nearest-obstacle field are absent.
+  /// @pre flags.size() == distance.size() == grid.voxelCount(), medial_distance empty or the
+  ///      same size (else InternalError)
+  [[nodiscard]] static VoxelMap fromFields(const GridGeometry& grid, Metric metric, int relaxation,
+                                           std::span<const std::uint8_t> flags,
+                                           std::span<const float> distance_m,
+                                           std::span<const float> medial_distance_m);
+
  private:
   friend VoxelMap buildVoxelMap(const TriangleMesh&, const Aabb&, const VoxelConfig&);
   explicit VoxelMap(GridGeometry grid) : grid_(std::move(grid)) {}

@@ -1,0 +1,230 @@
+// Multi-query roadmaps: the PRM's learning phase run once (RoadmapBuilder::addBatch without a
+// start or goal), then the query phase of Kavraki, Svestka, Latombe, Overmars, "Probabilistic
+// roadmaps for path planning in high-dimensional configuration spaces", IEEE T-RA 1996: connect
+// the start and the goal to the roadmap, search the graph, smooth the path.
+//
+// Query. Start s and goal g are checked, appended as vertices n and n + 1 (the neighbour index
+// is not touched: their k nearest are searched among the roadmap's vertices only), and each
+// tries its k nearest (k as a new vertex would get) with checked motions, whatever the variant;
+// s and g are also tried against each other when g is among s's k nearest. When union-find
+// says they may be connected, RoadmapBuilder::findPath runs A*, checks LazyPRM edges, shortcuts
+// and re-validates at the fine resolution (removing edges that fail). Then the roadmap is
+// truncated back to n vertices and the union-find state saved before the query is restored, so
+// the temporary edges cannot merge components. If findPath removed roadmap edges, the
+// components are rebuilt (exact again). With grow, a disconnected query adds one batch and
+// reconnects s and g (a new vertex may be among their nearest), until connected or the
+// deadline.
+//
+// Correctness: a reported path passed findPath's fine re-validation; its end vertices are s
+// and g, whose poses are the query's, so it starts and ends exactly there. The union-find
+// never reports "not connected" for connected vertices, so the early exit is exact; a restored
+// state (taken before the query, or rebuilt) is as exact as before. Truncation leaves the
+// roadmap's vertices all sampler draws, so samplesDrawn() still resumes the sample streams.
+//
+// Cost per query: 2 k-NN searches (sub-linear), 2k + 1 motion checks, an O(V) copy of the
+// union-find state (twice), and findPath (A* is O(E log V) in the worst case, usually far
+// less with the SE(3) heuristic).
+#include "voxprm/planning/roadmap_planner.h"
+
+#include <algorithm>
+
+#include "voxprm/core/error.h"
+#include "voxprm/core/names.h"
+#include "voxprm/core/parallel.h"
+#include "voxprm/planning/path_tools.h"
+
+namespace voxprm {
+
+std::string_view toString(QueryStatus status) {
+  switch (status) {
+    case QueryStatus::kSolved:
+      return "solved";
+    case QueryStatus::kDisconnected:
+      return "disconnected";
+    case QueryStatus::kTimeout:
+      return "timeout";
+    case QueryStatus::kInvalidStart:
+      return "invalid start";
+    case QueryStatus::kInvalidGoal:
+      return "invalid goal";
+  }
+  return "unknown";
+}
+
+PrmVariant prmVariant(std::string_view name) {
+  requireKnown("planner", name, plannerNames());
+  if (name == "lazyprm") return PrmVariant::kLazyPrm;
+  if (name == "prmstar") return PrmVariant::kPrmStar;
+  return PrmVariant::kPrm;
+}
+
+std::string_view prmVariantName(PrmVariant variant) {
+  switch (variant) {
+    case PrmVariant::kPrm:
+      return "prm";
+    case PrmVariant::kLazyPrm:
+      return "lazyprm";
+    case PrmVariant::kPrmStar:
+      return "prmstar";
+  }
+  return "prm";
+}
+
+namespace {
+const PlannerConfig& validated(const PlannerConfig& config) {
+  if (config.threads == 0) throw InputError("planner threads must be at least 1, got 0");
+  if (config.batch_size == 0) throw InputError("planner batch size must be at least 1, got 0");
+  if (!(config.revalidate_scale > 0.0 && config.revalidate_scale <= 1.0))
+    throw InputError("planner re-validation scale must be in (0, 1], got " +
+                     std::to_string(config.revalidate_scale));
+  return config;
+}
+}  // namespace
+
+RoadmapPlanner::RoadmapPlanner(PrmVariant variant, const CollisionChecker& checker,
+                               const StateSamplerAllocator& sampler, const PlannerConfig& config)
+    : builder_(variant, checker, sampler, validated(config)) {}
+
+std::size_t RoadmapPlanner::growTo(std::uint64_t target_samples, const Deadline& deadline,
+                                   PlanStats& stats) {
+  std::size_t added = 0;
+  while (builder_.samplesDrawn() < target_samples && builder_.addBatch(deadline, stats)) ++added;
+  stats.roadmap_vertices = roadmap().vertexCount();
+  stats.roadmap_edges = roadmap().edgeCount();
+  return added;
+}
+
+std::size_t RoadmapPlanner::growFor(const Deadline& deadline, PlanStats& stats) {
+  std::size_t added = 0;
+  while (!deadline.expired() && builder_.addBatch(deadline, stats)) ++added;
+  stats.roadmap_vertices = roadmap().vertexCount();
+  stats.roadmap_edges = roadmap().edgeCount();
+  return added;
+}
+
+std::pair<std::size_t, std::size_t> RoadmapPlanner::connect(const Pose& start, const Pose& goal,
+                                                            QueryStats& stats) {
+  Stopwatch watch;
+  Roadmap& map = builder_.roadmap();
+  const Se3NearestNeighbors& nn = builder_.neighbors();
+  const std::size_t k = builder_.neighborCount(map.vertexCount());
+  const std::vector<Neighbor> near_start = nn.nearest(start, k);
+  const std::vector<Neighbor> near_goal = nn.nearest(goal, k);
+  const std::uint32_t s = map.addVertex(start);
+  const std::uint32_t g = map.addVertex(goal);
+  struct Candidate {
+    std::uint32_t query, other;
+  };
+  std::vector<Candidate> candidates;
+  candidates.reserve(near_start.size() + near_goal.size() + 1);
+  for (const auto& n : near_start) candidates.push_back({s, n.index});
+  for (const auto& n : near_goal) candidates.push_back({g, n.index});
+  const double d_sg = builder_.checker().space().distance(start, goal);
+  if (near_start.size() < k || d_sg <= near_start.back().distance) candidates.push_back({s, g});
+
+  const CollisionChecker& checker = builder_.checker();
+  std::vector<char> valid(candidates.size(), 0);
+  parallelBlocks(candidates.size(), config().threads, [&](std::size_t b, std::size_t e, unsigned) {
+    for (std::size_t i = b; i < e; ++i)
+      valid[i] =
+          checker.checkMotion(map.pose(candidates[i].query), map.pose(candidates[i].other)) ? 1 : 0;
+  });
+  std::size_t start_edges = 0, goal_edges = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (!valid[i]) continue;
+    map.addEdge(candidates[i].query, candidates[i].other, EdgeState::kValid);
+    if (candidates[i].query == s) ++start_edges;
+    if (candidates[i].query == g || candidates[i].other == g) ++goal_edges;
+  }
+  stats.connection_checks += candidates.size();
+  stats.connect_s += watch.seconds();
+  return {start_edges, goal_edges};
+}
+
+QueryResult RoadmapPlanner::query(const Pose& start, const Pose& goal, const Deadline& deadline,
+                                  bool grow) {
+  const Stopwatch total;
+  QueryResult result;
+  QueryStats& st = result.stats;
+  auto finish = [&](QueryStatus status) {
+    result.status = status;
+    if (status != QueryStatus::kSolved) result.path.clear();
+    st.path_length = pathLength(builder_.checker().space(), result.path);
+    st.total_s = total.seconds();
+    return std::move(result);
+  };
+
+  const CollisionChecker& checker = builder_.checker();
+  {
+    const Stopwatch watch;
+    const Validity vs = checker.classify(start);
+    const Validity vg = vs == Validity::kValid ? checker.classify(goal) : Validity::kValid;
+    st.validate_s = watch.seconds();
+    auto why = [](Validity v) {
+      return std::string(v == Validity::kOutOfBounds ? "out of bounds"
+                                                     : "in contact with the world");
+    };
+    if (vs != Validity::kValid) {
+      result.message = "start pose is invalid: " + why(vs);
+      return finish(QueryStatus::kInvalidStart);
+    }
+    if (vg != Validity::kValid) {
+      result.message = "goal pose is invalid: " + why(vg);
+      return finish(QueryStatus::kInvalidGoal);
+    }
+  }
+
+  Roadmap& map = builder_.roadmap();
+  for (;;) {
+    if (deadline.expired()) return finish(QueryStatus::kTimeout);
+    const std::size_t n = map.vertexCount();
+    const std::size_t edges_before = map.edgeCount();
+    const Roadmap::ComponentState saved = map.componentState();
+    const auto [se, ge] = connect(start, goal, st);
+    st.start_edges = se;
+    st.goal_edges = ge;
+    const auto s = static_cast<std::uint32_t>(n), g = static_cast<std::uint32_t>(n + 1);
+    auto outcome = RoadmapBuilder::QueryOutcome::kDisconnected;
+    if (map.maybeConnected(s, g)) {
+      const Stopwatch watch;
+      outcome = builder_.findPath(s, g, deadline, st.search, result.path);
+      st.search_s += watch.seconds();
+    }
+    map.truncate(n, &saved);
+    if (map.edgeCount() != edges_before) map.rebuildComponents();  // findPath removed edges
+    if (outcome == RoadmapBuilder::QueryOutcome::kFound) return finish(QueryStatus::kSolved);
+    if (outcome == RoadmapBuilder::QueryOutcome::kAborted) return finish(QueryStatus::kTimeout);
+    if (!grow) return finish(QueryStatus::kDisconnected);
+    const Stopwatch watch;
+    const bool added = builder_.addBatch(deadline, st.search);
+    st.grow_s += watch.seconds();
+    if (!added) return finish(QueryStatus::kTimeout);
+    ++st.batches_added;
+  }
+}
+
+void RoadmapPlanner::restore(std::span<const Pose> poses, std::span<const RoadmapEdge> edges,
+                             std::uint64_t samples_drawn, std::uint64_t queries_run) {
+  builder_.clear();
+  for (const Pose& x : poses) builder_.addVertex(x);
+  Roadmap& map = builder_.roadmap();
+  for (const RoadmapEdge& e : edges) {
+    VOXPRM_DEMAND(e.u < e.v && e.v < poses.size(), "stored roadmap edge out of range");
+    map.addEdge(e.u, e.v, e.state);
+  }
+  builder_.setSamplesDrawn(samples_drawn);
+  builder_.setQueriesRun(queries_run);
+}
+
+std::vector<RoadmapEdge> RoadmapPlanner::edges() const {
+  std::vector<RoadmapEdge> out;
+  out.reserve(roadmap().edgeCount());
+  roadmap().forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState state) {
+    out.push_back({u, v, state});
+  });
+  return out;
+}
+
+std::size_t RoadmapPlanner::componentCount() const { return roadmap().componentCount(); }
+
+}  // namespace voxprm

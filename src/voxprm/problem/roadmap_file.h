@@ -1,0 +1,156 @@
+#pragma once
+// Roadmaps that last: the .vxr file (a roadmap, the planner settings that made it, the voxel
+// map it was built on and a signature of its problem) and a problem's roadmap ready for
+// queries. The byte layout is documented in roadmap_file.cpp.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "voxprm/collision/collision_checker.h"
+#include "voxprm/planning/roadmap_planner.h"
+#include "voxprm/problem/problem.h"
+#include "voxprm/sampling/sampler_registry.h"
+#include "voxprm/voxel/voxel_map.h"
+
+namespace voxprm {
+
+/// 64-bit content hash of a byte string (a hand-written multiply-xorshift over 8-byte words,
+/// four lanes; not cryptographic). Same bytes -> same hash on every platform.
+[[nodiscard]] std::uint64_t contentHash64(std::span<const std::byte> bytes);
+/// contentHash64 of the mesh's vertex coordinates (doubles) followed by its triangle indices.
+[[nodiscard]] std::uint64_t meshHash(const TriangleMesh& mesh);
+
+/// What a roadmap depends on besides its own settings: when any of it differs, the roadmap's
+/// edges may be invalid for the problem.
+struct ProblemSignature {
+  std::uint64_t robot_hash{0};     ///< meshHash of the robot (reference point at the origin)
+  std::uint64_t world_hash{0};     ///< meshHash of the world
+  Aabb bounds;                     ///< the state space's position bounds (metres)
+  double segment_fraction{0.0};    ///< the checker's motion resolution (Se3Space::segmentFraction)
+  double translation_weight{1.0};  ///< the SE(3) metric (Se3Space::weights)
+  double rotation_weight{1.0};
+  friend bool operator==(const ProblemSignature&, const ProblemSignature&) = default;
+};
+
+/// The signature of `problem` as checked by `checker` (bounds and motion resolution from
+/// checker.space()).
+[[nodiscard]] ProblemSignature problemSignature(const Problem& problem,
+                                                const CollisionChecker& checker);
+
+/// How a roadmap is (or was) made. Everything here except `threads` is stored in the file.
+struct RoadmapOptions {
+  std::string planner{"prm"};    ///< "prm", "lazyprm" or "prmstar"
+  std::string sampler{"voxel"};  ///< a samplerNames() entry, maybe with settings ("voxel:...")
+  int resolution{0};             ///< voxel samplers: cells along the longest axis (0 = default)
+  int relaxation{-1};            ///< voxel samplers: medial relaxation (-1 = default)
+  std::uint64_t seed{1};
+  unsigned neighbors{0};            ///< k (0 = the planner's default)
+  std::size_t batch_size{32};       ///< samples per batch
+  unsigned shortcut_attempts{100};  ///< per query path
+  double revalidate_scale{0.1};     ///< fine re-validation scale of query paths
+  unsigned threads{2};              ///< not stored: results do not depend on it. @pre > 0
+};
+
+/// The voxel map's fields as stored (what a voxel sampler and its certifier need).
+struct StoredVoxelMap {
+  Vec3 origin_world{Vec3::Zero()};
+  double voxel_size_m{0.0};
+  Vec3i dims{Vec3i::Zero()};
+  Metric metric{Metric::euclidean};
+  int relaxation{0};
+  std::vector<std::uint8_t> flags;       ///< one per voxel
+  std::vector<float> distance_m;         ///< one per voxel
+  std::vector<float> medial_distance_m;  ///< one per voxel, or empty
+};
+
+/// The whole contents of a .vxr file.
+struct RoadmapFile {
+  ProblemSignature signature;
+  RoadmapOptions options;          ///< threads is not stored (read back as the default)
+  std::string cfg_path;            ///< absolute path of the problem's cfg when built (may be "")
+  std::uint64_t samples_drawn{0};  ///< RoadmapBuilder::samplesDrawn
+  std::uint64_t queries_run{0};    ///< RoadmapBuilder::queriesRun
+  std::vector<Pose> poses;
+  std::vector<RoadmapEdge> edges;  ///< u < v
+  std::optional<StoredVoxelMap> voxel_map;
+};
+
+/// The file format version this build writes and reads.
+inline constexpr std::uint32_t kRoadmapFileVersion = 1;
+
+/// Writes the file atomically (temporary name in the same folder, fsync, rename): a reader or a
+/// killed writer never leaves a partial file at `file`.
+/// @throws InputError "cannot write '<file>': <reason>"
+void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& contents);
+/// Reads and checks a file. @throws InputError with one line naming the file:
+///   "<file>: not a voxprm roadmap file (bad magic)",
+///   "<file>: roadmap file version <v> is not supported (this voxprm reads version 1)",
+///   "<file>: truncated roadmap file (<n> bytes, expected <m>)",
+///   "<file>: corrupt roadmap file (checksum mismatch)",
+///   "<file>: corrupt roadmap file (<what>)" for inconsistent contents; or readFile's message.
+[[nodiscard]] RoadmapFile readRoadmapFile(const std::filesystem::path& file);
+
+/// Refuses a file built for another problem. @throws InputError "<file>: built for a different
+/// world mesh (hash <file's> != <problem's>)" (likewise "robot mesh", "volume (bounds
+/// [min] - [max] != [min] - [max])", "motion resolution (<f> != <f>)", "SE(3) metric
+/// (weights ... != ...)"); the first difference in that order.
+void requireSameProblem(const std::filesystem::path& file, const ProblemSignature& stored,
+                        const ProblemSignature& problem);
+
+/// A problem's multi-query roadmap: the checker (with the voxel certificate installed), the
+/// prepared sampler and the RoadmapPlanner. Not copyable or movable (the planner refers to the
+/// checker). The problem must outlive it.
+class ProblemRoadmap {
+ public:
+  /// An empty roadmap for `problem`: builds the checker, checks the cfg's start and goal (they
+  /// seed the voxel map's solid fill), prepares the sampler (builds the voxel map).
+  /// @throws InputError for bad options (as PlanningSetup and makePlanner) or an invalid
+  ///         start/goal "<cfg>: start pose is invalid: ...".
+  ProblemRoadmap(const Problem& problem, const RoadmapOptions& options);
+  /// The roadmap stored in `contents` (read from `file`), for `problem`: refuses another
+  /// problem (requireSameProblem), reuses the stored voxel map (no re-voxelization).
+  /// @throws InputError as requireSameProblem, or "<file>: corrupt roadmap file (...)" when the
+  ///         stored map or edges do not fit.
+  ProblemRoadmap(const Problem& problem, RoadmapFile contents, const std::filesystem::path& file,
+                 unsigned threads);
+  ~ProblemRoadmap();
+  ProblemRoadmap(const ProblemRoadmap&) = delete;
+  ProblemRoadmap& operator=(const ProblemRoadmap&) = delete;
+
+  /// readRoadmapFile + the loading constructor.
+  [[nodiscard]] static std::unique_ptr<ProblemRoadmap> load(const std::filesystem::path& file,
+                                                            const Problem& problem,
+                                                            unsigned threads);
+  /// The file's contents for the current roadmap (voxel map included for voxel samplers).
+  [[nodiscard]] RoadmapFile contents() const;
+  /// writeRoadmapFile(file, contents()).
+  void save(const std::filesystem::path& file) const;
+
+  [[nodiscard]] RoadmapPlanner& planner() { return *planner_; }
+  [[nodiscard]] const RoadmapPlanner& planner() const { return *planner_; }
+  [[nodiscard]] const CollisionChecker& checker() const { return *checker_; }
+  [[nodiscard]] const Problem& problem() const { return problem_; }
+  [[nodiscard]] const RoadmapOptions& options() const { return options_; }
+  [[nodiscard]] const ProblemSignature& signature() const { return signature_; }
+  [[nodiscard]] const PreparedSampler& sampler() const { return prepared_; }
+  /// Wall time (s) of the checker, start/goal checks and the sampler (voxel map build, or
+  /// reuse of the stored one).
+  [[nodiscard]] double preprocessSeconds() const { return preprocess_s_; }
+
+ private:
+  void prepare(const std::shared_ptr<const VoxelMap>& prebuilt);
+
+  const Problem& problem_;
+  RoadmapOptions options_;
+  std::unique_ptr<CollisionChecker> checker_;
+  PreparedSampler prepared_;
+  ProblemSignature signature_;
+  std::unique_ptr<RoadmapPlanner> planner_;
+  double preprocess_s_{0.0};
+};
+
+}  // namespace voxprm
