@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
@@ -131,6 +132,53 @@ TEST(MeshIo, ReadsObjStlPlyOff) {
   const LoadedMesh off = fromText(
       "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", "off");
   EXPECT_EQ(off.mesh.size(), 4u);
+}
+
+// Binary STL and PLY of one triangle; every shorter prefix is reported as truncated (assimp 5.2
+// alone crashes on a truncated binary PLY and calls a truncated binary STL an unknown format).
+std::string binaryStl(std::uint32_t declared) {
+  std::string s(80, '\0');
+  s.append(reinterpret_cast<const char*>(&declared), 4);
+  const float rec[12] = {0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 3, 0};
+  s.append(reinterpret_cast<const char*>(rec), sizeof rec);
+  s.append(2, '\0');
+  return s;
+}
+
+std::string binaryPly() {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const float v[9] = {0, 0, 0, 2, 0, 0, 0, 3, 0};
+  s.append(reinterpret_cast<const char*>(v), sizeof v);
+  s.push_back('\3');
+  const std::int32_t f[3] = {0, 1, 2};
+  s.append(reinterpret_cast<const char*>(f), sizeof f);
+  return s;
+}
+
+TEST(MeshIo, TruncatedBinaryStlAndPlyAreReported) {
+  EXPECT_EQ(fromText(binaryStl(1), "stl").mesh.size(), 1u);
+  EXPECT_EQ(fromText(binaryPly(), "ply").mesh.size(), 1u);
+  EXPECT_EQ(messageOf([] { (void)fromText(binaryStl(1000), "stl"); }),
+            "mesh file 'mem.stl' is truncated: the 1000 triangles its binary STL header declares "
+            "need at least 50084 bytes, the file has 134");
+  const std::string ply = binaryPly();
+  EXPECT_EQ(messageOf([&] { (void)fromText(ply.substr(0, ply.size() - 1), "ply"); }),
+            "mesh file 'mem.ply' is truncated: the 1 'face' elements its binary PLY header "
+            "declares need at least " +
+                std::to_string(ply.size()) + " bytes, the file has " +
+                std::to_string(ply.size() - 1));
+  const std::string stl = binaryStl(1);
+  for (std::size_t n = 1; n < stl.size(); ++n)
+    EXPECT_THAT(messageOf([&] { (void)fromText(stl.substr(0, n), "stl"); }),
+                ::testing::HasSubstr("mem.stl"))
+        << n;
+  for (std::size_t n = ply.find("end_header") + 11; n < ply.size(); ++n)
+    EXPECT_THAT(messageOf([&] { (void)fromText(ply.substr(0, n), "ply"); }),
+                ::testing::StartsWith("mesh file 'mem.ply' is truncated: "))
+        << n;
 }
 
 TEST(MeshIo, DropsAndCountsDegenerateTriangles) {

@@ -3,19 +3,162 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <sstream>
+#include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "voxprm/core/error.h"
+#include "voxprm/core/file_io.h"
 
 namespace voxprm {
 namespace {
 
-// OMPL.app's import flags (RigidBodyGeometry::addRobotMesh / addEnvironmentMesh).
+// OMPL.app's import flags (RigidBodyGeometry::addRobotMesh / addEnvironmentMesh), plus assimp's
+// structure validation, which changes nothing for a valid file but rejects out-of-range face
+// indices before the other steps read them (assimp 5.2 crashes on a truncated binary PLY without
+// it).
 constexpr unsigned kImportFlags = aiProcess_GenNormals | aiProcess_Triangulate |
                                   aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                                  aiProcess_OptimizeGraph;
+                                  aiProcess_OptimizeGraph | aiProcess_ValidateDataStructure;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+[[noreturn]] void truncated(const std::string& name, const std::string& what, std::uint64_t need,
+                            std::size_t have) {
+  throw InputError("mesh file '" + name + "' is truncated: " + what + " need at least " +
+                   std::to_string(need) + " bytes, the file has " + std::to_string(have));
+}
+
+// A binary STL is an 80-byte header, a uint32 triangle count n and n 50-byte records: its size
+// is exactly 84 + 50 n. (A file starting with "solid" is left to assimp's ASCII reader.)
+void checkBinaryStl(std::string_view bytes, const std::string& name) {
+  if (bytes.empty() || bytes.substr(0, 5) == "solid") return;  // assimp reports both
+  if (bytes.size() < 84)
+    throw InputError("cannot read mesh file '" + name +
+                     "': not an ASCII STL (no 'solid') and shorter than a binary STL's 84-byte "
+                     "header (" +
+                     std::to_string(bytes.size()) + " bytes)");
+  std::uint32_t n = 0;
+  std::memcpy(&n, bytes.data() + 80, 4);  // little-endian, as x86 and the format
+  const std::uint64_t need = 84 + 50 * static_cast<std::uint64_t>(n);
+  if (bytes.size() < need)
+    truncated(name, "the " + std::to_string(n) + " triangles its binary STL header declares", need,
+              bytes.size());
+}
+
+// A binary PLY: walks the header's elements over the body (list properties by their counts) and
+// reports a body shorter than the header says, which assimp does not check.
+void checkBinaryPly(std::string_view bytes, const std::string& name) {
+  const auto end = bytes.find("end_header");
+  if (bytes.substr(0, 3) != "ply" || end == std::string_view::npos) return;
+  std::istringstream header{std::string(bytes.substr(0, end))};
+  const auto body = bytes.find('\n', end);
+  if (body == std::string_view::npos) return;
+  struct Property {
+    int size;        // scalar size, or the list's item size
+    int count_size;  // 0 for a scalar
+  };
+  struct Element {
+    std::string name;
+    std::uint64_t count;
+    std::vector<Property> properties;
+  };
+  std::vector<Element> elements;
+  bool binary = false, big_endian = false;
+  const auto typeSize = [](const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" ||
+        t == "float32")
+      return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+  };
+  std::string line;
+  while (std::getline(header, line)) {
+    std::istringstream ls(line);
+    std::string word;
+    ls >> word;
+    if (word == "format") {
+      ls >> word;
+      binary = word != "ascii";
+      big_endian = word == "binary_big_endian";
+    } else if (word == "element") {
+      Element e;
+      if (!(ls >> e.name >> e.count)) return;  // malformed: assimp reports it
+      elements.push_back(std::move(e));
+    } else if (word == "property" && !elements.empty()) {
+      std::string type;
+      ls >> type;
+      Property p{0, 0};
+      if (type == "list") {
+        std::string count_type, item_type;
+        ls >> count_type >> item_type;
+        p = {typeSize(item_type), typeSize(count_type)};
+        if (p.count_size == 0) return;
+      } else {
+        p.size = typeSize(type);
+      }
+      if (p.size == 0) return;
+      elements.back().properties.push_back(p);
+    }
+  }
+  if (!binary) return;
+  std::uint64_t pos = body + 1;
+  const std::uint64_t size = bytes.size();
+  for (const Element& e : elements) {
+    const bool fixed = std::all_of(e.properties.begin(), e.properties.end(),
+                                   [](const Property& p) { return p.count_size == 0; });
+    const std::string what = "the " + std::to_string(e.count) + " '" + e.name +
+                             "' elements its binary PLY header declares";
+    if (fixed) {
+      std::uint64_t row = 0;
+      for (const Property& p : e.properties) row += static_cast<std::uint64_t>(p.size);
+      if (row > 0 && e.count > (size - pos) / row) {
+        const long double need =
+            static_cast<long double>(pos) + static_cast<long double>(e.count) * row;
+        truncated(name, what, need > 1e19L ? UINT64_MAX : static_cast<std::uint64_t>(need),
+                  bytes.size());
+      }
+      pos += e.count * row;
+      continue;
+    }
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      for (const Property& p : e.properties) {
+        if (p.count_size == 0) {
+          pos += static_cast<std::uint64_t>(p.size);
+        } else {
+          if (pos + static_cast<std::uint64_t>(p.count_size) > size)
+            truncated(name, what, pos + p.count_size, bytes.size());
+          std::uint64_t n = 0;
+          for (int b = 0; b < p.count_size; ++b) {
+            const auto byte =
+                static_cast<unsigned char>(bytes[pos + (big_endian ? b : p.count_size - 1 - b)]);
+            n = (n << 8) | byte;
+          }
+          pos += static_cast<std::uint64_t>(p.count_size) + n * static_cast<std::uint64_t>(p.size);
+        }
+        if (pos > size) truncated(name, what, pos, bytes.size());
+      }
+    }
+  }
+}
+
+// Formats whose truncation assimp does not report cleanly.
+void checkComplete(std::string_view bytes, const std::string& format, const std::string& name) {
+  if (format == "stl") checkBinaryStl(bytes, name);
+  if (format == "ply") checkBinaryPly(bytes, name);
+}
 
 struct Walker {
   const aiScene* scene;
@@ -85,6 +228,9 @@ LoadedMesh loadMesh(const std::filesystem::path& file) {
     throw InputError("cannot read mesh file '" + name + "': no such file");
   if (std::filesystem::is_directory(status))
     throw InputError("cannot read mesh file '" + name + "': it is a directory");
+  const std::string format = lower(file.extension().string());
+  if (format == ".stl" || format == ".ply")
+    checkComplete(readFile(file, "mesh file"), format.substr(1), name);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(name, kImportFlags);
   return fromScene(scene, name, importer.GetErrorString());
@@ -92,6 +238,8 @@ LoadedMesh loadMesh(const std::filesystem::path& file) {
 
 LoadedMesh loadMeshFromMemory(std::span<const std::byte> bytes, const std::string& format_hint,
                               const std::string& name) {
+  checkComplete(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                lower(format_hint), name);
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, format_hint.c_str());
