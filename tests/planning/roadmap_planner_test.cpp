@@ -1,0 +1,312 @@
+// Multi-query roadmaps: truncation restores the graph and its components exactly (against a
+// graph kept aside), query paths start and end at the query poses and pass the 10x finer
+// check, query vertices never stay and never merge components, grow adds whole batches, the
+// same seed gives the same roadmap, and a restored roadmap grows on as the original.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <tuple>
+
+#include "synthetic_problems.h"
+#include "voxprm/core/error.h"
+#include "voxprm/planning/path_tools.h"
+#include "voxprm/planning/roadmap_planner.h"
+#include "voxprm/sampling/uniform_sampler.h"
+
+namespace voxprm {
+namespace {
+
+using testing::at;
+using testing::SyntheticProblem;
+
+constexpr double kGenerous = 60.0;
+
+using EdgeSet = std::set<std::tuple<std::uint32_t, std::uint32_t, EdgeState>>;
+
+EdgeSet edgeSet(const Roadmap& map) {
+  EdgeSet s;
+  map.forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState st) { s.insert({u, v, st}); });
+  return s;
+}
+
+StateSamplerAllocator uniform(const SyntheticProblem& p) {
+  const CollisionChecker* checker = p.checker.get();
+  return [checker] { return std::make_unique<UniformSampler>(*checker); };
+}
+
+bool samePose(const Pose& a, const Pose& b) { return a.p == b.p && a.q.coeffs() == b.q.coeffs(); }
+
+// ---- Roadmap::truncate and components -------------------------------------------------------
+
+TEST(RoadmapTruncate, RemovesTemporaryVerticesAndRestoresComponents) {
+  const Se3Space space(testing::cube(0, 10));
+  Roadmap map(space);
+  Rng rng(7);
+  for (int i = 0; i < 40; ++i) map.addVertex({rng.inBox(space.bounds()), rng.rotation()});
+  // Four components: i and j joined when i % 4 == j % 4, a chain per residue.
+  for (std::uint32_t v = 4; v < 40; ++v)
+    map.addEdge(v - 4, v, v % 3 ? EdgeState::kValid : EdgeState::kUnchecked);
+  ASSERT_EQ(map.componentCount(), 4u);
+  const EdgeSet before = edgeSet(map);
+  const auto labels_before = map.componentLabels();
+  const std::size_t edges_before = map.edgeCount();
+  const auto saved = map.componentState();
+
+  // Two temporary vertices that bridge every component, and an edge between them.
+  const auto s = map.addVertex(at(1, 1, 1)), g = map.addVertex(at(2, 2, 2));
+  for (std::uint32_t v = 0; v < 4; ++v) map.addEdge(s, v, EdgeState::kValid);
+  for (std::uint32_t v = 10; v < 14; ++v) map.addEdge(v, g, EdgeState::kValid);
+  map.addEdge(s, g, EdgeState::kValid);
+  ASSERT_EQ(map.componentCount(), 1u);
+  ASSERT_TRUE(map.maybeConnected(0, 1));
+
+  map.truncate(40, &saved);
+  EXPECT_EQ(map.vertexCount(), 40u);
+  EXPECT_EQ(map.edgeCount(), edges_before);
+  EXPECT_EQ(edgeSet(map), before);
+  EXPECT_EQ(map.componentLabels(), labels_before);
+  for (std::uint32_t u = 0; u < 40; ++u)
+    for (std::uint32_t v = 0; v < 40; ++v)
+      EXPECT_EQ(map.maybeConnected(u, v), labels_before[u] == labels_before[v]) << u << " " << v;
+  // The shortest path between two chains goes nowhere now.
+  EXPECT_FALSE(map.shortestPath(0, 1).has_value());
+}
+
+TEST(RoadmapTruncate, WithoutSavedStateRebuildsExactComponents) {
+  const Se3Space space(testing::cube(0, 10));
+  Roadmap map(space);
+  for (int i = 0; i < 6; ++i) map.addVertex(at(i, 0, 0));
+  map.addEdge(0, 1, EdgeState::kValid);
+  map.addEdge(2, 3, EdgeState::kValid);
+  map.addEdge(3, 5, EdgeState::kValid);  // 5 goes
+  map.addEdge(1, 4, EdgeState::kValid);  // 4 goes
+  map.addEdge(4, 2, EdgeState::kValid);  // joins {0,1} and {2,3} through 4
+  map.addEdge(4, 5, EdgeState::kValid);  // between two removed vertices
+  map.truncate(4);
+  EXPECT_EQ(map.vertexCount(), 4u);
+  EXPECT_EQ(map.edgeCount(), 2u);
+  EXPECT_EQ(map.componentLabels(), (std::vector<std::uint32_t>{0, 0, 2, 2}));
+  EXPECT_FALSE(map.maybeConnected(1, 2));
+  EXPECT_TRUE(map.maybeConnected(2, 3));
+}
+
+TEST(RoadmapComponents, LabelsMatchAReachabilityOracle) {
+  const Se3Space space(testing::cube(0, 10));
+  Roadmap map(space);
+  Rng rng(3);
+  const std::uint32_t n = 60;
+  for (std::uint32_t i = 0; i < n; ++i) map.addVertex({rng.inBox(space.bounds()), rng.rotation()});
+  for (int e = 0; e < 45; ++e) {
+    const auto u = static_cast<std::uint32_t>(rng.below(n));
+    const auto v = static_cast<std::uint32_t>(rng.below(n));
+    if (u != v) map.addEdge(u, v, EdgeState::kValid);
+  }
+  const auto labels = map.componentLabels();
+  std::size_t roots = 0;
+  for (std::uint32_t u = 0; u < n; ++u) {
+    roots += labels[u] == u ? 1 : 0;
+    for (std::uint32_t v = 0; v < n; ++v)
+      EXPECT_EQ(labels[u] == labels[v], map.shortestPath(u, v).has_value()) << u << " " << v;
+  }
+  EXPECT_EQ(map.componentCount(), roots);
+}
+
+// ---- RoadmapPlanner ---------------------------------------------------------------------------
+
+void expectValidQueryPath(const QueryResult& r, const SyntheticProblem& p, const Pose& start,
+                          const Pose& goal) {
+  ASSERT_EQ(r.status, QueryStatus::kSolved) << toString(r.status);
+  ASSERT_GE(r.path.size(), 2u);
+  EXPECT_TRUE(samePose(r.path.front(), start));
+  EXPECT_TRUE(samePose(r.path.back(), goal));
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
+    EXPECT_TRUE(p.checker->checkMotion(r.path[i], r.path[i + 1], 0.1)) << "segment " << i;
+  EXPECT_DOUBLE_EQ(r.stats.path_length, pathLength(p.checker->space(), r.path));
+}
+
+class RoadmapPlannerVariants : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RoadmapPlannerVariants, QueriesLeaveTheRoadmapAsItWas) {
+  const auto p = testing::wallWithHole();
+  RoadmapPlanner planner(prmVariant(GetParam()), *p.checker, uniform(p), {});
+  PlanStats stats;
+  // LazyPRM's k = 5 unchecked edges need more samples to stay connected once checked.
+  const std::uint64_t samples = GetParam() == "lazyprm" ? 1920 : 640;
+  planner.growTo(samples, Deadline(kGenerous), stats);
+  ASSERT_EQ(planner.samplesDrawn(), samples);
+  const std::size_t vertices = planner.roadmap().vertexCount();
+  const std::size_t components = planner.componentCount();
+
+  const std::vector<std::pair<Pose, Pose>> queries = {{p.start, p.goal},
+                                                      {p.goal, p.start},
+                                                      {at(1, 8, 8), at(9, 1, 9)},
+                                                      {at(2, 2, 2), at(2.5, 2, 2)}};
+  for (const auto& [s, g] : queries) {
+    const EdgeSet before = edgeSet(planner.roadmap());
+    const auto labels_before = planner.roadmap().componentLabels();
+    const QueryResult r = planner.query(s, g, Deadline(kGenerous));
+    expectValidQueryPath(r, p, s, g);
+    EXPECT_EQ(planner.roadmap().vertexCount(), vertices);
+    // Edges may only go (those that failed the fine check), never come.
+    const EdgeSet after = edgeSet(planner.roadmap());
+    for (const auto& [u, v, st] : after) {
+      const bool was = before.count({u, v, st}) || before.count({u, v, EdgeState::kUnchecked});
+      EXPECT_TRUE(was) << u << "-" << v;
+    }
+    // No two vertices that were apart are together now.
+    const auto labels_after = planner.roadmap().componentLabels();
+    for (std::uint32_t v = 0; v < vertices; ++v)
+      EXPECT_EQ(labels_before[labels_after[v]], labels_before[v]) << v;
+    for (std::uint32_t v = 0; v < vertices; ++v) {
+      EXPECT_FALSE(samePose(planner.roadmap().pose(v), s));
+      EXPECT_FALSE(samePose(planner.roadmap().pose(v), g));
+    }
+  }
+  EXPECT_GE(planner.componentCount(), components);  // removals may only split
+}
+
+INSTANTIATE_TEST_SUITE_P(All, RoadmapPlannerVariants,
+                         ::testing::Values("prm", "lazyprm", "prmstar"),
+                         [](const auto& info) { return info.param; });
+
+TEST(RoadmapPlanner, AStartTouchingTwoComponentsDoesNotMergeThem) {
+  // Open space, two clusters of vertices without an edge between them; the query's start and
+  // goal sit between them and connect to both.
+  const auto p = testing::wallWithHole(3.0, 0.2);
+  RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), {});
+  std::vector<Pose> poses;
+  for (int i = 0; i < 5; ++i) poses.push_back(at(1.0, 1.0 + 0.1 * i, 1.0));  // cluster A
+  for (int i = 0; i < 5; ++i) poses.push_back(at(1.0, 2.0 + 0.1 * i, 1.0));  // cluster B
+  std::vector<RoadmapEdge> edges;
+  for (std::uint32_t i = 0; i + 1 < 5; ++i) {
+    edges.push_back({i, i + 1, EdgeState::kValid});
+    edges.push_back({5 + i, 6 + i, EdgeState::kValid});
+  }
+  planner.restore(poses, edges, 0, 0);
+  ASSERT_EQ(planner.componentCount(), 2u);
+  std::sort(edges.begin(), edges.end(), [](const RoadmapEdge& a, const RoadmapEdge& b) {
+    return std::pair(a.u, a.v) < std::pair(b.u, b.v);
+  });  // edges() lists them in vertex order
+  const Pose s = at(1.0, 1.45, 1.0), g = at(1.0, 1.55, 1.0);
+  const QueryResult r = planner.query(s, g, Deadline(kGenerous));
+  expectValidQueryPath(r, p, s, g);
+  EXPECT_EQ(r.stats.start_edges, 10u + 1u);  // both clusters and the goal
+  EXPECT_EQ(planner.componentCount(), 2u);
+  EXPECT_EQ(planner.roadmap().vertexCount(), 10u);
+  EXPECT_EQ(planner.edges(), edges);
+  auto& map = const_cast<Roadmap&>(planner.roadmap());
+  EXPECT_FALSE(map.maybeConnected(0, 5));  // the union-find too, not only the exact labels
+  EXPECT_FALSE(map.shortestPath(0, 5).has_value());
+}
+
+TEST(RoadmapPlanner, DisconnectedWithoutGrowAndGrowsWhenAsked) {
+  const auto p = testing::wallWithHole();
+  PlannerConfig config;
+  config.seed = 5;
+  RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), config);
+  PlanStats stats;
+  planner.growTo(32, Deadline(kGenerous), stats);  // one batch: too few to pass the hole
+  ASSERT_EQ(stats.batches, 1u);
+  const QueryResult no = planner.query(p.start, p.goal, Deadline(kGenerous));
+  if (no.status == QueryStatus::kSolved) GTEST_SKIP() << "one batch happened to solve it";
+  EXPECT_EQ(no.status, QueryStatus::kDisconnected);
+  EXPECT_TRUE(no.path.empty());
+  EXPECT_EQ(planner.samplesDrawn(), 32u);
+
+  const QueryResult yes = planner.query(p.start, p.goal, Deadline(kGenerous), true);
+  expectValidQueryPath(yes, p, p.start, p.goal);
+  EXPECT_GE(yes.stats.batches_added, 1u);
+  EXPECT_EQ(planner.samplesDrawn(), 32u * (1 + yes.stats.batches_added));
+  // Only sampler draws stay: a second query still finds no start or goal vertex.
+  for (std::uint32_t v = 0; v < planner.roadmap().vertexCount(); ++v) {
+    EXPECT_FALSE(samePose(planner.roadmap().pose(v), p.start));
+    EXPECT_FALSE(samePose(planner.roadmap().pose(v), p.goal));
+  }
+  // A wall without a hole: never connected; grow runs until the deadline.
+  const auto closed = testing::wallWithHole(0.0);
+  RoadmapPlanner blocked(PrmVariant::kPrm, *closed.checker, uniform(closed), config);
+  PlanStats s2;
+  blocked.growTo(64, Deadline(kGenerous), s2);
+  const QueryResult timeout = blocked.query(closed.start, closed.goal, Deadline(0.05), true);
+  EXPECT_EQ(timeout.status, QueryStatus::kTimeout);
+  EXPECT_EQ(blocked.query(closed.start, closed.goal, Deadline(kGenerous)).status,
+            QueryStatus::kDisconnected);
+}
+
+TEST(RoadmapPlanner, InvalidStartOrGoalAndExpiredDeadline) {
+  const auto p = testing::wallWithHole();
+  RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), {});
+  PlanStats stats;
+  planner.growTo(64, Deadline(kGenerous), stats);
+  const QueryResult out = planner.query(at(-1, 2, 2), p.goal, Deadline(kGenerous));
+  EXPECT_EQ(out.status, QueryStatus::kInvalidStart);
+  EXPECT_EQ(out.message, "start pose is invalid: out of bounds");
+  const QueryResult hit = planner.query(p.start, at(5, 1, 1), Deadline(kGenerous));
+  EXPECT_EQ(hit.status, QueryStatus::kInvalidGoal);
+  EXPECT_EQ(hit.message, "goal pose is invalid: in contact with the world");
+  EXPECT_EQ(planner.query(p.start, p.goal, Deadline(0.0)).status, QueryStatus::kTimeout);
+  EXPECT_EQ(toString(QueryStatus::kDisconnected), "disconnected");
+}
+
+TEST(RoadmapPlanner, BadConfigAndPlannerNames) {
+  const auto p = testing::wallWithHole();
+  PlannerConfig bad;
+  bad.threads = 0;
+  EXPECT_THROW(
+      {
+        try {
+          RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), bad);
+        } catch (const InputError& e) {
+          EXPECT_STREQ(e.what(), "planner threads must be at least 1, got 0");
+          throw;
+        }
+      },
+      InputError);
+  EXPECT_EQ(prmVariant("lazyprm"), PrmVariant::kLazyPrm);
+  EXPECT_EQ(prmVariantName(PrmVariant::kPrmStar), "prmstar");
+  try {
+    (void)prmVariant("rrt");
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)");
+  }
+}
+
+TEST(RoadmapPlanner, SameSeedSameRoadmapAndRestoredRoadmapGrowsOnAsTheOriginal) {
+  const auto p = testing::wallWithHole();
+  PlannerConfig one_thread, two_threads;
+  one_thread.threads = 1;
+  one_thread.seed = two_threads.seed = 11;
+  RoadmapPlanner a(PrmVariant::kPrm, *p.checker, uniform(p), one_thread);
+  RoadmapPlanner b(PrmVariant::kPrm, *p.checker, uniform(p), two_threads);
+  PlanStats sa, sb;
+  a.growTo(320, Deadline(kGenerous), sa);
+  b.growTo(320, Deadline(kGenerous), sb);
+  ASSERT_EQ(a.roadmap().vertexCount(), b.roadmap().vertexCount());
+  for (std::uint32_t v = 0; v < a.roadmap().vertexCount(); ++v)
+    ASSERT_TRUE(samePose(a.roadmap().pose(v), b.roadmap().pose(v))) << v;
+  EXPECT_EQ(a.edges(), b.edges());
+
+  // Restore a's state into a fresh planner, then grow both on: same roadmap.
+  std::vector<Pose> poses;
+  for (std::uint32_t v = 0; v < a.roadmap().vertexCount(); ++v)
+    poses.push_back(a.roadmap().pose(v));
+  RoadmapPlanner c(PrmVariant::kPrm, *p.checker, uniform(p), two_threads);
+  c.restore(poses, a.edges(), a.samplesDrawn(), a.builder().queriesRun());
+  EXPECT_EQ(c.edges(), a.edges());
+  const QueryResult qa = a.query(p.start, p.goal, Deadline(kGenerous), true);
+  const QueryResult qc = c.query(p.start, p.goal, Deadline(kGenerous), true);
+  ASSERT_EQ(qa.status, qc.status);
+  ASSERT_EQ(qa.path.size(), qc.path.size());
+  for (std::size_t i = 0; i < qa.path.size(); ++i) EXPECT_TRUE(samePose(qa.path[i], qc.path[i]));
+  a.growTo(640, Deadline(kGenerous), sa);
+  c.growTo(640, Deadline(kGenerous), sb);
+  ASSERT_EQ(a.roadmap().vertexCount(), c.roadmap().vertexCount());
+  for (std::uint32_t v = 0; v < a.roadmap().vertexCount(); ++v)
+    ASSERT_TRUE(samePose(a.roadmap().pose(v), c.roadmap().pose(v))) << v;
+  EXPECT_EQ(a.edges(), c.edges());
+}
+
+}  // namespace
+}  // namespace voxprm
