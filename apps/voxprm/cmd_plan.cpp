@@ -10,6 +10,7 @@
 #include <string>
 
 #include "command.h"
+#include "output_paths.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
@@ -18,6 +19,7 @@
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
 #include "voxprm/planning/prm.h"
+#include "voxprm/problem/planning_setup.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
 #include "voxprm/scene/gltf_export.h"
@@ -28,8 +30,6 @@
 
 namespace voxprm::cli {
 namespace {
-
-constexpr double kDefaultTimeLimitS = 60.0;  // when the cfg has no [benchmark] time_limit
 
 struct PlanOptions {
   std::string cfg;
@@ -47,10 +47,6 @@ struct PlanOptions {
   std::string out;
   bool json{false};
 };
-
-std::string validityText(Validity v) {
-  return v == Validity::kOutOfBounds ? "out of bounds" : "in contact with the world";
-}
 
 /// The scene of a run: the world and the robot along the path (when solved), the roadmap (edges
 /// coloured by connected component), its vertices, and the voxel sampler's medial voxels.
@@ -143,36 +139,34 @@ int runPlan(const PlanOptions& o) {
   requireKnown("planner", o.planner, plannerNames());
   // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
   requireKnown("sampler", o.sampler.substr(0, o.sampler.find(':')), samplerNames());
+  requireOutputFile("--out", o.out);
+  requireOutputFile("--html", o.html);
+  requireOutputFile("--glb", o.glb);
+  requireOutputFile("--ply", o.ply);
+  requireOutputFolder("--slices", o.slices);
+  if (!o.html.empty() && !htmlViewerAvailable())
+    throw InputError(
+        "--html: voxprm was built without the web viewer (npm not found at build time)");
 
   const Problem pb = loadProblem(o.cfg);
-  const double time_limit_s = o.time_limit_s
-                                  ? *o.time_limit_s
-                                  : (pb.time_limit_s > 0.0 ? pb.time_limit_s : kDefaultTimeLimitS);
+  const double time_limit_s = o.time_limit_s.value_or(defaultTimeLimitSeconds(pb));
 
   const Stopwatch wall;  // everything after the problem is loaded
-  const Se3Space space(pb.bounds);
-  CollisionChecker checker(pb.robot, pb.world, space);
-  for (const auto& [which, pose] : {std::pair{"start", pb.start}, std::pair{"goal", pb.goal}}) {
-    const Validity v = checker.classify(pose);
-    if (v != Validity::kValid)
-      throw InputError(o.cfg + ": " + which + " pose is invalid: " + validityText(v));
-  }
-  // Start and goal are free: they seed the voxel samplers' solid fill.
-  const SamplerContext sampler_context{
-      checker, pb.robot, pb.world, o.threads, {pb.start.p, pb.goal.p}, o.resolution, o.relaxation};
-  const PreparedSampler prepared = prepareSampler(o.sampler, sampler_context);
-  const StateSamplerAllocator& sampler = prepared.allocator;
-  // A voxel sampler's clearance certificate answers some checks without FCL (same answers).
-  checker.setCertifier(prepared.certifier);
-  const double preprocess_s = wall.seconds();
+  // The checker (start and goal checked), the sampler, and its certificate on the checker.
+  PlanningSetup setup(pb, {.sampler = o.sampler,
+                           .threads = o.threads,
+                           .resolution = o.resolution,
+                           .relaxation = o.relaxation});
+  const CollisionChecker& checker = setup.checker();
+  const PreparedSampler& prepared = setup.sampler();
+  const double preprocess_s = setup.preprocessSeconds();
 
   PlannerConfig config;
   config.threads = o.threads;
   config.seed = o.seed;
   Progress progress("roadmap samples", 0, !quiet() && !o.json);
   config.progress = &progress;
-  auto planner = makePlanner(
-      o.planner, PlanningContext{&checker, pb.start, pb.goal, sampler, preprocess_s}, config);
+  auto planner = makePlanner(o.planner, setup.planningContext(), config);
   const PlanResult r = planner->solve(Deadline(time_limit_s - wall.seconds()));
   progress.finish();
   // Start and goal were checked above, so the status is solved or timeout.
