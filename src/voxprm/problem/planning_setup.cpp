@@ -1,5 +1,6 @@
 #include "voxprm/problem/planning_setup.h"
 
+#include <sstream>
 #include <utility>
 
 #include "voxprm/core/error.h"
@@ -30,10 +31,17 @@ PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options
   for (const auto& [which, pose] :
        {std::pair{"start", problem.start}, std::pair{"goal", problem.goal}}) {
     const Validity v = checker_->classify(pose);
-    if (v != Validity::kValid)
-      throw InputError(
-          where + ": " + which + " pose is invalid: " +
-          (v == Validity::kOutOfBounds ? "out of bounds" : "in contact with the world"));
+    if (v != Validity::kValid) {
+      // Which pose, where, and with what: "start pose (x, y, z = 1, 2, 3) is in contact with the
+      // world mesh 'env.dae'".
+      std::ostringstream m;
+      m << where << ": " << which << " pose (x, y, z = " << pose.p.x() << ", " << pose.p.y() << ", "
+        << pose.p.z() << ") is "
+        << (v == Validity::kOutOfBounds
+                ? "outside the position bounds"
+                : "in contact with the world mesh '" + problem.world_path.string() + "'");
+      throw InputError(m.str());
+    }
   }
   // Start and goal are free: they seed the voxel samplers' solid fill.
   const SamplerContext context{*checker_,
