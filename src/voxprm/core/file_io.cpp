@@ -47,8 +47,10 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& conte
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = std::strerror(errno);
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_errno = errno;
+  if (::close(fd) != 0 || !synced) {
+    const std::string why = std::strerror(synced ? errno : sync_errno);
     ::unlink(tmp.c_str());
     throw InputError("cannot write '" + name + "': " + why);
   }
@@ -56,6 +58,14 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& conte
     const std::string why = std::strerror(errno);
     ::unlink(tmp.c_str());
     throw InputError("cannot write '" + name + "': " + why);
+  }
+  // The rename itself lasts through a power loss once the folder is flushed too. Best effort:
+  // the file is complete and in place either way.
+  const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    (void)::fsync(dfd);
+    ::close(dfd);
   }
 }
 

@@ -20,7 +20,12 @@
 // parse itself checks every length against the bytes left.
 #include "voxprm/problem/roadmap_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <bit>
+#include <cerrno>
 #include <cstring>
 #include <iomanip>
 #include <sstream>
@@ -84,6 +89,12 @@ class Writer {
     static_assert(std::is_trivially_copyable_v<T>);
     out_.append(reinterpret_cast<const char*>(xs.data()), xs.size_bytes());
   }
+  /// `bytes` bytes at the end, to be filled in place.
+  char* extend(std::size_t bytes) {
+    const std::size_t at = out_.size();
+    out_.resize(at + bytes);
+    return out_.data() + at;
+  }
   void putString(const std::string& s) {
     put(static_cast<std::uint32_t>(s.size()));
     out_.append(s);
@@ -122,6 +133,14 @@ class Reader {
     p_ += n * sizeof(T);
     return xs;
   }
+  /// The next `bytes` bytes, in place.
+  const char* take(std::uint64_t bytes, const char* what) {
+    if (bytes > static_cast<std::uint64_t>(end_ - p_))
+      corrupt(std::string(what) + " runs past the end");
+    const char* at = p_;
+    p_ += bytes;
+    return at;
+  }
   std::string getString(const char* what) {
     const auto n = get<std::uint32_t>(what);
     need(n, what);
@@ -136,6 +155,28 @@ class Reader {
   const char* end_;
   std::string file_;
 };
+
+/// The file's bytes in one buffer of the right size (readFile's stream copy doubles its buffer
+/// as it goes, which costs page faults on large files).
+std::string readWhole(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  struct stat st {};
+  if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    if (fd >= 0) ::close(fd);
+    return readFile(file, "roadmap file");  // its messages for missing files and folders
+  }
+  std::string bytes(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    const ssize_t n = ::read(fd, bytes.data() + got, bytes.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  bytes.resize(got);
+  return bytes;
+}
 
 }  // namespace
 
@@ -260,27 +301,23 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
   w.put(c.samples_drawn);
   w.put(c.queries_run);
 
-  std::vector<double> poses(7 * c.poses.size());
-  for (std::size_t i = 0; i < c.poses.size(); ++i) {
-    const Pose& x = c.poses[i];
-    double* d = &poses[7 * i];
-    d[0] = x.p.x(), d[1] = x.p.y(), d[2] = x.p.z();
-    d[3] = x.q.x(), d[4] = x.q.y(), d[5] = x.q.z(), d[6] = x.q.w();
-  }
+  // Written in place, no temporary arrays (on large roadmaps page faults dominate); memcpy
+  // because the arrays are not aligned in the file.
   w.put(static_cast<std::uint64_t>(c.poses.size()));
-  w.putArray(std::span<const double>(poses));
-  const std::size_t e = c.edges.size();
-  std::vector<std::uint32_t> us(e), vs(e);
-  std::vector<std::uint8_t> states(e);
-  for (std::size_t i = 0; i < e; ++i) {
-    us[i] = c.edges[i].u;
-    vs[i] = c.edges[i].v;
-    states[i] = static_cast<std::uint8_t>(c.edges[i].state);
+  char* d = w.extend(56 * c.poses.size());
+  for (const Pose& x : c.poses) {
+    const double v[7] = {x.p.x(), x.p.y(), x.p.z(), x.q.x(), x.q.y(), x.q.z(), x.q.w()};
+    std::memcpy(d, v, sizeof v);
+    d += sizeof v;
   }
+  const std::size_t e = c.edges.size();
   w.put(static_cast<std::uint64_t>(e));
-  w.putArray(std::span<const std::uint32_t>(us));
-  w.putArray(std::span<const std::uint32_t>(vs));
-  w.putArray(std::span<const std::uint8_t>(states));
+  char* us = w.extend(4 * e);
+  for (const RoadmapEdge& edge : c.edges) us = static_cast<char*>(std::memcpy(us, &edge.u, 4)) + 4;
+  char* vs = w.extend(4 * e);
+  for (const RoadmapEdge& edge : c.edges) vs = static_cast<char*>(std::memcpy(vs, &edge.v, 4)) + 4;
+  char* states = w.extend(e);
+  for (const RoadmapEdge& edge : c.edges) *states++ = static_cast<char>(edge.state);
 
   w.put(static_cast<std::uint8_t>(c.voxel_map ? 1 : 0));
   if (c.voxel_map) {
@@ -307,7 +344,7 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
 
 RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
   const std::string name = file.string();
-  const std::string bytes = readFile(file, "roadmap file");
+  const std::string bytes = readWhole(file);
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw InputError(name + ": not a voxprm roadmap file (bad magic)");
   if (bytes.size() < kHeaderBytes)
@@ -359,24 +396,31 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
 
   const auto vertices = r.get<std::uint64_t>("vertices");
   if (vertices >= UINT32_MAX) r.corrupt("vertex count " + std::to_string(vertices));
-  const std::vector<double> poses = r.getArray<double>(7 * vertices, "poses");
+  const char* poses = r.take(56 * vertices, "poses");
   c.poses.resize(vertices);
-  for (std::size_t i = 0; i < vertices; ++i) {
-    const double* d = &poses[7 * i];
-    c.poses[i].p = Vec3(d[0], d[1], d[2]);
-    c.poses[i].q = Quat(d[6], d[3], d[4], d[5]);  // Eigen's (w, x, y, z) constructor
+  for (Pose& x : c.poses) {
+    double d[7];
+    std::memcpy(d, poses, sizeof d);
+    poses += sizeof d;
+    x.p = Vec3(d[0], d[1], d[2]);
+    x.q = Quat(d[6], d[3], d[4], d[5]);  // Eigen's (w, x, y, z) constructor
   }
   const auto e = r.get<std::uint64_t>("edges");
-  const auto us = r.getArray<std::uint32_t>(e, "edges");
-  const auto vs = r.getArray<std::uint32_t>(e, "edges");
-  const auto states = r.getArray<std::uint8_t>(e, "edges");
+  if (e > UINT32_MAX * std::uint64_t{64}) r.corrupt("edge count " + std::to_string(e));
+  const char* us = r.take(4 * e, "edges");
+  const char* vs = r.take(4 * e, "edges");
+  const char* states = r.take(e, "edges");
   c.edges.resize(e);
   for (std::size_t i = 0; i < e; ++i) {
-    if (!(us[i] < vs[i] && vs[i] < vertices))
-      r.corrupt("edge " + std::to_string(us[i]) + "-" + std::to_string(vs[i]) + " of " +
+    RoadmapEdge& edge = c.edges[i];
+    std::memcpy(&edge.u, us + 4 * i, 4);
+    std::memcpy(&edge.v, vs + 4 * i, 4);
+    const auto state = static_cast<std::uint8_t>(states[i]);
+    if (!(edge.u < edge.v && edge.v < vertices))
+      r.corrupt("edge " + std::to_string(edge.u) + "-" + std::to_string(edge.v) + " of " +
                 std::to_string(vertices) + " vertices");
-    if (states[i] > 1) r.corrupt("edge state " + std::to_string(states[i]));
-    c.edges[i] = {us[i], vs[i], static_cast<EdgeState>(states[i])};
+    if (state > 1) r.corrupt("edge state " + std::to_string(state));
+    edge.state = static_cast<EdgeState>(state);
   }
 
   if (r.get<std::uint8_t>("voxel map") != 0) {

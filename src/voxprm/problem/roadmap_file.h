@@ -33,7 +33,12 @@ struct ProblemSignature {
   double segment_fraction{0.0};    ///< the checker's motion resolution (Se3Space::segmentFraction)
   double translation_weight{1.0};  ///< the SE(3) metric (Se3Space::weights)
   double rotation_weight{1.0};
-  friend bool operator==(const ProblemSignature&, const ProblemSignature&) = default;
+  friend bool operator==(const ProblemSignature& a, const ProblemSignature& b) {
+    return a.robot_hash == b.robot_hash && a.world_hash == b.world_hash &&
+           a.bounds.min == b.bounds.min && a.bounds.max == b.bounds.max &&
+           a.segment_fraction == b.segment_fraction &&
+           a.translation_weight == b.translation_weight && a.rotation_weight == b.rotation_weight;
+  }
 };
 
 /// The signature of `problem` as checked by `checker` (bounds and motion resolution from
