@@ -10,8 +10,10 @@
 #include <sstream>
 
 #include "command.h"
+#include "output_paths.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/core/names.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
 #include "voxprm/viz/plot.h"
@@ -36,6 +38,12 @@ int runDensity(const DensityOptions& o) {
     throw InputError("--samples: must be at least 1, got " + std::to_string(o.samples));
   if (o.bins < 2 || o.bins > 1000)
     throw InputError("--bins: must be in 2..1000, got " + std::to_string(o.bins));
+  if (o.resolution < 2 || o.resolution > 2048)
+    throw InputError("--resolution: must be in 2..2048, got " + std::to_string(o.resolution));
+  // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
+  for (const auto& name : o.samplers)
+    requireKnown("sampler", name.substr(0, name.find(':')), samplerNames(), "--samplers: ");
+  requireOutputFile("--out", o.out);
   const Problem pb = loadProblem(o.cfg);
   const Se3Space space(pb.bounds);
   const CollisionChecker checker(pb.robot, pb.world, space);

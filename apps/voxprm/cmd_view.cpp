@@ -3,10 +3,12 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "command.h"
+#include "output_paths.h"
 #include "voxprm/core/error.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/scene/gltf_export.h"
@@ -46,14 +48,19 @@ int runView(const ViewOptions& o) {
     throw InputError("view: nothing to write: give --html, --glb and/or --ply");
   if (o.poses < 0 || o.poses > 10000)
     throw InputError("--poses: must be in [0, 10000], got " + std::to_string(o.poses));
-  if (!(o.duration_s > 0 && o.duration_s <= 1e6))
-    throw InputError("--duration: must be in (0, 1e6] seconds, got " +
-                     std::to_string(o.duration_s));
+  if (!(o.duration_s > 0 && o.duration_s <= 1e6)) {
+    std::ostringstream m;
+    m << "--duration: must be in (0, 1e6] seconds, got " << o.duration_s;
+    throw InputError(m.str());
+  }
   if (o.resolution < 1)
     throw InputError("--resolution: must be a positive integer, got " +
                      std::to_string(o.resolution));
   if (o.relaxation < 0 || o.relaxation > 26)
     throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
+  requireOutputFile("--html", o.html);
+  requireOutputFile("--glb", o.glb);
+  requireOutputFile("--ply", o.ply);
   // Fail before the (slow) mesh loading when the viewer cannot be written anyway.
   if (!o.html.empty() && !htmlViewerAvailable())
     throw InputError("voxprm was built without the web viewer (npm not found at build time)");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "command.h"
+#include "output_paths.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/memory.h"
@@ -125,6 +126,8 @@ void checkOptions(const VoxelizeOptions& o) {
                      "' (expected euclidean or chessboard)");
   if (o.max_memory_mb && !(*o.max_memory_mb > 0.0 && std::isfinite(*o.max_memory_mb)))
     throw InputError("--max-memory-mb: must be a positive number, got " + number(*o.max_memory_mb));
+  (void)parseSlices(o.slices);
+  requireOutputFolder("--out-dir", o.out_dir);
 }
 
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -176,20 +179,26 @@ int runVoxelize(const VoxelizeOptions& o) {
   if (o.slices.empty()) {
     files = writeSlicePngs(map, out_dir, in.name, at);
   } else {
-    std::filesystem::create_directories(out_dir);
-    for (const auto& [axis, pos, text] : parseSlices(o.slices)) {
+    // Every slice is checked before the first is written.
+    std::vector<std::pair<const SliceSpec*, int>> at_index;
+    const std::vector<SliceSpec> specs = parseSlices(o.slices);
+    for (const SliceSpec& spec : specs) {
+      const int a = static_cast<int>(spec.axis);
       Vec3 p = g.bounds().center();
-      p[static_cast<int>(axis)] = pos;
-      const int index = g.voxelContaining(p)[static_cast<int>(axis)];
-      if (index < 0 || index >= g.dims()[static_cast<int>(axis)]) {
+      p[a] = spec.position;
+      const int index = g.voxelContaining(p)[a];
+      if (index < 0 || index >= g.dims()[a]) {
         std::ostringstream m;
-        m << "--slice " << text << ": outside the grid, which spans "
-          << g.bounds().min[static_cast<int>(axis)] << " .. "
-          << g.bounds().max[static_cast<int>(axis)] << " along that axis";
+        m << "--slice " << spec.text << ": outside the grid, which spans " << g.bounds().min[a]
+          << " .. " << g.bounds().max[a] << " along that axis";
         throw InputError(m.str());
       }
-      files.push_back(out_dir / (in.name + "_slice_" + text + ".png"));
-      writeFileAtomic(files.back(), encodePng(renderSlice(map, axis, index)));
+      at_index.emplace_back(&spec, index);
+    }
+    std::filesystem::create_directories(out_dir);
+    for (const auto& [spec, index] : at_index) {
+      files.push_back(out_dir / (in.name + "_slice_" + spec->text + ".png"));
+      writeFileAtomic(files.back(), encodePng(renderSlice(map, spec->axis, index)));
     }
   }
   if (o.npy) {

@@ -191,7 +191,8 @@ TEST(PlanCli, InvalidStartOrGoalSaysWhichAndWhy) {
     const PlanRun r = plan(quoted(bad) + " --time-limit 5");
     EXPECT_EQ(r.status, 2) << which;
     EXPECT_EQ(r.err, "voxprm: error: " + bad.string() + ": " + which +
-                         " pose is invalid: in contact with the world\n");
+                         " pose (x, y, z = 4, 5, 5) is in contact with the world mesh '" +
+                         (scratch() / "world.obj").string() + "'\n");
   }
 }
 

@@ -86,15 +86,16 @@ TEST(PlanningSetup, ExactMessages) {
 
   pb.goal.p = Vec3(4, 5, 5);  // the robot cube straddles the wall's face
   EXPECT_EQ(messageOf([&] { PlanningSetup s(pb, {}); }),
-            "wall: goal pose is invalid: in contact with the world");
+            "wall: goal pose (x, y, z = 4, 5, 5) is in contact with the world");
   pb.start.p = Vec3(11, 5, 5);  // the start is checked first
   EXPECT_EQ(messageOf([&] { PlanningSetup s(pb, {}); }),
-            "wall: start pose is invalid: out of bounds");
+            "wall: start pose (x, y, z = 11, 5, 5) is outside the position bounds");
 
   Problem easy = loadProblem(kEasy);
   easy.start.p = easy.bounds.max + Vec3::Ones();
   EXPECT_EQ(messageOf([&] { PlanningSetup s(easy, {}); }),
-            kEasy.string() + ": start pose is invalid: out of bounds");
+            kEasy.string() +
+                ": start pose (x, y, z = 458.96, 322.25, -71.8551) is outside the position bounds");
 }
 
 TEST(PlanningSetup, DefaultTimeLimitIsTheCfgsElseSixtySeconds) {

@@ -37,8 +37,9 @@ PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options
       std::ostringstream m;
       m << where << ": " << which << " pose (x, y, z = " << pose.p.x() << ", " << pose.p.y() << ", "
         << pose.p.z() << ") is "
-        << (v == Validity::kOutOfBounds
-                ? "outside the position bounds"
+        << (v == Validity::kOutOfBounds ? "outside the position bounds"
+            : problem.world_path.empty()
+                ? std::string("in contact with the world")
                 : "in contact with the world mesh '" + problem.world_path.string() + "'");
       throw InputError(m.str());
     }

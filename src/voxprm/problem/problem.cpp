@@ -122,7 +122,9 @@ std::vector<CfgEntry> parseCfg(const std::string& text, const std::string& name)
 }
 
 Quat axisAngle(const Vec3& axis, double theta) {
-  const double norm = axis.norm();
+  // stableNorm: norm() overflows to inf for components near 1e200, which gave a non-unit
+  // quaternion (found by fuzz/cfg_parse).
+  const double norm = axis.stableNorm();
   VOXPRM_DEMAND(norm > 0, "axisAngle: zero axis");
   // OMPL's SO3StateSpace::StateType::setAxisAngle.
   const double s = std::sin(theta / 2.0) / norm;
@@ -209,6 +211,9 @@ Problem loadProblem(const std::filesystem::path& cfg) {
 std::vector<Pose> readPath(const std::filesystem::path& file) {
   const std::string name = file.string();
   const std::string text = readFile(file, "path file");
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(name + ": not a text path file (binary data at byte " + std::to_string(nul) +
+                     ")");
   std::istringstream in(text);
   std::string line;
   std::vector<Pose> path;
