@@ -1,0 +1,375 @@
+// The bad-input catalogue (docs/errors.md), end to end: each row runs the real voxprm binary on
+// a fixture written here and asserts exit status 2, exactly one stderr line
+// "voxprm: error: <message>", nothing on stdout, and that the run's output file or folder does
+// not exist afterwards. The cfg parser's own catalogue (line numbers, every key) is
+// tests/problem/problem_test.cpp; this table covers every way bad input reaches the CLI.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+
+namespace voxprm {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kData = VOXPRM_DATA_DIR "/omplapp";
+
+// Easy with its meshes beside it; every run uses relative names, so messages are exact.
+const std::string kEasyCfg =
+    "[problem]\n"               // 1
+    "robot = Easy_robot.dae\n"  // 2
+    "world = Easy_env.dae\n"    // 3
+    "start.x = 270.0\n"         // 4
+    "start.y = 160.0\n"         // 5
+    "start.z = -200.0\n"        // 6
+    "start.theta = 0\n"         // 7
+    "start.axis.x = 1\n"        // 8
+    "start.axis.y = 0\n"        // 9
+    "start.axis.z = 0\n"        // 10
+    "goal.x = 270.0\n"          // 11
+    "goal.y = 160.0\n"          // 12
+    "goal.z = -400.0\n"         // 13
+    "goal.theta = 0\n"          // 14
+    "goal.axis.x = 1\n"         // 15
+    "goal.axis.y = 0\n"         // 16
+    "goal.axis.z = 0\n"         // 17
+    "volume.min.x = 14.46\n"    // 18
+    "volume.min.y = -24.25\n"   // 19
+    "volume.min.z = -504.85\n"  // 20
+    "volume.max.x = 457.96\n"   // 21
+    "volume.max.y = 321.25\n"   // 22
+    "volume.max.z = -72.85\n"   // 23
+    "[benchmark]\n"             // 24
+    "time_limit = 20.0\n";      // 25
+
+void write(const fs::path& file, const std::string& bytes) {
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
+// Easy's cfg with one line replaced (`from` must be a whole line of kEasyCfg).
+void writeCfg(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = kEasyCfg;
+  const auto at = text.find(from + "\n");
+  if (at == std::string::npos) throw std::runtime_error("no line '" + from + "'");
+  text.replace(at, from.size() + 1, to.empty() ? "" : to + "\n");
+  write(testing::scratchDir() / name, text);
+}
+
+template <class T>
+std::string bytesOf(const T& v) {
+  return std::string(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+// A binary STL: 80-byte header, the declared triangle count, `records` 50-byte records.
+std::string binaryStl(std::uint32_t declared, int records) {
+  std::string s(80, '\0');
+  s += bytesOf(declared);
+  const float rec[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+  for (int i = 0; i < records; ++i) s += bytesOf(rec) + std::string(2, '\0');
+  return s;
+}
+
+// Writes every fixture once into the scratch folder (the runs' working directory).
+void writeFixtures() {
+  static const bool done = [] {
+    const fs::path d = testing::scratchDir();
+    fs::copy_file(kData / "Easy_robot.dae", d / "Easy_robot.dae");
+    fs::copy_file(kData / "Easy_env.dae", d / "Easy_env.dae");
+    write(d / "easy.cfg", kEasyCfg);
+    write(d / "Easy.path", "270 160 -200 0 0 0 1\n");
+    fs::create_directories(d / "folder.cfg");
+    fs::create_directories(d / "meshdir.dae");
+    write(d / "afile", "x");
+    std::string binary;
+    for (int i = 0; i < 256; ++i) binary.push_back(static_cast<char>(i));
+    write(d / "binary.cfg", binary);
+    write(d / "binary.path", binary);
+    write(d / "short.path", "1 2 3 0 0 0\n");
+
+    writeCfg("noequals.cfg", "start.y = 160.0", "start.y 160.0");
+    writeCfg("nokey.cfg", "goal.z = -400.0", "");
+    writeCfg("nonnumeric.cfg", "start.x = 270.0", "start.x = abc");
+    writeCfg("nan.cfg", "start.x = 270.0", "start.x = nan");
+    writeCfg("inf.cfg", "goal.y = 160.0", "goal.y = -inf");
+    writeCfg("zeroaxis.cfg", "goal.axis.x = 1", "goal.axis.x = 0");
+    writeCfg("volume.cfg", "volume.max.z = -72.85", "volume.max.z = -504.85");
+    writeCfg("timelimit.cfg", "time_limit = 20.0", "time_limit = 0");
+    // Start / goal on the wall between them (validate's first collision on the straight line).
+    writeCfg("startcontact.cfg", "start.z = -200.0", "start.z = -315");
+    writeCfg("goalcontact.cfg", "goal.z = -400.0", "goal.z = -315");
+    writeCfg("nomesh.cfg", "robot = Easy_robot.dae", "robot = nope.dae");
+    writeCfg("meshdir.cfg", "world = Easy_env.dae", "world = meshdir.dae");
+    // Meshes: each as the world of a cfg.
+    const std::vector<std::pair<std::string, std::string>> meshes = {
+        {"empty.stl", ""},
+        {"points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+        {"degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3\nf 2 3 4\n"},
+        {"garbage.xyz", "this is not a mesh\n"},
+        {"truncated.stl", binaryStl(1000, 2)},
+        {"huge.stl", binaryStl(0xffffffffu, 1)},
+        {"truncated.ply",
+         "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+         "property float y\nproperty float z\nelement face 1000\n"
+         "property list uchar int vertex_indices\nend_header\n" +
+             std::string(36, '\0') + "\3" + std::string(12, '\0')},
+    };
+    for (const auto& [file, bytes] : meshes) {
+      write(d / file, bytes);
+      writeCfg("world_" + file + ".cfg", "world = Easy_env.dae", "world = " + file);
+    }
+    return true;
+  }();
+  (void)done;
+}
+
+struct BadInput {
+  const char* name;
+  std::string args;     // after `voxprm`, run in the scratch folder
+  std::string message;  // stderr is exactly "voxprm: error: " + message + "\n"
+  std::string output;   // must not exist after the run ("" when the case has none)
+};
+
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
+const std::string kSamplers =
+    "uniform, gaussian, bridge, obstacle, maxclear, medial, medial-band, voxel";
+
+// The catalogue. Keep docs/errors.md in step (same case names).
+const std::vector<BadInput> kCatalogue = {
+    // Files.
+    {"CfgMissing", "plan nope.cfg --out p.path",
+     "cannot read problem file 'nope.cfg': no such file", "p.path"},
+    {"CfgIsAFolder", "plan folder.cfg --out p.path",
+     "cannot read problem file 'folder.cfg': it is a directory", "p.path"},
+    {"CfgIsBinary", "plan binary.cfg --out p.path",
+     "binary.cfg: not a text cfg file (binary data at byte 0)", "p.path"},
+    {"MeshMissing", "plan nomesh.cfg --out p.path",
+     "cannot read mesh file 'nope.dae': no such file", "p.path"},
+    {"MeshIsAFolder", "plan meshdir.cfg --out p.path",
+     "cannot read mesh file 'meshdir.dae': it is a directory", "p.path"},
+    // The cfg's contents.
+    {"CfgLineWithoutEquals", "plan noequals.cfg --out p.path",
+     "noequals.cfg:5: expected 'key = value', got 'start.y 160.0'", "p.path"},
+    {"CfgMissingKey", "plan nokey.cfg --out p.path",
+     "nokey.cfg: missing required key 'goal.z' in [problem]", "p.path"},
+    {"CfgNonNumeric", "plan nonnumeric.cfg --out p.path",
+     "nonnumeric.cfg:4: key 'start.x' has a non-numeric value 'abc'", "p.path"},
+    {"CfgNaN", "plan nan.cfg --out p.path", "nan.cfg:4: key 'start.x' must be finite, not 'nan'",
+     "p.path"},
+    {"CfgInfinite", "plan inf.cfg --out p.path",
+     "inf.cfg:12: key 'goal.y' must be finite, not '-inf'", "p.path"},
+    {"CfgZeroAxis", "plan zeroaxis.cfg --out p.path",
+     "zeroaxis.cfg:15: rotation axis 'goal.axis' is zero", "p.path"},
+    {"CfgVolumeMinNotBelowMax", "voxelize volume.cfg --out-dir vox",
+     "volume.cfg:23: volume.min.z = -504.85 is not below volume.max.z = -504.85", "vox"},
+    {"CfgTimeLimitZero", "plan timelimit.cfg --out p.path",
+     "timelimit.cfg:25: key 'time_limit' must be positive, not '0'", "p.path"},
+    {"StartInContact", "plan startcontact.cfg --out p.path",
+     "startcontact.cfg: start pose (x, y, z = 270, 160, -315) is in contact with the world mesh "
+     "'Easy_env.dae'",
+     "p.path"},
+    {"GoalInContact", "plan goalcontact.cfg --out p.path",
+     "goalcontact.cfg: goal pose (x, y, z = 270, 160, -315) is in contact with the world mesh "
+     "'Easy_env.dae'",
+     "p.path"},
+    // Meshes.
+    {"MeshEmpty", "plan world_empty.stl.cfg --out p.path",
+     "cannot read mesh file 'empty.stl': File is empty", "p.path"},
+    {"MeshWithoutTriangles", "plan world_points.obj.cfg --out p.path",
+     "cannot read mesh file 'points.obj': Validation failed: Mesh  contains no faces", "p.path"},
+    {"MeshOnlyDegenerate", "plan world_degenerate.obj.cfg --out p.path",
+     "mesh file 'degenerate.obj' has only degenerate triangles (2)", "p.path"},
+    {"MeshUnknownFormat", "plan world_garbage.xyz.cfg --out p.path",
+     "cannot read mesh file 'garbage.xyz': No suitable reader found for the file format of file "
+     "\"garbage.xyz\".",
+     "p.path"},
+    {"MeshTruncatedStl", "plan world_truncated.stl.cfg --out p.path",
+     "mesh file 'truncated.stl' is truncated: the 1000 triangles its binary STL header declares "
+     "need at least 50084 bytes, the file has 184",
+     "p.path"},
+    {"MeshHugeStl", "voxelize huge.stl --out-dir vox",
+     "mesh file 'huge.stl' is truncated: the 4294967295 triangles its binary STL header declares "
+     "need at least 214748364834 bytes, the file has 134",
+     "vox"},
+    {"MeshTruncatedPly", "voxelize truncated.ply --out-dir vox",
+     "mesh file 'truncated.ply' is truncated: the 1000 'face' elements its binary PLY header "
+     "declares need at least 222 bytes, the file has 221",
+     "vox"},
+    // plan's options.
+    {"PlanTimeLimitZero", "plan easy.cfg --time-limit 0 --out p.path",
+     "--time-limit: must be a positive number of seconds, got 0", "p.path"},
+    {"PlanTimeLimitNegative", "plan easy.cfg --time-limit -1 --out p.path",
+     "--time-limit: must be a positive number of seconds, got -1", "p.path"},
+    {"PlanTimeLimitNaN", "plan easy.cfg --time-limit nan --out p.path",
+     "--time-limit: must be a positive number of seconds, got nan", "p.path"},
+    {"PlanThreadsZero", "plan easy.cfg --threads 0 --out p.path",
+     "--threads: must be at least 1, got 0", "p.path"},
+    {"PlanThreadsNotANumber", "plan easy.cfg --threads two --out p.path",
+     "Could not convert: --threads = two (see voxprm --help)", "p.path"},
+    {"PlanRelaxationOutOfRange", "plan easy.cfg --relaxation 27 --out p.path",
+     "--relaxation: must be in 0..26, got 27", "p.path"},
+    {"PlanResolutionOutOfRange", "plan easy.cfg --resolution 100000 --out p.path",
+     "--resolution: must be in 2..2048, got 100000", "p.path"},
+    {"PlanGridOverMemoryLimit", "plan easy.cfg --resolution 2048 --out p.path",
+     "voxel map needs 54.7 GiB (2048 x 1596 x 1995 voxels at 9 B per voxel), more than the "
+     "memory limit of 8.00 GiB",
+     "p.path"},
+    {"PlanUnknownSampler", "plan easy.cfg --sampler magic --out p.path",
+     "unknown sampler 'magic' (valid: " + kSamplers + ")", "p.path"},
+    {"PlanUnknownPlanner", "plan easy.cfg --planner rrt --out p.path",
+     "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)", "p.path"},
+    {"PlanUnknownSamplerSetting", "plan easy.cfg --sampler voxel:colour=1 --out p.path",
+     "unknown voxel sampler setting 'colour' (valid: resolution, relaxation, band, alpha, "
+     "uniform, refine, dither, robot_aware, border)",
+     "p.path"},
+    {"PlanSamplerRelaxationOutOfRange", "plan easy.cfg --sampler voxel:relaxation=30 --out p.path",
+     "voxel sampler: relaxation = 30 must be in 0..26", "p.path"},
+    {"PlanOutInMissingFolder", "plan easy.cfg --out nodir/p.path",
+     "--out: cannot write 'nodir/p.path': folder 'nodir' does not exist", "nodir"},
+    {"PlanOutIsAFolder", "plan easy.cfg --out folder.cfg --ply p.ply",
+     "--out: cannot write 'folder.cfg': it is a directory", "p.ply"},
+    {"PlanSlicesIntoAFile", "plan easy.cfg --out p.path --slices afile/s",
+     "--slices: cannot create folder 'afile/s': 'afile' is a file", "p.path"},
+    // voxelize's options.
+    {"VoxelizeResolutionZero", "voxelize easy.cfg --resolution 0 --out-dir vox",
+     "--resolution: must be a positive integer, got 0", "vox"},
+    {"VoxelizeGridTooLarge", "voxelize easy.cfg --resolution 100000 --out-dir vox",
+     "voxel grid: 100000 x 77904 x 97407 voxels is too large for exact float32 distances (the sum "
+     "of (cells - 1)^2 over the axes must stay below 2^24, e.g. 2365 cells per axis for a cube)",
+     "vox"},
+    {"VoxelizeGridOverMemoryLimit",
+     "voxelize easy.cfg --resolution 1000 --max-memory-mb 64 --out-dir vox",
+     "voxel map needs 3.54 GiB (1000 x 780 x 975 voxels at 5 B per voxel), more than the memory "
+     "limit of 64.0 MiB",
+     "vox"},
+    {"VoxelizeVoxelSizeZero", "voxelize easy.cfg --voxel-size 0 --out-dir vox",
+     "--voxel-size: must be a positive number of metres, got 0", "vox"},
+    {"VoxelizeRelaxationOutOfRange", "voxelize easy.cfg --relaxation -1 --out-dir vox",
+     "--relaxation: must be in 0..26, got -1", "vox"},
+    {"VoxelizeUnknownMetric", "voxelize easy.cfg --metric manhattan --out-dir vox",
+     "--metric: unknown metric 'manhattan' (expected euclidean or chessboard)", "vox"},
+    {"VoxelizeBadSlice", "voxelize easy.cfg --slice w=1 --out-dir vox",
+     "--slice: expected AXIS=POSITION such as z=0.4 (axis x, y or z, position in metres), got "
+     "'w=1'",
+     "vox"},
+    {"VoxelizeSliceOutsideTheGrid",
+     "voxelize easy.cfg --resolution 16 --slice z=-300 --slice z=5000 --out-dir vox",
+     "--slice z=5000: outside the grid, which spans -504.85 .. -61.35 along that axis", "vox"},
+    {"VoxelizeOutDirUnderAFile", "voxelize easy.cfg --resolution 16 --out-dir afile/vox",
+     "--out-dir: cannot create folder 'afile/vox': 'afile' is a file", ""},
+    // validate's options and path files.
+    {"ValidateScaleZero", "validate easy.cfg Easy.path --resolution-scale 0",
+     "--resolution-scale: must be in (0, 1e6], got 0", ""},
+    {"ValidatePathMissing", "validate easy.cfg nope.path",
+     "cannot read path file 'nope.path': no such file", ""},
+    {"ValidatePathBinary", "validate easy.cfg binary.path",
+     "binary.path: not a text path file (binary data at byte 0)", ""},
+    {"ValidatePathShortLine", "validate easy.cfg short.path",
+     "short.path:1: expected 7 numbers 'x y z qx qy qz qw', got '1 2 3 0 0 0'", ""},
+    // view's options.
+    {"ViewNothingToWrite", "view easy.cfg",
+     "view: nothing to write: give --html, --glb and/or --ply", ""},
+    {"ViewPosesNegative", "view easy.cfg --glb v.glb --poses -1",
+     "--poses: must be in [0, 10000], got -1", "v.glb"},
+    {"ViewDurationZero", "view easy.cfg --glb v.glb --duration 0",
+     "--duration: must be in (0, 1e6] seconds, got 0", "v.glb"},
+    {"ViewRelaxationOutOfRange", "view easy.cfg --glb v.glb --medial --relaxation 30",
+     "--relaxation: must be in 0..26, got 30", "v.glb"},
+    {"ViewOutputInMissingFolder", "view easy.cfg --ply v.ply --glb nodir/v.glb",
+     "--glb: cannot write 'nodir/v.glb': folder 'nodir' does not exist", "v.ply"},
+    // density's options.
+    {"DensitySamplesZero", "density easy.cfg --samples 0 --out d.png",
+     "--samples: must be at least 1, got 0", "d.png"},
+    {"DensityBinsOne", "density easy.cfg --bins 1 --out d.png", "--bins: must be in 2..1000, got 1",
+     "d.png"},
+    {"DensityResolutionZero", "density easy.cfg --resolution 0 --out d.png",
+     "--resolution: must be in 2..2048, got 0", "d.png"},
+    {"DensityUnknownSampler", "density easy.cfg --samplers uniform magic --out d.png",
+     "--samplers: unknown sampler 'magic' (valid: " + kSamplers + ")", "d.png"},
+    {"DensityOutInMissingFolder", "density easy.cfg --out nodir/d.png",
+     "--out: cannot write 'nodir/d.png': folder 'nodir' does not exist", "nodir"},
+    // bench's options.
+    {"BenchRunsZero", "bench easy.cfg --no-ompl --runs 0 --out-dir b",
+     "--runs: must be at least 1, got 0", "b"},
+    {"BenchThreadsZero", "bench easy.cfg --no-ompl --threads 0 --out-dir b",
+     "--threads: must be at least 1, got 0", "b"},
+    {"BenchTimeLimitNegative", "bench easy.cfg --no-ompl --time-limit -1 --out-dir b",
+     "--time-limit: must be positive, got -1", "b"},
+    {"BenchUnknownSampler", "bench easy.cfg --no-ompl --ours uniform magic --out-dir b",
+     "--ours: unknown sampler 'magic' (valid: " + kSamplers + ")", "b"},
+    {"BenchCfgMissing", "bench nope.cfg --no-ompl --out-dir b",
+     "cannot read problem file 'nope.cfg': no such file", "b"},
+    // Usage.
+    {"UnknownOption", "plan easy.cfg --colour red --out p.path",
+     "The following arguments were not expected: red --colour (see voxprm --help)", "p.path"},
+};
+
+class BadInputTest : public ::testing::TestWithParam<BadInput> {
+ protected:
+  void SetUp() override { writeFixtures(); }
+};
+
+TEST_P(BadInputTest, OneLineExitTwoNoOutput) {
+  const BadInput& c = GetParam();
+  const testing::CliRun r = testing::runVoxprm(c.args);
+  EXPECT_EQ(r.status, 2) << c.args;
+  EXPECT_EQ(r.err, "voxprm: error: " + c.message + "\n") << c.args;
+  EXPECT_EQ(r.out, "") << c.args;
+  if (!c.output.empty()) {
+    EXPECT_FALSE(fs::exists(testing::scratchDir() / c.output)) << c.output;
+  }
+  // No temporary file of an interrupted atomic write is left behind either.
+  for (const auto& e : fs::recursive_directory_iterator(testing::scratchDir()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputTest, ::testing::ValuesIn(kCatalogue),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(BadInput, UnreadableCfgAndMesh) {
+  writeFixtures();
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: permissions do not stop reads";
+  const fs::path d = testing::scratchDir();
+  write(d / "locked.cfg", kEasyCfg);
+  fs::permissions(d / "locked.cfg", fs::perms::none);
+  testing::CliRun r = testing::runVoxprm("plan locked.cfg --out p.path");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "voxprm: error: cannot read problem file 'locked.cfg': Permission denied\n");
+  fs::copy_file(d / "Easy_env.dae", d / "locked.dae");
+  fs::permissions(d / "locked.dae", fs::perms::none);
+  writeCfg("lockedmesh.cfg", "world = Easy_env.dae", "world = locked.dae");
+  r = testing::runVoxprm("plan lockedmesh.cfg --out p.path");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("voxprm: error: cannot read mesh file 'locked.dae': ", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(d / "p.path"));
+}
+
+TEST(BadInput, UnknownOmplSamplerListsTheValidOnes) {
+  writeFixtures();
+  const testing::CliRun r = testing::runVoxprm("bench easy.cfg --ompl uniform magic --out-dir b");
+  EXPECT_EQ(r.status, 2);
+  if (r.err.find("built without OMPL") != std::string::npos) GTEST_SKIP() << r.err;
+  EXPECT_EQ(r.err,
+            "voxprm: error: --ompl: unknown OMPL sampler 'magic' (valid: uniform, gaussian, "
+            "obstacle, bridge, maxclear, voxel)\n");
+  EXPECT_FALSE(fs::exists(testing::scratchDir() / "b"));
+}
+
+// Not an error: as OMPL.app, a start or goal outside the cfg volume grows the position bounds.
+TEST(BadInput, StartOutsideTheVolumeGrowsTheBounds) {
+  writeFixtures();
+  writeCfg("outside.cfg", "start.x = 270.0", "start.x = 470.0");
+  const testing::CliRun r =
+      testing::runVoxprm("plan outside.cfg --sampler uniform --time-limit 1 --json");
+  EXPECT_TRUE(r.status == 0 || r.status == 1) << r.status << " " << r.err;
+  EXPECT_EQ(r.err, "");
+}
+
+}  // namespace
+}  // namespace voxprm
