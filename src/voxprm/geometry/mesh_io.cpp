@@ -60,7 +60,10 @@ void checkBinaryStl(std::string_view bytes, const std::string& name) {
 // reports a body shorter than the header says, which assimp does not check.
 void checkBinaryPly(std::string_view bytes, const std::string& name) {
   const auto end = bytes.find("end_header");
-  if (bytes.substr(0, 3) != "ply" || end == std::string_view::npos) return;
+  if (bytes.substr(0, 3) != "ply") return;
+  // assimp 5.2 loops forever on a PLY header that never ends (found by fuzz/mesh_voxelize).
+  if (end == std::string_view::npos)
+    throw InputError("mesh file '" + name + "' is a PLY file whose header has no 'end_header'");
   std::istringstream header{std::string(bytes.substr(0, end))};
   const auto body = bytes.find('\n', end);
   if (body == std::string_view::npos) return;
