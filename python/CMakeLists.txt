@@ -28,6 +28,7 @@ message(STATUS "voxprm: Python module ON (${Python3_EXECUTABLE})")
 
 pybind11_add_module(_voxprm MODULE NO_EXTRAS src/module.cpp)
 target_link_libraries(_voxprm PRIVATE voxprm::problem voxprm_warnings)
+target_compile_definitions(_voxprm PRIVATE VOXPRM_VERSION="${PROJECT_VERSION}")
 set_target_properties(_voxprm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/voxprm)
 
 # The package's pure-Python files, copied next to the extension.

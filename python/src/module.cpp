@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -364,18 +365,22 @@ struct PyQueryResult {
   [[nodiscard]] bool solved() const { return status == toString(QueryStatus::kSolved); }
 };
 
-/// A problem's multi-query roadmap held by Python; keeps its problem alive.
+/// A problem's multi-query roadmap held by Python; keeps its problem alive. Queries and saves
+/// run without the GIL and RoadmapPlanner is not thread-safe, so every use holds mutex().
 class PyRoadmap {
  public:
   PyRoadmap(std::shared_ptr<const Problem> problem, std::unique_ptr<ProblemRoadmap> roadmap)
       : problem_(std::move(problem)), roadmap_(std::move(roadmap)) {}
+  /// @pre mutex() held
   [[nodiscard]] ProblemRoadmap& get() { return *roadmap_; }
   [[nodiscard]] const ProblemRoadmap& get() const { return *roadmap_; }
+  [[nodiscard]] std::mutex& mutex() const { return *mutex_; }
   py::dict build_stats;  ///< what build_roadmap's growth did (empty for a loaded roadmap)
 
  private:
   std::shared_ptr<const Problem> problem_;  // before roadmap_: destroyed after it
   std::unique_ptr<ProblemRoadmap> roadmap_;
+  std::unique_ptr<std::mutex> mutex_{std::make_unique<std::mutex>()};  // movable holder
 };
 
 PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uint64_t> samples,
@@ -432,6 +437,7 @@ PyQueryResult queryRoadmap(PyRoadmap& self, const PoseArray& start, const PoseAr
   QueryResult r;
   {
     py::gil_scoped_release release;
+    const std::lock_guard lock(self.mutex());
     r = self.get().planner().query(a, b, Deadline(time_limit_s), grow);
   }
   PyQueryResult out;
@@ -513,7 +519,10 @@ void bindAll(py::module_& m) {
 
   m.def(
       "load_problem",
-      [](const std::filesystem::path& cfg) { return std::make_shared<Problem>(loadProblem(cfg)); },
+      [](const std::filesystem::path& cfg) {
+        py::gil_scoped_release release;
+        return std::make_shared<Problem>(loadProblem(cfg));
+      },
       py::arg("cfg"),
       "Reads an OMPL.app .cfg and its meshes. Raises InputError (a ValueError) naming the "
       "file, key and value for bad input.");
@@ -688,6 +697,7 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
           "save",
           [](const PyRoadmap& r, const std::filesystem::path& file) {
             py::gil_scoped_release release;
+            const std::lock_guard lock(r.mutex());
             r.get().save(file);
           },
           py::arg("path"),
@@ -704,17 +714,31 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
           py::arg("start"), py::arg("goal"), py::kw_only(), py::arg("time_limit") = 10.0,
           py::arg("grow") = false,
           "query_result(...).path: the (N, 7) path, empty (0, 7) when there is none.")
-      .def_property_readonly(
-          "vertices", [](const PyRoadmap& r) { return r.get().planner().roadmap().vertexCount(); })
-      .def_property_readonly(
-          "edges", [](const PyRoadmap& r) { return r.get().planner().roadmap().edgeCount(); })
+      .def_property_readonly("vertices",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().roadmap().vertexCount();
+                             })
+      .def_property_readonly("edges",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().roadmap().edgeCount();
+                             })
       .def_property_readonly("components",
-                             [](const PyRoadmap& r) { return r.get().planner().componentCount(); })
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().componentCount();
+                             })
       .def_property_readonly("samples_drawn",
-                             [](const PyRoadmap& r) { return r.get().planner().samplesDrawn(); })
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().samplesDrawn();
+                             })
       .def_property_readonly(
           "poses",
           [](const PyRoadmap& r) {
+            const std::lock_guard lock(r.mutex());
+
             const Roadmap& map = r.get().planner().roadmap();
             std::vector<Pose> poses;
             for (std::uint32_t v = 0; v < map.vertexCount(); ++v) poses.push_back(map.pose(v));
@@ -724,6 +748,8 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
       .def_property_readonly(
           "edge_list",
           [](const PyRoadmap& r) {
+            const std::lock_guard lock(r.mutex());
+
             const std::vector<RoadmapEdge> edges = r.get().planner().edges();
             py::array_t<std::uint32_t> a({static_cast<py::ssize_t>(edges.size()), py::ssize_t{2}});
             for (std::size_t i = 0; i < edges.size(); ++i) {
@@ -735,6 +761,8 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
           "(E, 2) uint32 vertex pairs u < v (a copy).")
       .def_property_readonly("options",
                              [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+
                                const RoadmapOptions& o = r.get().options();
                                py::dict d;
                                d["planner"] = o.planner;
@@ -750,14 +778,21 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
       .def_property_readonly(
           "voxel_map",
           [](const PyRoadmap& r) -> py::object {
+            const std::lock_guard lock(r.mutex());
+
             const auto& map = r.get().sampler().voxel_map;
             return map ? py::cast(PyVoxelMap(map)) : py::none();
           },
           "The voxel map the roadmap was built on (None for samplers without one).")
       .def_readonly("build_stats", &PyRoadmap::build_stats)
       .def_property_readonly("preprocess_s",
-                             [](const PyRoadmap& r) { return r.get().preprocessSeconds(); })
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().preprocessSeconds();
+                             })
       .def("__repr__", [](const PyRoadmap& r) {
+        const std::lock_guard lock(r.mutex());
+
         const Roadmap& map = r.get().planner().roadmap();
         return "<voxprm.Roadmap " + std::to_string(map.vertexCount()) + " vertices, " +
                std::to_string(map.edgeCount()) + " edges>";
@@ -793,5 +828,6 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
 
 PYBIND11_MODULE(_voxprm, m) {
   m.doc() = "voxprm: voxel-guided PRM planning for rigid bodies (C++ core).";
+  m.attr("__version__") = VOXPRM_VERSION;
   voxprm::python::bindAll(m);
 }

@@ -10,6 +10,7 @@
 Bad input raises voxprm.InputError, a ValueError with the library's message.
 """
 from ._voxprm import *  # noqa: F401,F403
+from ._voxprm import __version__  # noqa: F401
 
 __all__ = [name for name in dir() if not name.startswith("_")]
 

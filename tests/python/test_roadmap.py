@@ -47,8 +47,9 @@ def test_queries_leave_the_roadmap_as_it_was(easy, built):
     r = built.query_result(built.poses[0], built.poses[-1])
     assert r.status in ("solved", "disconnected")
     if r.solved:
-        np.testing.assert_array_equal(r.path[0], built.poses[0])
-        np.testing.assert_array_equal(r.path[-1], built.poses[-1])
+        # The query pose's quaternion is renormalized: equal up to rounding.
+        np.testing.assert_allclose(r.path[0], built.poses[0], atol=1e-12)
+        np.testing.assert_allclose(r.path[-1], built.poses[-1], atol=1e-12)
     else:
         assert r.path.shape == (0, 7)
     assert (built.vertices, built.edges, built.components) == before
@@ -80,3 +81,28 @@ def test_exact_messages(easy, built, tmp_path):
         "start: expected 7 numbers [x y z qx qy qz qw], got shape (3,)")
     missing = tmp_path / "none.vxr"
     assert message(lambda: voxprm.load_roadmap(missing, easy)).startswith("cannot read ")
+
+
+def test_queries_from_several_python_threads_are_serialized(easy, built):
+    import threading
+
+    before = (built.vertices, built.edges)
+    pairs = [(built.poses[i], built.poses[-1 - i]) for i in range(8)]
+    results = [None] * len(pairs)
+
+    def run(i):
+        results[i] = built.query_result(*pairs[i])
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(len(pairs))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for (a, b), r in zip(pairs, results):
+        assert r.status in ("solved", "disconnected")
+        if r.solved:
+            np.testing.assert_allclose(r.path[0], a, atol=1e-12)
+            np.testing.assert_allclose(r.path[-1], b, atol=1e-12)
+            assert voxprm.validate(easy, r.path, resolution_scale=0.1).valid
+    assert any(r.solved for r in results)
+    assert (built.vertices, built.edges) == before
