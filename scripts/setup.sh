@@ -13,6 +13,7 @@ packages=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libpng-dev libstb-dev python3 python3-numpy python3-scipy chromium
   python3-dev pybind11-dev python3-pytest python3-matplotlib  # the Python module and its tests
+  clang libclang-rt-14-dev  # scripts/fuzz.sh: clang's libFuzzer and sanitizer runtimes
 )
 # Node.js and npm build the viewer's bundle; a machine may already have them from elsewhere
 # (NodeSource's nodejs ships npm and conflicts with Debian's npm package), so only the missing
