@@ -523,6 +523,7 @@ void ProblemRoadmap::prepare(const std::shared_ptr<const VoxelMap>& prebuilt) {
   config.batch_size = o.batch_size;
   config.shortcut_attempts = o.shortcut_attempts;
   config.revalidate_scale = o.revalidate_scale;
+  config.progress = o.progress;
   planner_ = std::make_unique<RoadmapPlanner>(variant, *checker_, prepared_.allocator, config);
 }
 

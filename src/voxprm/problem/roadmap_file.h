@@ -58,6 +58,8 @@ struct RoadmapOptions {
   unsigned shortcut_attempts{100};  ///< per query path
   double revalidate_scale{0.1};     ///< fine re-validation scale of query paths
   unsigned threads{2};              ///< not stored: results do not depend on it. @pre > 0
+  /// Not stored: counts samples as the roadmap grows (a progress bar); not owned, may be null.
+  Progress* progress{nullptr};
 };
 
 /// The voxel map's fields as stored (what a voxel sampler and its certifier need).
