@@ -5,18 +5,20 @@
 # Fails on a crash or sanitizer report, a leak (LeakSanitizer at exit), an invalid path, or RSS
 # growth after the warm-up beyond the bound (see bench/soak.cpp).
 # Usage: scripts/soak.sh [voxprm_bench_soak options, default --plans 1000]
-# Environment: VOXPRM_SOAK_BUILD (default build-soak), VOXPRM_JOBS (default nproc).
+# Environment: VOXPRM_ASAN_BUILD (default build-asan: the ASan build of scripts/sanitize.sh, with
+# the same options plus the benchmarks, so the two share their objects), VOXPRM_JOBS (default
+# nproc), VOXPRM_SANITIZE_WERROR as in scripts/sanitize.sh.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${VOXPRM_SOAK_BUILD:-$here/build-soak}
+build=${VOXPRM_ASAN_BUILD:-$here/build-asan}
 jobs=${VOXPRM_JOBS:-$(nproc)}
 args=("$@")
 [ ${#args[@]} -gt 0 ] || args=(--plans 1000)
 
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCMAKE_CXX_FLAGS=-fno-sanitize-recover=undefined \
-  -DVOXPRM_SANITIZE=address,undefined -DVOXPRM_BUILD_TESTS=OFF -DVOXPRM_BUILD_BENCH=ON \
-  -DVOXPRM_BUILD_PYTHON=OFF -DVOXPRM_WITH_VIEWER=OFF -DVOXPRM_WERROR=OFF >/dev/null
+  -DVOXPRM_SANITIZE=address,undefined -DVOXPRM_BUILD_BENCH=ON -DVOXPRM_BUILD_PYTHON=OFF \
+  "-DVOXPRM_WERROR=${VOXPRM_SANITIZE_WERROR:-OFF}" >/dev/null
 cmake --build "$build" -j "$jobs" --target voxprm_bench_soak
 # A 64 MB quarantine (ASan's default is 256 MB) so that RSS settles within the warm-up.
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:quarantine_size_mb=64"
