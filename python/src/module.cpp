@@ -1,6 +1,6 @@
 // voxprm's Python module (_voxprm, imported through the voxprm package): problems, voxel maps
-// whose grids are NumPy views of the C++ buffers, planning with any sampler and planner, and
-// path validation, multi-query roadmaps (build, save, load, query). Bad input raises
+// whose grids are NumPy views of the C++ buffers, planning with any sampler and planner, path
+// validation and multi-query roadmaps (build, save, load, query). Bad input raises
 // voxprm.InputError, a ValueError with the library's message.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -273,18 +273,6 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
 
 // ---- Validation ----------------------------------------------------------------------------
 
-const char* reasonName(Validity v) {
-  switch (v) {
-    case Validity::kValid:
-      return "valid";
-    case Validity::kOutOfBounds:
-      return "out_of_bounds";
-    case Validity::kInContact:
-      return "in_contact";
-  }
-  return "?";
-}
-
 struct PyPathCheck {
   bool valid{true};
   std::size_t states{0}, invalid_states{0}, motions{0}, invalid_motions{0};
@@ -321,7 +309,7 @@ PyPathCheck validate(const Problem& pb, const PoseArray& path_array, double reso
     f["segment"] = r.first->segment;
     f["t"] = r.first->t;
     f["state"] = r.first->state ? py::cast(*r.first->state) : py::none();
-    f["reason"] = reasonName(r.first->reason);
+    f["reason"] = describe(r.first->reason);  // "out of bounds" or "in contact"
     f["pose"] = poseArray(r.first->pose);
     out.first_collision = f;
   } else {

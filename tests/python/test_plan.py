@@ -61,7 +61,7 @@ def test_validate_finds_the_wall_between_start_and_goal(easy):
     assert check.invalid_states == 0 and check.invalid_motions == 1
     first = check.first_collision
     assert first["segment"] == 0 and 0 < first["t"] < 1 and first["state"] is None
-    assert first["reason"] == "in_contact" and first["pose"].shape == (7,)
+    assert first["reason"] == "in contact" and first["pose"].shape == (7,)
 
 
 def test_validate_accepts_the_bundled_solution(easy):
