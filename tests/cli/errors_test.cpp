@@ -4,6 +4,7 @@
 // not exist afterwards. The cfg parser's own catalogue (line numbers, every key) is
 // tests/problem/problem_test.cpp; this table covers every way bad input reaches the CLI.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -85,6 +86,9 @@ void writeFixtures() {
     write(d / "Easy.path", "270 160 -200 0 0 0 1\n");
     fs::create_directories(d / "folder.cfg");
     fs::create_directories(d / "meshdir.dae");
+    // A FIFO blocks a reader until a writer comes: without the regular-file check, a hang.
+    ::mkfifo((d / "fifo.cfg").c_str(), 0644);
+    ::mkfifo((d / "fifo.dae").c_str(), 0644);
     write(d / "afile", "x");
     std::string binary;
     for (int i = 0; i < 256; ++i) binary.push_back(static_cast<char>(i));
@@ -105,6 +109,7 @@ void writeFixtures() {
     writeCfg("goalcontact.cfg", "goal.z = -400.0", "goal.z = -315");
     writeCfg("nomesh.cfg", "robot = Easy_robot.dae", "robot = nope.dae");
     writeCfg("meshdir.cfg", "world = Easy_env.dae", "world = meshdir.dae");
+    writeCfg("meshfifo.cfg", "world = Easy_env.dae", "world = fifo.dae");
     // Meshes: each as the world of a cfg.
     const std::vector<std::pair<std::string, std::string>> meshes = {
         {"empty.stl", ""},
@@ -149,10 +154,16 @@ const std::vector<BadInput> kCatalogue = {
      "cannot read problem file 'folder.cfg': it is a directory", "p.path"},
     {"CfgIsBinary", "plan binary.cfg --out p.path",
      "binary.cfg: not a text cfg file (binary data at byte 0)", "p.path"},
+    {"CfgIsAFifo", "plan fifo.cfg --out p.path",
+     "cannot read problem file 'fifo.cfg': not a regular file", "p.path"},
+    {"PathIsADevice", "validate easy.cfg /dev/zero",
+     "cannot read path file '/dev/zero': not a regular file", ""},
     {"MeshMissing", "plan nomesh.cfg --out p.path",
      "cannot read mesh file 'nope.dae': no such file", "p.path"},
     {"MeshIsAFolder", "plan meshdir.cfg --out p.path",
      "cannot read mesh file 'meshdir.dae': it is a directory", "p.path"},
+    {"MeshIsAFifo", "plan meshfifo.cfg --out p.path",
+     "cannot read mesh file 'fifo.dae': not a regular file", "p.path"},
     // The cfg's contents.
     {"CfgLineWithoutEquals", "plan noequals.cfg --out p.path",
      "noequals.cfg:5: expected 'key = value', got 'start.y 160.0'", "p.path"},

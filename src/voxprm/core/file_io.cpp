@@ -20,6 +20,9 @@ std::string readFile(const std::filesystem::path& file, const std::string& what)
     throw InputError("cannot read " + what + " '" + name + "': no such file");
   if (std::filesystem::is_directory(st))
     throw InputError("cannot read " + what + " '" + name + "': it is a directory");
+  // A FIFO or a device (/dev/zero) would block or never end.
+  if (!std::filesystem::is_regular_file(st))
+    throw InputError("cannot read " + what + " '" + name + "': not a regular file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError("cannot read " + what + " '" + name + "': " + std::strerror(errno));
   std::ostringstream s;

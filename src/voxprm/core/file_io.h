@@ -5,7 +5,7 @@
 namespace voxprm {
 
 /// Reads a whole file. @throws InputError "cannot read <what> '<file>': <reason>" when it is
-/// missing, a directory or unreadable.
+/// missing, a directory, not a regular file (a FIFO or device would block) or unreadable.
 [[nodiscard]] std::string readFile(const std::filesystem::path& file, const std::string& what);
 
 /// Writes `contents` to `file` through a temporary file in the same folder, flushed, then

@@ -231,6 +231,8 @@ LoadedMesh loadMesh(const std::filesystem::path& file) {
     throw InputError("cannot read mesh file '" + name + "': no such file");
   if (std::filesystem::is_directory(status))
     throw InputError("cannot read mesh file '" + name + "': it is a directory");
+  if (!std::filesystem::is_regular_file(status))  // a FIFO or a device would block assimp
+    throw InputError("cannot read mesh file '" + name + "': not a regular file");
   const std::string format = lower(file.extension().string());
   if (format == ".stl" || format == ".ply")
     checkComplete(readFile(file, "mesh file"), format.substr(1), name);
