@@ -44,6 +44,8 @@ struct PlanOptions {
   std::optional<double> time_limit_s;
   std::uint64_t seed{1};
   unsigned threads{2};
+  std::string connect{"component"};
+  unsigned expand_every{0};
   std::string out;
   bool json{false};
 };
@@ -139,6 +141,7 @@ int runPlan(const PlanOptions& o) {
   requireKnown("planner", o.planner, plannerNames());
   // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
   requireKnown("sampler", o.sampler.substr(0, o.sampler.find(':')), samplerNames());
+  requireKnown("--connect strategy", o.connect, {"all", "component"});
   requireOutputFile("--out", o.out);
   requireOutputFile("--html", o.html);
   requireOutputFile("--glb", o.glb);
@@ -164,6 +167,9 @@ int runPlan(const PlanOptions& o) {
   PlannerConfig config;
   config.threads = o.threads;
   config.seed = o.seed;
+  config.connection =
+      o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
+  config.expand_every = o.expand_every;
   Progress progress("roadmap samples", 0, !quiet() && !o.json);
   config.progress = &progress;
   auto planner = makePlanner(o.planner, setup.planningContext(), config);
@@ -207,6 +213,7 @@ int runPlan(const PlanOptions& o) {
     j["roadmap_edges"] = s.roadmap_edges;
     j["samples"] = s.samples_drawn;
     j["batches"] = s.batches;
+    j["expansions"] = s.expansions;
     j["sampling_s"] = s.sampling_s;
     j["connect_s"] = s.connect_s;
     j["query_s"] = s.query_s;
@@ -256,6 +263,14 @@ const Registrar reg(
                      "time_limit, else 60)");
       sub.add_option("--seed", o->seed, "random seed")->capture_default_str();
       sub.add_option("--threads", o->threads, "sampling and edge-check threads")
+          ->capture_default_str();
+      sub.add_option("--connect", o->connect,
+                     "prm: try all k nearest neighbours ('all', as OMPL) or the nearest of each "
+                     "component, the next only after a failed motion ('component')")
+          ->capture_default_str();
+      sub.add_option("--expand-every", o->expand_every,
+                     "prm/prmstar: a roadmap-expansion batch (random bounce walks, as OMPL's "
+                     "PRM) after every N sample batches; 0 = never")
           ->capture_default_str();
       sub.add_option("--resolution", o->resolution,
                      "voxel samplers: grid cells along the bounds' longest axis");

@@ -27,6 +27,7 @@ struct PlanStats {
   std::size_t roadmap_vertices{0};  ///< at the end of the call (start and goal included)
   std::size_t roadmap_edges{0};
   std::size_t batches{0};           ///< whole sample batches added in this call
+  std::size_t expansions{0};        ///< whole expansion batches added in this call
   std::uint64_t samples_drawn{0};   ///< sampler calls
   std::uint64_t samples_failed{0};  ///< sampler calls that found no valid pose
   /// The samplers' own counters, summed over threads (includes samples of discarded batches).
@@ -80,11 +81,28 @@ struct PlanningContext {
   double preprocess_s{0.0};  ///< reported in PlanStats (time the caller spent on the sampler)
 };
 
+/// Which of a new vertex's k nearest neighbours PRM tries to connect to.
+enum class ConnectionStrategy {
+  /// Every one of the k, whatever its component (OMPL 1.5's PRM).
+  kAllNearest,
+  /// The nearest of each component among the k, the next one of a component only when the
+  /// motion to the previous failed (Kavraki et al.'s original strategy, with retries): an edge
+  /// inside a component adds no connectivity, so open space costs about one motion check per
+  /// vertex instead of k. PRM only; PRM* and LazyPRM always use all k.
+  kPerComponent,
+};
+
 /// Planner options (defaults as OMPL where OMPL has one).
 struct PlannerConfig {
   unsigned threads{2};  ///< sampling and edge-check threads. @pre > 0
   std::uint64_t seed{1};
-  unsigned neighbors{0};            ///< k; 0 = the planner's default (PRM 10, LazyPRM 5, as OMPL)
+  unsigned neighbors{0};  ///< k; 0 = the planner's default (PRM 10, LazyPRM 5, as OMPL)
+  ConnectionStrategy connection{ConnectionStrategy::kPerComponent};
+  /// PRM/PRM*: one roadmap-expansion batch (random bounce walks from poorly connected
+  /// vertices, as OMPL's PRM::expandRoadmap) after every `expand_every` sample batches;
+  /// 0 = never (the default: at 2, about OMPL's share, it made cubicles 5x slower and solved
+  /// no run more on the bundled problems; docs/benchmarks.md).
+  unsigned expand_every{0};
   std::size_t batch_size{32};       ///< samples drawn per batch (the unit of determinism)
   unsigned shortcut_attempts{100};  ///< random shortcut tries per candidate path
   double revalidate_scale{0.1};     ///< segment scale of the final path check (0.1 = 10x finer)

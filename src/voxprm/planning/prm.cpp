@@ -103,7 +103,7 @@ PlanResult Prm::solve(const Deadline& deadline) {
     const auto outcome = tryQuery();
     if (outcome == RoadmapBuilder::QueryOutcome::kFound) return finish(PlanStatus::kSolved);
     if (outcome == RoadmapBuilder::QueryOutcome::kAborted || deadline.expired()) break;
-    if (!builder_.addBatch(deadline, result.stats)) break;
+    if (!builder_.grow(deadline, result.stats)) break;
   }
   return finish(PlanStatus::kTimeout);
 }

@@ -4,8 +4,16 @@
 // high-dimensional configuration spaces", IEEE T-RA 1996 (PRM); Karaman & Frazzoli,
 // "Sampling-based algorithms for optimal motion planning", IJRR 2011 (PRM*, k-nearest form with
 // OMPL's constant k = e + e/d, d = 6); Bohlin & Kavraki, "Path planning using lazy PRM",
-// ICRA 2000 (LazyPRM). Connection as OMPL 1.5's PRM: a new vertex tries its k nearest
-// neighbours, whatever their component.
+// ICRA 2000 (LazyPRM). Connection: a new vertex tries its k nearest neighbours, either all of
+// them whatever their component (OMPL 1.5's PRM; PRM* and LazyPRM always), or, by default for
+// PRM, per component: the nearest candidate of each component first, the next one of that
+// component only when the motion to the previous failed (the original PRM's "different
+// components" rule, with retries). An edge inside a component adds no connectivity, and in open
+// space a new vertex joins its neighbours' component with its first check: about one motion
+// check per vertex instead of k. Expansion (PRM, PRM*): as OMPL's PRM::expandRoadmap, after
+// every expand_every sample batches a batch of random bounce walks (Kavraki et al. 1996's
+// expansion step) starts from vertices drawn with weight failed/attempted connections, so
+// that poorly connected places - passage mouths - grow.
 //
 // Algorithm. The roadmap grows in batches of B samples. A batch (1) draws B valid samples in
 // parallel, sample j of the run from its own stream sample_root.fork(j); (2) finds, in sample
@@ -33,7 +41,10 @@
 // threads; a timed-out run's roadmap is the first N batches' for some N.
 //
 // Cost per batch: B samples (<= 100 checks each with the uniform sampler), B kd-tree k-NN
-// queries (sub-linear, see nearest_neighbors.h) plus B^2/2 distances, B k motion checks.
+// queries (sub-linear, see nearest_neighbors.h) plus B^2/2 distances, at most B k motion
+// checks (per component: about B times the number of components among the neighbours). An
+// expansion batch: O(V) for the vertex weights, B walks of 5 partial motions, and the B walk
+// ends connected like samples.
 #include "voxprm/planning/roadmap_builder.h"
 
 #include <algorithm>
@@ -51,6 +62,7 @@ namespace {
 constexpr unsigned kPrmNeighbors = 10;     // OMPL PRM's magic::DEFAULT_NEAREST_NEIGHBORS
 constexpr unsigned kLazyPrmNeighbors = 5;  // OMPL LazyPRM's DEFAULT_NEAREST_NEIGHBORS_LAZY
 constexpr double kSe3Dimension = 6.0;
+constexpr unsigned kMaxBounceSteps = 5;  // OMPL's magic::MAX_RANDOM_BOUNCE_STEPS
 }  // namespace
 
 RoadmapBuilder::RoadmapBuilder(PrmVariant variant, const CollisionChecker& checker,
@@ -61,7 +73,8 @@ RoadmapBuilder::RoadmapBuilder(PrmVariant variant, const CollisionChecker& check
       roadmap_(checker.space()),
       nn_(checker.space()),
       sample_root_(Rng(config.seed).fork(0)),
-      query_root_(Rng(config.seed).fork(1)) {
+      query_root_(Rng(config.seed).fork(1)),
+      expand_root_(Rng(config.seed).fork(2)) {
   VOXPRM_DEMAND(sampler != nullptr, "a planner needs a sampler allocator");
   VOXPRM_DEMAND(config_.threads > 0 && config_.batch_size > 0, "planner config not validated");
   for (unsigned t = 0; t < config_.threads; ++t) {
@@ -75,12 +88,19 @@ RoadmapBuilder::~RoadmapBuilder() = default;
 void RoadmapBuilder::clear() {
   roadmap_.clear();
   nn_.clear();
+  attempts_.clear();
+  successes_.clear();
   next_sample_ = 0;
   next_query_ = 0;
+  next_expansion_ = 0;
+  growth_batches_ = 0;
+  expansions_done_ = 0;
 }
 
 std::uint32_t RoadmapBuilder::addVertex(const Pose& x) {
   nn_.add(x);
+  attempts_.push_back(1);  // as OMPL, so that a vertex never tried weighs 1 in expansion
+  successes_.push_back(0);
   return roadmap_.addVertex(x);
 }
 
@@ -121,10 +141,24 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
   stats.sampling_s += sampling.seconds();
   if (aborted) return false;
 
-  Stopwatch connecting;
   std::vector<Pose> fresh;
   for (std::size_t i = 0; i < batch; ++i)
     if (ok[i]) fresh.push_back(drawn[i]);
+  if (!connectFresh(fresh, deadline, stats)) return false;
+  next_sample_ += batch;
+  ++stats.batches;
+  ++growth_batches_;
+  if (config_.progress != nullptr) config_.progress->add(batch);
+  stats.samples_drawn += batch;
+  stats.samples_failed += batch - fresh.size();
+  return true;
+}
+
+bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
+                                  PlanStats& stats) {
+  const unsigned threads = config_.threads;
+  std::atomic<bool> aborted{false};
+  Stopwatch connecting;
   const auto base = static_cast<std::uint32_t>(roadmap_.vertexCount());
   auto poseOf = [&](std::uint32_t v) -> const Pose& {
     return v >= base ? fresh[v - base] : roadmap_.pose(v);
@@ -145,38 +179,167 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
       candidates.push_back({n.index, static_cast<std::uint32_t>(base + j)});
   }
 
-  std::vector<char> valid(candidates.size(), 1);
-  if (variant_ != PrmVariant::kLazyPrm) {
-    parallelBlocks(candidates.size(), threads, [&](std::size_t b, std::size_t e, unsigned) {
-      for (std::size_t i = b; i < e; ++i) {
-        if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
-          aborted = true;
-          return;
+  // Groups of candidates checked one after another: per component, the candidates of one new
+  // vertex that lie in one component of the roadmap as it was before the batch (a batch mate is
+  // a component of its own), nearest first; otherwise every candidate alone. Round r checks the
+  // r-th candidate of every group whose earlier checks all failed, in parallel. The groups
+  // depend only on the roadmap and the batch, so what is checked does not depend on threads.
+  std::vector<std::vector<std::size_t>> groups;
+  const bool per_component =
+      variant_ == PrmVariant::kPrm && config_.connection == ConnectionStrategy::kPerComponent;
+  for (std::size_t i = 0; i < candidates.size();) {
+    std::size_t end = i;
+    while (end < candidates.size() && candidates[end].to == candidates[i].to) ++end;
+    const std::size_t first_group = groups.size();
+    for (std::size_t c = i; c < end; ++c) {
+      const std::uint32_t from = candidates[c].from;
+      std::size_t g = groups.size();
+      if (per_component && from < base) {
+        for (g = first_group; g < groups.size(); ++g) {
+          const std::uint32_t leader = candidates[groups[g].front()].from;
+          if (leader < base && roadmap_.maybeConnected(leader, from)) break;
         }
-        valid[i] =
-            checker_.checkMotion(poseOf(candidates[i].from), poseOf(candidates[i].to)) ? 1 : 0;
       }
-    });
+      if (g == groups.size()) groups.emplace_back();
+      groups[g].push_back(c);
+    }
+    i = end;
+  }
+
+  std::vector<char> valid(candidates.size(), variant_ == PrmVariant::kLazyPrm ? 1 : 0);
+  checked_.clear();
+  if (variant_ != PrmVariant::kLazyPrm) {
+    std::vector<std::size_t> active(groups.size()), next(groups.size(), 0), round;
+    for (std::size_t g = 0; g < groups.size(); ++g) active[g] = g;
+    while (!active.empty() && !aborted) {
+      round.clear();
+      for (auto g : active) round.push_back(groups[g][next[g]]);
+      checked_.insert(checked_.end(), round.begin(), round.end());
+      parallelBlocks(round.size(), threads, [&](std::size_t b, std::size_t e, unsigned) {
+        for (std::size_t i = b; i < e; ++i) {
+          if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
+            aborted = true;
+            return;
+          }
+          const Candidate& c = candidates[round[i]];
+          valid[round[i]] = checker_.checkMotion(poseOf(c.from), poseOf(c.to)) ? 1 : 0;
+        }
+      });
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < active.size(); ++i) {
+        const std::size_t g = active[i];
+        if (!valid[round[i]] && ++next[g] < groups[g].size()) active[kept++] = g;
+      }
+      active.resize(kept);
+    }
   }
   if (aborted) {
     stats.connect_s += connecting.seconds();
     return false;
   }
 
-  for (const auto& x : fresh) {
-    roadmap_.addVertex(x);
-    nn_.add(x);
-  }
+  for (const auto& x : fresh) addVertex(x);
   const EdgeState state =
       variant_ == PrmVariant::kLazyPrm ? EdgeState::kUnchecked : EdgeState::kValid;
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (valid[i]) roadmap_.addEdge(candidates[i].from, candidates[i].to, state);
-  next_sample_ += batch;
-  ++stats.batches;
-  if (config_.progress != nullptr) config_.progress->add(batch);
-  stats.samples_drawn += batch;
-  stats.samples_failed += batch - fresh.size();
+  if (variant_ != PrmVariant::kLazyPrm) {
+    for (auto g : checked_) {
+      const Candidate& c = candidates[g];
+      ++attempts_[c.from];
+      ++attempts_[c.to];
+      if (valid[g]) {
+        ++successes_[c.from];
+        ++successes_[c.to];
+      }
+    }
+  }
   stats.connect_s += connecting.seconds();
+  return true;
+}
+
+bool RoadmapBuilder::grow(const Deadline& deadline, PlanStats& stats) {
+  const bool expand = config_.expand_every > 0 && variant_ != PrmVariant::kLazyPrm &&
+                      growth_batches_ >= config_.expand_every &&
+                      growth_batches_ % config_.expand_every == 0 &&
+                      expansions_done_ < growth_batches_ / config_.expand_every;
+  if (!expand) return addBatch(deadline, stats);
+  ++expansions_done_;
+  return expandBatch(deadline, stats);
+}
+
+bool RoadmapBuilder::expandBatch(const Deadline& deadline, PlanStats& stats) {
+  const std::size_t walks = config_.batch_size;
+  const std::size_t n = roadmap_.vertexCount();
+  if (n == 0) return true;
+  // OMPL's PDF: vertex v with weight (attempts - successes) / attempts.
+  std::vector<double> prefix(n);
+  double total = 0.0;
+  for (std::size_t v = 0; v < n; ++v) {
+    total += static_cast<double>(attempts_[v] - successes_[v]) / attempts_[v];
+    prefix[v] = total;
+  }
+  if (total <= 0.0) return true;
+  std::vector<std::uint32_t> from(walks);
+  std::vector<Rng> rngs;
+  rngs.reserve(walks);
+  for (std::size_t i = 0; i < walks; ++i) {
+    rngs.push_back(expand_root_.fork(next_expansion_ + i));
+    const double u = rngs.back().uniform01() * total;
+    const auto it = std::upper_bound(prefix.begin(), prefix.end(), u);
+    from[i] = static_cast<std::uint32_t>(std::min<std::size_t>(it - prefix.begin(), n - 1));
+  }
+
+  // Random bounce walks (OMPL's SpaceInformation::randomBounceMotion): from the vertex, move
+  // toward a uniform pose as far as the motion stays valid, kMaxBounceSteps times. The stop
+  // before the first invalid state is re-checked as a motion of its own, so every edge of the
+  // chain is a checked motion.
+  std::vector<std::vector<Pose>> chains(walks);
+  std::atomic<bool> aborted{false};
+  const Se3Space& space = checker_.space();
+  Stopwatch walking;
+  parallelBlocks(walks, config_.threads, [&](std::size_t b, std::size_t e, unsigned) {
+    for (std::size_t i = b; i < e; ++i) {
+      Pose prev = roadmap_.pose(from[i]);
+      for (unsigned step = 0; step < kMaxBounceSteps; ++step) {
+        if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
+          aborted = true;
+          return;
+        }
+        const Pose target{rngs[i].inBox(space.bounds()), rngs[i].rotation()};
+        const double t = checker_.firstInvalidFraction(prev, target);
+        if (t <= 0.0) continue;
+        const Pose stop = t >= 1.0 ? target : space.interpolate(prev, target, t);
+        if (t < 1.0 && !checker_.checkMotion(prev, stop)) continue;
+        chains[i].push_back(stop);
+        prev = stop;
+      }
+    }
+  });
+  stats.sampling_s += walking.seconds();
+  if (aborted) return false;
+
+  // The walk's last pose joins as a milestone (connected like a sample); the poses before it
+  // chain the walk's start vertex to it.
+  std::vector<Pose> lasts;
+  for (const auto& c : chains)
+    if (!c.empty()) lasts.push_back(c.back());
+  const auto first_last = static_cast<std::uint32_t>(roadmap_.vertexCount());
+  if (!connectFresh(lasts, deadline, stats)) return false;
+  std::uint32_t milestone = first_last;
+  for (std::size_t i = 0; i < walks; ++i) {
+    if (chains[i].empty()) continue;
+    std::uint32_t prev = from[i];
+    for (std::size_t s = 0; s + 1 < chains[i].size(); ++s) {
+      const std::uint32_t m = addVertex(chains[i][s]);
+      attempts_[m] = 1;
+      roadmap_.addEdge(prev, m, EdgeState::kValid);
+      prev = m;
+    }
+    roadmap_.addEdge(prev, milestone++, EdgeState::kValid);
+  }
+  next_expansion_ += walks;
+  ++stats.expansions;
   return true;
 }
 

@@ -32,6 +32,16 @@ class RoadmapBuilder {
   /// roadmap as it was, when the deadline passes during the batch.
   [[nodiscard]] bool addBatch(const Deadline& deadline, PlanStats& stats);
 
+  /// One growth step: a sample batch (addBatch), or, after every config.expand_every sample
+  /// batches, an expansion batch (expandBatch; PRM and PRM* only). False as addBatch.
+  [[nodiscard]] bool grow(const Deadline& deadline, PlanStats& stats);
+
+  /// OMPL PRM's roadmap expansion, batched: config.batch_size random bounce walks, each from a
+  /// vertex drawn with weight (failed / attempted connections), its stops added as a chain of
+  /// vertices and its last stop connected like a sample. False, leaving the roadmap as it was,
+  /// when the deadline passes.
+  [[nodiscard]] bool expandBatch(const Deadline& deadline, PlanStats& stats);
+
   /// Adds a vertex to the roadmap and the neighbour index, without edges.
   std::uint32_t addVertex(const Pose& x);
 
@@ -68,6 +78,11 @@ class RoadmapBuilder {
   void clear();
 
  private:
+  /// Adds `fresh` as vertices with their k-nearest edges (checked per the strategy); false,
+  /// adding nothing, when the deadline passes.
+  [[nodiscard]] bool connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
+                                  PlanStats& stats);
+
   PrmVariant variant_;
   const CollisionChecker& checker_;
   PlannerConfig config_;
@@ -76,8 +91,14 @@ class RoadmapBuilder {
   Se3NearestNeighbors nn_;
   Rng sample_root_;
   Rng query_root_;
+  Rng expand_root_;
+  std::vector<std::uint32_t> attempts_, successes_;  // connection attempts per vertex
+  std::vector<std::size_t> checked_;                 // candidates checked by the last connectFresh
   std::uint64_t next_sample_{0};
   std::uint64_t next_query_{0};
+  std::uint64_t next_expansion_{0};
+  std::uint64_t growth_batches_{0};
+  std::uint64_t expansions_done_{0};
 };
 
 }  // namespace voxprm

@@ -1,0 +1,110 @@
+// The roadmap builder's connection strategies and expansion step: per-component connection keeps
+// exactly the connectivity of trying all k neighbours (an oracle: the same samples connected
+// both ways) with fewer motion checks; expansion adds only checked, valid edges and stays
+// deterministic across thread counts.
+#include <gtest/gtest.h>
+
+#include "synthetic_problems.h"
+#include "voxprm/planning/roadmap_builder.h"
+#include "voxprm/sampling/uniform_sampler.h"
+
+namespace voxprm {
+namespace {
+
+using testing::SyntheticProblem;
+
+StateSamplerAllocator uniformFor(const SyntheticProblem& p) {
+  const CollisionChecker* checker = p.checker.get();
+  return [checker] { return std::make_unique<UniformSampler>(*checker); };
+}
+
+// Grows `batches` batches (sample batches only when expand_every == 0).
+void grow(RoadmapBuilder& b, std::size_t batches) {
+  PlanStats stats;
+  const Deadline forever(1e9);
+  for (std::size_t i = 0; i < batches; ++i) ASSERT_TRUE(b.grow(forever, stats));
+}
+
+TEST(RoadmapBuilder, PerComponentKeepsTheConnectivityOfAllNearestWithFewerChecks) {
+  // A wall with a small hole: several components live side by side for a while.
+  for (const double hole : {1.4, 3.0}) {
+    SyntheticProblem p = testing::wallWithHole(hole);
+    PlannerConfig all;
+    all.seed = 7;
+    all.expand_every = 0;
+    all.connection = ConnectionStrategy::kAllNearest;
+    PlannerConfig per = all;
+    per.connection = ConnectionStrategy::kPerComponent;
+
+    RoadmapBuilder a(PrmVariant::kPrm, *p.checker, uniformFor(p), all);
+    RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), per);
+    std::uint64_t checks_all = 0, checks_per = 0;
+    for (int round = 0; round < 8; ++round) {
+      std::uint64_t m0 = p.checker->motionChecks();
+      grow(a, 2);
+      checks_all += p.checker->motionChecks() - m0;
+      m0 = p.checker->motionChecks();
+      grow(b, 2);
+      checks_per += p.checker->motionChecks() - m0;
+      ASSERT_EQ(a.roadmap().vertexCount(), b.roadmap().vertexCount());
+      // Same samples; same components after every pair of batches.
+      EXPECT_EQ(a.roadmap().componentLabels(), b.roadmap().componentLabels())
+          << "hole " << hole << " round " << round;
+      EXPECT_LE(b.roadmap().edgeCount(), a.roadmap().edgeCount());
+    }
+    EXPECT_LT(checks_per * 2, checks_all) << "hole " << hole;
+  }
+}
+
+TEST(RoadmapBuilder, ExpansionAddsOnlyValidEdgesAndVerticesInBounds) {
+  SyntheticProblem p = testing::wallWithHole(1.4);
+  PlannerConfig config;
+  config.seed = 3;
+  config.expand_every = 1;  // every other batch is an expansion
+  RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), config);
+  PlanStats stats;
+  const Deadline forever(1e9);
+  for (int i = 0; i < 6; ++i) ASSERT_TRUE(b.grow(forever, stats));
+  EXPECT_EQ(stats.batches, 3u);
+  EXPECT_EQ(stats.expansions, 3u);
+  // Expansion adds walk chains beyond the sample batches' vertices.
+  EXPECT_GT(b.roadmap().vertexCount(), 3 * config.batch_size);
+  for (std::uint32_t v = 0; v < b.roadmap().vertexCount(); ++v)
+    ASSERT_TRUE(p.checker->isValid(b.roadmap().pose(v))) << "vertex " << v;
+  std::size_t edges = 0;
+  b.roadmap().forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState state) {
+    ++edges;
+    EXPECT_EQ(state, EdgeState::kValid);
+    EXPECT_TRUE(p.checker->checkMotion(b.roadmap().pose(u), b.roadmap().pose(v))) << u << "-" << v;
+  });
+  EXPECT_EQ(edges, b.roadmap().edgeCount());
+}
+
+TEST(RoadmapBuilder, ExpansionIsTheSameForAnyThreadCount) {
+  SyntheticProblem p = testing::wallWithHole(1.4);
+  std::vector<std::vector<std::uint32_t>> labels;
+  std::vector<std::vector<Pose>> poses;
+  for (unsigned threads : {1u, 2u, 3u}) {
+    PlannerConfig config;
+    config.seed = 11;
+    config.threads = threads;
+    config.expand_every = 1;
+    RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), config);
+    grow(b, 6);
+    labels.push_back(b.roadmap().componentLabels());
+    poses.emplace_back();
+    for (std::uint32_t v = 0; v < b.roadmap().vertexCount(); ++v)
+      poses.back().push_back(b.roadmap().pose(v));
+  }
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    EXPECT_EQ(labels[i], labels[0]);
+    ASSERT_EQ(poses[i].size(), poses[0].size());
+    for (std::size_t v = 0; v < poses[0].size(); ++v) {
+      EXPECT_EQ(poses[i][v].p, poses[0][v].p);
+      EXPECT_EQ(poses[i][v].q.coeffs(), poses[0][v].q.coeffs());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace voxprm
