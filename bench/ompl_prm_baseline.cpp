@@ -96,6 +96,9 @@ Outcome runOurs(const Problem& pb, CollisionChecker& checker, double limit, std:
   PlannerConfig config;
   config.seed = seed;
   config.threads = threads;
+  // OMPL's own connection rule, so that this compares the same algorithm (voxprm's default
+  // per-component rule is measured in the head-to-head).
+  config.connection = ConnectionStrategy::kAllNearest;
   const CollisionChecker* c = &checker;
   auto planner = makePlanner(
       "prm",
