@@ -357,7 +357,9 @@ TEST(BadInput, UnreadableCfgAndMesh) {
   writeCfg("lockedmesh.cfg", "world = Easy_env.dae", "world = locked.dae");
   r = testing::runVoxprm("plan lockedmesh.cfg --out p.path");
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err.rfind("voxprm: error: cannot read mesh file 'locked.dae': ", 0), 0u) << r.err;
+  EXPECT_EQ(r.err,
+            "voxprm: error: cannot read mesh file 'locked.dae': Unable to open file "
+            "\"locked.dae\".\n");
   EXPECT_FALSE(fs::exists(d / "p.path"));
 }
 
