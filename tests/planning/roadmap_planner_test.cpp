@@ -191,7 +191,9 @@ TEST(RoadmapPlanner, AStartTouchingTwoComponentsDoesNotMergeThem) {
   const Pose s = at(1.0, 1.45, 1.0), g = at(1.0, 1.55, 1.0);
   const QueryResult r = planner.query(s, g, Deadline(kGenerous));
   expectValidQueryPath(r, p, s, g);
-  EXPECT_EQ(r.stats.start_edges, 10u + 1u);  // both clusters and the goal
+  // The goal first, then one edge into each cluster: connections stop once in a component.
+  EXPECT_EQ(r.stats.start_edges, 3u);
+  EXPECT_EQ(r.stats.goal_edges, 1u);  // the goal is already joined to both through the start
   EXPECT_EQ(planner.componentCount(), 2u);
   EXPECT_EQ(planner.roadmap().vertexCount(), 10u);
   EXPECT_EQ(planner.edges(), edges);

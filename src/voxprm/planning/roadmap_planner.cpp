@@ -5,8 +5,10 @@
 //
 // Query. Start s and goal g are checked, appended as vertices n and n + 1 (the neighbour index
 // is not touched: their k nearest are searched among the roadmap's vertices only), and each
-// tries its k nearest (k as a new vertex would get) with checked motions, whatever the variant;
-// s and g are also tried against each other when g is among s's k nearest. When union-find
+// tries its k nearest (k as a new vertex would get) in order of distance with checked motions,
+// whatever the variant, skipping those already in its component (one edge per component is
+// all connectivity needs: Kavraki et al.'s strategy); s and g are first tried against each
+// other when g is among s's k nearest. When union-find
 // says they may be connected, RoadmapBuilder::findPath runs A*, checks LazyPRM edges, shortcuts
 // and re-validates at the fine resolution (removing edges that fail). Then the roadmap is
 // truncated back to n vertices and the union-find state saved before the query is restored, so
@@ -21,7 +23,8 @@
 // state (taken before the query, or rebuilt) is as exact as before. Truncation leaves the
 // roadmap's vertices all sampler draws, so samplesDrawn() still resumes the sample streams.
 //
-// Cost per query: 2 k-NN searches (sub-linear), 2k + 1 motion checks, an O(V) copy of the
+// Cost per query: 2 k-NN searches (sub-linear), at most 2k + 1 motion checks (about one per
+// component met among the k nearest when the motions are free), an O(V) copy of the
 // union-find state (twice), and findPath (A* is O(E log V) in the worst case, usually far
 // less with the SE(3) heuristic).
 #include "voxprm/planning/roadmap_planner.h"
@@ -30,7 +33,6 @@
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
-#include "voxprm/core/parallel.h"
 #include "voxprm/planning/path_tools.h"
 
 namespace voxprm {
@@ -112,31 +114,25 @@ std::pair<std::size_t, std::size_t> RoadmapPlanner::connect(const Pose& start, c
   const std::vector<Neighbor> near_goal = nn.nearest(goal, k);
   const std::uint32_t s = map.addVertex(start);
   const std::uint32_t g = map.addVertex(goal);
-  struct Candidate {
-    std::uint32_t query, other;
-  };
-  std::vector<Candidate> candidates;
-  candidates.reserve(near_start.size() + near_goal.size() + 1);
-  for (const auto& n : near_start) candidates.push_back({s, n.index});
-  for (const auto& n : near_goal) candidates.push_back({g, n.index});
-  const double d_sg = builder_.checker().space().distance(start, goal);
-  if (near_start.size() < k || d_sg <= near_start.back().distance) candidates.push_back({s, g});
-
   const CollisionChecker& checker = builder_.checker();
-  std::vector<char> valid(candidates.size(), 0);
-  parallelBlocks(candidates.size(), config().threads, [&](std::size_t b, std::size_t e, unsigned) {
-    for (std::size_t i = b; i < e; ++i)
-      valid[i] =
-          checker.checkMotion(map.pose(candidates[i].query), map.pose(candidates[i].other)) ? 1 : 0;
-  });
-  std::size_t start_edges = 0, goal_edges = 0;
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (!valid[i]) continue;
-    map.addEdge(candidates[i].query, candidates[i].other, EdgeState::kValid);
-    if (candidates[i].query == s) ++start_edges;
-    if (candidates[i].query == g || candidates[i].other == g) ++goal_edges;
-  }
-  stats.connection_checks += candidates.size();
+  std::size_t start_edges = 0, goal_edges = 0, checks = 0;
+  // One edge per component is all a query needs (Kavraki et al.'s connection strategy): a
+  // neighbour already in the query vertex's component is skipped, the next one of a component
+  // is tried only when the motion to the previous failed. Serial, in (distance, index) order,
+  // so the edges do not depend on threads.
+  auto tryEdge = [&](std::uint32_t q, std::uint32_t other) {
+    if (map.maybeConnected(q, other)) return;
+    ++checks;
+    if (!checker.checkMotion(map.pose(q), map.pose(other))) return;
+    map.addEdge(q, other, EdgeState::kValid);
+    if (q == s) ++start_edges;
+    if (q == g || other == g) ++goal_edges;
+  };
+  const double d_sg = checker.space().distance(start, goal);
+  if (near_start.size() < k || d_sg <= near_start.back().distance) tryEdge(s, g);
+  for (const auto& n : near_start) tryEdge(s, n.index);
+  for (const auto& n : near_goal) tryEdge(g, n.index);
+  stats.connection_checks += checks;
   stats.connect_s += watch.seconds();
   return {start_edges, goal_edges};
 }

@@ -30,7 +30,8 @@ struct QueryStats {
   double search_s{0.0};    ///< RoadmapBuilder::findPath: A*, lazy checks, shortcut, re-validation
   double grow_s{0.0};      ///< batches added when growing
   double total_s{0.0};
-  std::size_t start_edges{0};  ///< valid connections of the start (last attempt)
+  std::size_t start_edges{0};  ///< valid connections of the start (last attempt; one per
+                               ///< component reached)
   std::size_t goal_edges{0};
   std::size_t connection_checks{0};  ///< motion checks made to connect start and goal
   std::size_t batches_added{0};      ///< batches grown by this query (grow only)
@@ -78,8 +79,9 @@ class RoadmapPlanner {
   std::size_t growFor(const Deadline& deadline, PlanStats& stats);
 
   /// Answers one query: checks start and goal, connects each to its k nearest roadmap
-  /// vertices (and to each other when the goal is among the start's k nearest) with checked
-  /// motions, then RoadmapBuilder::findPath (A*, lazy checks, shortcut, fine re-validation).
+  /// vertices (one edge per component, nearest first; and to each other when the goal is among
+  /// the start's k nearest) with checked motions, then RoadmapBuilder::findPath (A*, lazy
+  /// checks, shortcut, fine re-validation).
   /// When start and goal are not connected and `grow` is true, batches are added (and start
   /// and goal reconnected) until they are or the deadline passes; the batches stay. Start and
   /// goal never stay in the roadmap; the components are as before the query except for edges

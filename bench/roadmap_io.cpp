@@ -1,0 +1,250 @@
+// Roadmap files and queries (issue 7): save and load times and file size of a 100k-vertex
+// roadmap (medians of several runs), and per-query latency on roadmaps built for the bundled
+// OMPL.app problems (the cfg's own start/goal plus random valid pairs from a seeded Rng), with
+// what the time goes to. Prints markdown tables (docs/benchmarks.md, "Roadmap files and
+// queries").
+//
+//   voxprm_bench_roadmap_io [--runs 5] [--vertices 100000] [--queries 50] [--build-s 10]
+//                           [--threads 2] [--revalidate-scale 0.1] [--problems Easy,cubicles,...]
+//                           [--io-only]
+//                           [--queries-only] [--dir /tmp]
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "voxprm/core/rng.h"
+#include "voxprm/core/stats.h"
+#include "voxprm/core/timer.h"
+#include "voxprm/planning/path_tools.h"
+#include "voxprm/problem/problem.h"
+#include "voxprm/problem/roadmap_file.h"
+
+namespace {
+
+using namespace voxprm;
+
+const std::filesystem::path kData = VOXPRM_DATA_DIR "/omplapp";
+
+struct Args {
+  int runs{5};
+  std::size_t vertices{100000};
+  int queries{50};
+  double build_s{10.0};
+  unsigned threads{2};
+  double revalidate_scale{0.1};
+  std::vector<std::string> problems{"Easy",      "cubicles",  "Twistycool",
+                                    "Apartment", "alpha-1.5", "bugtrap"};
+  bool io{true};
+  bool query{true};
+  std::filesystem::path dir{std::filesystem::temp_directory_path()};
+};
+
+double ms(double s) { return 1e3 * s; }
+
+std::string fmt(double x, int digits = 1) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
+/// A 100k-vertex roadmap shaped like a PRM's: uniform poses in the problem's bounds, each joined
+/// to its 5 nearest earlier vertices (the SE(3) metric).
+void syntheticRoadmap(const Problem& pb, std::size_t n, std::vector<Pose>& poses,
+                      std::vector<RoadmapEdge>& edges) {
+  Rng rng(1);
+  const Se3Space space(pb.bounds);
+  Se3NearestNeighbors nn(space);
+  poses.resize(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    poses[v] = Pose{rng.inBox(pb.bounds), rng.rotation()};
+    for (const Neighbor& m : nn.nearest(poses[v], 5))
+      edges.push_back({m.index, static_cast<std::uint32_t>(v), EdgeState::kValid});
+    nn.add(poses[v]);
+  }
+}
+
+void ioBenchmark(const Args& a) {
+  const Problem pb = loadProblem(kData / "Easy.cfg");
+  RoadmapOptions o;
+  o.threads = a.threads;
+  ProblemRoadmap roadmap(pb, o);  // the voxel sampler's map at its default resolution
+  std::vector<Pose> poses;
+  std::vector<RoadmapEdge> edges;
+  syntheticRoadmap(pb, a.vertices, poses, edges);
+  roadmap.planner().restore(poses, edges, a.vertices, 0);
+  const auto file = a.dir / "voxprm_bench_roadmap.vxr";
+  const auto bare = a.dir / "voxprm_bench_roadmap_nomap.vxr";
+  RoadmapFile without_map = roadmap.contents();
+  without_map.voxel_map.reset();
+
+  std::vector<double> save_s, save_bare_s, read_s, read_bare_s, restore_s, load_s;
+  for (int r = 0; r < a.runs; ++r) {
+    Stopwatch w;
+    roadmap.save(file);
+    save_s.push_back(w.seconds());
+    w.reset();
+    writeRoadmapFile(bare, without_map);
+    save_bare_s.push_back(w.seconds());
+    w.reset();
+    RoadmapFile c = readRoadmapFile(file);
+    read_s.push_back(w.seconds());
+    w.reset();
+    (void)readRoadmapFile(bare);
+    read_bare_s.push_back(w.seconds());
+    w.reset();
+    roadmap.planner().restore(c.poses, c.edges, c.samples_drawn, c.queries_run);
+    restore_s.push_back(w.seconds());
+    w.reset();
+    const auto loaded = ProblemRoadmap::load(file, pb, a.threads);
+    load_s.push_back(w.seconds());
+    if (loaded->planner().roadmap().edgeCount() != edges.size()) std::abort();
+  }
+  const auto size = std::filesystem::file_size(file), size_bare = std::filesystem::file_size(bare);
+  const VoxelMap& map = *roadmap.sampler().voxel_map;
+  std::cout << "### Save and load: " << a.vertices << " vertices, " << edges.size()
+            << " edges (Easy's bounds; medians of " << a.runs << " runs, " << a.dir.string()
+            << ")\n\n"
+            << "| file | size | save (ms) | read + check (ms) | roadmap + k-d tree (ms) | "
+               "load for the problem (ms) |\n|---|---|---|---|---|---|\n";
+  std::cout << "| roadmap + voxel map " << map.grid().dimsString() << " | "
+            << fmt(static_cast<double>(size) / 1e6) << " MB | " << fmt(ms(quantile(save_s, 0.5)))
+            << " | " << fmt(ms(quantile(read_s, 0.5))) << " | " << fmt(ms(quantile(restore_s, 0.5)))
+            << " | " << fmt(ms(quantile(load_s, 0.5))) << " |\n";
+  std::cout << "| roadmap only | " << fmt(static_cast<double>(size_bare) / 1e6) << " MB | "
+            << fmt(ms(quantile(save_bare_s, 0.5))) << " | " << fmt(ms(quantile(read_bare_s, 0.5)))
+            << " | " << fmt(ms(quantile(restore_s, 0.5))) << " | - |\n\n";
+  std::filesystem::remove(file);
+  std::filesystem::remove(bare);
+}
+
+Pose randomValid(const CollisionChecker& checker, Rng& rng) {
+  for (;;) {
+    const Pose x{rng.inBox(checker.space().bounds()), rng.rotation()};
+    if (checker.isValid(x)) return x;
+  }
+}
+
+void queryBenchmark(const Args& a) {
+  std::cout << "### Query latency (" << a.queries
+            << " random valid start/goal pairs + the cfg's own, seed 1; roadmaps grown for "
+            << fmt(a.build_s, 0) << " s with the voxel sampler, PRM, " << a.threads
+            << " threads, re-validation scale " << a.revalidate_scale << ")\n\n"
+            << "| problem | vertices | edges | components | solved | all: median / p90 (ms) | "
+               "solved: median / p90 (ms) | connect (ms) | A* (ms) | shortcut (ms) | "
+               "re-validation (ms) | cfg query (ms) |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& name : a.problems) {
+    const Problem pb = loadProblem(kData / (name + ".cfg"));
+    RoadmapOptions o;
+    o.threads = a.threads;
+    o.revalidate_scale = a.revalidate_scale;
+    ProblemRoadmap roadmap(pb, o);
+    RoadmapPlanner& planner = roadmap.planner();
+    PlanStats grow;
+    planner.growFor(Deadline(a.build_s), grow);
+    const CollisionChecker& checker = roadmap.checker();
+    Rng rng(1);
+    std::vector<std::pair<Pose, Pose>> queries{{pb.start, pb.goal}};
+    for (int i = 0; i < a.queries; ++i) {
+      const Pose s = randomValid(checker, rng);
+      queries.push_back({s, randomValid(checker, rng)});
+    }
+    std::vector<double> all, solved, connect, search, astar, reval, shortcut;
+    double cfg_ms = 0;
+    bool cfg_solved = false;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const auto& [s, g] = queries[i];
+      const QueryResult r = planner.query(s, g, Deadline(10.0));
+      all.push_back(ms(r.stats.total_s));
+      connect.push_back(ms(r.stats.connect_s));
+      if (i == 0) {
+        cfg_ms = ms(r.stats.total_s);
+        cfg_solved = r.solved();
+      }
+      if (!r.solved()) continue;
+      solved.push_back(ms(r.stats.total_s));
+      search.push_back(ms(r.stats.search_s));
+      // The search's parts, measured apart: the final fine check of the path returned, and A*
+      // between the roadmap vertices nearest to start and goal.
+      Stopwatch w;
+      (void)invalidSegments(checker, r.path, planner.config().revalidate_scale, a.threads);
+      reval.push_back(ms(w.seconds()));
+      const auto ns = planner.builder().neighbors().nearest(s, 1);
+      const auto ng = planner.builder().neighbors().nearest(g, 1);
+      w.reset();
+      (void)planner.roadmap().shortestPath(ns[0].index, ng[0].index);
+      astar.push_back(ms(w.seconds()));
+      shortcut.push_back(std::max(0.0, search.back() - reval.back() - astar.back()));
+    }
+    auto med = [](const std::vector<double>& v) {
+      return v.empty() ? std::string("-") : fmt(quantile(v, 0.5), 2);
+    };
+    auto p90 = [](const std::vector<double>& v) {
+      return v.empty() ? std::string("-") : fmt(quantile(v, 0.9), 2);
+    };
+    std::cout << "| " << name << " | " << planner.roadmap().vertexCount() << " | "
+              << planner.roadmap().edgeCount() << " | " << planner.componentCount() << " | "
+              << solved.size() << " / " << queries.size() << " | " << med(all) << " / " << p90(all)
+              << " | " << med(solved) << " / " << p90(solved) << " | " << med(connect) << " | "
+              << med(astar) << " | " << med(shortcut) << " | " << med(reval) << " | "
+              << fmt(cfg_ms, 2) << (cfg_solved ? "" : " (unsolved)") << " |\n"
+              << std::flush;
+  }
+  std::cout << "\n";
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << k << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (k == "--runs")
+      a.runs = std::stoi(value());
+    else if (k == "--vertices")
+      a.vertices = std::stoul(value());
+    else if (k == "--queries")
+      a.queries = std::stoi(value());
+    else if (k == "--build-s")
+      a.build_s = std::stod(value());
+    else if (k == "--threads")
+      a.threads = static_cast<unsigned>(std::stoul(value()));
+    else if (k == "--revalidate-scale")
+      a.revalidate_scale = std::stod(value());
+    else if (k == "--problems")
+      a.problems = split(value());
+    else if (k == "--io-only")
+      a.query = false;
+    else if (k == "--queries-only")
+      a.io = false;
+    else if (k == "--dir")
+      a.dir = value();
+    else {
+      std::cerr << "unknown option " << k << "\n";
+      return 2;
+    }
+  }
+  if (a.io) ioBenchmark(a);
+  if (a.query) queryBenchmark(a);
+  return 0;
+}
