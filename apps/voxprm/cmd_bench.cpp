@@ -12,9 +12,11 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "command.h"
+#include "output_paths.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
@@ -36,7 +38,7 @@ namespace {
 struct BenchOptions {
   std::vector<std::string> cfgs;
   int runs{10};
-  double time_limit{0};  // 0: each cfg's own
+  std::optional<double> time_limit;  // absent: each cfg's own
   std::uint64_t seed{1};
   unsigned threads{2};
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
@@ -148,8 +150,9 @@ std::string fmt(double v, int prec = 3) {
 int runBench(const BenchOptions& o) {
   if (o.runs < 1) throw InputError("--runs: must be at least 1, got " + std::to_string(o.runs));
   if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
-  if (o.time_limit < 0 || !std::isfinite(o.time_limit))
-    throw InputError("--time-limit: must be positive, got " + fmt(o.time_limit));
+  if (o.time_limit && (!(*o.time_limit > 0) || !std::isfinite(*o.time_limit)))
+    throw InputError("--time-limit: must be positive, got " + fmt(*o.time_limit));
+  requireOutputFolder("--out-dir", o.out_dir);
   for (const auto& s : o.ours)
     requireKnown("sampler", s.substr(0, s.find(':')), samplerNames(), "--ours: ");
   std::vector<Config> configs;
@@ -174,7 +177,7 @@ int runBench(const BenchOptions& o) {
   Progress progress("benchmark runs", total, !quiet());
   for (const auto& pb : problems) {
     const double limit =
-        o.time_limit > 0 ? o.time_limit : (pb.time_limit_s > 0 ? pb.time_limit_s : 60);
+        o.time_limit ? *o.time_limit : (pb.time_limit_s > 0 ? pb.time_limit_s : 60);
     CollisionChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
     for (int run = 0; run < o.runs; ++run) {
       const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(run);

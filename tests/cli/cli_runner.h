@@ -42,12 +42,14 @@ inline std::string quoted(const std::filesystem::path& p) {
 }
 
 /// Runs `voxprm <args>` (args are passed to the shell as they are) in `cwd` (the scratch folder
-/// when empty).
+/// when empty). A run that hangs is killed after 300 s (coreutils' timeout; status 124), so
+/// a hang fails the test instead of stalling the suite.
 inline CliRun runVoxprm(const std::string& args, const std::filesystem::path& cwd = {}) {
   const auto err_file = scratchDir() / "stderr.txt";
   std::string cmd = "cd ";
   cmd.append(quoted(cwd.empty() ? scratchDir() : cwd)).append(" && ");
-  cmd.append(quoted(VOXPRM_CLI_PATH))
+  cmd.append("timeout -k 10 300 ")
+      .append(quoted(VOXPRM_CLI_PATH))
       .append(" ")
       .append(args)
       .append(" 2>")

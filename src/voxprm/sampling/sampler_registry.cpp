@@ -21,6 +21,14 @@ double optionNumber(const std::string& key, const std::string& value) {
   return v;
 }
 
+// An integer setting: a whole number in [lo, hi], else the message names key and value.
+int optionInteger(const std::string& key, const std::string& value, double v, int lo, int hi) {
+  if (v != std::floor(v) || v < lo || v > hi)
+    throw InputError("voxel sampler setting '" + key + "' must be a whole number in " +
+                     std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + value + "'");
+  return static_cast<int>(v);
+}
+
 void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
   std::size_t start = 0;
   while (start < options.size()) {
@@ -34,9 +42,9 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     const double v = optionNumber(key, value);
     if (key == "resolution")
-      cfg.cells_longest_axis = static_cast<int>(v);
+      cfg.cells_longest_axis = optionInteger(key, value, v, 2, 2048);
     else if (key == "relaxation")
-      cfg.relaxation = static_cast<int>(v);
+      cfg.relaxation = optionInteger(key, value, v, 0, 26);
     else if (key == "band")
       cfg.band_width_voxels = v;
     else if (key == "alpha")
@@ -44,7 +52,7 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
     else if (key == "uniform")
       cfg.uniform_fraction = v;
     else if (key == "refine")
-      cfg.refine_attempts = static_cast<unsigned>(std::max(0.0, v));
+      cfg.refine_attempts = static_cast<unsigned>(optionInteger(key, value, v, 0, 1000));
     else if (key == "dither")
       cfg.dither_sigma_voxels = v;
     else if (key == "robot_aware")
