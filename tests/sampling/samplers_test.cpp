@@ -183,5 +183,49 @@ TEST(GaussianPose, StaysInBoundsAndNearForSmallDeviation) {
   EXPECT_NEAR(mean_rot, 0.1, 0.04);
 }
 
+// The voxel sampler's Gaussian share (Boor et al.'s pairs) keeps samples near the obstacle: in
+// an open 100 m cube with one 40 m block in the middle, all-Gaussian samples are much closer to
+// the block than all-uniform ones, and as close as the Gaussian sampler's (the pair and its
+// standard deviation are OMPL's, 17 m here).
+TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
+  const TriangleMesh robot = makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  const TriangleMesh world = makeBox(Vec3::Constant(30), Vec3::Constant(70));
+  const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
+  const CollisionChecker checker(robot, world, space);
+  const SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
+  auto meanClearance = [&](const std::string& name) {
+    const PreparedSampler prepared = prepareSampler(name, ctx);
+    auto s = prepared.allocator();
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < 300; ++i) {
+      Rng rng(77 + i);
+      Pose x;
+      if (!s->sample(rng, x)) continue;
+      EXPECT_TRUE(checker.isValid(x)) << name;
+      sum += checker.clearance(x);
+      ++n;
+    }
+    EXPECT_GT(n, 200) << name;
+    return sum / n;
+  };
+  const double gaussian = meanClearance("voxel:uniform=0,gaussian=1");
+  const double uniform = meanClearance("voxel:uniform=1");
+  const double ompl_gaussian = meanClearance("gaussian");  // OMPL's sampler, the reference
+  EXPECT_LT(gaussian, 0.7 * uniform) << gaussian << " vs " << uniform;
+  EXPECT_NEAR(gaussian, ompl_gaussian, 0.15 * ompl_gaussian);
+
+  VoxelSamplerConfig c;
+  c.uniform_fraction = 0.7;
+  c.gaussian_fraction = 0.5;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "voxel sampler: gaussian fraction = 0.5 must be in [0, 1 - uniform fraction]");
+  }
+}
+
 }  // namespace
 }  // namespace voxprm

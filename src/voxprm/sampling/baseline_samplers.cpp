@@ -9,8 +9,11 @@
 namespace voxprm {
 
 Pose gaussianPose(const Se3Space& space, const Pose& near, double stddev, Rng& rng) {
+  return gaussianPose(space.bounds(), near, stddev, rng);
+}
+
+Pose gaussianPose(const Aabb& b, const Pose& near, double stddev, Rng& rng) {
   Pose x;
-  const Aabb& b = space.bounds();
   for (int i = 0; i < 3; ++i)
     x.p[i] = std::clamp(near.p[i] + stddev * rng.normal(), b.min[i], b.max[i]);
   // SO3StateSampler::sampleGaussian: the tangent components are scaled so that the expected

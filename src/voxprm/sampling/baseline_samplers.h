@@ -14,6 +14,8 @@ inline constexpr double kGaussianStdDevFraction = 0.1;
 /// the bounds; the rotation is `near` times a random tangent rotation whose components are
 /// N(0, 2 sd / sqrt(3)) (SO3StateSampler::sampleGaussian).
 [[nodiscard]] Pose gaussianPose(const Se3Space& space, const Pose& near, double stddev, Rng& rng);
+/// The same within position bounds `bounds`.
+[[nodiscard]] Pose gaussianPose(const Aabb& bounds, const Pose& near, double stddev, Rng& rng);
 
 /// Boor, Overmars, van der Stappen, "The Gaussian sampling strategy for probabilistic roadmap
 /// planners", ICRA 1999 (OMPL GaussianValidStateSampler): a uniform pose and a Gaussian

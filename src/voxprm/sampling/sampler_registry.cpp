@@ -51,6 +51,8 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.clearance_alpha = v;
     else if (key == "uniform")
       cfg.uniform_fraction = v;
+    else if (key == "gaussian")
+      cfg.gaussian_fraction = v;
     else if (key == "refine")
       cfg.refine_attempts = static_cast<unsigned>(optionInteger(key, value, v, 0, 1000));
     else if (key == "dither")
@@ -60,9 +62,10 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
     else if (key == "border")
       cfg.border_as_obstacle = v != 0;
     else
-      throw InputError("unknown voxel sampler setting '" + key +
-                       "' (valid: resolution, relaxation, band, alpha, uniform, refine, dither, "
-                       "robot_aware, border)");
+      throw InputError(
+          "unknown voxel sampler setting '" + key +
+          "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, dither, "
+          "robot_aware, border)");
   }
   cfg.validate();
 }

@@ -29,7 +29,8 @@ struct SamplerContext {
   int resolution{0};
   int relaxation{-1};
   /// Voxel samplers: "key=value" settings from a name such as "voxel:uniform=0.3,band=4"
-  /// (keys: resolution, relaxation, band, alpha, uniform, refine, dither, robot_aware, border).
+  /// (keys: resolution, relaxation, band, alpha, uniform, gaussian, refine, dither, robot_aware,
+  /// border).
   std::string options{};
   /// Voxel samplers: a voxel map built earlier for this world, bounds and settings (a roadmap
   /// file's), used instead of voxelizing; null builds one. Ignored by the other samplers.

@@ -55,6 +55,8 @@ void VoxelSamplerConfig::validate() const {
     bad("clearance alpha", clearance_alpha, "must be a finite number >= 0");
   if (!(uniform_fraction >= 0 && uniform_fraction <= 1))
     bad("uniform fraction", uniform_fraction, "must be in [0, 1]");
+  if (!(gaussian_fraction >= 0 && gaussian_fraction <= 1 - uniform_fraction))
+    bad("gaussian fraction", gaussian_fraction, "must be in [0, 1 - uniform fraction]");
   if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
     bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
   if (attempts == 0) bad("attempts", attempts, "must be positive");
@@ -76,6 +78,7 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
   Stopwatch watch;
   auto guide = std::shared_ptr<VoxelGuide>(new VoxelGuide());
   guide->config_ = config;
+  guide->gaussian_stddev_ = kGaussianStdDevFraction * Se3Space(bounds).maxExtent();
   VoxelConfig vc;
   vc.cells_longest_axis = config.cells_longest_axis;
   vc.relaxation = config.relaxation;

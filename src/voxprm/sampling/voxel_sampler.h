@@ -14,7 +14,9 @@
 // O(log n)) is the report's "drop with a probability that grows with clearance" without the
 // wasted draws.
 //
-// A sample: with probability uniform_fraction a plain uniform pose (the mixture), else a
+// A sample: with probability uniform_fraction a plain uniform pose, with probability
+// gaussian_fraction a Gaussian pair (Boor et al. 1999: a uniform pose and a neighbour at OMPL's
+// standard deviation, kept when exactly one is valid) (the mixture), else a
 // weighted voxel, its centre dithered uniformly within the voxel (or by a Gaussian of sigma
 // dither_sigma_voxels voxels), and a uniformly random rotation. When the candidate collides, up
 // to refine_attempts small perturbations of position (Gaussian, one voxel) and rotation
@@ -32,6 +34,7 @@
 
 #include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/geometry/robot_radii.h"
+#include "voxprm/sampling/baseline_samplers.h"
 #include "voxprm/sampling/state_sampler.h"
 #include "voxprm/voxel/voxel_map.h"
 
@@ -48,6 +51,7 @@ struct VoxelSamplerConfig {
   double clearance_alpha{1.0};      ///< thinning exponent of weight(d)
   bool robot_aware{true};           ///< weight 0 where every orientation collides
   double uniform_fraction{0.1};     ///< mixture: share of plain uniform candidates
+  double gaussian_fraction{0.0};    ///< mixture: share of Gaussian pairs (uniform + this <= 1)
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
   unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
   double refine_rotation_rad{0.3};
@@ -104,17 +108,27 @@ class VoxelGuide {
   [[nodiscard]] bool surelyInContact(const Vec3& p_world) const;
 
   /// The voxel samplers' draw loop, shared by VoxelSampler and the OMPL adapter: up to
-  /// `attempts` times, a uniform pose (share uniform_fraction, or always without candidates) or
+  /// `attempts` times, a uniform pose (share uniform_fraction, or always without candidates), a
+  /// Gaussian pair (share gaussian_fraction; the valid one when exactly one is valid) or
   /// a weighted candidate followed by refine_attempts perturbations, until `valid(pose)` accepts
   /// one. @return false when none was accepted (out is then unspecified).
   template <class Valid>
   bool drawValid(Rng& rng, const Aabb& bounds, unsigned attempts, Valid&& valid, Pose& out) const {
     const bool have_voxels = !candidates_.empty();
     for (unsigned i = 0; i < attempts; ++i) {
-      if (!have_voxels || rng.uniform01() < config_.uniform_fraction) {
+      const double u = have_voxels ? rng.uniform01() : 0.0;
+      if (!have_voxels || u < config_.uniform_fraction) {
         out = Pose{rng.inBox(bounds), rng.rotation()};  // braces: position drawn first
         if (valid(out)) return true;
         continue;
+      }
+      if (u < config_.uniform_fraction + config_.gaussian_fraction) {
+        const Pose a{rng.inBox(bounds), rng.rotation()};
+        const Pose b = gaussianPose(bounds, a, gaussian_stddev_, rng);
+        const bool va = valid(a), vb = valid(b);
+        if (va == vb) continue;
+        out = va ? a : b;
+        return true;
       }
       const Pose x = candidate(rng, bounds);
       out = x;
@@ -134,6 +148,7 @@ class VoxelGuide {
   VoxelSamplerConfig config_;
   std::vector<std::size_t> candidates_;
   std::vector<double> prefix_;  // prefix_[i] = sum of weights of candidates_[0..i]
+  double gaussian_stddev_{0};   // OMPL's: 0.1 x the space's maximum extent
   double build_s_{0};
 };
 
