@@ -29,6 +29,7 @@ struct BuildOptions {
   std::optional<std::uint64_t> samples;
   std::optional<double> time_limit_s;
   RoadmapOptions roadmap;
+  std::string connect{"component"};
   bool json{false};
 };
 
@@ -52,6 +53,9 @@ int runBuild(BuildOptions& o) {
   if (o.roadmap.relaxation != -1 && (o.roadmap.relaxation < 0 || o.roadmap.relaxation > 26))
     throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.roadmap.relaxation));
   requireKnown("planner", o.roadmap.planner, plannerNames());
+  requireKnown("--connect strategy", o.connect, {"all", "component"});
+  o.roadmap.connection =
+      o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   requireKnown("sampler", o.roadmap.sampler.substr(0, o.roadmap.sampler.find(':')), samplerNames());
 
   const Problem pb = loadProblem(o.cfg);
@@ -87,6 +91,7 @@ int runBuild(BuildOptions& o) {
     j["planner"] = o.roadmap.planner;
     j["sampler"] = o.roadmap.sampler;
     j["seed"] = o.roadmap.seed;
+    j["connect"] = o.connect;
     j["threads"] = o.roadmap.threads;
     j["samples"] = planner.samplesDrawn();
     j["vertices"] = planner.roadmap().vertexCount();
@@ -177,6 +182,11 @@ const Registrar reg(
           ->capture_default_str();
       build->add_option("--neighbors", o->roadmap.neighbors,
                         "k nearest neighbours tried per vertex (0 = the planner's default)");
+      build
+          ->add_option("--connect", o->connect,
+                       "PRM: try all k nearest (all, as OMPL) or the nearest of each component "
+                       "(component)")
+          ->capture_default_str();
       build->add_option("--resolution", o->roadmap.resolution,
                         "voxel samplers: grid cells along the bounds' longest axis");
       build->add_option("--relaxation", o->roadmap.relaxation,

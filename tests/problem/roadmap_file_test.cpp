@@ -108,7 +108,9 @@ TEST(ContentHash, IsXxh64WithSeedZeroAndSeesEveryBit) {
 
 TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) {
   const Problem pb = wallProblem();
-  ProblemRoadmap built(pb, uniformOptions());
+  RoadmapOptions o = uniformOptions();
+  o.connection = ConnectionStrategy::kAllNearest;  // not the default: stored and used again
+  ProblemRoadmap built(pb, o);
   PlanStats stats;
   built.planner().growTo(320, Deadline(kGenerous), stats);
   (void)built.planner().query(pb.start, pb.goal, Deadline(kGenerous));  // counts a query
@@ -120,6 +122,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   EXPECT_EQ(c.options.sampler, "uniform");
   EXPECT_EQ(c.options.planner, "prm");
   EXPECT_EQ(c.options.seed, 3u);
+  EXPECT_EQ(c.options.connection, ConnectionStrategy::kAllNearest);
   EXPECT_EQ(c.samples_drawn, 320u);
   EXPECT_EQ(c.queries_run, built.planner().builder().queriesRun());
   EXPECT_EQ(c.cfg_path, "");
@@ -127,6 +130,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   EXPECT_EQ(c.edges, built.planner().edges());
 
   const auto loaded = ProblemRoadmap::load(file, pb, 1);
+  EXPECT_EQ(loaded->planner().config().connection, ConnectionStrategy::kAllNearest);
   expectSameRoadmap(built.planner(), loaded->planner());
   EXPECT_EQ(loaded->planner().componentCount(), built.planner().componentCount());
   // Saved again, the same bytes.
@@ -181,6 +185,17 @@ TEST(RoadmapFile, StoresTheVoxelMapAndReusesIt) {
   built.planner().growTo(192, Deadline(kGenerous), stats);
   loaded->planner().growTo(192, Deadline(kGenerous), stats);
   expectSameRoadmap(built.planner(), loaded->planner());
+  // A stored map that is not what the stored settings would build is refused, not used.
+  RoadmapFile mismatched = readRoadmapFile(file);
+  mismatched.options.resolution = 30;
+  const auto other = scratch() / "mismatched.vxr";
+  writeRoadmapFile(other, mismatched);
+  EXPECT_EQ(messageOf([&] { (void)ProblemRoadmap::load(other, pb, 1); }),
+            other.string() +
+                ": corrupt roadmap file (stored settings: prebuilt voxel map does not fit the "
+                "sampler settings (grid " +
+                m.grid().dimsString() +
+                " != " + GridGeometry::fromCellsLongestAxis(pb.bounds, 30).dimsString() + "))");
   const QueryResult r = loaded->planner().query(pb.start, pb.goal, Deadline(kGenerous), true);
   ASSERT_TRUE(r.solved()) << toString(r.status);
   for (std::size_t i = 0; i + 1 < r.path.size(); ++i)

@@ -7,7 +7,8 @@
 //     signature: u64 robot hash | u64 world hash | f64[6] bounds min xyz, max xyz |
 //                f64 segment fraction | f64 translation weight | f64 rotation weight
 //     options:   str planner | str sampler | i32 resolution | i32 relaxation | u64 seed |
-//                u32 neighbors | u64 batch size | u32 shortcut attempts | f64 revalidate scale
+//                u32 neighbors | u8 connection (0 all nearest, 1 per component) |
+//                u64 batch size | u32 shortcut attempts | f64 revalidate scale
 //     str cfg path | u64 samples drawn | u64 queries run
 //     u64 V | f64[7 V] poses (x y z qx qy qz qw per vertex)
 //     u64 E | u32[E] u | u32[E] v | u8[E] edge state (0 unchecked, 1 valid)
@@ -294,6 +295,7 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
   w.put(static_cast<std::int32_t>(o.relaxation));
   w.put(static_cast<std::uint64_t>(o.seed));
   w.put(static_cast<std::uint32_t>(o.neighbors));
+  w.put(static_cast<std::uint8_t>(o.connection == ConnectionStrategy::kAllNearest ? 0 : 1));
   w.put(static_cast<std::uint64_t>(o.batch_size));
   w.put(static_cast<std::uint32_t>(o.shortcut_attempts));
   w.put(o.revalidate_scale);
@@ -387,6 +389,10 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
   o.relaxation = r.get<std::int32_t>("options");
   o.seed = r.get<std::uint64_t>("options");
   o.neighbors = r.get<std::uint32_t>("options");
+  const auto connection = r.get<std::uint8_t>("options");
+  if (connection > 1) r.corrupt("connection strategy " + std::to_string(connection));
+  o.connection =
+      connection == 0 ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   o.batch_size = static_cast<std::size_t>(r.get<std::uint64_t>("options"));
   o.shortcut_attempts = r.get<std::uint32_t>("options");
   o.revalidate_scale = r.get<double>("options");
@@ -520,6 +526,7 @@ void ProblemRoadmap::prepare(const std::shared_ptr<const VoxelMap>& prebuilt) {
   config.threads = o.threads;
   config.seed = o.seed;
   config.neighbors = o.neighbors;
+  config.connection = o.connection;
   config.batch_size = o.batch_size;
   config.shortcut_attempts = o.shortcut_attempts;
   config.revalidate_scale = o.revalidate_scale;

@@ -53,7 +53,9 @@ struct RoadmapOptions {
   int resolution{0};             ///< voxel samplers: cells along the longest axis (0 = default)
   int relaxation{-1};            ///< voxel samplers: medial relaxation (-1 = default)
   std::uint64_t seed{1};
-  unsigned neighbors{0};            ///< k (0 = the planner's default)
+  unsigned neighbors{0};  ///< k (0 = the planner's default)
+  /// Which of a new vertex's k nearest PRM tries (PlannerConfig::connection).
+  ConnectionStrategy connection{ConnectionStrategy::kPerComponent};
   std::size_t batch_size{32};       ///< samples per batch
   unsigned shortcut_attempts{100};  ///< per query path
   double revalidate_scale{0.1};     ///< fine re-validation scale of query paths
