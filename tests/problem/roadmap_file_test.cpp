@@ -311,7 +311,7 @@ TEST(RoadmapFile, ASaveKilledAtRandomMomentsLeavesTheOldOrTheNewFile) {
 
   Rng rng(42);
   constexpr int kRounds = 10;
-  int saw_a = 0, saw_b = 0;
+  int saw_a = 0, saw_b = 0, mid_write = 0;
   for (int round = 0; round < kRounds; ++round) {
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
@@ -323,6 +323,8 @@ TEST(RoadmapFile, ASaveKilledAtRandomMomentsLeavesTheOldOrTheNewFile) {
     int status = 0;
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     ASSERT_TRUE(WIFSIGNALED(status));
+    // Killed while writing: its temporary file is there (a later save removes it).
+    mid_write += std::filesystem::exists(dir / ("map.vxr.tmp." + std::to_string(child))) ? 1 : 0;
     const RoadmapFile now = readRoadmapFile(target);  // throws if broken
     const std::string bytes = slurp(target);
     ASSERT_TRUE(bytes == bytes_a || bytes == bytes_b) << "round " << round;
@@ -330,20 +332,27 @@ TEST(RoadmapFile, ASaveKilledAtRandomMomentsLeavesTheOldOrTheNewFile) {
     (bytes == bytes_a ? saw_a : saw_b)++;
   }
   EXPECT_EQ(saw_a + saw_b, kRounds);
-  std::size_t debris = 0;
   // The killed writers' temporary files are the only debris; the target is never one of them.
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     EXPECT_TRUE(name == "a.vxr" || name == "b.vxr" || name == "map.vxr" ||
                 name.rfind("map.vxr.tmp.", 0) == 0)
         << name;
-    debris += name.rfind("map.vxr.tmp.", 0) == 0 ? 1 : 0;
   }
   // Saw the old and the new file, and killed writers mid-write (their temporary files).
   ::testing::Test::RecordProperty(
       "old_new_midwrite",
-      std::to_string(saw_a) + " " + std::to_string(saw_b) + " " + std::to_string(debris));
-  std::cout << "old " << saw_a << ", new " << saw_b << ", killed mid-write " << debris << "\n";
+      std::to_string(saw_a) + " " + std::to_string(saw_b) + " " + std::to_string(mid_write));
+  std::cout << "old " << saw_a << ", new " << saw_b << ", killed mid-write " << mid_write << "\n";
+  // The next save clears the debris of the dead writers.
+  writeRoadmapFile(target, a);
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 3u);  // a.vxr, b.vxr, map.vxr
+  EXPECT_EQ(slurp(target), bytes_a);
 }
 
 }  // namespace

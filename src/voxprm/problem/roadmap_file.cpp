@@ -22,6 +22,7 @@
 #include "voxprm/problem/roadmap_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -177,6 +178,22 @@ std::string readWhole(const std::filesystem::path& file) {
   ::close(fd);
   bytes.resize(got);
   return bytes;
+}
+
+/// Removes `<file>.tmp.<pid>` files left by writers that were killed (writeFileAtomic's
+/// temporary names): only those whose process no longer exists, so a live writer's stays.
+void removeStaleTemporaries(const std::filesystem::path& file) {
+  const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  const std::string prefix = file.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const auto pid = static_cast<pid_t>(std::stol(digits));
+    if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(entry.path(), ec);
+  }
 }
 
 }  // namespace
@@ -342,6 +359,7 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
   std::memcpy(bytes.data() + 16, &payload, 8);
   std::memcpy(bytes.data() + 24, &checksum, 8);
   writeFileAtomic(file, bytes);
+  removeStaleTemporaries(file);
 }
 
 RoadmapFile readRoadmapFile(const std::filesystem::path& file) {

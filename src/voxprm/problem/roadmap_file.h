@@ -92,7 +92,8 @@ struct RoadmapFile {
 inline constexpr std::uint32_t kRoadmapFileVersion = 1;
 
 /// Writes the file atomically (temporary name in the same folder, fsync, rename): a reader or a
-/// killed writer never leaves a partial file at `file`.
+/// killed writer never leaves a partial file at `file`. Temporary files of earlier writers of
+/// `file` that were killed (their process is gone) are removed afterwards.
 /// @throws InputError "cannot write '<file>': <reason>"
 void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& contents);
 /// Reads and checks a file. @throws InputError with one line naming the file:
