@@ -202,6 +202,21 @@ TEST(RoadmapPlanner, AStartTouchingTwoComponentsDoesNotMergeThem) {
   EXPECT_FALSE(map.shortestPath(0, 5).has_value());
 }
 
+TEST(RoadmapPlanner, AnEmptyRoadmapAnswersADirectMotionAndStaysEmpty) {
+  const auto p = testing::wallWithHole();
+  RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), {});
+  const Pose s = at(1, 1, 1), g = at(1, 3, 2);  // the straight motion is free
+  const QueryResult r = planner.query(s, g, Deadline(kGenerous));
+  expectValidQueryPath(r, p, s, g);
+  EXPECT_EQ(r.path.size(), 2u);
+  EXPECT_EQ(r.stats.connection_checks, 1u);
+  EXPECT_EQ(planner.roadmap().vertexCount(), 0u);
+  EXPECT_EQ(planner.roadmap().edgeCount(), 0u);
+  // Across the wall: nothing to connect to, and no growth unless asked.
+  EXPECT_EQ(planner.query(p.start, p.goal, Deadline(kGenerous)).status, QueryStatus::kDisconnected);
+  EXPECT_EQ(planner.samplesDrawn(), 0u);
+}
+
 TEST(RoadmapPlanner, DisconnectedWithoutGrowAndGrowsWhenAsked) {
   const auto p = testing::wallWithHole();
   PlannerConfig config;
