@@ -136,8 +136,8 @@ void queryBenchmark(const Args& a) {
             << " threads, re-validation scale " << a.revalidate_scale << ")\n\n"
             << "| problem | vertices | edges | components | solved | all: median / p90 (ms) | "
                "solved: median / p90 (ms) | connect (ms) | A* (ms) | shortcut (ms) | "
-               "re-validation (ms) | cfg query (ms) |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "re-validation (ms) | of it, end segments (ms) | path states | cfg query (ms) |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& name : a.problems) {
     const Problem pb = loadProblem(kData / (name + ".cfg"));
     RoadmapOptions o;
@@ -154,7 +154,7 @@ void queryBenchmark(const Args& a) {
       const Pose s = randomValid(checker, rng);
       queries.push_back({s, randomValid(checker, rng)});
     }
-    std::vector<double> all, solved, connect, search, astar, reval, shortcut;
+    std::vector<double> all, solved, connect, search, astar, reval, shortcut, ends, states;
     double cfg_ms = 0;
     bool cfg_solved = false;
     for (std::size_t i = 0; i < queries.size(); ++i) {
@@ -174,6 +174,14 @@ void queryBenchmark(const Args& a) {
       Stopwatch w;
       (void)invalidSegments(checker, r.path, planner.config().revalidate_scale, a.threads);
       reval.push_back(ms(w.seconds()));
+      // The share of the first and last segments (those leaving the query poses).
+      w.reset();
+      const double scale = planner.config().revalidate_scale;
+      (void)checker.checkMotion(r.path[0], r.path[1], scale);
+      if (r.path.size() > 2)
+        (void)checker.checkMotion(r.path[r.path.size() - 2], r.path.back(), scale);
+      ends.push_back(ms(w.seconds()));
+      states.push_back(static_cast<double>(r.path.size()));
       const auto ns = planner.builder().neighbors().nearest(s, 1);
       const auto ng = planner.builder().neighbors().nearest(g, 1);
       w.reset();
@@ -191,8 +199,9 @@ void queryBenchmark(const Args& a) {
               << planner.roadmap().edgeCount() << " | " << planner.componentCount() << " | "
               << solved.size() << " / " << queries.size() << " | " << med(all) << " / " << p90(all)
               << " | " << med(solved) << " / " << p90(solved) << " | " << med(connect) << " | "
-              << med(astar) << " | " << med(shortcut) << " | " << med(reval) << " | "
-              << fmt(cfg_ms, 2) << (cfg_solved ? "" : " (unsolved)") << " |\n"
+              << med(astar) << " | " << med(shortcut) << " | " << med(reval) << " | " << med(ends)
+              << " | " << med(states) << " | " << fmt(cfg_ms, 2)
+              << (cfg_solved ? "" : " (unsolved)") << " |\n"
               << std::flush;
   }
   std::cout << "\n";
