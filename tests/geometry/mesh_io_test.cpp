@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string_view>
 
+#include "../support/input_error.h"
 #include "voxprm/core/error.h"
 
 namespace voxprm {
@@ -19,14 +20,7 @@ LoadedMesh fromText(std::string_view text, const std::string& ext) {
   return loadMeshFromMemory(std::as_bytes(std::span(text.data(), text.size())), ext, "mem." + ext);
 }
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing::messageOf;
 
 // Triangle counts checked independently: the sum of <triangles count=...> in the .dae files
 // (Easy_env: 176 of which 2 have zero area; cubicles_env: 626 of which 16).

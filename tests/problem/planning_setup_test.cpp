@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "../support/input_error.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
@@ -15,14 +16,7 @@ namespace {
 
 const std::filesystem::path kEasy = VOXPRM_DATA_DIR "/omplapp/Easy.cfg";
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing::messageOf;
 
 // A unit robot cube and a wall slab x in [4, 6] inside the box [0, 10]^3, built in code.
 Problem wallProblem() {

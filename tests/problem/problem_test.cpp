@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "../support/input_error.h"
 #include "voxprm/core/error.h"
 
 namespace voxprm {
@@ -14,14 +15,7 @@ namespace {
 
 const std::filesystem::path kData = VOXPRM_DATA_DIR "/omplapp";
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing::messageOf;
 
 // A valid cfg body whose meshes are the bundled Easy ones; tests break one line at a time.
 std::string easyCfg() {

@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "../planning/synthetic_problems.h"
+#include "../support/input_error.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/rng.h"
@@ -78,14 +79,7 @@ void spit(const std::filesystem::path& f, const std::string& bytes) {
   std::ofstream(f, std::ios::binary) << bytes;
 }
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using testing::messageOf;
 
 TEST(ContentHash, IsXxh64WithSeedZeroAndSeesEveryBit) {
   EXPECT_EQ(contentHash64({}), 0xEF46DB3751D8E999ull);  // XXH64("", 0), the published value
