@@ -234,7 +234,7 @@ TEST(RoadmapFile, RefusesAnotherProblemNamingWhatDiffers) {
   EXPECT_EQ(messageOf([&] { requireSameProblem(file, built.signature(), weights); }),
             f + ": built for a different SE(3) metric (weights 1 1 != 1 0.5)");
   EXPECT_EQ(messageOf([&] { requireSameProblem(file, built.signature(), built.signature()); }),
-            "(no InputError)");
+            "<no InputError>");
 }
 
 TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
@@ -274,7 +274,7 @@ TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
             "cannot read roadmap file '" + (scratch() / "none.vxr").string() + "': no such file");
   // Every truncation is refused, never parsed.
   for (std::size_t n = 0; n < bytes.size(); n += 97)
-    EXPECT_NE(refused(bytes.substr(0, n)), "(no InputError)") << n;
+    EXPECT_NE(refused(bytes.substr(0, n)), "<no InputError>") << n;
 }
 
 /// A big synthetic roadmap (no problem needed to write one).
