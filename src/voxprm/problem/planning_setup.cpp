@@ -21,16 +21,11 @@ void checkOptions(const SetupOptions& o) {
 
 }  // namespace
 
-PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options)
-    : problem_(problem) {
-  checkOptions(options);
-  const Stopwatch watch;
-  checker_ =
-      std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
+void requireValidStartGoal(const Problem& problem, const CollisionChecker& checker) {
   const std::string where = problem.cfg_path.empty() ? problem.name : problem.cfg_path.string();
   for (const auto& [which, pose] :
        {std::pair{"start", problem.start}, std::pair{"goal", problem.goal}}) {
-    const Validity v = checker_->classify(pose);
+    const Validity v = checker.classify(pose);
     if (v != Validity::kValid) {
       // Which pose, where, and with what: "start pose (x, y, z = 1, 2, 3) is in contact with the
       // world mesh 'env.dae'".
@@ -44,6 +39,15 @@ PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options
       throw InputError(m.str());
     }
   }
+}
+
+PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options)
+    : problem_(problem) {
+  checkOptions(options);
+  const Stopwatch watch;
+  checker_ =
+      std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
+  requireValidStartGoal(problem, *checker_);
   // Start and goal are free: they seed the voxel samplers' solid fill.
   const SamplerContext context{*checker_,
                                problem.robot,

@@ -25,6 +25,11 @@ struct SetupOptions {
   int relaxation{-1};
 };
 
+/// @throws InputError "<cfg>: start pose (x, y, z = 1, 2, 3) is in contact with the world mesh
+///         'env.dae'" (or "is outside the position bounds") when the problem's start or goal is
+///         not valid for `checker`.
+void requireValidStartGoal(const Problem& problem, const CollisionChecker& checker);
+
 /// The checker and sampler of one problem, ready for makePlanner. Not copyable or movable:
 /// the sampler refers to the checker.
 class PlanningSetup {

@@ -35,6 +35,7 @@
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/timer.h"
+#include "voxprm/problem/planning_setup.h"
 
 namespace voxprm {
 
@@ -479,15 +480,7 @@ ProblemRoadmap::ProblemRoadmap(const Problem& problem, const RoadmapOptions& opt
   (void)prmVariant(options_.planner);  // fail before the voxel map is built
   checker_ =
       std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
-  const std::string where = problem.cfg_path.empty() ? problem.name : problem.cfg_path.string();
-  for (const auto& [which, pose] :
-       {std::pair{"start", problem.start}, std::pair{"goal", problem.goal}}) {
-    const Validity v = checker_->classify(pose);
-    if (v != Validity::kValid)
-      throw InputError(
-          where + ": " + which + " pose is invalid: " +
-          (v == Validity::kOutOfBounds ? "out of bounds" : "in contact with the world"));
-  }
+  requireValidStartGoal(problem, *checker_);
   signature_ = problemSignature(problem, *checker_);
   prepare(nullptr);
   preprocess_s_ = watch.seconds();
