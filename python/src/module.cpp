@@ -261,6 +261,7 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
   d["roadmap_edges"] = s.roadmap_edges;
   d["samples"] = s.samples_drawn;
   d["batches"] = s.batches;
+  d["expansions"] = s.expansions;
   d["sampling_s"] = s.sampling_s;
   d["connect_s"] = s.connect_s;
   d["query_s"] = s.query_s;
@@ -336,6 +337,7 @@ py::dict planStats(const PlanStats& s) {
   d["roadmap_vertices"] = s.roadmap_vertices;
   d["roadmap_edges"] = s.roadmap_edges;
   d["batches"] = s.batches;
+  d["expansions"] = s.expansions;
   d["samples"] = s.samples_drawn;
   d["sampling_s"] = s.sampling_s;
   d["connect_s"] = s.connect_s;
