@@ -1,6 +1,7 @@
 // Collision checks per second on each bundled OMPL.app problem: CollisionChecker::isValid on
 // uniform random poses in the problem's bounds (uniform rotations), 1 and 2 threads sharing one
-// checker, and checkMotion on random short motions. Medians over repetitions.
+// checker, checkMotion on random short motions, and FCL distance (clearance) at valid poses.
+// Medians over repetitions.
 //
 //   voxprm_bench_collision_rate --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -82,6 +83,30 @@ void motionChecks(benchmark::State& state, const Loaded* l) {
       static_cast<double>(l->checker->stateChecks() - before) / state.iterations());
 }
 
+// FCL distance (CollisionChecker::clearance) at the pool's valid poses: what a distance-based
+// motion certificate would pay per query, against isValid's cost.
+void clearanceQueries(benchmark::State& state, const Loaded* l) {
+  std::vector<Pose> valid;
+  for (const Pose& x : l->poses[0])
+    if (l->checker->isValid(x)) valid.push_back(x);
+  if (valid.empty()) {
+    state.SkipWithError("no valid pose in the pool");
+    return;
+  }
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const double d = l->checker->clearance(valid[i]);
+    sum += d;
+    benchmark::DoNotOptimize(d);
+    if (++i == valid.size()) i = 0;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["mean_clearance"] = benchmark::Counter(sum / state.iterations());
+  state.counters["translation_segment"] =
+      benchmark::Counter(l->checker->space().translationSegment());
+}
+
 }  // namespace
 }  // namespace voxprm
 
@@ -98,6 +123,10 @@ int main(int argc, char** argv) {
         ->UseRealTime();
     benchmark::RegisterBenchmark((std::string("checkMotion/") + name).c_str(), voxprm::motionChecks,
                                  l)
+        ->Threads(1)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("clearance/") + name).c_str(),
+                                 voxprm::clearanceQueries, l)
         ->Threads(1)
         ->UseRealTime();
   }
