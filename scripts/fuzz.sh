@@ -31,6 +31,8 @@ echo "fuzz: build $((SECONDS - t0)) s" >&2
 
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+# Leaks inside assimp itself are suppressed (scripts/sanitizers/lsan.supp says why).
+export LSAN_OPTIONS="suppressions=$here/scripts/sanitizers/lsan.supp:print_suppressions=0"
 status=0
 for t in "${targets[@]}"; do
   seeds=$here/fuzz/corpus/$t
