@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(cmd.name, cmd.summary);
     sub->add_flag("-q,--quiet", quiet_flag, "No progress bars on stderr");
     actions[sub] = cmd.setup(*sub);
+    // Nested subcommands (roadmap build/info) take --quiet too, wherever it is written.
+    for (CLI::App* nested : sub->get_subcommands([](CLI::App*) { return true; }))
+      nested->add_flag("-q,--quiet", quiet_flag, "No progress bars on stderr");
   }
 
   try {

@@ -218,5 +218,15 @@ TEST(RoadmapCli, BadInputExitsTwoWithItsMessage) {
             "voxprm: error: cannot read roadmap file '" + missing.string() + "': no such file\n");
 }
 
+// --quiet is accepted after the nested subcommand too, and silences its progress output.
+TEST(RoadmapCli, QuietAfterTheNestedSubcommand) {
+  const auto f = scratch() / "quiet.vxr";
+  const CliRun r = runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out " + quoted(f) +
+                             " --samples 32 --resolution 32 -q --json");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(std::filesystem::exists(f));
+}
+
 }  // namespace
 }  // namespace voxprm
