@@ -41,8 +41,14 @@ run_asan() {
   # Excluded: label "browser" (browser.viewer): it tests the viewer's JavaScript in headless
   # Chromium, which is not instrumented; the C++ it drives (voxprm view, the fixture) is run under
   # ASan by the scene and CLI tests and by scene.gltf_validator.
+  # Excluded by name: CLI tests whose outcome needs a planning time limit to be long enough
+  # (0.5 s for PlanCli.NoSolution..., which expects roadmap vertices; the 10 s default query limit
+  # for the two RoadmapCli queries). Under ASan at -O1 the voxel map and the checks run several
+  # times slower, so they time out: a speed effect, not a memory error. The code they run (plan,
+  # roadmap build and query) is run under ASan by the other CLI and planner tests.
+  local slow='^(PlanCli\.NoSolutionExitsOneAndWritesNoPath|RoadmapCli\.QueryTheCfgsStartAndGoalWritesAValidPath|RoadmapCli\.QueriesFileAnswersEachLineAndExitsOneWhenSomeAreUnsolved)$'
   t0=$SECONDS
-  ctest --test-dir "$asan_build" --output-on-failure -j "$jobs" --timeout 900 -LE browser
+  ctest --test-dir "$asan_build" --output-on-failure -j "$jobs" --timeout 900 -LE browser -E "$slow"
   echo "sanitize: asan+ubsan tests $((SECONDS - t0)) s" >&2
 }
 
