@@ -113,7 +113,7 @@ TEST(ViewCli, BadInputExitsTwoWithOneLine) {
            Case{"view " + easy + " --glb " + out + " --poses -1",
                 "voxprm: error: --poses: must be in [0, 10000], got -1\n"},
            Case{"view " + easy + " --glb " + out + " --duration 0",
-                "voxprm: error: --duration: must be in (0, 1e6] seconds, got 0.000000\n"},
+                "voxprm: error: --duration: must be in (0, 1e6] seconds, got 0\n"},
            Case{"view " + easy + " --glb " + out + " --medial --relaxation 27",
                 "voxprm: error: --relaxation: must be in 0..26, got 27\n"},
            Case{"view " + easy + " --glb " + out + " --medial --resolution 0",
@@ -121,8 +121,8 @@ TEST(ViewCli, BadInputExitsTwoWithOneLine) {
            Case{"view /nonexistent.cfg --glb " + out,
                 "voxprm: error: cannot read problem file '/nonexistent.cfg': no such file\n"},
            Case{"view " + easy + " --glb /nonexistent-dir/x.glb",
-                "voxprm: error: cannot write '/nonexistent-dir/x.glb': No such file or "
-                "directory\n"},
+                "voxprm: error: --glb: cannot write '/nonexistent-dir/x.glb': folder "
+                "'/nonexistent-dir' does not exist\n"},
        }) {
     const CliRun r = voxprm(c.args);
     EXPECT_EQ(r.status, 2) << c.args;

@@ -1,6 +1,7 @@
 #include "voxprm/sampling/sampler_registry.h"
 #include "voxprm/core/names.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -30,6 +31,7 @@ int optionInteger(const std::string& key, const std::string& value, double v, in
 }
 
 void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
+  bool gaussian_given = false;
   std::size_t start = 0;
   while (start < options.size()) {
     std::size_t end = options.find(',', start);
@@ -51,9 +53,10 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.clearance_alpha = v;
     else if (key == "uniform")
       cfg.uniform_fraction = v;
-    else if (key == "gaussian")
+    else if (key == "gaussian") {
       cfg.gaussian_fraction = v;
-    else if (key == "refine")
+      gaussian_given = true;
+    } else if (key == "refine")
       cfg.refine_attempts = static_cast<unsigned>(optionInteger(key, value, v, 0, 1000));
     else if (key == "dither")
       cfg.dither_sigma_voxels = v;
@@ -67,6 +70,10 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
           "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, dither, "
           "robot_aware, border)");
   }
+  // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
+  // uniform), so that only explicit shares can over-fill the mixture.
+  if (!gaussian_given && cfg.uniform_fraction >= 0 && cfg.uniform_fraction <= 1)
+    cfg.gaussian_fraction = std::min(cfg.gaussian_fraction, 1.0 - cfg.uniform_fraction);
   cfg.validate();
 }
 

@@ -31,10 +31,13 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     c.refine_attempts = 0;
   } else {
     // Chosen from the sweep recorded in docs/benchmarks.md ("Choosing the voxel sampler's
-    // defaults"): the best geometric mean of time to solve over Easy, cubicles and Twistycool.
+    // defaults"): the best geometric mean of time to solve over Easy, cubicles and Twistycool;
+    // then half of the uniform share given to Gaussian pairs (the head-to-head: faster on
+    // Twistycool and Apartment, alike elsewhere).
     c.relaxation = 4;
     c.band_width_voxels = 8.0;
-    c.uniform_fraction = 0.5;
+    c.uniform_fraction = 0.25;
+    c.gaussian_fraction = 0.25;
     c.clearance_alpha = 0.5;
     c.refine_attempts = 4;
   }

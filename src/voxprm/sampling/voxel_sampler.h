@@ -26,8 +26,8 @@
 //   medial-band  - candidates are the voxels within band_width of the medial axis (the "fuzzy
 //                  band", so the entry and exit of a passage are covered)
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement
-//                  (relaxation 4, band 8 voxels, uniform share 0.5, alpha 0.5, 4 refinements;
-//                  chosen by the sweep in docs/benchmarks.md)
+//                  (relaxation 4, band 8 voxels, uniform share 0.25, Gaussian share 0.25,
+//                  alpha 0.5, 4 refinements; chosen by the measurements in docs/benchmarks.md)
 #include <memory>
 #include <string>
 #include <vector>
