@@ -194,6 +194,9 @@ TEST(MeshIo, ErrorsNameTheFile) {
               ::testing::StartsWith("cannot read mesh file 'mem.stl': "));
   EXPECT_THAT(messageOf([] { (void)fromText("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "obj"); }),
               ::testing::StartsWith("mesh file 'mem.obj' has a non-finite vertex"));
+  // assimp 5.2 loops forever on this 25-byte file (found by fuzz/mesh_voxelize).
+  EXPECT_EQ(messageOf([] { (void)fromText("ply\nformat ascii 1.0\nelem", "ply"); }),
+            "mesh file 'mem.ply' is a PLY file whose header has no 'end_header'");
 }
 
 TEST(MeshIo, EmptySceneIsAnError) {
