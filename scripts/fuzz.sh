@@ -1,17 +1,24 @@
 #!/usr/bin/env bash
 # libFuzzer job: builds the fuzz/ targets with clang (-fsanitize=fuzzer,address,undefined; the
 # library layers with fuzzer-no-link so their code is coverage-guided too), then runs each target
-# from its checked-in seeds (fuzz/corpus/<target>/) for a bounded time. Fails on any crash,
-# sanitizer report, oracle mismatch (the targets abort), leak, timeout or out-of-memory.
+# from its checked-in seeds (fuzz/corpus/<target>/) for a fixed number of inputs with a fixed
+# seed, so that CI runs nearly the same inputs every time (a new finding shows up with the change
+# that causes it rather than at random in a later run; coverage feedback from the threaded code
+# still varies a little: two runs kept 293 and 299 cfg_parse inputs). Fails on any crash, sanitizer report, oracle
+# mismatch (the targets abort), leak, timeout or out-of-memory.
 # Usage: scripts/fuzz.sh [target]...   (default: all of cfg_parse mesh_voxelize edt_oracle nn_oracle)
-# Environment: VOXPRM_FUZZ_BUILD (default build-fuzz), VOXPRM_FUZZ_SECONDS (per target, default
-# 30), VOXPRM_JOBS (build parallelism, default nproc).
+# Environment: VOXPRM_FUZZ_BUILD (default build-fuzz), VOXPRM_FUZZ_SEED (default 1),
+# VOXPRM_FUZZ_SECONDS (set: run each target for that long instead, with a random seed - for
+# exploring, not CI), VOXPRM_JOBS (build parallelism, default nproc).
 # New inputs found go to <build>/corpus/<target>/, crashes to <build>/artifacts/; the checked-in
 # seeds are only read. To keep a finding as a seed: copy it into fuzz/corpus/<target>/.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${VOXPRM_FUZZ_BUILD:-$here/build-fuzz}
-seconds=${VOXPRM_FUZZ_SECONDS:-30}
+seconds=${VOXPRM_FUZZ_SECONDS:-}
+seed=${VOXPRM_FUZZ_SEED:-1}
+# Inputs per target in CI: about 20-30 s each on this 2-core machine.
+declare -A runs_of=([cfg_parse]=100000 [mesh_voxelize]=800 [edt_oracle]=10000 [nn_oracle]=50000)
 jobs=${VOXPRM_JOBS:-$(nproc)}
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(cfg_parse mesh_voxelize edt_oracle nn_oracle)
@@ -42,7 +49,15 @@ for t in "${targets[@]}"; do
   t1=$SECONDS
   # The first corpus folder receives new inputs; the seeds folder is only read. -timeout: one
   # input taking over 10 s is reported as a hang; -rss_limit_mb: as a memory blow-up.
-  if "$build/fuzz/voxprm_fuzz_$t" "$build/corpus/$t" "$seeds" -max_total_time="$seconds" \
+  if [ -n "$seconds" ]; then
+    budget=(-max_total_time="$seconds")
+  else
+    # A fresh corpus folder, so that the same seed sees the same inputs; the time cap only
+    # guards a machine far slower than this one.
+    rm -rf "$build/corpus/$t" && mkdir -p "$build/corpus/$t"
+    budget=(-seed="$seed" -runs="${runs_of[$t]:-10000}" -max_total_time=600)
+  fi
+  if "$build/fuzz/voxprm_fuzz_$t" "$build/corpus/$t" "$seeds" "${budget[@]}" \
     -timeout=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$t-" >"$log" 2>&1; then
     runs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -Eo '[0-9]+$' || echo "?")

@@ -194,6 +194,24 @@ TEST(MeshIo, ErrorsNameTheFile) {
               ::testing::StartsWith("cannot read mesh file 'mem.stl': "));
   EXPECT_THAT(messageOf([] { (void)fromText("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "obj"); }),
               ::testing::StartsWith("mesh file 'mem.obj' has a non-finite vertex"));
+  // assimp 5.2's PLY reader flags this file's mesh as polygons without one, and its Triangulate
+  // step then aborted the process (found by fuzz/mesh_voxelize; the fuzzer's last two bytes
+  // are its settings).
+  {
+    std::ifstream in(VOXPRM_DATA_DIR
+                     "/../fuzz/corpus/mesh_voxelize/ply_polygon_flag_without_polygons",
+                     std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_GT(bytes.size(), 2u);
+    const std::string file = bytes.substr(0, bytes.size() - 2);
+    try {
+      const LoadedMesh m =
+          loadMeshFromMemory(std::as_bytes(std::span(file.data(), file.size())), "ply", "mem.ply");
+      EXPECT_FALSE(m.mesh.empty());
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("'mem.ply'"));
+    }
+  }
   // assimp 5.2 loops forever on this 25-byte file (found by fuzz/mesh_voxelize).
   EXPECT_EQ(messageOf([] { (void)fromText("ply\nformat ascii 1.0\nelem", "ply"); }),
             "mesh file 'mem.ply' is a PLY file whose header has no 'end_header'");

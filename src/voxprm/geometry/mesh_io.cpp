@@ -24,9 +24,36 @@ namespace {
 // structure validation, which changes nothing for a valid file but rejects out-of-range face
 // indices before the other steps read them (assimp 5.2 crashes on a truncated binary PLY without
 // it).
-constexpr unsigned kImportFlags = aiProcess_GenNormals | aiProcess_Triangulate |
-                                  aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                                  aiProcess_OptimizeGraph | aiProcess_ValidateDataStructure;
+constexpr unsigned kPostFlags = aiProcess_GenNormals | aiProcess_Triangulate |
+                                aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                                aiProcess_OptimizeGraph;
+
+// Reads with structure validation only, repairs what assimp's own steps assert on, then runs
+// OMPL.app's steps (ApplyPostProcessing runs them in the same order as ReadFile would). The
+// repair: a loader may flag a mesh as holding polygons when no face has more than 3 indices
+// (assimp 5.2's PLY reader on a malformed file, found by fuzz/mesh_voxelize); Triangulate then
+// aborts the process on its ai_assert. Each mesh's primitive types are recomputed from its
+// faces, which is what a correct loader sets, so valid files are unchanged; a face without
+// indices (which the same step would count as a polygon) is an input error.
+template <class Read>
+const aiScene* importChecked(Assimp::Importer& importer, const std::string& name, Read&& read) {
+  const aiScene* scene = read(aiProcess_ValidateDataStructure);
+  if (scene == nullptr) return nullptr;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    aiMesh* mesh = scene->mMeshes[m];
+    unsigned types = 0;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const unsigned n = mesh->mFaces[f].mNumIndices;
+      if (n == 0) throw InputError("mesh file '" + name + "' has a face without vertices");
+      types |= n == 1   ? aiPrimitiveType_POINT
+               : n == 2 ? aiPrimitiveType_LINE
+               : n == 3 ? aiPrimitiveType_TRIANGLE
+                        : aiPrimitiveType_POLYGON;
+    }
+    mesh->mPrimitiveTypes = types;
+  }
+  return importer.ApplyPostProcessing(kPostFlags);
+}
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -237,7 +264,8 @@ LoadedMesh loadMesh(const std::filesystem::path& file) {
   if (format == ".stl" || format == ".ply")
     checkComplete(readFile(file, "mesh file"), format.substr(1), name);
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(name, kImportFlags);
+  const aiScene* scene =
+      importChecked(importer, name, [&](unsigned flags) { return importer.ReadFile(name, flags); });
   return fromScene(scene, name, importer.GetErrorString());
 }
 
@@ -246,8 +274,9 @@ LoadedMesh loadMeshFromMemory(std::span<const std::byte> bytes, const std::strin
   checkComplete(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
                 lower(format_hint), name);
   Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, format_hint.c_str());
+  const aiScene* scene = importChecked(importer, name, [&](unsigned flags) {
+    return importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, format_hint.c_str());
+  });
   return fromScene(scene, name, importer.GetErrorString());
 }
 
