@@ -207,14 +207,14 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   }
 
   std::vector<char> valid(candidates.size(), variant_ == PrmVariant::kLazyPrm ? 1 : 0);
-  checked_.clear();
+  std::vector<std::size_t> checked;  // candidates whose motion was checked
   if (variant_ != PrmVariant::kLazyPrm) {
     std::vector<std::size_t> active(groups.size()), next(groups.size(), 0), round;
     for (std::size_t g = 0; g < groups.size(); ++g) active[g] = g;
     while (!active.empty() && !aborted) {
       round.clear();
       for (auto g : active) round.push_back(groups[g][next[g]]);
-      checked_.insert(checked_.end(), round.begin(), round.end());
+      checked.insert(checked.end(), round.begin(), round.end());
       parallelBlocks(round.size(), threads, [&](std::size_t b, std::size_t e, unsigned) {
         for (std::size_t i = b; i < e; ++i) {
           if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
@@ -244,7 +244,7 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (valid[i]) roadmap_.addEdge(candidates[i].from, candidates[i].to, state);
   if (variant_ != PrmVariant::kLazyPrm) {
-    for (auto g : checked_) {
+    for (auto g : checked) {
       const Candidate& c = candidates[g];
       ++attempts_[c.from];
       ++attempts_[c.to];
@@ -259,9 +259,8 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
 }
 
 bool RoadmapBuilder::grow(const Deadline& deadline, PlanStats& stats) {
+  // One expansion after each completed block of expand_every sample batches.
   const bool expand = config_.expand_every > 0 && variant_ != PrmVariant::kLazyPrm &&
-                      growth_batches_ >= config_.expand_every &&
-                      growth_batches_ % config_.expand_every == 0 &&
                       expansions_done_ < growth_batches_ / config_.expand_every;
   if (!expand) return addBatch(deadline, stats);
   ++expansions_done_;

@@ -11,15 +11,14 @@ namespace {
 
 constexpr double kDefaultTimeLimitS = 60.0;
 
-void checkOptions(const SetupOptions& o) {
-  if (o.threads == 0) throw InputError("threads: must be at least 1, got 0");
-  if (o.resolution != 0 && (o.resolution < 2 || o.resolution > 2048))
-    throw InputError("resolution: must be in 2..2048, got " + std::to_string(o.resolution));
-  if (o.relaxation != -1 && (o.relaxation < 0 || o.relaxation > 26))
-    throw InputError("relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
-}
-
 }  // namespace
+
+void requireVoxelSettings(int resolution, int relaxation) {
+  if (resolution != 0 && (resolution < 2 || resolution > 2048))
+    throw InputError("resolution: must be in 2..2048, got " + std::to_string(resolution));
+  if (relaxation != -1 && (relaxation < 0 || relaxation > 26))
+    throw InputError("relaxation: must be in 0..26, got " + std::to_string(relaxation));
+}
 
 void requireValidStartGoal(const Problem& problem, const CollisionChecker& checker) {
   const std::string where = problem.cfg_path.empty() ? problem.name : problem.cfg_path.string();
@@ -43,7 +42,8 @@ void requireValidStartGoal(const Problem& problem, const CollisionChecker& check
 
 PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options)
     : problem_(problem) {
-  checkOptions(options);
+  if (options.threads == 0) throw InputError("threads: must be at least 1, got 0");
+  requireVoxelSettings(options.resolution, options.relaxation);
   const Stopwatch watch;
   checker_ =
       std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));

@@ -25,6 +25,10 @@ struct SetupOptions {
   int relaxation{-1};
 };
 
+/// @throws InputError "resolution: must be in 2..2048, got N" / "relaxation: must be in 0..26,
+///         got K" unless the value is in range or the sampler's default (0, -1).
+void requireVoxelSettings(int resolution, int relaxation);
+
 /// @throws InputError "<cfg>: start pose (x, y, z = 1, 2, 3) is in contact with the world mesh
 ///         'env.dae'" (or "is outside the position bounds") when the problem's start or goal is
 ///         not valid for `checker`.

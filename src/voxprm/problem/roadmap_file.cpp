@@ -522,10 +522,7 @@ ProblemRoadmap::~ProblemRoadmap() = default;
 
 void ProblemRoadmap::prepare(const std::shared_ptr<const VoxelMap>& prebuilt) {
   const RoadmapOptions& o = options_;
-  if (o.resolution != 0 && (o.resolution < 2 || o.resolution > 2048))
-    throw InputError("resolution: must be in 2..2048, got " + std::to_string(o.resolution));
-  if (o.relaxation != -1 && (o.relaxation < 0 || o.relaxation > 26))
-    throw InputError("relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
+  requireVoxelSettings(o.resolution, o.relaxation);
   const PrmVariant variant = prmVariant(o.planner);
   SamplerContext context{
       *checker_,    problem_.robot, problem_.world, o.threads, {problem_.start.p, problem_.goal.p},
