@@ -133,7 +133,7 @@ async function checkPage(context, file, expect, name) {
     if (m.type() === 'error') errors.push(m.text());
   });
   await page.goto(url);
-  await page.waitForFunction(() => window.voxprmViewer !== undefined, null, { timeout: 30000 });
+  await waitInPage(page, () => window.voxprmViewer !== undefined, 30000, `${name}: viewer start`);
   const info = await page.evaluate(() => ({
     ready: voxprmViewer.ready,
     error: voxprmViewer.error,
@@ -197,13 +197,26 @@ async function checkPage(context, file, expect, name) {
   }
   await page.evaluate(() => voxprmViewer.setTime(0));
   await page.click('#voxprm-play');
-  await page.waitForFunction(() => voxprmViewer.playing() && voxprmViewer.time() > 0.01, null, { timeout: 20000 });
+  await waitInPage(page, () => voxprmViewer.playing() && voxprmViewer.time() > 0.01, 20000, `${name}: play`);
   await page.click('#voxprm-play');
   assert.strictEqual(await page.evaluate(() => voxprmViewer.playing()), false, `${name}: pause`);
 
   assert.deepStrictEqual(errors, [], `${name}: errors in the page`);
   assert.deepStrictEqual(requests, [url], `${name}: the page made requests besides itself`);
   await page.close();
+}
+
+// Polls a predicate with page.evaluate. Not page.waitForFunction: that re-runs its predicate
+// through eval() from requestAnimationFrame, which the viewer's Content-Security-Policy (no
+// 'unsafe-eval') refuses whenever the predicate is not already true at the first call, so it
+// passed or failed with the machine's speed.
+async function waitInPage(page, predicate, timeoutMs, what) {
+  const end = Date.now() + timeoutMs;
+  for (;;) {
+    if (await page.evaluate(predicate)) return;
+    if (Date.now() > end) throw new Error(`${what}: not true after ${timeoutMs} ms`);
+    await new Promise((r) => setTimeout(r, 50));
+  }
 }
 
 (async () => {
