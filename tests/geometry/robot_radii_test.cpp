@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/mesh_io.h"
@@ -15,6 +17,49 @@ TEST(RobotRadii, BoxAboutItsCentre) {
   EXPECT_TRUE(r.reference_inside);
   EXPECT_DOUBLE_EQ(r.circumscribed, std::sqrt(1 + 4 + 9));
   EXPECT_DOUBLE_EQ(r.inscribed, 1.0);
+}
+
+TEST(PrincipalAxes, OfARotatedBoxAreItsEdgesThinnestFirst) {
+  // A 1 x 4 x 2 box (extents along x, y, z), rotated and shifted: the axes are the rotated
+  // edges ordered z... by extent (x, z, y), up to sign, and the extents are exact.
+  const Quat q = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  const Pose X{Vec3(0.3, -0.2, 0.1), q};
+  const TriangleMesh box = makeBox(Vec3(-0.5, -2, -1), Vec3(0.5, 2, 1)).transformed(X);
+  const PrincipalAxes a = principalAxes(box);
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  EXPECT_NEAR(std::abs(a.axes.col(0).dot(R.col(0))), 1.0, 1e-9);
+  EXPECT_NEAR(std::abs(a.axes.col(1).dot(R.col(2))), 1.0, 1e-9);
+  EXPECT_NEAR(std::abs(a.axes.col(2).dot(R.col(1))), 1.0, 1e-9);
+  EXPECT_NEAR(a.extents[0], 1.0, 1e-9);
+  EXPECT_NEAR(a.extents[1], 2.0, 1e-9);
+  EXPECT_NEAR(a.extents[2], 4.0, 1e-9);
+  EXPECT_NEAR(a.axes.determinant(), 1.0, 1e-12);
+  // The same surface with one face's triangles split 4^3 times (many more vertices on one
+  // side) has the same axes: the moments are surface integrals, not vertex averages.
+  TriangleMesh dense;
+  dense.vertices = box.vertices;
+  std::vector<std::array<std::uint32_t, 3>> split{box.triangles[0], box.triangles[1]};
+  for (int round = 0; round < 3; ++round) {
+    std::vector<std::array<std::uint32_t, 3>> next;
+    for (const auto& f : split) {
+      const auto mid = [&](std::uint32_t i, std::uint32_t j) {
+        dense.vertices.push_back(0.5 * (dense.vertices[i] + dense.vertices[j]));
+        return static_cast<std::uint32_t>(dense.vertices.size() - 1);
+      };
+      const std::uint32_t a = mid(f[0], f[1]), b = mid(f[1], f[2]), c = mid(f[2], f[0]);
+      next.push_back({f[0], a, c});
+      next.push_back({a, f[1], b});
+      next.push_back({c, b, f[2]});
+      next.push_back({a, b, c});
+    }
+    split = std::move(next);
+  }
+  dense.triangles = split;
+  dense.triangles.insert(dense.triangles.end(), box.triangles.begin() + 2, box.triangles.end());
+  ASSERT_GT(dense.vertices.size(), 10 * box.vertices.size());
+  const PrincipalAxes b = principalAxes(dense);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(a.axes.col(k).dot(b.axes.col(k))), 1.0, 1e-6);
+  EXPECT_EQ(principalAxes(TriangleMesh{}).extents, Vec3::Zero());
 }
 
 TEST(RobotRadii, ReferenceOutsideGivesZeroInscribed) {

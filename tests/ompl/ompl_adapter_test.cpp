@@ -61,6 +61,17 @@ TEST(OmplAdapter, VoxelSamplerGivesValidStatesThroughOmplsChecker) {
     // Same seed, same allocation order: the same states.
     ASSERT_EQ(poseFromOmpl(sa.get()).p, poseFromOmpl(sb.get()).p);
   }
+  // Gaussian pairs alone: the state handed back is the pair's valid pose, not the last one
+  // checked (the adapter once returned the second pose of a pair whose first was the valid one).
+  cfg.uniform_fraction = 0.0;
+  cfg.gaussian_fraction = 1.0;
+  const auto pairs =
+      omplVoxelSamplerAllocator(VoxelGuide::build(w.world, w.robot, w.bounds, cfg), 7);
+  auto g = pairs(si.get());
+  for (int i = 0; i < 200; ++i) {
+    ASSERT_TRUE(g->sample(sa.get()));
+    ASSERT_TRUE(checker.isValid(poseFromOmpl(sa.get()))) << i;
+  }
 }
 
 TEST(OmplAdapter, OmplsPrmWithTheVoxelSamplerSolvesANarrowPassage) {

@@ -120,6 +120,41 @@ TEST(VoxelSampler, PutsAClearlyHigherShareInTheSlotThanUniform) {
   EXPECT_GT(voxel, 1.5 * std::max(uniform, 0.003));
 }
 
+TEST(VoxelSampler, AlignedRotationsFitARodThroughTheSlot) {
+  // A rod (0.1 x 0.1 x 1.2, long along its z) fits the 0.6 x 0.6 x 2 slot only lying along x,
+  // within about 22 degrees (every voxel centre in the slot is at least 0.097 from its walls). At the voxel centres inside the slot, passage-aligned rotations
+  // must be valid most of the time, and far more often than uniform ones at the same places.
+  TwoRooms w;
+  const TriangleMesh rod = makeBox(Vec3(-0.05, -0.05, -0.6), Vec3(0.05, 0.05, 0.6));
+  const CollisionChecker checker(rod, w.world, w.space);
+  VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
+  cfg.cells_longest_axis = 64;
+  cfg.aligned_fraction = 1.0;
+  cfg.free_seeds_world = {Vec3(2, 2, 2)};
+  const auto guide = VoxelGuide::build(w.world, rod, w.space.bounds(), cfg);
+  EXPECT_NEAR(std::abs(guide->robotAxes().axes.col(2).z()), 1.0, 1e-9);
+  Rng rng(11);
+  int voxels = 0, aligned = 0, uniform = 0, tries = 0;
+  for (std::size_t id : guide->candidates()) {
+    const Vec3 c = guide->map().grid().centre(id);
+    if (!TwoRooms::inSlot(c) || c.x() < 4.6 || c.x() > 5.4) continue;
+    ++voxels;
+    for (int i = 0; i < 50; ++i, ++tries) {
+      aligned += checker.isValid(Pose{c, guide->alignedRotation(id, rng)});
+      uniform += checker.isValid(Pose{c, rng.rotation()});
+    }
+  }
+  ASSERT_GT(voxels, 10);
+  std::printf("slot voxels %d: aligned valid %d, uniform valid %d of %d\n", voxels, aligned,
+              uniform, tries);
+  EXPECT_GT(aligned, tries / 2);
+  EXPECT_GT(aligned, 5 * std::max(uniform, 1));
+  // Same seed, same rotations.
+  Rng a(5), b(5);
+  const std::size_t id = guide->candidates().front();
+  EXPECT_TRUE(guide->alignedRotation(id, a).isApprox(guide->alignedRotation(id, b)));
+}
+
 TEST(VoxelSampler, MedialModeDrawsOnlyNearMedialVoxels) {
   TwoRooms w;
   VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kMedial);

@@ -113,6 +113,33 @@ TEST(Medial, RelaxationCountsNeighboursAtLeastAsFar) {
   }
 }
 
+TEST(PassageFrame, AcrossAFlatRoomAndAlongACorridor) {
+  // A flat room (41 x 41 x 9, walls all round): in its middle the only strong direction is z,
+  // slot-like. A square corridor (41 x 9 x 9): the weak direction is x, tube-like. Off the
+  // centre line (one voxel aside) the frames hold too: they do not need the medial ridge.
+  for (const Vec3i& c : {Vec3i(20, 20, 4), Vec3i(20, 21, 3)}) {
+    const VoxelMap flat = emptyRoom({41, 41, 9}, 2);
+    const PassageFrame f = flat.passageFrame(flat.grid().linear(c), 2);
+    ASSERT_TRUE(f.valid);
+    EXPECT_GT(std::abs(f.axes.col(0).z()), 0.99) << f.axes;
+    EXPECT_GT(f.strength[0] - f.strength[1], f.strength[1] - f.strength[2]) << f.strength;
+    EXPECT_GE(f.strength[0], f.strength[1]);
+    EXPECT_GE(f.strength[1], f.strength[2]);
+    EXPECT_LE(f.strength[0], 1.0 + 1e-9);
+  }
+  for (const Vec3i& c : {Vec3i(20, 4, 4), Vec3i(20, 5, 4)}) {
+    const VoxelMap corridor = emptyRoom({41, 9, 9}, 2);
+    const PassageFrame t = corridor.passageFrame(corridor.grid().linear(c), 2);
+    ASSERT_TRUE(t.valid);
+    EXPECT_GT(std::abs(t.axes.col(2).x()), 0.99) << t.axes;
+    EXPECT_LT(t.strength[0] - t.strength[1], t.strength[1] - t.strength[2]) << t.strength;
+    EXPECT_NEAR(t.strength[2], 0.0, 1e-9);
+  }
+  // An occupied voxel has no frame.
+  const VoxelMap room = emptyRoom({9, 9, 9}, 2);
+  EXPECT_FALSE(room.passageFrame(room.grid().linear(Vec3i(0, 4, 4)), 1).valid);
+}
+
 TEST(VoxelMap, MemoryRefusalMessage) {
   VoxelConfig cfg;
   cfg.cells_longest_axis = 10;

@@ -1,9 +1,12 @@
 #include "voxprm/geometry/robot_radii.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#include <Eigen/Eigenvalues>
 
 namespace voxprm {
 
@@ -58,6 +61,44 @@ RobotRadii robotRadii(const TriangleMesh& robot) {
     r.inscribed = nearest;
   }
   return r;
+}
+
+PrincipalAxes principalAxes(const TriangleMesh& robot) {
+  // Area-weighted first and second moments of the surface: a triangle (a, b, c) of area A has
+  // integral of x = A (a + b + c) / 3 and of x x^T = A / 12 (sum v v^T + s s^T), s = a + b + c.
+  double area = 0;
+  Vec3 first = Vec3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (std::size_t t = 0; t < robot.size(); ++t) {
+    const auto [a, b, c] = robot.corners(t);
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    const Vec3 s = a + b + c;
+    area += A;
+    first += A * s / 3.0;
+    second +=
+        A / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  PrincipalAxes out;
+  if (!(area > 0)) return out;
+  const Vec3 centroid = first / area;
+  const Eigen::Matrix3d cov = second / area - centroid * centroid.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Matrix3d v = eig.eigenvectors();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& p : robot.vertices) {
+    const Vec3 x = v.transpose() * p;
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  const Vec3 ext = hi - lo;
+  std::array<int, 3> order{0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int i, int j) { return ext[i] < ext[j]; });
+  for (int k = 0; k < 3; ++k) {
+    out.axes.col(k) = v.col(order[k]);
+    out.extents[k] = ext[order[k]];
+  }
+  if (out.axes.determinant() < 0) out.axes.col(0) = -out.axes.col(0);
+  return out;
 }
 
 }  // namespace voxprm

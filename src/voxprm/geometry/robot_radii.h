@@ -22,6 +22,20 @@ struct RobotRadii {
 /// O(triangles). @pre the mesh is in the robot frame (reference point at the origin).
 [[nodiscard]] RobotRadii robotRadii(const TriangleMesh& robot);
 
+/// The robot's principal axes in its own frame: the eigenvectors of the surface's second moment
+/// about its area centroid (each triangle weighted by its area, so that vertex density does not
+/// matter), ordered by the robot's extent along them, thinnest first. A passage-aligned
+/// orientation puts the thinnest axis across a slot or the longest along a tube.
+struct PrincipalAxes {
+  /// Columns: unit axes, thinnest (0) to longest (2); a rotation (determinant +1).
+  Eigen::Matrix3d axes{Eigen::Matrix3d::Identity()};
+  /// Extent (max - min of the vertices' projections) along each axis, ascending.
+  Vec3 extents{Vec3::Zero()};
+};
+
+/// O(triangles). A mesh without area gets the identity and zero extents.
+[[nodiscard]] PrincipalAxes principalAxes(const TriangleMesh& robot);
+
 /// Exact distance from p to the triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
 [[nodiscard]] double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b,
                                            const Vec3& c);

@@ -83,8 +83,13 @@ bool OmplVoxelSampler::valid(const Pose& x, ob::State* state) {
 bool OmplVoxelSampler::sample(ob::State* state) {
   // voxprm's stream (not OMPL's global RNG), so a seed gives the same states.
   Pose x;
-  return guide_->drawValid(
-      rng_, bounds_, attempts_, [&](const Pose& p) { return valid(p, state); }, x);
+  if (!guide_->drawValid(
+          rng_, bounds_, attempts_, [&](const Pose& p) { return valid(p, state); }, x))
+    return false;
+  // The accepted pose, not the last one checked: a Gaussian pair checks both and may keep the
+  // first.
+  poseToOmpl(x, state);
+  return true;
 }
 
 bool OmplVoxelSampler::sampleNear(ob::State* state, const ob::State* near, double distance) {

@@ -60,15 +60,17 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.refine_attempts = static_cast<unsigned>(optionInteger(key, value, v, 0, 1000));
     else if (key == "dither")
       cfg.dither_sigma_voxels = v;
+    else if (key == "aligned")
+      cfg.aligned_fraction = v;
     else if (key == "robot_aware")
       cfg.robot_aware = v != 0;
     else if (key == "border")
       cfg.border_as_obstacle = v != 0;
     else
-      throw InputError(
-          "unknown voxel sampler setting '" + key +
-          "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, dither, "
-          "robot_aware, border)");
+      throw InputError("unknown voxel sampler setting '" + key +
+                       "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
+                       "dither, aligned, "
+                       "robot_aware, border)");
   }
   // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
   // uniform), so that only explicit shares can over-fill the mixture.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "voxprm/core/error.h"
@@ -40,6 +41,9 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     c.gaussian_fraction = 0.25;
     c.clearance_alpha = 0.5;
     c.refine_attempts = 4;
+    // Half the voxel candidates passage-aligned: docs/benchmarks.md "Passage-aligned
+    // rotations" (Apartment 2/3 -> 5/5 solved, Easy 2.4x faster, Twistycool 1.3x slower).
+    c.aligned_fraction = 0.5;
   }
   return c;
 }
@@ -62,6 +66,10 @@ void VoxelSamplerConfig::validate() const {
     bad("gaussian fraction", gaussian_fraction, "must be in [0, 1 - uniform fraction]");
   if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
     bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
+  if (!(aligned_fraction >= 0 && aligned_fraction <= 1))
+    bad("aligned fraction", aligned_fraction, "must be in [0, 1]");
+  if (!(aligned_jitter_rad >= 0) || !std::isfinite(aligned_jitter_rad))
+    bad("aligned jitter", aligned_jitter_rad, "must be a finite number >= 0");
   if (attempts == 0) bad("attempts", attempts, "must be positive");
 }
 
@@ -106,6 +114,7 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
     guide->map_ = std::make_shared<const VoxelMap>(buildVoxelMap(world, bounds, vc));
   }
   guide->radii_ = robotRadii(robot);
+  guide->axes_ = principalAxes(robot);
 
   const VoxelMap& map = *guide->map_;
   VoxelQuery q;
@@ -144,25 +153,66 @@ VoxelSampler::VoxelSampler(const CollisionChecker& checker, std::shared_ptr<cons
   VOXPRM_DEMAND(guide_ != nullptr, "voxel sampler needs a guide");
 }
 
-Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds) const {
+Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds, bool* aligned_out) const {
   const double h = map_->voxelSize();
-  const Vec3 c = map_->grid().centre(pickVoxel(rng));
+  const std::size_t id = pickVoxel(rng);
+  const Vec3 c = map_->grid().centre(id);
   const double sigma = config_.dither_sigma_voxels;
   Vec3 p;
   for (int i = 0; i < 3; ++i)
     p[i] = sigma > 0 ? c[i] + sigma * h * rng.normal() : c[i] + h * (rng.uniform01() - 0.5);
   Pose x;
   x.p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
-  x.q = rng.rotation();
+  // The extra draw only when aligned rotations are on, so that aligned_fraction 0 keeps the
+  // stream (and every result) of the sampler without them.
+  const bool aligned = config_.aligned_fraction > 0 && rng.uniform01() < config_.aligned_fraction;
+  x.q = aligned ? alignedRotation(id, rng) : rng.rotation();
+  if (aligned_out != nullptr) *aligned_out = aligned;
   return x;
 }
 
-Pose VoxelGuide::perturb(const Pose& x, Rng& rng, const Aabb& bounds) const {
+Quat VoxelGuide::alignedRotation(std::size_t id, Rng& rng) const {
   const double h = map_->voxelSize();
+  const double d = map_->distance()[id];
+  const int spacing = std::isfinite(d) ? std::clamp(static_cast<int>(std::lround(d / h)), 1, 4) : 4;
+  const PassageFrame f = map_->passageFrame(id, spacing);
+  if (!f.valid || !(f.strength[0] > 0)) return rng.rotation();
+  // Robot axes (thinnest, middle, longest) onto the passage's (strongest .. weakest), with one
+  // of the four sign choices that keep it a rotation.
+  Eigen::Matrix3d target = f.axes;
+  if (target.determinant() < 0) target.col(1) = -target.col(1);
+  const int flip = static_cast<int>(rng.uniform01() * 4.0) & 3;
+  if (flip & 1) {
+    target.col(0) = -target.col(0);
+    target.col(1) = -target.col(1);
+  }
+  if (flip & 2) {
+    target.col(1) = -target.col(1);
+    target.col(2) = -target.col(2);
+  }
+  Quat q(target * axes_.axes.transpose());
+  // In a tube the two strong directions are alike: any roll about the tube's axis.
+  const bool tube = f.strength[0] - f.strength[1] < f.strength[1] - f.strength[2];
+  if (tube)
+    q = Quat(Eigen::AngleAxisd(2.0 * std::numbers::pi * rng.uniform01(), target.col(2))) * q;
+  // The tilt's scale is itself random, u^2 of the maximum (half of the draws below a quarter
+  // of it): a tight passage admits only a few degrees, a wide one wants variety.
+  const double u = rng.uniform01();
+  const double s = config_.aligned_jitter_rad * u * u;
+  if (s > 0) {
+    const Vec3 w(s * rng.normal(), s * rng.normal(), s * rng.normal());
+    const double theta = w.norm();
+    if (theta > 0) q = Quat(Eigen::AngleAxisd(theta, w / theta)) * q;
+  }
+  return q.normalized();
+}
+
+Pose VoxelGuide::perturb(const Pose& x, Rng& rng, const Aabb& bounds, double scale) const {
+  const double h = scale * map_->voxelSize();
   Pose y;
   for (int k = 0; k < 3; ++k)
     y.p[k] = std::clamp(x.p[k] + h * rng.normal(), bounds.min[k], bounds.max[k]);
-  const double s = config_.refine_rotation_rad;
+  const double s = scale * config_.refine_rotation_rad;
   const Vec3 w(s * rng.normal(), s * rng.normal(), s * rng.normal());
   const double theta = w.norm();
   y.q = theta > 0 ? (x.q * Quat(Eigen::AngleAxisd(theta, w / theta))).normalized() : x.q;

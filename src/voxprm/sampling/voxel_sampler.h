@@ -25,9 +25,13 @@
 //   medial       - candidates are the medial voxels (the report's sampler, with dither)
 //   medial-band  - candidates are the voxels within band_width of the medial axis (the "fuzzy
 //                  band", so the entry and exit of a passage are covered)
-//   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement
-//                  (relaxation 4, band 8 voxels, uniform share 0.25, Gaussian share 0.25,
-//                  alpha 0.5, 4 refinements; chosen by the measurements in docs/benchmarks.md)
+// A share aligned_fraction of voxel candidates gets a passage-aligned rotation instead of a
+// uniform one (alignedRotation): the position is what the voxel map knows, and in a narrow
+// passage it also knows which way the passage runs.
+//   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
+//                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
+//                  Gaussian share 0.25, alpha 0.5, 4 refinements, aligned share 0.5 of the
+//                  voxel candidates; chosen by the measurements in docs/benchmarks.md)
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,6 +59,11 @@ struct VoxelSamplerConfig {
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
   unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
   double refine_rotation_rad{0.3};
+  /// Share of voxel candidates whose rotation is passage-aligned instead of uniform (see
+  /// VoxelGuide::alignedRotation).
+  double aligned_fraction{0.0};
+  /// Largest Gaussian tilt (per component) of an aligned rotation; each draw scales it by u^2.
+  double aligned_jitter_rad{0.2};
   unsigned attempts{kDefaultSampleAttempts};
   unsigned threads{1};
   std::uint64_t memory_limit_bytes{kDefaultMemoryLimitBytes};
@@ -97,11 +106,22 @@ class VoxelGuide {
   /// Clearance weight of a voxel (see the file comment).
   [[nodiscard]] double weight(double clearance_m) const;
   /// One candidate pose, valid or not: a weighted voxel, dithered, clamped to `bounds`, with a
-  /// uniformly random rotation. @pre !candidates().empty()
-  [[nodiscard]] Pose candidate(Rng& rng, const Aabb& bounds) const;
-  /// A perturbation of x for local refinement: position N(0, h) per axis (clamped to bounds),
-  /// rotation by a random tangent vector N(0, refine_rotation_rad) per component.
-  [[nodiscard]] Pose perturb(const Pose& x, Rng& rng, const Aabb& bounds) const;
+  /// uniformly random rotation, or (share aligned_fraction) a passage-aligned one.
+  /// @pre !candidates().empty()
+  /// @param aligned_out when given, set to whether the rotation is passage-aligned
+  [[nodiscard]] Pose candidate(Rng& rng, const Aabb& bounds, bool* aligned_out = nullptr) const;
+  /// A rotation that fits the robot to the free space about voxel `id`, from the distance
+  /// field's structure tensor (VoxelMap::passageFrame, stencil spacing the voxel's clearance in
+  /// voxels, 1..4): the robot's principal axes, thinnest to longest, onto the passage's
+  /// directions, strongest (across a slot) to weakest (along a passage), one of the four sign
+  /// choices at random; where the passage is tube-like (strength0 - strength1 < strength1 -
+  /// strength2) a uniform roll about its axis; then a Gaussian tilt of aligned_jitter_rad u^2
+  /// (u uniform in [0, 1)). Uniform where the frame is undefined.
+  [[nodiscard]] Quat alignedRotation(std::size_t id, Rng& rng) const;
+  [[nodiscard]] const PrincipalAxes& robotAxes() const { return axes_; }
+  /// A perturbation of x for local refinement: position N(0, scale h) per axis (clamped to
+  /// bounds), rotation by a random tangent vector N(0, scale refine_rotation_rad) per component.
+  [[nodiscard]] Pose perturb(const Pose& x, Rng& rng, const Aabb& bounds, double scale = 1.0) const;
   /// Robot-aware rejection without FCL: true when the robot's inscribed ball about the
   /// reference point surely reaches the world's surface (only with robot_aware; a sampler's
   /// choice, never a validity verdict).
@@ -130,11 +150,14 @@ class VoxelGuide {
         out = va ? a : b;
         return true;
       }
-      const Pose x = candidate(rng, bounds);
+      bool aligned = false;
+      const Pose x = candidate(rng, bounds, &aligned);
       out = x;
       if (valid(out)) return true;
+      // An aligned candidate is near a fit already: smaller steps (a quarter).
+      const double scale = aligned ? 0.25 : 1.0;
       for (unsigned r = 0; r < config_.refine_attempts; ++r) {
-        out = perturb(x, rng, bounds);
+        out = perturb(x, rng, bounds, scale);
         if (valid(out)) return true;
       }
     }
@@ -145,6 +168,7 @@ class VoxelGuide {
   VoxelGuide() = default;
   std::shared_ptr<const VoxelMap> map_;
   RobotRadii radii_;
+  PrincipalAxes axes_;
   VoxelSamplerConfig config_;
   std::vector<std::size_t> candidates_;
   std::vector<double> prefix_;  // prefix_[i] = sum of weights of candidates_[0..i]

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
+
 #include "voxprm/core/error.h"
 #include "voxprm/core/parallel.h"
 #include "voxprm/core/timer.h"
@@ -153,6 +155,49 @@ double VoxelMap::medialDistanceAt(const Vec3& p_world) const {
   const auto id = grid_.linearAt(p_world);
   return id ? static_cast<double>(medial_distance_m_[*id])
             : std::numeric_limits<double>::infinity();
+}
+
+PassageFrame VoxelMap::passageFrame(std::size_t id, int spacing) const {
+  VOXPRM_DEMAND(id < distance_m_.size() && spacing >= 1, "passageFrame: bad voxel or spacing");
+  PassageFrame out;
+  if (occupied(id)) return out;
+  const Vec3i c = grid_.voxel(id);
+  const double inv = 0.5 / voxelSize();
+  Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
+  int n = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Vec3i q = c + spacing * Vec3i(dx, dy, dz);
+        if (!grid_.contains(q) || occupied(grid_.linear(q))) continue;
+        Vec3 g;
+        bool ok = true;
+        for (int a = 0; a < 3 && ok; ++a) {
+          Vec3i lo = q, hi = q;
+          --lo[a];
+          ++hi[a];
+          if (!grid_.contains(lo) || !grid_.contains(hi)) {
+            ok = false;
+            break;
+          }
+          g[a] = (static_cast<double>(distance_m_[grid_.linear(hi)]) -
+                  static_cast<double>(distance_m_[grid_.linear(lo)])) *
+                 inv;
+          ok = std::isfinite(g[a]);
+        }
+        if (!ok) continue;
+        tensor += g * g.transpose();
+        ++n;
+      }
+  if (n == 0) return out;
+  tensor /= n;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(tensor);  // ascending
+  for (int k = 0; k < 3; ++k) {
+    out.axes.col(k) = eig.eigenvectors().col(2 - k);
+    out.strength[k] = std::max(0.0, eig.eigenvalues()[2 - k]);
+  }
+  out.valid = true;
+  return out;
 }
 
 bool VoxelMap::occupiedAt(const Vec3& p_world) const {

@@ -88,6 +88,18 @@ struct VoxelQuery {
   std::optional<Aabb> box_world;
 };
 
+/// The local shape of free space about a voxel, from the distance field (see passageFrame).
+struct PassageFrame {
+  /// Columns: unit eigenvectors of the structure tensor, strongest first. Across a slot between
+  /// two walls the first is the walls' normal; along a tube the third is the tube's axis.
+  Eigen::Matrix3d axes{Eigen::Matrix3d::Identity()};
+  /// The tensor's eigenvalues, descending, in [0, 1] for an exact field (|gradient| <= 1). A
+  /// slot gives about (1, 0, 0), a tube (1/2, 1/2, 0).
+  Vec3 strength{Vec3::Zero()};
+  /// False when no gradient could be taken (an occupied voxel, or no finite distances).
+  bool valid{false};
+};
+
 /// A dense voxel map of a world. Buffers are indexed by the grid's linear index
 /// (i + nx (j + ny k)); see GridGeometry for voxel boxes and centres.
 ///
@@ -125,6 +137,13 @@ class VoxelMap {
   [[nodiscard]] double medialDistanceAt(const Vec3& p_world) const;
   /// Occupancy of the voxel containing p_world; true outside the grid.
   [[nodiscard]] bool occupiedAt(const Vec3& p_world) const;
+
+  /// The structure tensor of the distance field about free voxel `id`: the mean of g g^T over
+  /// the free voxels of a 3x3x3 stencil of spacing `spacing` voxels around it, g the distance
+  /// gradient by central differences (voxel units, so |g| <= 1), skipping voxels whose
+  /// differences leave the grid. O(27 x 6) reads and a 3x3 eigen-decomposition.
+  /// @pre id < voxel count, spacing >= 1
+  [[nodiscard]] PassageFrame passageFrame(std::size_t id, int spacing) const;
 
   /// Linear indices (ascending) of the voxels meeting every criterion. O(voxels), or
   /// O(voxels in the box) with box_world.
