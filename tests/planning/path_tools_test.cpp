@@ -49,6 +49,35 @@ TEST(PathTools, InvalidSegmentsNamesEachCrossingAndIgnoresThreadCount) {
   EXPECT_TRUE(invalidSegments(*p.checker, {at(2, 2, 2), at(3, 3, 3)}, 0.1, 2).empty());
 }
 
+TEST(PathTools, InvalidSegmentsAgreesWithCheckMotionOnRandomPaths) {
+  // Oracle: for random rotating paths through the wall, the split-by-state check names exactly
+  // the segments checkMotion rejects, on 1-3 threads, with the same state-check count.
+  const auto p = testing::wallWithHole();
+  Rng rng(21);
+  const Aabb box = testing::cube(0, 10);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Pose> path;
+    const int n = 2 + static_cast<int>(rng.below(6));
+    while (static_cast<int>(path.size()) < n) {
+      const Pose x{rng.inBox(box), rng.rotation()};
+      if (p.checker->isValid(x)) path.push_back(x);
+    }
+    for (double scale : {1.0, 0.1}) {
+      std::vector<std::size_t> expected;
+      for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        if (!p.checker->checkMotion(path[i], path[i + 1], scale)) expected.push_back(i);
+      std::uint64_t checks = 0;
+      for (unsigned threads : {1u, 2u, 3u}) {
+        p.checker->resetCounters();
+        EXPECT_EQ(invalidSegments(*p.checker, path, scale, threads), expected)
+            << "trial " << trial << " scale " << scale << " threads " << threads;
+        if (threads == 1) checks = p.checker->stateChecks();
+        EXPECT_EQ(p.checker->stateChecks(), checks) << "threads " << threads;
+      }
+    }
+  }
+}
+
 TEST(PathTools, FineResolutionCatchesWhatTheCoarseOneTunnelsThrough) {
   // Closed thin wall, tiny robot, coarse resolution (0.2 of the diagonal = 3.5 per step).
   const auto p = testing::wallWithHole(0.0, 0.2, 0.1, 0.2);

@@ -1,5 +1,7 @@
 #include "voxprm/planning/path_tools.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <set>
 #include <utility>
@@ -49,10 +51,24 @@ std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
                                          unsigned threads) {
   if (path.size() < 2) return {};
   const std::size_t segments = path.size() - 1;
+  // first[i]: the index of segment i's first state in the flat list of all states.
+  std::vector<std::size_t> first(segments + 1, 0);
+  for (std::size_t i = 0; i < segments; ++i)
+    first[i + 1] = first[i] + checker.segmentCount(path[i], path[i + 1], segment_scale);
   std::vector<char> bad(segments, 0);
-  parallelBlocks(segments, threads, [&](std::size_t b, std::size_t e, unsigned) {
-    for (std::size_t i = b; i < e; ++i)
-      bad[i] = checker.checkMotion(path[i], path[i + 1], segment_scale) ? 0 : 1;
+  parallelBlocks(first.back(), threads, [&](std::size_t b, std::size_t e, unsigned) {
+    auto seg = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) -
+                                        first.begin() - 1);
+    for (std::size_t k = b; k < e; ++k) {
+      while (k >= first[seg + 1]) ++seg;
+      const std::size_t n = first[seg + 1] - first[seg], i = k - first[seg] + 1;
+      const Pose x = i == n ? path[seg + 1]
+                            : checker.space().interpolate(path[seg], path[seg + 1],
+                                                          static_cast<double>(i) / n);
+      // Distinct threads may write the same segment's flag; both write 1 (char, no tearing,
+      // but still a race to the memory model): use an atomic_ref.
+      if (!checker.isValid(x)) std::atomic_ref<char>(bad[seg]).store(1, std::memory_order_relaxed);
+    }
   });
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < segments; ++i)

@@ -21,9 +21,13 @@ namespace voxprm {
                                              std::vector<Pose> path, Rng& rng, unsigned attempts);
 
 /// Indices i of the segments path[i] -> path[i+1] that fail checkMotion(.., segment_scale),
-/// in increasing order; empty when the whole path is valid. The segments are checked on
-/// `threads` threads (the answer does not depend on it). The first state is not checked here
-/// (checkMotion assumes it valid; every later state is checked as some segment's end).
+/// in increasing order; empty when the whole path is valid. The first state is not checked
+/// here (checkMotion assumes it valid; every later state is checked as some segment's end).
+/// Every state of every segment (i/n, i = 1..n, n = segmentCount, the last being path[i+1]
+/// itself) is checked, split evenly over `threads` threads by state rather than by segment: a
+/// shortcut path is a few long segments, and the fine re-check of one is most of the work. No
+/// early exit within a segment, so the answer and the check counts do not depend on the
+/// threads (a rejected path costs its whole fine check, which is rare).
 [[nodiscard]] std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
                                                        const std::vector<Pose>& path,
                                                        double segment_scale, unsigned threads);
