@@ -228,7 +228,7 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
   const CollisionChecker checker(robot, world, space);
   const SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
-  auto meanClearance = [&](const std::string& name) {
+  auto meanClearance = [&](const std::string& name, int at_least = 200) {
     const PreparedSampler prepared = prepareSampler(name, ctx);
     auto s = prepared.allocator();
     double sum = 0;
@@ -241,14 +241,21 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
       sum += checker.clearance(x);
       ++n;
     }
-    EXPECT_GT(n, 200) << name;
-    return sum / n;
+    EXPECT_GT(n, at_least) << name;
+    return n > 0 ? sum / n : 0.0;
   };
   const double gaussian = meanClearance("voxel:uniform=0,gaussian=1");
   const double uniform = meanClearance("voxel:uniform=1");
   const double ompl_gaussian = meanClearance("gaussian");  // OMPL's sampler, the reference
   EXPECT_LT(gaussian, 0.7 * uniform) << gaussian << " vs " << uniform;
   EXPECT_NEAR(gaussian, ompl_gaussian, 0.15 * ompl_gaussian);
+  // The bridge share likewise: midpoints of two invalid poses, so on the cube's surface. Few
+  // succeed here (both ends must touch the cube; 7-9 of 300 calls, as for OMPL's bridge test),
+  // but each one is close to it.
+  const double bridge = meanClearance("voxel:uniform=0,gaussian=0,bridge=1", 3);
+  const double ompl_bridge = meanClearance("bridge", 3);
+  EXPECT_LT(bridge, 0.2 * uniform) << bridge << " vs " << uniform;
+  EXPECT_LT(ompl_bridge, 0.2 * uniform) << ompl_bridge << " vs " << uniform;
 
   VoxelSamplerConfig c;
   c.uniform_fraction = 0.7;
@@ -259,6 +266,16 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
                  "voxel sampler: gaussian fraction = 0.5 must be in [0, 1 - uniform fraction]");
+  }
+  c.gaussian_fraction = 0.2;
+  c.bridge_fraction = 0.2;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "voxel sampler: bridge fraction = 0.2 must be in [0, 1 - uniform fraction - "
+                 "gaussian fraction]");
   }
 }
 

@@ -62,6 +62,8 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.dither_sigma_voxels = v;
     else if (key == "aligned")
       cfg.aligned_fraction = v;
+    else if (key == "bridge")
+      cfg.bridge_fraction = v;
     else if (key == "robot_aware")
       cfg.robot_aware = v != 0;
     else if (key == "border")
@@ -69,8 +71,7 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
     else
       throw InputError("unknown voxel sampler setting '" + key +
                        "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
-                       "dither, aligned, "
-                       "robot_aware, border)");
+                       "dither, aligned, bridge, robot_aware, border)");
   }
   // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
   // uniform), so that only explicit shares can over-fill the mixture.

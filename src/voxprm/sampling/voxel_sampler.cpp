@@ -64,6 +64,9 @@ void VoxelSamplerConfig::validate() const {
     bad("uniform fraction", uniform_fraction, "must be in [0, 1]");
   if (!(gaussian_fraction >= 0 && gaussian_fraction <= 1 - uniform_fraction))
     bad("gaussian fraction", gaussian_fraction, "must be in [0, 1 - uniform fraction]");
+  if (!(bridge_fraction >= 0 && bridge_fraction <= 1 - uniform_fraction - gaussian_fraction))
+    bad("bridge fraction", bridge_fraction,
+        "must be in [0, 1 - uniform fraction - gaussian fraction]");
   if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
     bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
   if (!(aligned_fraction >= 0 && aligned_fraction <= 1))

@@ -51,11 +51,14 @@ struct VoxelSamplerConfig {
   int cells_longest_axis{128};  ///< grid resolution along the bounds' longest axis
   int relaxation{2};            ///< medial relaxation factor k (0..26)
   bool border_as_obstacle{false};
-  double band_width_voxels{3.0};    ///< band modes: max distance from the medial axis, in voxels
-  double clearance_alpha{1.0};      ///< thinning exponent of weight(d)
-  bool robot_aware{true};           ///< weight 0 where every orientation collides
-  double uniform_fraction{0.1};     ///< mixture: share of plain uniform candidates
-  double gaussian_fraction{0.0};    ///< mixture: share of Gaussian pairs (uniform + this <= 1)
+  double band_width_voxels{3.0};  ///< band modes: max distance from the medial axis, in voxels
+  double clearance_alpha{1.0};    ///< thinning exponent of weight(d)
+  bool robot_aware{true};         ///< weight 0 where every orientation collides
+  double uniform_fraction{0.1};   ///< mixture: share of plain uniform candidates
+  double gaussian_fraction{0.0};  ///< mixture: share of Gaussian pairs (uniform + this <= 1)
+  /// mixture: share of bridge tests (Hsu et al. 2003: two invalid poses a Gaussian step apart,
+  /// their midpoint kept when valid); uniform + gaussian + this <= 1
+  double bridge_fraction{0.0};
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
   unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
   double refine_rotation_rad{0.3};
@@ -129,7 +132,8 @@ class VoxelGuide {
 
   /// The voxel samplers' draw loop, shared by VoxelSampler and the OMPL adapter: up to
   /// `attempts` times, a uniform pose (share uniform_fraction, or always without candidates), a
-  /// Gaussian pair (share gaussian_fraction; the valid one when exactly one is valid) or
+  /// Gaussian pair (share gaussian_fraction; the valid one when exactly one is valid), a bridge
+  /// test (share bridge_fraction; the midpoint of two invalid poses when it is valid) or
   /// a weighted candidate followed by refine_attempts perturbations, until `valid(pose)` accepts
   /// one. @return false when none was accepted (out is then unspecified).
   template <class Valid>
@@ -149,6 +153,15 @@ class VoxelGuide {
         if (va == vb) continue;
         out = va ? a : b;
         return true;
+      }
+      if (u < config_.uniform_fraction + config_.gaussian_fraction + config_.bridge_fraction) {
+        const Pose a{rng.inBox(bounds), rng.rotation()};
+        if (valid(a)) continue;
+        const Pose b = gaussianPose(bounds, a, gaussian_stddev_, rng);
+        if (valid(b)) continue;
+        out = Pose{0.5 * (a.p + b.p), b.q.slerp(0.5, a.q).normalized()};
+        if (valid(out)) return true;
+        continue;
       }
       bool aligned = false;
       const Pose x = candidate(rng, bounds, &aligned);
