@@ -44,6 +44,10 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     // Half the voxel candidates passage-aligned: docs/benchmarks.md "Passage-aligned
     // rotations" (Apartment 2/3 -> 5/5 solved, Easy 2.4x faster, Twistycool 1.3x slower).
     c.aligned_fraction = 0.5;
+    // 80 cells, not 128: docs/benchmarks.md "Grid resolution of the voxel sampler" (10 seeds:
+    // Easy 0.158 -> 0.058 s, Twistycool 0.41 -> 0.27 s, cubicles 0.23 -> 0.29 s; preprocessing
+    // 3-4x cheaper).
+    c.cells_longest_axis = 80;
   }
   return c;
 }

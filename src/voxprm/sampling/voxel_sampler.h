@@ -31,7 +31,8 @@
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
 //                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
 //                  Gaussian share 0.25, alpha 0.5, 4 refinements, aligned share 0.5 of the
-//                  voxel candidates; chosen by the measurements in docs/benchmarks.md)
+//                  voxel candidates, 80 cells along the longest axis; chosen by the
+//                  measurements in docs/benchmarks.md)
 #include <memory>
 #include <string>
 #include <vector>
