@@ -122,8 +122,9 @@ TEST(VoxelSampler, PutsAClearlyHigherShareInTheSlotThanUniform) {
 
 TEST(VoxelSampler, AlignedRotationsFitARodThroughTheSlot) {
   // A rod (0.1 x 0.1 x 1.2, long along its z) fits the 0.6 x 0.6 x 2 slot only lying along x,
-  // within about 22 degrees (every voxel centre in the slot is at least 0.097 from its walls). At the voxel centres inside the slot, passage-aligned rotations
-  // must be valid most of the time, and far more often than uniform ones at the same places.
+  // within about 22 degrees (every voxel centre in the slot is at least 0.097 from its walls).
+  // At the voxel centres inside the slot, passage-aligned rotations must be valid most of the
+  // time, and far more often than uniform ones at the same places.
   TwoRooms w;
   const TriangleMesh rod = makeBox(Vec3(-0.05, -0.05, -0.6), Vec3(0.05, 0.05, 0.6));
   const CollisionChecker checker(rod, w.world, w.space);
