@@ -34,6 +34,7 @@ TEST(PrincipalAxes, OfARotatedBoxAreItsEdgesThinnestFirst) {
   EXPECT_NEAR(a.extents[1], 2.0, 1e-9);
   EXPECT_NEAR(a.extents[2], 4.0, 1e-9);
   EXPECT_NEAR(a.axes.determinant(), 1.0, 1e-12);
+  EXPECT_LT((a.centroid - X.p).norm(), 1e-12);
   // The same surface with one face's triangles split 4^3 times (many more vertices on one
   // side) has the same axes: the moments are surface integrals, not vertex averages.
   TriangleMesh dense;

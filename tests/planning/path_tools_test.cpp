@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "synthetic_problems.h"
+#include "voxprm/collision/clearance_certifier.h"
+#include "voxprm/geometry/robot_radii.h"
+#include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
 namespace {
@@ -52,28 +55,50 @@ TEST(PathTools, InvalidSegmentsNamesEachCrossingAndIgnoresThreadCount) {
 TEST(PathTools, InvalidSegmentsAgreesWithCheckMotionOnRandomPaths) {
   // Oracle: for random rotating paths through the wall, the split-by-state check names exactly
   // the segments checkMotion rejects, on 1-3 threads, with the same state-check count.
-  const auto p = testing::wallWithHole();
-  Rng rng(21);
-  const Aabb box = testing::cube(0, 10);
-  for (int trial = 0; trial < 40; ++trial) {
-    std::vector<Pose> path;
-    const int n = 2 + static_cast<int>(rng.below(6));
-    while (static_cast<int>(path.size()) < n) {
-      const Pose x{rng.inBox(box), rng.rotation()};
-      if (p.checker->isValid(x)) path.push_back(x);
+  // With and without the voxel certificate (certified motions have no states to check).
+  for (bool certify : {false, true}) {
+    const auto p = testing::wallWithHole(3.0, 0.4);
+    const Aabb box = testing::cube(0, 10);
+    if (certify) {
+      VoxelConfig vc;
+      vc.cells_longest_axis = 48;
+      p.checker->setCertifier(std::make_shared<const ClearanceCertifier>(
+          std::make_shared<const VoxelMap>(buildVoxelMap(p.world, box, vc)),
+          robotRadii(p.robot).circumscribed, p.world.bounds()));
     }
-    for (double scale : {1.0, 0.1}) {
-      std::vector<std::size_t> expected;
-      for (std::size_t i = 0; i + 1 < path.size(); ++i)
-        if (!p.checker->checkMotion(path[i], path[i + 1], scale)) expected.push_back(i);
-      std::uint64_t checks = 0;
-      for (unsigned threads : {1u, 2u, 3u}) {
-        p.checker->resetCounters();
-        EXPECT_EQ(invalidSegments(*p.checker, path, scale, threads), expected)
-            << "trial " << trial << " scale " << scale << " threads " << threads;
-        if (threads == 1) checks = p.checker->stateChecks();
-        EXPECT_EQ(p.checker->stateChecks(), checks) << "threads " << threads;
+    Rng rng(21);
+    std::uint64_t certified = 0;  // motions checkMotion certified whole
+    for (int trial = 0; trial < 40; ++trial) {
+      std::vector<Pose> path;
+      const int n = 2 + static_cast<int>(rng.below(6));
+      while (static_cast<int>(path.size()) < n) {
+        // Long random segments (they cross the wall) and short steps (certifiable away from it).
+        Pose x{rng.inBox(box), rng.rotation()};
+        if (!path.empty() && rng.uniform01() < 0.5)
+          x.p = (path.back().p +
+                 Vec3(rng.uniform01() - 0.5, rng.uniform01() - 0.5, rng.uniform01() - 0.5))
+                    .cwiseMax(box.min)
+                    .cwiseMin(box.max);
+        if (p.checker->isValid(x)) path.push_back(x);
       }
+      for (double scale : {1.0, 0.1}) {
+        std::vector<std::size_t> expected;
+        p.checker->resetCounters();
+        for (std::size_t i = 0; i + 1 < path.size(); ++i)
+          if (!p.checker->checkMotion(path[i], path[i + 1], scale)) expected.push_back(i);
+        certified += p.checker->certifiedMotions();
+        std::uint64_t checks = 0;
+        for (unsigned threads : {1u, 2u, 3u}) {
+          p.checker->resetCounters();
+          EXPECT_EQ(invalidSegments(*p.checker, path, scale, threads), expected)
+              << "trial " << trial << " scale " << scale << " threads " << threads;
+          if (threads == 1) checks = p.checker->stateChecks();
+          EXPECT_EQ(p.checker->stateChecks(), checks) << "threads " << threads;
+        }
+      }
+    }
+    if (certify) {
+      EXPECT_GT(certified, 0u);
     }
   }
 }

@@ -150,6 +150,24 @@ TEST(VoxelSampler, AlignedRotationsFitARodThroughTheSlot) {
               uniform, tries);
   EXPECT_GT(aligned, tries / 2);
   EXPECT_GT(aligned, 5 * std::max(uniform, 1));
+  // The same rod with its reference point 0.3 off its centre, across its thin axis: an aligned
+  // candidate is centred by the rod's centroid, so it still fits (placing the reference point
+  // at the voxel would put the rod into the slot's wall).
+  const TriangleMesh offset = rod.translated(Vec3(0.3, 0, 0));
+  const CollisionChecker offset_checker(offset, w.world, w.space);
+  const auto offset_guide = VoxelGuide::build(w.world, offset, w.space.bounds(), cfg);
+  int offset_valid = 0, offset_tries = 0;
+  for (int i = 0; i < 8000 && offset_tries < 1000; ++i) {
+    bool is_aligned = false;
+    const Pose x = offset_guide->candidate(rng, w.space.bounds(), &is_aligned);
+    ASSERT_TRUE(is_aligned);
+    const Vec3 centre = x.p + x.q * Vec3(0.3, 0, 0);
+    if (!TwoRooms::inSlot(centre) || centre.x() < 4.6 || centre.x() > 5.4) continue;
+    ++offset_tries;
+    offset_valid += offset_checker.isValid(x);
+  }
+  ASSERT_GT(offset_tries, 20);
+  EXPECT_GT(offset_valid, offset_tries / 2) << offset_valid << " of " << offset_tries;
   // Same seed, same rotations.
   Rng a(5), b(5);
   const std::size_t id = guide->candidates().front();
@@ -268,6 +286,12 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
     EXPECT_STREQ(e.what(),
                  "voxel sampler: gaussian fraction = 0.5 must be in [0, 1 - uniform fraction]");
   }
+  // Shares that sum to 1 in decimal pass, though not in binary.
+  c.uniform_fraction = 0.3;
+  c.gaussian_fraction = 0.3;
+  c.bridge_fraction = 0.4;
+  EXPECT_NO_THROW(c.validate());
+  c.uniform_fraction = 0.7;
   c.gaussian_fraction = 0.2;
   c.bridge_fraction = 0.2;
   try {

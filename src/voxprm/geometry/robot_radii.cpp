@@ -81,6 +81,7 @@ PrincipalAxes principalAxes(const TriangleMesh& robot) {
   PrincipalAxes out;
   if (!(area > 0)) return out;
   const Vec3 centroid = first / area;
+  out.centroid = centroid;
   const Eigen::Matrix3d cov = second / area - centroid * centroid.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   const Eigen::Matrix3d v = eig.eigenvectors();

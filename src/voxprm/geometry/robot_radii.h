@@ -31,6 +31,8 @@ struct PrincipalAxes {
   Eigen::Matrix3d axes{Eigen::Matrix3d::Identity()};
   /// Extent (max - min of the vertices' projections) along each axis, ascending.
   Vec3 extents{Vec3::Zero()};
+  /// The surface's area centroid, robot frame (the axes pass through it).
+  Vec3 centroid{Vec3::Zero()};
 };
 
 /// O(triangles). A mesh without area gets the identity and zero extents.

@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/core/parallel.h"
 
 namespace voxprm {
@@ -53,8 +54,15 @@ std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
   const std::size_t segments = path.size() - 1;
   // first[i]: the index of segment i's first state in the flat list of all states.
   std::vector<std::size_t> first(segments + 1, 0);
-  for (std::size_t i = 0; i < segments; ++i)
-    first[i + 1] = first[i] + checker.segmentCount(path[i], path[i + 1], segment_scale);
+  // A motion the voxel certificate proves free whole has no states to check, as in
+  // checkMotion (its start is valid by the precondition, its end in bounds).
+  const ClearanceCertifier* cert = checker.certifier();
+  for (std::size_t i = 0; i < segments; ++i) {
+    const bool certified = cert != nullptr && checker.space().satisfiesBounds(path[i + 1]) &&
+                           cert->certifiesMotion(path[i].p, path[i + 1].p);
+    first[i + 1] =
+        first[i] + (certified ? 0 : checker.segmentCount(path[i], path[i + 1], segment_scale));
+  }
   std::vector<char> bad(segments, 0);
   parallelBlocks(first.back(), threads, [&](std::size_t b, std::size_t e, unsigned) {
     auto seg = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) -

@@ -66,9 +66,12 @@ void VoxelSamplerConfig::validate() const {
     bad("clearance alpha", clearance_alpha, "must be a finite number >= 0");
   if (!(uniform_fraction >= 0 && uniform_fraction <= 1))
     bad("uniform fraction", uniform_fraction, "must be in [0, 1]");
-  if (!(gaussian_fraction >= 0 && gaussian_fraction <= 1 - uniform_fraction))
+  // A little slack for shares that sum to 1 in decimal but not in binary (0.3 + 0.3 + 0.4).
+  constexpr double kSlack = 1e-12;
+  if (!(gaussian_fraction >= 0 && gaussian_fraction <= 1 - uniform_fraction + kSlack))
     bad("gaussian fraction", gaussian_fraction, "must be in [0, 1 - uniform fraction]");
-  if (!(bridge_fraction >= 0 && bridge_fraction <= 1 - uniform_fraction - gaussian_fraction))
+  if (!(bridge_fraction >= 0 &&
+        bridge_fraction <= 1 - uniform_fraction - gaussian_fraction + kSlack))
     bad("bridge fraction", bridge_fraction,
         "must be in [0, 1 - uniform fraction - gaussian fraction]");
   if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
@@ -169,11 +172,14 @@ Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds, bool* aligned_out) cons
   for (int i = 0; i < 3; ++i)
     p[i] = sigma > 0 ? c[i] + sigma * h * rng.normal() : c[i] + h * (rng.uniform01() - 0.5);
   Pose x;
-  x.p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
   // The extra draw only when aligned rotations are on, so that aligned_fraction 0 keeps the
   // stream (and every result) of the sampler without them.
   const bool aligned = config_.aligned_fraction > 0 && rng.uniform01() < config_.aligned_fraction;
   x.q = aligned ? alignedRotation(id, rng) : rng.rotation();
+  // An aligned robot is centred on the passage by its centroid, not by its reference point
+  // (they differ for a mesh whose origin is off its centre).
+  if (aligned) p -= x.q * axes_.centroid;
+  x.p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
   if (aligned_out != nullptr) *aligned_out = aligned;
   return x;
 }
