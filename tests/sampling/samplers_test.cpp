@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "../support/input_error.h"
 #include "voxprm/core/error.h"
 #include "voxprm/sampling/baseline_samplers.h"
 #include "voxprm/sampling/sampler_registry.h"
@@ -279,13 +280,8 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   VoxelSamplerConfig c;
   c.uniform_fraction = 0.7;
   c.gaussian_fraction = 0.5;
-  try {
-    c.validate();
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "voxel sampler: gaussian fraction = 0.5 must be in [0, 1 - uniform fraction]");
-  }
+  EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
+            "voxel sampler: gaussian fraction = 0.5 must be in [0, 1 - uniform fraction]");
   // Shares that sum to 1 in decimal pass, though not in binary.
   c.uniform_fraction = 0.3;
   c.gaussian_fraction = 0.3;
@@ -294,14 +290,9 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   c.uniform_fraction = 0.7;
   c.gaussian_fraction = 0.2;
   c.bridge_fraction = 0.2;
-  try {
-    c.validate();
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "voxel sampler: bridge fraction = 0.2 must be in [0, 1 - uniform fraction - "
-                 "gaussian fraction]");
-  }
+  EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
+            "voxel sampler: bridge fraction = 0.2 must be in [0, 1 - uniform fraction - "
+            "gaussian fraction]");
 }
 
 }  // namespace

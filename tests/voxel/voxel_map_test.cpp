@@ -117,23 +117,29 @@ TEST(PassageFrame, AcrossAFlatRoomAndAlongACorridor) {
   // A flat room (41 x 41 x 9, walls all round): in its middle the only strong direction is z,
   // slot-like. A square corridor (41 x 9 x 9): the weak direction is x, tube-like. Off the
   // centre line (one voxel aside) the frames hold too: they do not need the medial ridge.
-  for (const Vec3i& c : {Vec3i(20, 20, 4), Vec3i(20, 21, 3)}) {
-    const VoxelMap flat = emptyRoom({41, 41, 9}, 2);
-    const PassageFrame f = flat.passageFrame(flat.grid().linear(c), 2);
-    ASSERT_TRUE(f.valid);
-    EXPECT_GT(std::abs(f.axes.col(0).z()), 0.99) << f.axes;
-    EXPECT_GT(f.strength[0] - f.strength[1], f.strength[1] - f.strength[2]) << f.strength;
-    EXPECT_GE(f.strength[0], f.strength[1]);
-    EXPECT_GE(f.strength[1], f.strength[2]);
-    EXPECT_LE(f.strength[0], 1.0 + 1e-9);
-  }
-  for (const Vec3i& c : {Vec3i(20, 4, 4), Vec3i(20, 5, 4)}) {
-    const VoxelMap corridor = emptyRoom({41, 9, 9}, 2);
-    const PassageFrame t = corridor.passageFrame(corridor.grid().linear(c), 2);
-    ASSERT_TRUE(t.valid);
-    EXPECT_GT(std::abs(t.axes.col(2).x()), 0.99) << t.axes;
-    EXPECT_LT(t.strength[0] - t.strength[1], t.strength[1] - t.strength[2]) << t.strength;
-    EXPECT_NEAR(t.strength[2], 0.0, 1e-9);
+  const VoxelMap flat = emptyRoom({41, 41, 9}, 2);
+  const VoxelMap corridor = emptyRoom({41, 9, 9}, 2);
+  struct Case {
+    const VoxelMap* map;
+    Vec3i voxel;
+    bool slot;  // slot: axis 0 along z; tube: axis 2 along x
+  };
+  for (const Case& k : {Case{&flat, {20, 20, 4}, true}, Case{&flat, {20, 21, 3}, true},
+                        Case{&corridor, {20, 4, 4}, false}, Case{&corridor, {20, 5, 4}, false}}) {
+    const PassageFrame f = k.map->passageFrame(k.map->grid().linear(k.voxel), 2);
+    ASSERT_TRUE(f.valid) << k.voxel.transpose();
+    const double gap01 = f.strength[0] - f.strength[1], gap12 = f.strength[1] - f.strength[2];
+    if (k.slot) {
+      EXPECT_GT(std::abs(f.axes.col(0).z()), 0.99) << f.axes;
+      EXPECT_GT(gap01, gap12) << f.strength;
+      EXPECT_GE(f.strength[0], f.strength[1]);
+      EXPECT_GE(f.strength[1], f.strength[2]);
+      EXPECT_LE(f.strength[0], 1.0 + 1e-9);
+    } else {
+      EXPECT_GT(std::abs(f.axes.col(2).x()), 0.99) << f.axes;
+      EXPECT_LT(gap01, gap12) << f.strength;
+      EXPECT_NEAR(f.strength[2], 0.0, 1e-9);
+    }
   }
   // An occupied voxel has no frame.
   const VoxelMap room = emptyRoom({9, 9, 9}, 2);

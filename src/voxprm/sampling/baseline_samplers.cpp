@@ -64,19 +64,13 @@ BridgeSampler::BridgeSampler(const CollisionChecker& checker, unsigned attempts)
 
 bool BridgeSampler::sample(Rng& rng, Pose& out) {
   ++stats_.calls;
-  const Se3Space& space = checker_.space();
+  const auto valid = [this](const Pose& x) {
+    ++stats_.validity_checks;
+    return checker_.isValid(x);
+  };
   for (unsigned i = 0; i < attempts_; ++i) {
-    const Pose a = UniformSampler::uniformPose(space, rng);
     ++stats_.attempts;
-    ++stats_.validity_checks;
-    if (checker_.isValid(a)) continue;
-    const Pose b = gaussianPose(space, a, stddev_, rng);
-    ++stats_.validity_checks;
-    if (checker_.isValid(b)) continue;
-    const Pose mid = space.interpolate(b, a, 0.5);
-    ++stats_.validity_checks;
-    if (checker_.isValid(mid)) {
-      out = mid;
+    if (bridgeTest(checker_.space().bounds(), stddev_, rng, valid, out)) {
       ++stats_.successes;
       return true;
     }

@@ -3,6 +3,7 @@
 // planner can be compared across samplers with everything else equal. Each follows the OMPL
 // source named in its comment, with OMPL's defaults: 100 attempts per call and a Gaussian
 // standard deviation of 0.1 x the space's maximum extent (magic::STD_DEV_AS_SPACE_EXTENT_FRACTION).
+#include "voxprm/core/se3.h"
 #include "voxprm/sampling/state_sampler.h"
 
 namespace voxprm {
@@ -16,6 +17,22 @@ inline constexpr double kGaussianStdDevFraction = 0.1;
 [[nodiscard]] Pose gaussianPose(const Se3Space& space, const Pose& near, double stddev, Rng& rng);
 /// The same within position bounds `bounds`.
 [[nodiscard]] Pose gaussianPose(const Aabb& bounds, const Pose& near, double stddev, Rng& rng);
+
+/// One bridge test (Hsu et al. 2003): a uniform pose a in `bounds`; when it is invalid, a
+/// Gaussian neighbour b (gaussianPose); when that is invalid too, their midpoint
+/// (Se3Space::interpolate(b, a, 0.5)). @return true, with out = the midpoint, when `valid`
+/// accepts it. Shared by BridgeSampler and the voxel samplers' mixture.
+template <class Valid>
+bool bridgeTest(const Aabb& bounds, double stddev, Rng& rng, Valid&& valid, Pose& out) {
+  Pose a;
+  a.p = rng.inBox(bounds);  // position drawn first, as UniformSampler::uniformPose
+  a.q = rng.rotation();
+  if (valid(a)) return false;
+  const Pose b = gaussianPose(bounds, a, stddev, rng);
+  if (valid(b)) return false;
+  out = Pose{b.p + (a.p - b.p) * 0.5, slerp(b.q, a.q, 0.5)};
+  return valid(out);
+}
 
 /// Boor, Overmars, van der Stappen, "The Gaussian sampling strategy for probabilistic roadmap
 /// planners", ICRA 1999 (OMPL GaussianValidStateSampler): a uniform pose and a Gaussian

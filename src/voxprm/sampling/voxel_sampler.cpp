@@ -10,6 +10,16 @@
 
 namespace voxprm {
 
+namespace {
+/// A rotation about a random axis: tangent components N(0, sigma) each (the local refinement's
+/// and the aligned rotations' tilt).
+Quat randomTilt(Rng& rng, double sigma) {
+  const Vec3 w(sigma * rng.normal(), sigma * rng.normal(), sigma * rng.normal());
+  const double theta = w.norm();
+  return theta > 0 ? Quat(Eigen::AngleAxisd(theta, w / theta)) : Quat::Identity();
+}
+}  // namespace
+
 std::string voxelModeName(VoxelSamplerMode mode) {
   switch (mode) {
     case VoxelSamplerMode::kMedial:
@@ -212,11 +222,7 @@ Quat VoxelGuide::alignedRotation(std::size_t id, Rng& rng) const {
   // of it): a tight passage admits only a few degrees, a wide one wants variety.
   const double u = rng.uniform01();
   const double s = config_.aligned_jitter_rad * u * u;
-  if (s > 0) {
-    const Vec3 w(s * rng.normal(), s * rng.normal(), s * rng.normal());
-    const double theta = w.norm();
-    if (theta > 0) q = Quat(Eigen::AngleAxisd(theta, w / theta)) * q;
-  }
+  if (s > 0) q = randomTilt(rng, s) * q;
   return q.normalized();
 }
 
@@ -225,10 +231,7 @@ Pose VoxelGuide::perturb(const Pose& x, Rng& rng, const Aabb& bounds, double sca
   Pose y;
   for (int k = 0; k < 3; ++k)
     y.p[k] = std::clamp(x.p[k] + h * rng.normal(), bounds.min[k], bounds.max[k]);
-  const double s = scale * config_.refine_rotation_rad;
-  const Vec3 w(s * rng.normal(), s * rng.normal(), s * rng.normal());
-  const double theta = w.norm();
-  y.q = theta > 0 ? (x.q * Quat(Eigen::AngleAxisd(theta, w / theta))).normalized() : x.q;
+  y.q = (x.q * randomTilt(rng, scale * config_.refine_rotation_rad)).normalized();
   return y;
 }
 

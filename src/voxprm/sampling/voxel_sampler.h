@@ -156,12 +156,7 @@ class VoxelGuide {
         return true;
       }
       if (u < config_.uniform_fraction + config_.gaussian_fraction + config_.bridge_fraction) {
-        const Pose a{rng.inBox(bounds), rng.rotation()};
-        if (valid(a)) continue;
-        const Pose b = gaussianPose(bounds, a, gaussian_stddev_, rng);
-        if (valid(b)) continue;
-        out = Pose{0.5 * (a.p + b.p), b.q.slerp(0.5, a.q).normalized()};
-        if (valid(out)) return true;
+        if (bridgeTest(bounds, gaussian_stddev_, rng, valid, out)) return true;
         continue;
       }
       bool aligned = false;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -163,6 +164,20 @@ PassageFrame VoxelMap::passageFrame(std::size_t id, int spacing) const {
   if (occupied(id)) return out;
   const Vec3i c = grid_.voxel(id);
   const double inv = 0.5 / voxelSize();
+  // The central-difference gradient at q; none when a difference leaves the grid or meets an
+  // infinite distance (a world without obstacles).
+  const auto gradient = [&](const Vec3i& q) -> std::optional<Vec3> {
+    Vec3 g;
+    for (int a = 0; a < 3; ++a) {
+      const Vec3i lo = q - Vec3i::Unit(a), hi = q + Vec3i::Unit(a);
+      if (!grid_.contains(lo) || !grid_.contains(hi)) return std::nullopt;
+      g[a] = (static_cast<double>(distance_m_[grid_.linear(hi)]) -
+              static_cast<double>(distance_m_[grid_.linear(lo)])) *
+             inv;
+      if (!std::isfinite(g[a])) return std::nullopt;
+    }
+    return g;
+  };
   Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
   int n = 0;
   for (int dz = -1; dz <= 1; ++dz)
@@ -170,24 +185,10 @@ PassageFrame VoxelMap::passageFrame(std::size_t id, int spacing) const {
       for (int dx = -1; dx <= 1; ++dx) {
         const Vec3i q = c + spacing * Vec3i(dx, dy, dz);
         if (!grid_.contains(q) || occupied(grid_.linear(q))) continue;
-        Vec3 g;
-        bool ok = true;
-        for (int a = 0; a < 3 && ok; ++a) {
-          Vec3i lo = q, hi = q;
-          --lo[a];
-          ++hi[a];
-          if (!grid_.contains(lo) || !grid_.contains(hi)) {
-            ok = false;
-            break;
-          }
-          g[a] = (static_cast<double>(distance_m_[grid_.linear(hi)]) -
-                  static_cast<double>(distance_m_[grid_.linear(lo)])) *
-                 inv;
-          ok = std::isfinite(g[a]);
+        if (const auto g = gradient(q)) {
+          tensor += *g * g->transpose();
+          ++n;
         }
-        if (!ok) continue;
-        tensor += g * g.transpose();
-        ++n;
       }
   if (n == 0) return out;
   tensor /= n;
