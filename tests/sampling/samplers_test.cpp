@@ -2,6 +2,7 @@
 // it puts a clearly higher share of its samples in a narrow slot than uniform sampling does.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -175,6 +176,75 @@ TEST(VoxelSampler, AlignedRotationsFitARodThroughTheSlot) {
   EXPECT_TRUE(guide->alignedRotation(id, a).isApprox(guide->alignedRotation(id, b)));
 }
 
+TEST(VoxelSampler, PassageCandidatesCoverTheEntryAndExitOfATube) {
+  // A 2 m thick wall at x in [4, 6] with a square tube of side 0.46 (one voxel of the 64-cell
+  // grid inside); a rod 0.3 x 0.3 x 1.2 fits through it only lying along x. A valid pose that
+  // straddles a mouth of the tube (the rod's centre in a room, 0.1 to 0.5 from the wall, on
+  // the tube's line, the rod along it) is part in the tube and part in a room: the passage entry
+  // and exit the report found under-sampled. Swept passage candidates must produce many of them,
+  // and far more than plain aligned candidates (the voxels before the wall see a wall, not a tube,
+  // and turn the rod along it). Without the sweep, passage candidates give none either.
+  constexpr double kLo = 1.72, kHi = 2.18;
+  TriangleMesh world;
+  world.append(makeBox({4, 0, 0}, {6, kLo, 4}));
+  world.append(makeBox({4, kHi, 0}, {6, 4, 4}));
+  world.append(makeBox({4, kLo, 0}, {6, kHi, kLo}));
+  world.append(makeBox({4, kLo, kHi}, {6, kHi, 4}));
+  world.append(makeBox({-0.2, -0.2, -0.2}, {10.2, 4.2, 0}));
+  world.append(makeBox({-0.2, -0.2, 4}, {10.2, 4.2, 4.2}));
+  world.append(makeBox({-0.2, -0.2, 0}, {10.2, 0, 4}));
+  world.append(makeBox({-0.2, 4, 0}, {10.2, 4.2, 4}));
+  world.append(makeBox({-0.2, 0, 0}, {0, 4, 4}));
+  world.append(makeBox({10, 0, 0}, {10.2, 4, 4}));
+  const Se3Space space(Aabb{Vec3::Zero(), Vec3(10, 4, 4)});
+  const TriangleMesh rod = makeBox(Vec3(-0.15, -0.15, -0.6), Vec3(0.15, 0.15, 0.6));
+  const CollisionChecker checker(rod, world, space);
+  VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
+  cfg.cells_longest_axis = 64;
+  cfg.aligned_fraction = 1.0;
+  cfg.passage_fraction = 1.0;
+  cfg.free_seeds_world = {Vec3(2, 2, 2), Vec3(8, 2, 2)};
+  const auto guide = VoxelGuide::build(world, rod, space.bounds(), cfg);
+  const VoxelMap& map = guide->map();
+  const double narrow = 0.5 * guide->robotAxes().extents[1] + map.voxelSize();
+  ASSERT_FALSE(guide->passageVoxels().empty());
+  int in_tube = 0;
+  for (std::size_t id : guide->passageVoxels()) {
+    EXPECT_TRUE(map.medial(id)) << id;
+    EXPECT_LT(map.distance()[id], narrow) << id;
+    EXPECT_TRUE(std::binary_search(guide->candidates().begin(), guide->candidates().end(), id));
+    const Vec3 c = map.grid().centre(id);
+    in_tube += c.x() > 4 && c.x() < 6 && c.y() > kLo && c.y() < kHi && c.z() > kLo && c.z() < kHi;
+  }
+  EXPECT_GT(in_tube, 5);
+  const auto straddles = [&](const Pose& x) {
+    const Vec3 c = x.p;  // the rod's centroid is its reference point
+    // Centre in a room, 0.1 to 0.5 from the wall, along x: an end of the rod is in the tube.
+    const double out = std::max(4 - c.x(), c.x() - 6);
+    const bool mouth = out > 0.1 && out < 0.5 && std::abs((x.q * Vec3::UnitZ()).x()) > 0.95;
+    return mouth && c.y() > kLo && c.y() < kHi && c.z() > kLo && c.z() < kHi && checker.isValid(x);
+  };
+  Rng rng(3);
+  int swept = 0, plain = 0;
+  for (int i = 0; i < 4000; ++i) {
+    swept += straddles(guide->passageCandidate(rng, space.bounds()));
+    plain += straddles(guide->candidate(rng, space.bounds()));
+  }
+  std::printf("valid poses straddling a tube mouth: swept %d, plain aligned %d of 4000\n", swept,
+              plain);
+  EXPECT_GT(swept, 40);
+  EXPECT_GT(swept, 5 * std::max(plain, 1));
+  // Same seed, same candidate.
+  Rng a(9), b(9);
+  const Pose pa = guide->passageCandidate(a, space.bounds()),
+             pb = guide->passageCandidate(b, space.bounds());
+  EXPECT_EQ(pa.p, pb.p);
+  EXPECT_TRUE(pa.q.isApprox(pb.q));
+  // Without a passage share no pool is built (and the stream is the sampler's without it).
+  cfg.passage_fraction = 0.0;
+  EXPECT_TRUE(VoxelGuide::build(world, rod, space.bounds(), cfg)->passageVoxels().empty());
+}
+
 TEST(VoxelSampler, MedialModeDrawsOnlyNearMedialVoxels) {
   TwoRooms w;
   VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kMedial);
@@ -221,6 +291,10 @@ TEST(VoxelSamplerConfig, RejectsBadValues) {
   c = {};
   c.uniform_fraction = 1.5;
   EXPECT_THROW(c.validate(), InputError);
+  c = {};
+  c.passage_fraction = 1.5;
+  EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
+            "voxel sampler: passage fraction = 1.5 must be in [0, 1]");
 }
 
 TEST(GaussianPose, StaysInBoundsAndNearForSmallDeviation) {

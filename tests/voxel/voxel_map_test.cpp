@@ -141,6 +141,23 @@ TEST(PassageFrame, AcrossAFlatRoomAndAlongACorridor) {
       EXPECT_NEAR(f.strength[2], 0.0, 1e-9);
     }
   }
+  // Passages one voxel wide have no gradient inside (every difference meets walls on both
+  // sides): the frame comes from where the walls are, and must say the same.
+  const VoxelMap thin_tube = emptyRoom({41, 3, 3}, 2);
+  const VoxelMap thin_slot = emptyRoom({41, 41, 3}, 2);
+  for (int spacing : {1, 2}) {
+    const PassageFrame tube = thin_tube.passageFrame(thin_tube.grid().linear({20, 1, 1}), spacing);
+    ASSERT_TRUE(tube.valid);
+    EXPECT_GT(std::abs(tube.axes.col(2).x()), 0.99) << tube.axes;
+    EXPECT_LT(tube.strength[0] - tube.strength[1], tube.strength[1] - tube.strength[2])
+        << tube.strength;
+    EXPECT_NEAR(tube.strength[2], 0.0, 1e-9);
+    const PassageFrame slot = thin_slot.passageFrame(thin_slot.grid().linear({20, 20, 1}), spacing);
+    ASSERT_TRUE(slot.valid);
+    EXPECT_GT(std::abs(slot.axes.col(0).z()), 0.99) << slot.axes;
+    EXPECT_GT(slot.strength[0] - slot.strength[1], slot.strength[1] - slot.strength[2])
+        << slot.strength;
+  }
   // An occupied voxel has no frame.
   const VoxelMap room = emptyRoom({9, 9, 9}, 2);
   EXPECT_FALSE(room.passageFrame(room.grid().linear(Vec3i(0, 4, 4)), 1).valid);

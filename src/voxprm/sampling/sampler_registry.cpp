@@ -64,6 +64,8 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.aligned_fraction = v;
     else if (key == "bridge")
       cfg.bridge_fraction = v;
+    else if (key == "passage")
+      cfg.passage_fraction = v;
     else if (key == "robot_aware")
       cfg.robot_aware = v != 0;
     else if (key == "border")
@@ -71,7 +73,7 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
     else
       throw InputError("unknown voxel sampler setting '" + key +
                        "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
-                       "dither, aligned, bridge, robot_aware, border)");
+                       "dither, aligned, bridge, passage, robot_aware, border)");
   }
   // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
   // uniform), so that only explicit shares can over-fill the mixture.

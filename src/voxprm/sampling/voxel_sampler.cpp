@@ -90,6 +90,8 @@ void VoxelSamplerConfig::validate() const {
     bad("aligned fraction", aligned_fraction, "must be in [0, 1]");
   if (!(aligned_jitter_rad >= 0) || !std::isfinite(aligned_jitter_rad))
     bad("aligned jitter", aligned_jitter_rad, "must be a finite number >= 0");
+  if (!(passage_fraction >= 0 && passage_fraction <= 1))
+    bad("passage fraction", passage_fraction, "must be in [0, 1]");
   if (attempts == 0) bad("attempts", attempts, "must be positive");
 }
 
@@ -154,6 +156,13 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
     guide->candidates_.push_back(id);
     guide->prefix_.push_back(total);
   }
+  if (config.passage_fraction > 0) {
+    // Narrow enough that the robot fits only turned the passage's way: below its middle
+    // half-extent (a rod's radius, a plate's half width) plus the voxel error.
+    const double narrow = 0.5 * guide->axes_.extents[1] + map.voxelSize();
+    for (std::size_t id : guide->candidates_)
+      if (map.medial(id) && map.distance()[id] < narrow) guide->passage_.push_back(id);
+  }
   guide->build_s_ = watch.seconds();
   return guide;
 }
@@ -191,6 +200,25 @@ Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds, bool* aligned_out) cons
   if (aligned) p -= x.q * axes_.centroid;
   x.p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
   if (aligned_out != nullptr) *aligned_out = aligned;
+  return x;
+}
+
+Pose VoxelGuide::passageCandidate(Rng& rng, const Aabb& bounds) const {
+  VOXPRM_DEMAND(!passage_.empty(), "passageCandidate without passage voxels");
+  const auto i = std::min<std::size_t>(
+      static_cast<std::size_t>(rng.uniform01() * static_cast<double>(passage_.size())),
+      passage_.size() - 1);
+  const std::size_t id = passage_[i];
+  Pose x;
+  x.q = alignedRotation(id, rng);
+  const Vec3 along = x.q * axes_.axes.col(2);
+  const double t = 2.0 * rng.uniform01() - 1.0;
+  // Dithered within the voxel as candidate() is: the passage's true centre line can lie
+  // anywhere in it.
+  const double h = map_->voxelSize();
+  Vec3 p = map_->grid().centre(id) + t * axes_.extents[2] * along - x.q * axes_.centroid;
+  for (int k = 0; k < 3; ++k) p[k] += h * (rng.uniform01() - 0.5);
+  x.p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
   return x;
 }
 

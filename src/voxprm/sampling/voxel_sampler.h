@@ -68,6 +68,10 @@ struct VoxelSamplerConfig {
   double aligned_fraction{0.0};
   /// Largest Gaussian tilt (per component) of an aligned rotation; each draw scales it by u^2.
   double aligned_jitter_rad{0.2};
+  /// Share of voxel candidates drawn from the passage voxels instead (see
+  /// VoxelGuide::passageCandidate): medial voxels narrower than the robot's middle half-extent
+  /// plus a voxel, picked uniformly, so that a short passage counts as much as a long gap.
+  double passage_fraction{0.0};
   unsigned attempts{kDefaultSampleAttempts};
   unsigned threads{1};
   std::uint64_t memory_limit_bytes{kDefaultMemoryLimitBytes};
@@ -122,6 +126,16 @@ class VoxelGuide {
   /// strength2) a uniform roll about its axis; then a Gaussian tilt of aligned_jitter_rad u^2
   /// (u uniform in [0, 1)). Uniform where the frame is undefined.
   [[nodiscard]] Quat alignedRotation(std::size_t id, Rng& rng) const;
+  /// Passage voxels (linear indices, ascending): the candidates on the medial axis whose
+  /// clearance is below the robot's middle half-extent plus one voxel, where the robot fits only
+  /// turned the passage's way.
+  [[nodiscard]] const std::vector<std::size_t>& passageVoxels() const { return passage_; }
+  /// A swept candidate: a passage voxel picked uniformly, an aligned rotation there, and the
+  /// robot's centroid moved from the voxel centre along the robot's longest axis by t times its
+  /// half length, t uniform in [-1, 1]: the robot part-way into or out of the passage, so that
+  /// the entry and the exit of a passage get samples turned the right way (the report's
+  /// under-sampled ends). @pre !passageVoxels().empty()
+  [[nodiscard]] Pose passageCandidate(Rng& rng, const Aabb& bounds) const;
   [[nodiscard]] const PrincipalAxes& robotAxes() const { return axes_; }
   /// A perturbation of x for local refinement: position N(0, scale h) per axis (clamped to
   /// bounds), rotation by a random tangent vector N(0, scale refine_rotation_rad) per component.
@@ -160,7 +174,14 @@ class VoxelGuide {
         continue;
       }
       bool aligned = false;
-      const Pose x = candidate(rng, bounds, &aligned);
+      Pose x;
+      if (!passage_.empty() && config_.passage_fraction > 0 &&
+          rng.uniform01() < config_.passage_fraction) {
+        x = passageCandidate(rng, bounds);
+        aligned = true;
+      } else {
+        x = candidate(rng, bounds, &aligned);
+      }
       out = x;
       if (valid(out)) return true;
       // An aligned candidate is near a fit already: smaller steps (a quarter).
@@ -181,7 +202,8 @@ class VoxelGuide {
   VoxelSamplerConfig config_;
   std::vector<std::size_t> candidates_;
   std::vector<double> prefix_;  // prefix_[i] = sum of weights of candidates_[0..i]
-  double gaussian_stddev_{0};   // OMPL's: 0.1 x the space's maximum extent
+  std::vector<std::size_t> passage_;
+  double gaussian_stddev_{0};  // OMPL's: 0.1 x the space's maximum extent
   double build_s_{0};
 };
 

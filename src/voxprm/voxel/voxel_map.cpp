@@ -190,8 +190,36 @@ PassageFrame VoxelMap::passageFrame(std::size_t id, int spacing) const {
           ++n;
         }
       }
-  if (n == 0) return out;
-  tensor /= n;
+  if (n > 0) tensor /= n;
+  // A passage one voxel wide has no gradient inside it (every difference meets a wall on both
+  // sides): there the frame comes from where the walls are, the mean of u u^T over the unit
+  // directions u to the occupied voxels of the 26-neighbourhood, less its isotropic part
+  // (all 26 occupied give a multiple of the identity). A tube then has its free axis weakest, a
+  // slot its walls' normal strongest, as with the gradients.
+  constexpr double kWeakGradient = 0.05;
+  if (n == 0 || tensor.trace() < kWeakGradient) {
+    Eigen::Matrix3d walls = Eigen::Matrix3d::Zero();
+    int occupied_neighbours = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Vec3i q = c + Vec3i(dx, dy, dz);
+          if ((dx == 0 && dy == 0 && dz == 0) || !grid_.contains(q) || !occupied(grid_.linear(q)))
+            continue;
+          const Vec3 u = Vec3(dx, dy, dz).normalized();
+          walls += u * u.transpose();
+          ++occupied_neighbours;
+        }
+    if (occupied_neighbours == 0 || occupied_neighbours == 26) {
+      if (n == 0) return out;
+    } else {
+      walls /= occupied_neighbours;
+      walls -= Eigen::Matrix3d::Identity() * (walls.trace() / 3.0);
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> we(walls);
+      // Shift so the weakest is 0; the strengths are then the spreads above it.
+      tensor = walls - Eigen::Matrix3d::Identity() * we.eigenvalues()[0];
+    }
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(tensor);  // ascending
   for (int k = 0; k < 3; ++k) {
     out.axes.col(k) = eig.eigenvectors().col(2 - k);

@@ -141,7 +141,11 @@ class VoxelMap {
   /// The structure tensor of the distance field about free voxel `id`: the mean of g g^T over
   /// the free voxels of a 3x3x3 stencil of spacing `spacing` voxels around it, g the distance
   /// gradient by central differences (voxel units, so |g| <= 1), skipping voxels whose
-  /// differences leave the grid. O(27 x 6) reads and a 3x3 eigen-decomposition.
+  /// differences leave the grid. Where that tensor is weak (trace < 0.05: inside a passage one
+  /// voxel wide every difference meets walls on both sides) the frame comes instead from the
+  /// occupied voxels of the 26-neighbourhood: the anisotropic part of the mean of u u^T over
+  /// their unit directions u, shifted so that its weakest eigenvalue is 0. O(27 x 6) reads and a
+  /// 3x3 eigen-decomposition.
   /// @pre id < voxel count, spacing >= 1
   [[nodiscard]] PassageFrame passageFrame(std::size_t id, int spacing) const;
 
