@@ -54,6 +54,10 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     // Half the voxel candidates passage-aligned: docs/benchmarks.md "Passage-aligned
     // rotations" (Apartment 2/3 -> 5/5 solved, Easy 2.4x faster, Twistycool 1.3x slower).
     c.aligned_fraction = 0.5;
+    // Half the voxel candidates swept through passages: docs/benchmarks.md "Swept passage
+    // candidates" (10 seeds: bugtrap 0/10 -> 10/10 in 10 s, median 0.77-1.0 s; alpha-1.5 3/10;
+    // Easy, cubicles, Apartment alike or faster; Twistycool 0.35 -> 0.43-0.50 s).
+    c.passage_fraction = 0.5;
     // 80 cells, not 128: docs/benchmarks.md "Grid resolution of the voxel sampler" (10 seeds:
     // Easy 0.158 -> 0.058 s, Twistycool 0.41 -> 0.27 s, cubicles 0.23 -> 0.29 s; preprocessing
     // 3-4x cheaper).

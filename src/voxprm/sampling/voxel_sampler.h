@@ -27,12 +27,16 @@
 //                  band", so the entry and exit of a passage are covered)
 // A share aligned_fraction of voxel candidates gets a passage-aligned rotation instead of a
 // uniform one (alignedRotation): the position is what the voxel map knows, and in a narrow
-// passage it also knows which way the passage runs.
+// passage it also knows which way the passage runs. A share passage_fraction of voxel
+// candidates is swept instead (passageCandidate): a narrow medial voxel picked uniformly, an
+// aligned rotation, the robot moved along its longest axis by up to its length, so that the
+// entry and exit of a passage are sampled too.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
 //                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
-//                  Gaussian share 0.25, alpha 0.5, 4 refinements, aligned share 0.5 of the
-//                  voxel candidates, 80 cells along the longest axis; chosen by the
-//                  measurements in docs/benchmarks.md)
+//                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
+//                  candidates swept through passages and half of the others aligned, 80
+//                  cells along the longest axis; chosen by the measurements in
+//                  docs/benchmarks.md)
 #include <memory>
 #include <string>
 #include <vector>
