@@ -70,6 +70,33 @@ TEST(RobotRadii, ReferenceOutsideGivesZeroInscribed) {
   EXPECT_DOUBLE_EQ(r.circumscribed, std::sqrt(12.0));
 }
 
+TEST(RobotRadii, DoubleSidedMeshesAreSolidToo) {
+  // Every face also given reversed (SketchUp's COLLADA export): the winding number is 0, yet the
+  // reference point is inside the box, 0.5 from its nearest face.
+  const TriangleMesh box = makeBox(Vec3(-0.5, -1, -2), Vec3(1.5, 1, 2));
+  TriangleMesh twice = box;
+  TriangleMesh reversed = box;
+  for (auto& f : reversed.triangles) std::swap(f[1], f[2]);
+  twice.append(reversed);
+  EXPECT_NEAR(windingNumber(twice, Vec3::Zero()), 0.0, 1e-9);
+  const RobotRadii r = robotRadii(twice);
+  EXPECT_TRUE(r.reference_inside);
+  EXPECT_NEAR(r.inscribed, 0.5, 1e-12);
+  // Outside stays outside.
+  const RobotRadii out = robotRadii(twice.translated(Vec3(3, 0, 0)));
+  EXPECT_FALSE(out.reference_inside);
+  EXPECT_EQ(out.inscribed, 0.0);
+}
+
+TEST(RobotRadii, InsideTheBundledRodOfBugtrap) {
+  // bugtrap's rod (radius 0.714) is exported double-sided; its reference point is on its axis.
+  LoadedMesh m = loadMesh(VOXPRM_DATA_DIR "/omplapp/bugtrap_robot.dae");
+  const RobotRadii r = robotRadii(m.mesh.translated(-m.vertex_mean));
+  EXPECT_TRUE(r.reference_inside);
+  EXPECT_GT(r.inscribed, 0.65);
+  EXPECT_LT(r.inscribed, 0.715);
+}
+
 TEST(RobotRadii, WindingNumberOfABox) {
   const TriangleMesh box = makeBox(Vec3(0, 0, 0), Vec3(1, 1, 1));
   EXPECT_NEAR(windingNumber(box, Vec3(0.5, 0.5, 0.5)), 1.0, 1e-9);

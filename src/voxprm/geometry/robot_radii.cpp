@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -46,12 +48,72 @@ double windingNumber(const TriangleMesh& mesh, const Vec3& p) {
   return std::abs(total / (4.0 * std::numbers::pi));
 }
 
+namespace {
+using Corners = std::array<Vec3, 3>;
+
+/// The triangles by their corner positions, each triangle once whatever its orientation, and
+/// whether every triangle came with its reverse (a double-sided export: SketchUp COLLADA writes
+/// each face twice, front and back, so its winding number is 0 everywhere).
+std::vector<Corners> oneSided(const TriangleMesh& mesh, bool* double_sided) {
+  std::map<std::array<double, 9>, int> count;  // sorted corners -> signed orientation count
+  std::vector<Corners> unique;
+  for (std::size_t t = 0; t < mesh.size(); ++t) {
+    Corners c = mesh.corners(t);
+    const Vec3 normal = (c[1] - c[0]).cross(c[2] - c[0]);
+    auto less = [](const Vec3& a, const Vec3& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    };
+    Corners sorted = c;
+    std::sort(sorted.begin(), sorted.end(), less);
+    const Vec3 sorted_normal = (sorted[1] - sorted[0]).cross(sorted[2] - sorted[0]);
+    std::array<double, 9> key;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) key[3 * i + k] = sorted[i][k];
+    auto [it, fresh] = count.try_emplace(key, 0);
+    it->second += normal.dot(sorted_normal) > 0 ? 1 : -1;
+    if (fresh) unique.push_back(c);
+  }
+  *double_sided = !count.empty() && std::all_of(count.begin(), count.end(),
+                                                [](const auto& kv) { return kv.second == 0; });
+  return unique;
+}
+
+/// Ray-parity inside test (Moller-Trumbore hits along three fixed, generic directions, the
+/// majority of odd counts): independent of orientation, for a closed surface given once.
+bool insideByParity(const std::vector<Corners>& tris, const Vec3& p) {
+  const std::array<Vec3, 3> dirs = {Vec3(0.5773, 0.5871, 0.5676).normalized(),
+                                    Vec3(-0.3127, 0.8432, -0.4373).normalized(),
+                                    Vec3(0.7071, -0.1419, -0.6928).normalized()};
+  int odd = 0;
+  for (const Vec3& d : dirs) {
+    int hits = 0;
+    for (const Corners& c : tris) {
+      const Vec3 e1 = c[1] - c[0], e2 = c[2] - c[0], pv = d.cross(e2);
+      const double det = e1.dot(pv);
+      if (std::abs(det) < 1e-15) continue;
+      const Vec3 t = p - c[0];
+      const double u = t.dot(pv) / det;
+      const Vec3 qv = t.cross(e1);
+      const double v = d.dot(qv) / det, dist = e2.dot(qv) / det;
+      hits += u >= 0 && v >= 0 && u + v <= 1 && dist > 0;
+    }
+    odd += hits % 2;
+  }
+  return odd >= 2;
+}
+}  // namespace
+
 RobotRadii robotRadii(const TriangleMesh& robot) {
   RobotRadii r;
   const Vec3 o = Vec3::Zero();
   for (const auto& f : robot.triangles)
     for (auto i : f) r.circumscribed = std::max(r.circumscribed, robot.vertices[i].norm());
   r.reference_inside = windingNumber(robot, o) >= 0.5;
+  if (!r.reference_inside) {
+    bool double_sided = false;
+    const std::vector<Corners> once = oneSided(robot, &double_sided);
+    if (double_sided) r.reference_inside = insideByParity(once, o);
+  }
   if (r.reference_inside) {
     double nearest = std::numeric_limits<double>::infinity();
     for (std::size_t t = 0; t < robot.size(); ++t) {

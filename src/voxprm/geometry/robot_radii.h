@@ -15,7 +15,10 @@ struct RobotRadii {
   /// Largest ball about the reference point inside the robot: distance to the nearest surface
   /// point when the reference point is inside the (closed) mesh, else 0.
   double inscribed{0.0};
-  /// Whether the reference point is inside the mesh (generalized winding number >= 0.5).
+  /// Whether the reference point is inside the mesh: generalized winding number >= 0.5, or, for
+  /// a double-sided mesh (every triangle also given reversed, whose winding number is 0
+  /// everywhere: SketchUp's COLLADA, e.g. all six OMPL.app robots here), ray parity over one
+  /// copy of each triangle.
   bool reference_inside{false};
 };
 
