@@ -86,6 +86,14 @@ TEST(RobotRadii, DoubleSidedMeshesAreSolidToo) {
   const RobotRadii out = robotRadii(twice.translated(Vec3(3, 0, 0)));
   EXPECT_FALSE(out.reference_inside);
   EXPECT_EQ(out.inscribed, 0.0);
+  // Parity means nothing on an open surface: a double-sided box without its last face (both
+  // copies) is not solid, whichever way the rays go.
+  TriangleMesh open = box;
+  open.triangles.resize(open.triangles.size() - 2);
+  TriangleMesh open_reversed = open;
+  for (auto& f : open_reversed.triangles) std::swap(f[1], f[2]);
+  open.append(open_reversed);
+  EXPECT_FALSE(robotRadii(open).reference_inside);
 }
 
 TEST(RobotRadii, InsideTheBundledRodOfBugtrap) {

@@ -206,7 +206,7 @@ TEST(VoxelSampler, PassageCandidatesCoverTheEntryAndExitOfATube) {
   cfg.free_seeds_world = {Vec3(2, 2, 2), Vec3(8, 2, 2)};
   const auto guide = VoxelGuide::build(world, rod, space.bounds(), cfg);
   const VoxelMap& map = guide->map();
-  const double narrow = 0.5 * guide->robotAxes().extents[1] + map.voxelSize();
+  const double narrow = 0.15 + 10.0 / 64;  // the rod's half width plus a voxel
   ASSERT_FALSE(guide->passageVoxels().empty());
   int in_tube = 0;
   for (std::size_t id : guide->passageVoxels()) {
@@ -240,9 +240,34 @@ TEST(VoxelSampler, PassageCandidatesCoverTheEntryAndExitOfATube) {
              pb = guide->passageCandidate(b, space.bounds());
   EXPECT_EQ(pa.p, pb.p);
   EXPECT_TRUE(pa.q.isApprox(pb.q));
-  // Without a passage share no pool is built (and the stream is the sampler's without it).
+  // Without a passage share no pool is built.
   cfg.passage_fraction = 0.0;
   EXPECT_TRUE(VoxelGuide::build(world, rod, space.bounds(), cfg)->passageVoxels().empty());
+}
+
+TEST(VoxelSampler, AnEmptyPassagePoolLeavesTheDrawsAsWithoutIt) {
+  // One box in open space: its medial voxels are metres away, wider than the small cube robot
+  // needs, so the pool is empty and a passage share must not change a single draw.
+  const TriangleMesh world = makeBox(Vec3::Constant(4), Vec3::Constant(6));
+  const TriangleMesh robot = makeBox(Vec3::Constant(-0.1), Vec3::Constant(0.1));
+  const Se3Space space(Aabb{Vec3::Zero(), Vec3::Constant(10)});
+  const CollisionChecker checker(robot, world, space);
+  VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
+  cfg.passage_fraction = 0.0;
+  const auto without = VoxelGuide::build(world, robot, space.bounds(), cfg);
+  cfg.passage_fraction = 0.5;
+  const auto with = VoxelGuide::build(world, robot, space.bounds(), cfg);
+  ASSERT_TRUE(with->passageVoxels().empty());
+  ASSERT_FALSE(with->candidates().empty());
+  Rng a(4), b(4);
+  const auto valid = [&](const Pose& x) { return checker.isValid(x); };
+  for (int i = 0; i < 200; ++i) {
+    Pose pa, pb;
+    ASSERT_EQ(without->drawValid(a, space.bounds(), 10, valid, pa),
+              with->drawValid(b, space.bounds(), 10, valid, pb));
+    ASSERT_EQ(pa.p, pb.p) << i;
+    ASSERT_EQ(pa.q.coeffs(), pb.q.coeffs()) << i;
+  }
 }
 
 TEST(VoxelSampler, MedialModeDrawsOnlyNearMedialVoxels) {

@@ -60,6 +60,7 @@ std::vector<Corners> oneSided(const TriangleMesh& mesh, bool* double_sided) {
   for (std::size_t t = 0; t < mesh.size(); ++t) {
     Corners c = mesh.corners(t);
     const Vec3 normal = (c[1] - c[0]).cross(c[2] - c[0]);
+    if (normal.squaredNorm() == 0) continue;  // no orientation to pair
     auto less = [](const Vec3& a, const Vec3& b) {
       return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
     };
@@ -78,6 +79,20 @@ std::vector<Corners> oneSided(const TriangleMesh& mesh, bool* double_sided) {
   return unique;
 }
 
+/// Whether every edge of the triangles is shared by exactly two of them (a closed surface, where
+/// ray parity means inside).
+bool closedSurface(const std::vector<Corners>& tris) {
+  std::map<std::array<double, 6>, int> edges;
+  for (const Corners& c : tris)
+    for (int i = 0; i < 3; ++i) {
+      Vec3 a = c[i], b = c[(i + 1) % 3];
+      if (std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3))
+        std::swap(a, b);
+      ++edges[{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()}];
+    }
+  return std::all_of(edges.begin(), edges.end(), [](const auto& kv) { return kv.second == 2; });
+}
+
 /// Ray-parity inside test (Moller-Trumbore hits along three fixed, generic directions, the
 /// majority of odd counts): independent of orientation, for a closed surface given once.
 bool insideByParity(const std::vector<Corners>& tris, const Vec3& p) {
@@ -90,7 +105,7 @@ bool insideByParity(const std::vector<Corners>& tris, const Vec3& p) {
     for (const Corners& c : tris) {
       const Vec3 e1 = c[1] - c[0], e2 = c[2] - c[0], pv = d.cross(e2);
       const double det = e1.dot(pv);
-      if (std::abs(det) < 1e-15) continue;
+      if (std::abs(det) <= 1e-12 * e1.norm() * e2.norm()) continue;  // ray in the plane
       const Vec3 t = p - c[0];
       const double u = t.dot(pv) / det;
       const Vec3 qv = t.cross(e1);
@@ -112,7 +127,7 @@ RobotRadii robotRadii(const TriangleMesh& robot) {
   if (!r.reference_inside) {
     bool double_sided = false;
     const std::vector<Corners> once = oneSided(robot, &double_sided);
-    if (double_sided) r.reference_inside = insideByParity(once, o);
+    if (double_sided && closedSurface(once)) r.reference_inside = insideByParity(once, o);
   }
   if (r.reference_inside) {
     double nearest = std::numeric_limits<double>::infinity();

@@ -17,8 +17,8 @@ struct RobotRadii {
   double inscribed{0.0};
   /// Whether the reference point is inside the mesh: generalized winding number >= 0.5, or, for
   /// a double-sided mesh (every triangle also given reversed, whose winding number is 0
-  /// everywhere: SketchUp's COLLADA, e.g. all six OMPL.app robots here), ray parity over one
-  /// copy of each triangle.
+  /// everywhere: SketchUp's COLLADA, e.g. all six OMPL.app robots here) whose one copy of each
+  /// triangle is a closed surface, ray parity over that copy.
   bool reference_inside{false};
 };
 

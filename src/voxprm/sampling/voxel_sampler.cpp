@@ -187,13 +187,8 @@ VoxelSampler::VoxelSampler(const CollisionChecker& checker, std::shared_ptr<cons
 }
 
 Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds, bool* aligned_out) const {
-  const double h = map_->voxelSize();
   const std::size_t id = pickVoxel(rng);
-  const Vec3 c = map_->grid().centre(id);
-  const double sigma = config_.dither_sigma_voxels;
-  Vec3 p;
-  for (int i = 0; i < 3; ++i)
-    p[i] = sigma > 0 ? c[i] + sigma * h * rng.normal() : c[i] + h * (rng.uniform01() - 0.5);
+  Vec3 p = dither(map_->grid().centre(id), rng);
   Pose x;
   // The extra draw only when aligned rotations are on, so that aligned_fraction 0 keeps the
   // stream (and every result) of the sampler without them.
@@ -207,6 +202,15 @@ Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds, bool* aligned_out) cons
   return x;
 }
 
+Vec3 VoxelGuide::dither(const Vec3& c, Rng& rng) const {
+  const double h = map_->voxelSize();
+  const double sigma = config_.dither_sigma_voxels;
+  Vec3 p;
+  for (int i = 0; i < 3; ++i)
+    p[i] = sigma > 0 ? c[i] + sigma * h * rng.normal() : c[i] + h * (rng.uniform01() - 0.5);
+  return p;
+}
+
 Pose VoxelGuide::passageCandidate(Rng& rng, const Aabb& bounds) const {
   VOXPRM_DEMAND(!passage_.empty(), "passageCandidate without passage voxels");
   const auto i = std::min<std::size_t>(
@@ -217,11 +221,9 @@ Pose VoxelGuide::passageCandidate(Rng& rng, const Aabb& bounds) const {
   x.q = alignedRotation(id, rng);
   const Vec3 along = x.q * axes_.axes.col(2);
   const double t = 2.0 * rng.uniform01() - 1.0;
-  // Dithered within the voxel as candidate() is: the passage's true centre line can lie
-  // anywhere in it.
-  const double h = map_->voxelSize();
-  Vec3 p = map_->grid().centre(id) + t * axes_.extents[2] * along - x.q * axes_.centroid;
-  for (int k = 0; k < 3; ++k) p[k] += h * (rng.uniform01() - 0.5);
+  // Dithered as candidate() is: the passage's true centre line can lie anywhere in the voxel.
+  const Vec3 p =
+      dither(map_->grid().centre(id), rng) + t * axes_.extents[2] * along - x.q * axes_.centroid;
   x.p = p.cwiseMax(bounds.min).cwiseMin(bounds.max);
   return x;
 }

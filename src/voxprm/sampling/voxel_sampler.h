@@ -74,7 +74,8 @@ struct VoxelSamplerConfig {
   double aligned_jitter_rad{0.2};
   /// Share of voxel candidates drawn from the passage voxels instead (see
   /// VoxelGuide::passageCandidate): medial voxels narrower than the robot's middle half-extent
-  /// plus a voxel, picked uniformly, so that a short passage counts as much as a long gap.
+  /// plus a voxel, each picked with the same probability (the clearance weights would give a
+  /// thin gap with many voxels nearly all the draws).
   double passage_fraction{0.0};
   unsigned attempts{kDefaultSampleAttempts};
   unsigned threads{1};
@@ -136,13 +137,16 @@ class VoxelGuide {
   [[nodiscard]] const std::vector<std::size_t>& passageVoxels() const { return passage_; }
   /// A swept candidate: a passage voxel picked uniformly, an aligned rotation there, and the
   /// robot's centroid moved from the voxel centre along the robot's longest axis by t times its
-  /// half length, t uniform in [-1, 1]: the robot part-way into or out of the passage, so that
+  /// length, t uniform in [-1, 1]: the robot part-way into or out of the passage, so that
   /// the entry and the exit of a passage get samples turned the right way (the report's
   /// under-sampled ends). @pre !passageVoxels().empty()
   [[nodiscard]] Pose passageCandidate(Rng& rng, const Aabb& bounds) const;
   [[nodiscard]] const PrincipalAxes& robotAxes() const { return axes_; }
   /// A perturbation of x for local refinement: position N(0, scale h) per axis (clamped to
   /// bounds), rotation by a random tangent vector N(0, scale refine_rotation_rad) per component.
+  /// A point about voxel centre c: uniform within the voxel, or Gaussian of sigma
+  /// dither_sigma_voxels voxels when that is > 0.
+  [[nodiscard]] Vec3 dither(const Vec3& c, Rng& rng) const;
   [[nodiscard]] Pose perturb(const Pose& x, Rng& rng, const Aabb& bounds, double scale = 1.0) const;
   /// Robot-aware rejection without FCL: true when the robot's inscribed ball about the
   /// reference point surely reaches the world's surface (only with robot_aware; a sampler's

@@ -94,9 +94,12 @@ struct PassageFrame {
   /// two walls the first is the walls' normal; along a tube the third is the tube's axis.
   Eigen::Matrix3d axes{Eigen::Matrix3d::Identity()};
   /// The tensor's eigenvalues, descending, in [0, 1] for an exact field (|gradient| <= 1). A
-  /// slot gives about (1, 0, 0), a tube (1/2, 1/2, 0).
+  /// slot gives about (1, 0, 0), a tube (1/2, 1/2, 0); from the walls of a one-voxel passage
+  /// (see passageFrame) smaller values of the same pattern: about (0.22, 0, 0) and
+  /// (1/12, 1/12, 0). Compare strengths with each other, not across frames.
   Vec3 strength{Vec3::Zero()};
-  /// False when no gradient could be taken (an occupied voxel, or no finite distances).
+  /// False for an occupied voxel, and when neither a gradient could be taken nor the
+  /// 26-neighbourhood has some (not all) voxels occupied.
   bool valid{false};
 };
 
