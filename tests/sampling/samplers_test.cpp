@@ -16,26 +16,32 @@
 namespace voxprm {
 namespace {
 
-// Two rooms, x in [0, 4] and [6, 10], joined through a 2 m thick wall by a square slot of side
-// 0.6 around (y, z) = (2, 2); the space is [0, 10] x [0, 4] x [0, 4]; a cube robot of side 0.3.
+// Two rooms, x in [0, 4] and [6, 10], joined through a 2 m thick wall by a square hole of
+// y, z in [lo, hi], with outer walls so that the world encloses the space [0, 10] x [0, 4]^2.
+TriangleMesh twoRooms(double lo, double hi) {
+  TriangleMesh world;
+  world.append(makeBox({4, 0, 0}, {6, lo, 4}));
+  world.append(makeBox({4, hi, 0}, {6, 4, 4}));
+  world.append(makeBox({4, lo, 0}, {6, hi, lo}));
+  world.append(makeBox({4, lo, hi}, {6, hi, 4}));
+  world.append(makeBox({-0.2, -0.2, -0.2}, {10.2, 4.2, 0}));
+  world.append(makeBox({-0.2, -0.2, 4}, {10.2, 4.2, 4.2}));
+  world.append(makeBox({-0.2, -0.2, 0}, {10.2, 0, 4}));
+  world.append(makeBox({-0.2, 4, 0}, {10.2, 4.2, 4}));
+  world.append(makeBox({-0.2, 0, 0}, {0, 4, 4}));
+  world.append(makeBox({10, 0, 0}, {10.2, 4, 4}));
+  return world;
+}
+
+// The canonical two rooms: a square slot of side 0.6 around (y, z) = (2, 2); a cube robot of
+// side 0.3.
 struct TwoRooms {
   static constexpr double kSlot0 = 1.7, kSlot1 = 2.3;
   TriangleMesh robot = makeBox(Vec3::Constant(-0.15), Vec3::Constant(0.15));
   TriangleMesh world;
   Se3Space space{Aabb{Vec3::Zero(), Vec3(10, 4, 4)}};
   std::unique_ptr<CollisionChecker> checker;
-  TwoRooms() {
-    world.append(makeBox({4, 0, 0}, {6, kSlot0, 4}));
-    world.append(makeBox({4, kSlot1, 0}, {6, 4, 4}));
-    world.append(makeBox({4, kSlot0, 0}, {6, kSlot1, kSlot0}));
-    world.append(makeBox({4, kSlot0, kSlot1}, {6, kSlot1, 4}));
-    // The rooms' outer walls, so the world encloses the space.
-    world.append(makeBox({-0.2, -0.2, -0.2}, {10.2, 4.2, 0}));
-    world.append(makeBox({-0.2, -0.2, 4}, {10.2, 4.2, 4.2}));
-    world.append(makeBox({-0.2, -0.2, 0}, {10.2, 0, 4}));
-    world.append(makeBox({-0.2, 4, 0}, {10.2, 4.2, 4}));
-    world.append(makeBox({-0.2, 0, 0}, {0, 4, 4}));
-    world.append(makeBox({10, 0, 0}, {10.2, 4, 4}));
+  TwoRooms() : world(twoRooms(kSlot0, kSlot1)) {
     checker = std::make_unique<CollisionChecker>(robot, world, space);
   }
   // In the slot proper (a robot wholly inside the solid wall is valid under OMPL.app's surface
@@ -185,17 +191,7 @@ TEST(VoxelSampler, PassageCandidatesCoverTheEntryAndExitOfATube) {
   // and far more than plain aligned candidates (the voxels before the wall see a wall, not a tube,
   // and turn the rod along it). Without the sweep, passage candidates give none either.
   constexpr double kLo = 1.72, kHi = 2.18;
-  TriangleMesh world;
-  world.append(makeBox({4, 0, 0}, {6, kLo, 4}));
-  world.append(makeBox({4, kHi, 0}, {6, 4, 4}));
-  world.append(makeBox({4, kLo, 0}, {6, kHi, kLo}));
-  world.append(makeBox({4, kLo, kHi}, {6, kHi, 4}));
-  world.append(makeBox({-0.2, -0.2, -0.2}, {10.2, 4.2, 0}));
-  world.append(makeBox({-0.2, -0.2, 4}, {10.2, 4.2, 4.2}));
-  world.append(makeBox({-0.2, -0.2, 0}, {10.2, 0, 4}));
-  world.append(makeBox({-0.2, 4, 0}, {10.2, 4.2, 4}));
-  world.append(makeBox({-0.2, 0, 0}, {0, 4, 4}));
-  world.append(makeBox({10, 0, 0}, {10.2, 4, 4}));
+  const TriangleMesh world = twoRooms(kLo, kHi);
   const Se3Space space(Aabb{Vec3::Zero(), Vec3(10, 4, 4)});
   const TriangleMesh rod = makeBox(Vec3(-0.15, -0.15, -0.6), Vec3(0.15, 0.15, 0.6));
   const CollisionChecker checker(rod, world, space);
