@@ -117,16 +117,25 @@ TEST(PassageFrame, AcrossAFlatRoomAndAlongACorridor) {
   // A flat room (41 x 41 x 9, walls all round): in its middle the only strong direction is z,
   // slot-like. A square corridor (41 x 9 x 9): the weak direction is x, tube-like. Off the
   // centre line (one voxel aside) the frames hold too: they do not need the medial ridge.
+  // Passages one voxel wide (41 x 3 x 3, 41 x 41 x 3) have no gradient inside (every
+  // difference meets walls on both sides): the frame comes from where the walls are, and must
+  // say the same, at any stencil spacing.
   const VoxelMap flat = emptyRoom({41, 41, 9}, 2);
   const VoxelMap corridor = emptyRoom({41, 9, 9}, 2);
+  const VoxelMap thin_slot = emptyRoom({41, 41, 3}, 2);
+  const VoxelMap thin_tube = emptyRoom({41, 3, 3}, 2);
   struct Case {
     const VoxelMap* map;
     Vec3i voxel;
     bool slot;  // slot: axis 0 along z; tube: axis 2 along x
+    int spacing;
   };
-  for (const Case& k : {Case{&flat, {20, 20, 4}, true}, Case{&flat, {20, 21, 3}, true},
-                        Case{&corridor, {20, 4, 4}, false}, Case{&corridor, {20, 5, 4}, false}}) {
-    const PassageFrame f = k.map->passageFrame(k.map->grid().linear(k.voxel), 2);
+  for (const Case& k :
+       {Case{&flat, {20, 20, 4}, true, 2}, Case{&flat, {20, 21, 3}, true, 2},
+        Case{&corridor, {20, 4, 4}, false, 2}, Case{&corridor, {20, 5, 4}, false, 2},
+        Case{&thin_slot, {20, 20, 1}, true, 1}, Case{&thin_slot, {20, 20, 1}, true, 2},
+        Case{&thin_tube, {20, 1, 1}, false, 1}, Case{&thin_tube, {20, 1, 1}, false, 2}}) {
+    const PassageFrame f = k.map->passageFrame(k.map->grid().linear(k.voxel), k.spacing);
     ASSERT_TRUE(f.valid) << k.voxel.transpose();
     const double gap01 = f.strength[0] - f.strength[1], gap12 = f.strength[1] - f.strength[2];
     if (k.slot) {
@@ -140,23 +149,6 @@ TEST(PassageFrame, AcrossAFlatRoomAndAlongACorridor) {
       EXPECT_LT(gap01, gap12) << f.strength;
       EXPECT_NEAR(f.strength[2], 0.0, 1e-9);
     }
-  }
-  // Passages one voxel wide have no gradient inside (every difference meets walls on both
-  // sides): the frame comes from where the walls are, and must say the same.
-  const VoxelMap thin_tube = emptyRoom({41, 3, 3}, 2);
-  const VoxelMap thin_slot = emptyRoom({41, 41, 3}, 2);
-  for (int spacing : {1, 2}) {
-    const PassageFrame tube = thin_tube.passageFrame(thin_tube.grid().linear({20, 1, 1}), spacing);
-    ASSERT_TRUE(tube.valid);
-    EXPECT_GT(std::abs(tube.axes.col(2).x()), 0.99) << tube.axes;
-    EXPECT_LT(tube.strength[0] - tube.strength[1], tube.strength[1] - tube.strength[2])
-        << tube.strength;
-    EXPECT_NEAR(tube.strength[2], 0.0, 1e-9);
-    const PassageFrame slot = thin_slot.passageFrame(thin_slot.grid().linear({20, 20, 1}), spacing);
-    ASSERT_TRUE(slot.valid);
-    EXPECT_GT(std::abs(slot.axes.col(0).z()), 0.99) << slot.axes;
-    EXPECT_GT(slot.strength[0] - slot.strength[1], slot.strength[1] - slot.strength[2])
-        << slot.strength;
   }
   // An occupied voxel has no frame.
   const VoxelMap room = emptyRoom({9, 9, 9}, 2);

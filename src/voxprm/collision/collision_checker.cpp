@@ -150,7 +150,7 @@ bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_
   motion_checks_.fetch_add(1, std::memory_order_relaxed);
   // a is valid (the validator's precondition) and the bounds are a box, so a certified segment
   // with b in bounds is valid whole.
-  if (certifier_ && space_.satisfiesBounds(b) && certifier_->certifiesMotion(a.p, b.p)) {
+  if (motionCertified(a, b)) {
     certified_motions_.fetch_add(1, std::memory_order_relaxed);
     return true;
   }

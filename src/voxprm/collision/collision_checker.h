@@ -54,6 +54,12 @@ class CollisionChecker {
   /// segmentCount). Counts one motion check plus the state checks it makes.
   /// @pre segment_scale > 0 and finite (else InternalError)
   [[nodiscard]] bool checkMotion(const Pose& a, const Pose& b, double segment_scale = 1.0) const;
+  /// Whether the certifier proves the motion a -> b free whole without FCL (b in bounds, every
+  /// reference point of the segment clear; `a` assumed valid as by checkMotion). Counts
+  /// nothing; false without a certifier.
+  [[nodiscard]] bool motionCertified(const Pose& a, const Pose& b) const {
+    return certifier_ && space_.satisfiesBounds(b) && certifier_->certifiesMotion(a.p, b.p);
+  }
   /// Like checkMotion, but returns the largest valid fraction t in [0,1] before the first
   /// invalid state in order along the segment (1 when the motion is valid), scanning in order.
   [[nodiscard]] double firstInvalidFraction(const Pose& a, const Pose& b,

@@ -51,6 +51,11 @@ double windingNumber(const TriangleMesh& mesh, const Vec3& p) {
 namespace {
 using Corners = std::array<Vec3, 3>;
 
+/// A total order on points (lexicographic on x, y, z), to key corners and edges by position.
+bool lexLess(const Vec3& a, const Vec3& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
 /// The triangles by their corner positions, each triangle once whatever its orientation, and
 /// whether every triangle came with its reverse (a double-sided export: SketchUp COLLADA writes
 /// each face twice, front and back, so its winding number is 0 everywhere).
@@ -61,11 +66,8 @@ std::vector<Corners> oneSided(const TriangleMesh& mesh, bool* double_sided) {
     Corners c = mesh.corners(t);
     const Vec3 normal = (c[1] - c[0]).cross(c[2] - c[0]);
     if (normal.squaredNorm() == 0) continue;  // no orientation to pair
-    auto less = [](const Vec3& a, const Vec3& b) {
-      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-    };
     Corners sorted = c;
-    std::sort(sorted.begin(), sorted.end(), less);
+    std::sort(sorted.begin(), sorted.end(), lexLess);
     const Vec3 sorted_normal = (sorted[1] - sorted[0]).cross(sorted[2] - sorted[0]);
     std::array<double, 9> key;
     for (int i = 0; i < 3; ++i)
@@ -86,8 +88,7 @@ bool closedSurface(const std::vector<Corners>& tris) {
   for (const Corners& c : tris)
     for (int i = 0; i < 3; ++i) {
       Vec3 a = c[i], b = c[(i + 1) % 3];
-      if (std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3))
-        std::swap(a, b);
+      if (lexLess(b, a)) std::swap(a, b);
       ++edges[{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()}];
     }
   return std::all_of(edges.begin(), edges.end(), [](const auto& kv) { return kv.second == 2; });

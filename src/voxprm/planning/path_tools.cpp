@@ -6,7 +6,6 @@
 #include <set>
 #include <utility>
 
-#include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/core/parallel.h"
 
 namespace voxprm {
@@ -55,14 +54,11 @@ std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
   // first[i]: the index of segment i's first state in the flat list of all states.
   std::vector<std::size_t> first(segments + 1, 0);
   // A motion the voxel certificate proves free whole has no states to check, as in
-  // checkMotion (its start is valid by the precondition, its end in bounds).
-  const ClearanceCertifier* cert = checker.certifier();
-  for (std::size_t i = 0; i < segments; ++i) {
-    const bool certified = cert != nullptr && checker.space().satisfiesBounds(path[i + 1]) &&
-                           cert->certifiesMotion(path[i].p, path[i + 1].p);
-    first[i + 1] =
-        first[i] + (certified ? 0 : checker.segmentCount(path[i], path[i + 1], segment_scale));
-  }
+  // checkMotion.
+  for (std::size_t i = 0; i < segments; ++i)
+    first[i + 1] = first[i] + (checker.motionCertified(path[i], path[i + 1])
+                                   ? 0
+                                   : checker.segmentCount(path[i], path[i + 1], segment_scale));
   std::vector<char> bad(segments, 0);
   parallelBlocks(first.back(), threads, [&](std::size_t b, std::size_t e, unsigned) {
     auto seg = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) -

@@ -142,11 +142,11 @@ class VoxelGuide {
   /// under-sampled ends). @pre !passageVoxels().empty()
   [[nodiscard]] Pose passageCandidate(Rng& rng, const Aabb& bounds) const;
   [[nodiscard]] const PrincipalAxes& robotAxes() const { return axes_; }
-  /// A perturbation of x for local refinement: position N(0, scale h) per axis (clamped to
-  /// bounds), rotation by a random tangent vector N(0, scale refine_rotation_rad) per component.
   /// A point about voxel centre c: uniform within the voxel, or Gaussian of sigma
   /// dither_sigma_voxels voxels when that is > 0.
   [[nodiscard]] Vec3 dither(const Vec3& c, Rng& rng) const;
+  /// A perturbation of x for local refinement: position N(0, scale h) per axis (clamped to
+  /// bounds), rotation by a random tangent vector N(0, scale refine_rotation_rad) per component.
   [[nodiscard]] Pose perturb(const Pose& x, Rng& rng, const Aabb& bounds, double scale = 1.0) const;
   /// Robot-aware rejection without FCL: true when the robot's inscribed ball about the
   /// reference point surely reaches the world's surface (only with robot_aware; a sampler's
@@ -183,8 +183,8 @@ class VoxelGuide {
       }
       bool aligned = false;
       Pose x;
-      if (!passage_.empty() && config_.passage_fraction > 0 &&
-          rng.uniform01() < config_.passage_fraction) {
+      // The pool is empty unless passage_fraction > 0, so the stream without it is unchanged.
+      if (!passage_.empty() && rng.uniform01() < config_.passage_fraction) {
         x = passageCandidate(rng, bounds);
         aligned = true;
       } else {

@@ -178,46 +178,52 @@ PassageFrame VoxelMap::passageFrame(std::size_t id, int spacing) const {
     }
     return g;
   };
-  Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
-  int n = 0;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Vec3i q = c + spacing * Vec3i(dx, dy, dz);
-        if (!grid_.contains(q) || occupied(grid_.linear(q))) continue;
-        if (const auto g = gradient(q)) {
-          tensor += *g * g->transpose();
-          ++n;
-        }
-      }
-  if (n > 0) tensor /= n;
-  // A passage one voxel wide has no gradient inside it (every difference meets a wall on both
-  // sides): there the frame comes from where the walls are, the mean of u u^T over the unit
-  // directions u to the occupied voxels of the 26-neighbourhood, less its isotropic part
-  // (all 26 occupied give a multiple of the identity). A tube then has its free axis weakest, a
-  // slot its walls' normal strongest, as with the gradients.
-  constexpr double kWeakGradient = 0.05;
-  if (n == 0 || tensor.trace() < kWeakGradient) {
-    Eigen::Matrix3d walls = Eigen::Matrix3d::Zero();
-    int occupied_neighbours = 0;
+  // The 26 neighbours (and c itself) at `step` voxels that lie in the grid, each as
+  // (offset, voxel, its linear index).
+  const auto neighbours = [&](int step, const auto& visit) {
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          const Vec3i q = c + Vec3i(dx, dy, dz);
-          if ((dx == 0 && dy == 0 && dz == 0) || !grid_.contains(q) || !occupied(grid_.linear(q)))
-            continue;
-          const Vec3 u = Vec3(dx, dy, dz).normalized();
-          walls += u * u.transpose();
-          ++occupied_neighbours;
+          const Vec3i d(dx, dy, dz), q = c + step * d;
+          if (grid_.contains(q)) visit(d, q, grid_.linear(q));
         }
-    if (occupied_neighbours == 0 || occupied_neighbours == 26) {
-      if (n == 0) return out;
-    } else {
-      walls /= occupied_neighbours;
+  };
+  Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
+  int n = 0;
+  neighbours(spacing, [&](const Vec3i&, const Vec3i& q, std::size_t qi) {
+    if (occupied(qi)) return;
+    if (const auto g = gradient(q)) {
+      tensor += *g * g->transpose();
+      ++n;
+    }
+  });
+  if (n > 0) tensor /= n;
+  // A passage one voxel wide has no gradient inside it (every difference meets a wall on both
+  // sides): there the frame comes from where the walls are, the mean of u u^T over the unit
+  // directions u to the occupied voxels of the 26-neighbourhood, less its isotropic part and
+  // shifted so that its weakest eigenvalue is 0 (all 26 occupied give a multiple of the
+  // identity, no direction). A tube then has its free axis weakest, a slot its walls' normal
+  // strongest, as with the gradients. (Mathematically the shift alone would do, and one
+  // eigen-solve; but in a tube the two strong directions are degenerate, and the solver's
+  // choice there depends on the last bit, so this order is kept: it is the one the recorded
+  // benchmarks ran.)
+  constexpr double kWeakGradient = 0.05;
+  if (n == 0 || tensor.trace() < kWeakGradient) {
+    Eigen::Matrix3d walls = Eigen::Matrix3d::Zero();
+    int walled = 0;
+    neighbours(1, [&](const Vec3i& d, const Vec3i&, std::size_t qi) {
+      if (d.isZero() || !occupied(qi)) return;
+      const Vec3 u = d.cast<double>().normalized();
+      walls += u * u.transpose();
+      ++walled;
+    });
+    if (walled > 0 && walled < 26) {
+      walls /= walled;
       walls -= Eigen::Matrix3d::Identity() * (walls.trace() / 3.0);
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> we(walls);
-      // Shift so the weakest is 0; the strengths are then the spreads above it.
       tensor = walls - Eigen::Matrix3d::Identity() * we.eigenvalues()[0];
+    } else if (n == 0) {
+      return out;
     }
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(tensor);  // ascending
