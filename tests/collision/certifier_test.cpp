@@ -7,6 +7,7 @@
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/robot_radii.h"
+#include "voxprm/geometry/sphere_tree.h"
 #include "voxprm/problem/problem.h"
 
 namespace voxprm {
@@ -39,14 +40,22 @@ void checkCertificates(const Case& c, int cells, int trials) {
   VoxelConfig vc;
   vc.cells_longest_axis = cells;
   const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
-  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds());
+  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
+                                buildSphereTree(c.robot, map->voxelSize()));
   Rng rng(17);
-  int certified_states = 0, certified_motions = 0;
+  int certified_states = 0, certified_motions = 0, certified_poses = 0;
   for (int i = 0; i < trials; ++i) {
     const Pose a{rng.inBox(c.bounds), rng.rotation()};
     if (cert.certifiesState(a.p)) {
       ++certified_states;
       ASSERT_FALSE(fcl.inContact(a)) << "certified pose in contact at " << a.p.transpose();
+    }
+    if (cert.certifiesPose(a)) {
+      ++certified_poses;
+      ASSERT_FALSE(fcl.inContact(a)) << "sphere-certified pose in contact at " << a.p.transpose()
+                                     << " q " << a.q.coeffs().transpose();
+    } else {
+      ASSERT_FALSE(cert.certifiesState(a.p)) << "the spheres only add to R's certificate";
     }
     // A motion to a nearby pose (any rotation change).
     Pose b{a.p + 0.05 * c.bounds.extent().norm() *
@@ -60,8 +69,10 @@ void checkCertificates(const Case& c, int cells, int trials) {
           << "certified motion collides from " << a.p.transpose() << " to " << b.p.transpose();
     }
   }
-  // The certificates are not vacuous: a good share of the open space is certified.
+  // The certificates are not vacuous: a good share of the open space is certified, and the
+  // robot's spheres certify clearly more than its one circumscribed sphere.
   EXPECT_GT(certified_states, trials / 20);
+  EXPECT_GT(certified_poses, certified_states + trials / 50);
   EXPECT_GT(certified_motions, trials / 40);
 }
 
@@ -73,6 +84,40 @@ TEST(ClearanceCertifier, NeverCertifiesACollisionOnEasy) { checkCertificates(eas
 
 TEST(ClearanceCertifier, CoarseGridsStayConservative) { checkCertificates(boxes(), 24, 2000); }
 
+// Poses close to the walls, where the sphere tree is descended deepest and a wrong skip would
+// show: each pose is a random one pulled toward a random world vertex until FCL finds contact,
+// then backed off in small steps; every certified pose on the way is checked.
+TEST(ClearanceCertifier, SphereCertificatesHoldRightAtTheWalls) {
+  const Case c = easy();
+  const Se3Space space(c.bounds);
+  const CollisionChecker fcl(c.robot, c.world, space);
+  VoxelConfig vc;
+  vc.cells_longest_axis = 80;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
+                                buildSphereTree(c.robot, map->voxelSize()));
+  Rng rng(23);
+  int certified = 0, near_misses = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    const Vec3 target = c.world.vertices[rng.below(c.world.vertices.size())];
+    for (int s = 0; s <= 40; ++s) {
+      const Pose x{a.p + (s / 40.0) * (target - a.p), a.q};
+      const bool contact = fcl.inContact(x);
+      if (cert.certifiesPose(x)) {
+        ++certified;
+        ASSERT_FALSE(contact) << "sphere-certified pose in contact at " << x.p.transpose();
+        // Certified within two voxels of contact: the test reaches the tight cases.
+        const Pose next{a.p + ((s + 1) / 40.0) * (target - a.p), a.q};
+        if (s < 40 && fcl.inContact(next)) ++near_misses;
+      }
+      if (contact) break;
+    }
+  }
+  EXPECT_GT(certified, 1000);
+  EXPECT_GT(near_misses, 0);
+}
+
 TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   const Case c = boxes();
   const Se3Space space(c.bounds);
@@ -80,9 +125,10 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   CollisionChecker certified(c.robot, c.world, space);
   VoxelConfig vc;
   vc.cells_longest_axis = 64;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
   certified.setCertifier(std::make_shared<const ClearanceCertifier>(
-      std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc)),
-      robotRadii(c.robot).circumscribed, c.world.bounds()));
+      map, robotRadii(c.robot).circumscribed, c.world.bounds(),
+      buildSphereTree(c.robot, map->voxelSize())));
   Rng rng(4);
   for (int i = 0; i < 2000; ++i) {
     const Pose a{rng.inBox(c.bounds), rng.rotation()};

@@ -11,11 +11,12 @@ constexpr int kMaxDepth = 8;
 }
 
 ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
-                                       const Aabb& world_bounds)
+                                       const Aabb& world_bounds, SphereTree spheres)
     : map_(std::move(map)),
       robot_radius_(robot_radius_m),
       half_diagonal_(0.5 * std::sqrt(3.0) * map_->voxelSize()),
-      grid_box_(map_->grid().bounds()) {
+      grid_box_(map_->grid().bounds()),
+      spheres_(std::move(spheres)) {
   VOXPRM_DEMAND(map_ != nullptr, "certifier needs a voxel map");
   VOXPRM_DEMAND(map_->metric() == Metric::euclidean,
                 "certification needs the Euclidean distance field");
@@ -37,6 +38,37 @@ double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
     bound = std::min(bound, to_face);
   }
   return bound;
+}
+
+bool ClearanceCertifier::spheresClear(const Pose& x) const {
+  if (spheres_.empty()) return false;
+  const Eigen::Matrix3d rot = x.q.toRotationMatrix();
+  auto margin = [&](const SphereTree::Node& n) {
+    return clearanceLowerBound(rot * n.centre + x.p) - n.radius;
+  };
+  // Depth-first over the spheres that are not clear; a clear sphere's subtree is done.
+  thread_local std::vector<std::int32_t> stack;
+  stack.clear();
+  if (margin(spheres_.nodes[0]) > 0) return true;
+  stack.push_back(0);
+  while (!stack.empty()) {
+    const SphereTree::Node& node = spheres_.nodes[stack.back()];
+    stack.pop_back();
+    if (node.leaf()) return false;
+    const double ml = margin(spheres_.nodes[node.left]);
+    const double mr = margin(spheres_.nodes[node.right]);
+    // The child nearer to failing is visited first (pushed last), so a pose in contact is
+    // given up soon.
+    if (ml <= 0 && mr <= 0) {
+      stack.push_back(ml < mr ? node.right : node.left);
+      stack.push_back(ml < mr ? node.left : node.right);
+    } else if (ml <= 0) {
+      stack.push_back(node.left);
+    } else if (mr <= 0) {
+      stack.push_back(node.right);
+    }
+  }
+  return true;
 }
 
 bool ClearanceCertifier::certifiesMotion(const Vec3& a, const Vec3& b) const {

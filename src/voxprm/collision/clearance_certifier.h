@@ -14,9 +14,17 @@
 // A straight motion from a to b (length l) keeps min D >= (D(a) + D(b) - l) / 2 >= (L(a) + L(b)
 // - l) / 2 along the whole segment, whatever the rotation does; when that bound is not above R
 // the segment is bisected (L at the midpoint is one lookup) up to a depth limit.
+// Robot spheres: with a sphere tree of the robot (geometry/sphere_tree.h), a pose is also
+// certified when some cut of the tree has every sphere's posed centre c with L(c) > its radius:
+// each sphere then holds no world surface, and every robot triangle lies in one of them. The
+// tree is descended from the root, children with the smaller margin first, and stops at the
+// first leaf that is not clear. This certifies poses much closer to obstacles than R does (an
+// elongated robot's R is far larger than its parts), at up to 2 * leaves lookups a pose.
 // Cost: O(1) per state, O(2^depth) lookups per motion in the worst case (usually 1-3).
 #include <memory>
 
+#include "voxprm/core/types.h"
+#include "voxprm/geometry/sphere_tree.h"
 #include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
@@ -26,8 +34,9 @@ class ClearanceCertifier {
   /// @param map distance field over (a box containing) the space's bounds; shared, read-only
   /// @param robot_radius_m circumscribed radius R of the robot about its reference point
   /// @param world_bounds bounding box of the world mesh (to know whether all of it is gridded)
+  /// @param spheres sphere tree of the robot in its frame (optional: empty certifies by R only)
   ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
-                     const Aabb& world_bounds);
+                     const Aabb& world_bounds, SphereTree spheres = {});
 
   /// A lower bound on the distance from p_world to the world's surface (may be negative).
   [[nodiscard]] double clearanceLowerBound(const Vec3& p_world) const;
@@ -35,20 +44,28 @@ class ClearanceCertifier {
   [[nodiscard]] bool certifiesState(const Vec3& p_world) const {
     return clearanceLowerBound(p_world) > robot_radius_;
   }
+  /// True when the robot at pose x cannot touch the world: by R (certifiesState), else by the
+  /// robot's sphere tree.
+  [[nodiscard]] bool certifiesPose(const Pose& x) const {
+    return certifiesState(x.p) || spheresClear(x);
+  }
   /// True when every pose on the straight motion a -> b (any rotation) is collision-free.
   [[nodiscard]] bool certifiesMotion(const Vec3& a_world, const Vec3& b_world) const;
 
   [[nodiscard]] double robotRadius() const { return robot_radius_; }
+  [[nodiscard]] const SphereTree& spheres() const { return spheres_; }
   [[nodiscard]] const VoxelMap& map() const { return *map_; }
   [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }
 
  private:
+  bool spheresClear(const Pose& x) const;
   bool certifySegment(const Vec3& a, double la, const Vec3& b, double lb, int depth) const;
   std::shared_ptr<const VoxelMap> map_;
   double robot_radius_;
   double half_diagonal_;
   bool world_inside_grid_;
   Aabb grid_box_;
+  SphereTree spheres_;
 };
 
 }  // namespace voxprm

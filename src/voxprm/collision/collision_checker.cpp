@@ -125,7 +125,7 @@ bool CollisionChecker::inContact(const Pose& x) const {
 Validity CollisionChecker::classify(const Pose& x) const {
   state_checks_.fetch_add(1, std::memory_order_relaxed);
   if (!space_.satisfiesBounds(x)) return Validity::kOutOfBounds;
-  if (certifier_ && certifier_->certifiesState(x.p)) {
+  if (certifier_ && certifier_->certifiesPose(x)) {
     certified_states_.fetch_add(1, std::memory_order_relaxed);
     return Validity::kValid;
   }

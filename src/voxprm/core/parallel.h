@@ -1,6 +1,8 @@
 #pragma once
 // Static-partition parallel loops on std::thread. Work is split into contiguous blocks by thread
 // index, so results that depend on the partition are deterministic for a given thread count.
+#include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <functional>
@@ -34,6 +36,44 @@ void parallelBlocks(std::size_t n, unsigned threads, Body&& body) {
       body(b, e, t);
     } catch (...) {
       errors[t] = std::current_exception();
+    }
+  };
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(run, t);
+  run(0);
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+/// Calls body(begin, end, thread_index) on chunks of at most `chunk` (>= 1; 0 counts as 1)
+/// indices of [0, n), handed to `threads` threads as they become free, or once on [0, n) when
+/// one thread or one chunk suffices (dynamic scheduling: uneven work, such as collision
+/// checks near and far from obstacles, does not leave a thread idle). Which thread runs which
+/// chunk varies from run to run, so use it only where each index's result is its own (written
+/// to its own slot) and thread_index only selects per-thread scratch. Exceptions as
+/// parallelBlocks.
+template <class Body>
+void parallelChunks(std::size_t n, unsigned threads, std::size_t chunk, Body&& body) {
+  chunk = std::max<std::size_t>(chunk, 1);
+  if (threads <= 1 || n <= chunk) {
+    body(std::size_t{0}, n, 0u);
+    return;
+  }
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, (n + chunk - 1) / chunk));
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> errors(threads);
+  pool.reserve(threads - 1);
+  auto run = [&](unsigned t) {
+    try {
+      for (;;) {
+        const std::size_t b = next.fetch_add(chunk, std::memory_order_relaxed);
+        if (b >= n) return;
+        body(b, std::min(n, b + chunk), t);
+      }
+    } catch (...) {
+      errors[t] = std::current_exception();
+      next.store(n, std::memory_order_relaxed);  // the others stop at their next chunk
     }
   };
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(run, t);

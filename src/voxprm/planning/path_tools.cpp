@@ -10,6 +10,10 @@
 
 namespace voxprm {
 
+namespace {
+constexpr std::size_t kStateChunk = 16;
+}  // namespace
+
 double pathLength(const Se3Space& space, const std::vector<Pose>& path) {
   double length = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) length += space.distance(path[i - 1], path[i]);
@@ -60,7 +64,9 @@ std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
                                    ? 0
                                    : checker.segmentCount(path[i], path[i + 1], segment_scale));
   std::vector<char> bad(segments, 0);
-  parallelBlocks(first.back(), threads, [&](std::size_t b, std::size_t e, unsigned) {
+  // States near obstacles cost FCL calls and far ones a lookup, and they cluster along the
+  // path: chunks handed out as threads free up keep both busy.
+  parallelChunks(first.back(), threads, kStateChunk, [&](std::size_t b, std::size_t e, unsigned) {
     auto seg = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) -
                                         first.begin() - 1);
     for (std::size_t k = b; k < e; ++k) {

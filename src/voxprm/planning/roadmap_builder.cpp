@@ -128,7 +128,7 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
   std::atomic<bool> aborted{false};
 
   Stopwatch sampling;
-  parallelBlocks(batch, threads, [&](std::size_t b, std::size_t e, unsigned t) {
+  parallelChunks(batch, threads, 1, [&](std::size_t b, std::size_t e, unsigned t) {
     for (std::size_t i = b; i < e; ++i) {
       if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
         aborted = true;
@@ -215,7 +215,7 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
       round.clear();
       for (auto g : active) round.push_back(groups[g][next[g]]);
       checked.insert(checked.end(), round.begin(), round.end());
-      parallelBlocks(round.size(), threads, [&](std::size_t b, std::size_t e, unsigned) {
+      parallelChunks(round.size(), threads, 1, [&](std::size_t b, std::size_t e, unsigned) {
         for (std::size_t i = b; i < e; ++i) {
           if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
             aborted = true;
@@ -297,7 +297,7 @@ bool RoadmapBuilder::expandBatch(const Deadline& deadline, PlanStats& stats) {
   std::atomic<bool> aborted{false};
   const Se3Space& space = checker_.space();
   Stopwatch walking;
-  parallelBlocks(walks, config_.threads, [&](std::size_t b, std::size_t e, unsigned) {
+  parallelChunks(walks, config_.threads, 1, [&](std::size_t b, std::size_t e, unsigned) {
     for (std::size_t i = b; i < e; ++i) {
       Pose prev = roadmap_.pose(from[i]);
       for (unsigned step = 0; step < kMaxBounceSteps; ++step) {
@@ -359,7 +359,7 @@ RoadmapBuilder::QueryOutcome RoadmapBuilder::findPath(std::uint32_t from, std::u
         if (roadmap_.edgeState((*vertices)[i], (*vertices)[i + 1]) == EdgeState::kUnchecked)
           unchecked.push_back(i);
       std::vector<char> valid(unchecked.size(), 0);
-      parallelBlocks(unchecked.size(), config_.threads,
+      parallelChunks(unchecked.size(), config_.threads, 1,
                      [&](std::size_t b, std::size_t e, unsigned) {
                        for (std::size_t i = b; i < e; ++i) {
                          const std::size_t s = unchecked[i];

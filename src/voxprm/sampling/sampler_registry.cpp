@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "voxprm/core/error.h"
+#include "voxprm/geometry/sphere_tree.h"
 #include "voxprm/sampling/baseline_samplers.h"
 #include "voxprm/sampling/uniform_sampler.h"
 #include "voxprm/sampling/voxel_sampler.h"
@@ -111,7 +112,10 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
     // Only the tuned sampler certifies: the report's samplers are reproduced as they were.
     if (mode == VoxelSamplerMode::kVoxel && guide->map().metric() == Metric::euclidean)
       out.certifier = std::make_shared<const ClearanceCertifier>(
-          guide->sharedMap(), guide->radii().circumscribed, ctx.world.bounds());
+          guide->sharedMap(), guide->radii().circumscribed, ctx.world.bounds(),
+          // Leaves of one voxel: measured best against half, two and four voxels and against
+          // the root sphere alone (docs/benchmarks.md, "Robot sphere trees").
+          buildSphereTree(ctx.robot, guide->map().voxelSize()));
     out.medial_voxels = guide->medialVoxels();
     out.candidate_voxels = guide->candidates().size();
     out.voxel_map = guide->sharedMap();
