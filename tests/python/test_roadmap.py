@@ -105,4 +105,7 @@ def test_queries_from_several_python_threads_are_serialized(easy, built):
             np.testing.assert_allclose(r.path[-1], b, atol=1e-12)
             assert voxprm.validate(easy, r.path, resolution_scale=0.1).valid
     assert any(r.solved for r in results)
-    assert (built.vertices, built.edges) == before
+    # Start and goal never stay; an edge a query's fine re-check found invalid is removed
+    # (RoadmapPlanner::query), so edges may only go.
+    assert built.vertices == before[0]
+    assert built.edges <= before[1]

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "voxprm/core/error.h"
 
@@ -32,24 +33,32 @@ double longestEdgeLength(const Tri& t) {
   return (t[(i + 1) % 3] - t[i]).norm();
 }
 
-/// Halves triangles on their longest edge, in order, until none is longer than `edge` or the
-/// cap is reached.
-std::vector<Tri> halve(std::vector<Tri> tris, double edge) {
-  for (std::size_t i = 0; i < tris.size() && tris.size() < kMaxTriangles;) {
-    if (longestEdgeLength(tris[i]) <= edge) {
-      ++i;
-      continue;
-    }
-    const Tri t = tris[i];
+/// Halves triangles on their longest edge, longest first, until none is longer than `edge` or
+/// the cap is reached (longest first, so that a capped mesh is halved evenly).
+std::vector<Tri> halve(const std::vector<Tri>& input, double edge) {
+  std::vector<std::pair<double, Tri>> heap;
+  heap.reserve(std::min(kMaxTriangles, std::max(input.size(), std::size_t{1}) * 4));
+  for (const Tri& t : input) heap.emplace_back(longestEdgeLength(t), t);
+  auto less = [](const auto& x, const auto& y) { return x.first < y.first; };
+  std::make_heap(heap.begin(), heap.end(), less);
+  while (!heap.empty() && heap.front().first > edge && heap.size() < kMaxTriangles) {
+    std::pop_heap(heap.begin(), heap.end(), less);
+    const Tri t = heap.back().second;
+    heap.pop_back();
     const int e = longestEdge(t);
     const Vec3& a = t[e];
     const Vec3& b = t[(e + 1) % 3];
     const Vec3& c = t[(e + 2) % 3];
     const Vec3 m = 0.5 * (a + b);
-    tris[i] = Tri{a, m, c};
-    tris.push_back(Tri{m, b, c});
+    for (const Tri& half : {Tri{a, m, c}, Tri{m, b, c}}) {
+      heap.emplace_back(longestEdgeLength(half), half);
+      std::push_heap(heap.begin(), heap.end(), less);
+    }
   }
-  return tris;
+  std::vector<Tri> out;
+  out.reserve(heap.size());
+  for (const auto& [len, t] : heap) out.push_back(t);
+  return out;
 }
 
 struct Builder {
@@ -104,7 +113,7 @@ SphereTree buildSphereTree(const TriangleMesh& mesh, double leaf_radius) {
   for (std::size_t t = 0; t < mesh.size(); ++t) tris.push_back(mesh.corners(t));
   // A triangle with longest edge l fits in a sphere of radius l about its box centre only
   // loosely; halving to edges of one leaf radius leaves room for a few per leaf.
-  b.tris = halve(std::move(tris), leaf_radius);
+  b.tris = halve(tris, leaf_radius);
   if (b.tris.empty()) return {};
   for (const Tri& t : b.tris) b.centroids.push_back((t[0] + t[1] + t[2]) / 3.0);
   std::vector<std::uint32_t> order(b.tris.size());

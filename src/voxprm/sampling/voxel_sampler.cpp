@@ -51,9 +51,11 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     c.gaussian_fraction = 0.25;
     c.clearance_alpha = 0.5;
     c.refine_attempts = 4;
-    // Half the voxel candidates passage-aligned: docs/benchmarks.md "Passage-aligned
-    // rotations" (Apartment 2/3 -> 5/5 solved, Easy 2.4x faster, Twistycool 1.3x slower).
-    c.aligned_fraction = 0.5;
+    // A quarter of the voxel candidates passage-aligned: docs/benchmarks.md "Passage-aligned
+    // rotations" (0.5 then: Apartment 2/3 -> 5/5 solved, Easy 2.4x faster) and "Robot sphere
+    // trees" (0.25 once checks got cheaper: Twistycool 0.50 -> 0.18 s, Easy, cubicles, Apartment
+    // and alpha-1.5 alike, bugtrap 0.60 -> 0.81 s).
+    c.aligned_fraction = 0.25;
     // Half the voxel candidates swept through passages: docs/benchmarks.md "Swept passage
     // candidates" (10 seeds: bugtrap 0/10 -> 10/10 in 10 s, median 0.77-1.0 s; alpha-1.5 3/10;
     // Easy, cubicles, Apartment alike or faster; Twistycool 0.35 -> 0.43-0.50 s).
@@ -213,10 +215,7 @@ Vec3 VoxelGuide::dither(const Vec3& c, Rng& rng) const {
 
 Pose VoxelGuide::passageCandidate(Rng& rng, const Aabb& bounds) const {
   VOXPRM_DEMAND(!passage_.empty(), "passageCandidate without passage voxels");
-  const auto i = std::min<std::size_t>(
-      static_cast<std::size_t>(rng.uniform01() * static_cast<double>(passage_.size())),
-      passage_.size() - 1);
-  const std::size_t id = passage_[i];
+  const std::size_t id = passage_[rng.below(passage_.size())];
   Pose x;
   x.q = alignedRotation(id, rng);
   const Vec3 along = x.q * axes_.axes.col(2);
@@ -238,7 +237,7 @@ Quat VoxelGuide::alignedRotation(std::size_t id, Rng& rng) const {
   // of the four sign choices that keep it a rotation.
   Eigen::Matrix3d target = f.axes;
   if (target.determinant() < 0) target.col(1) = -target.col(1);
-  const int flip = static_cast<int>(rng.uniform01() * 4.0) & 3;
+  const auto flip = static_cast<int>(rng.below(4));
   if (flip & 1) {
     target.col(0) = -target.col(0);
     target.col(1) = -target.col(1);
