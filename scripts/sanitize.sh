@@ -41,14 +41,12 @@ run_asan() {
   # Excluded: label "browser" (browser.viewer): it tests the viewer's JavaScript in headless
   # Chromium, which is not instrumented; the C++ it drives (voxprm view, the fixture) is run under
   # ASan by the scene and CLI tests and by scene.gltf_validator.
-  # Excluded by name: CLI tests whose outcome needs a planning time limit to be long enough
-  # (0.5 s for PlanCli.NoSolution..., which expects roadmap vertices; the 10 s default query limit
-  # for the two RoadmapCli queries). Under ASan at -O1 the voxel map and the checks run several
-  # times slower, so they time out: a speed effect, not a memory error. The code they run (plan,
-  # roadmap build and query) is run under ASan by the other CLI and planner tests.
-  local slow='^(PlanCli\.NoSolutionExitsOneAndWritesNoPath|RoadmapCli\.QueryTheCfgsStartAndGoalWritesAValidPath|RoadmapCli\.QueriesFileAnswersEachLineAndExitsOneWhenSomeAreUnsolved)$'
+  # Planning time limits that a test needs to be long enough (PlanCli.NoSolution..., which
+  # expects roadmap vertices within 0.5 s; the RoadmapCli queries' 10 s) are scaled 10x: ASan at
+  # -O1 runs the voxel map and the checks several times slower (tests/cli/cli_runner.h).
   t0=$SECONDS
-  ctest --test-dir "$asan_build" --output-on-failure -j "$jobs" --timeout 900 -LE browser -E "$slow"
+  VOXPRM_TEST_TIME_SCALE=10 ctest --test-dir "$asan_build" --output-on-failure -j "$jobs" \
+    --timeout 900 -LE browser
   echo "sanitize: asan+ubsan tests $((SECONDS - t0)) s" >&2
 }
 

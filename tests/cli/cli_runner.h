@@ -5,9 +5,11 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 
 namespace voxprm::testing {
@@ -31,6 +33,24 @@ inline std::filesystem::path scratchDir() {
   };
   static const Dir dir;
   return dir.path;
+}
+
+/// How much longer than normal a planning time limit must be on this build: the value of
+/// VOXPRM_TEST_TIME_SCALE (scripts/sanitize.sh sets it, since ASan at -O1 runs the voxel map and
+/// the checks several times slower), else 1. Only limits a test needs to be long enough scale;
+/// nothing asserts a duration.
+inline double timeScale() {
+  const char* s = std::getenv("VOXPRM_TEST_TIME_SCALE");
+  if (s == nullptr) return 1.0;
+  const double v = std::atof(s);
+  return v >= 1.0 ? v : 1.0;
+}
+
+/// `seconds` times timeScale(), as a command-line number.
+inline std::string scaledSeconds(double seconds) {
+  std::ostringstream o;
+  o << seconds * timeScale();
+  return o.str();
 }
 
 /// Shell-quoted. (Built by appending: GCC 12's -Wrestrict misfires on "'" + s + "'".)

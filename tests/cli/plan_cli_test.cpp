@@ -138,12 +138,14 @@ std::filesystem::path enclosedGoalCfg() {
 TEST(PlanCli, NoSolutionExitsOneAndWritesNoPath) {
   const auto cfg = enclosedGoalCfg();
   const auto out = scratch() / "none.path";
-  const PlanRun r = plan(quoted(cfg) + " --time-limit 0.5 --json --out " + quoted(out));
+  // Long enough to grow a roadmap (scaled on slow builds), short enough to keep the test quick.
+  const std::string limit = testing::scaledSeconds(0.5);
+  const PlanRun r = plan(quoted(cfg) + " --time-limit " + limit + " --json --out " + quoted(out));
   ASSERT_EQ(r.status, 1) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["solved"], false);
   EXPECT_EQ(j["path_states"], 0);
-  EXPECT_EQ(j["time_limit_s"], 0.5);
+  EXPECT_DOUBLE_EQ(j["time_limit_s"].get<double>(), std::stod(limit));
   EXPECT_GT(j["roadmap_vertices"].get<int>(), 2);
   EXPECT_FALSE(std::filesystem::exists(out));
 }

@@ -106,7 +106,8 @@ TEST(RoadmapCli, QueryTheCfgsStartAndGoalWritesAValidPath) {
   // No --cfg: the problem is the cfg stored in the file.
   const CliRun r =
       runVoxprm("query " + quoted(easyMap()) + " --start " + poseArgs(pb.start) + " --goal " +
-                poseArgs(pb.goal) + " --grow --out " + quoted(out) + " --json");
+                poseArgs(pb.goal) + " --grow --time-limit " + testing::scaledSeconds(10) +
+                " --out " + quoted(out) + " --json");
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["queries"].size(), 1u);
@@ -125,7 +126,8 @@ TEST(RoadmapCli, QueriesFileAnswersEachLineAndExitsOneWhenSomeAreUnsolved) {
                             " " + poseArgs(pb.goal) + "\n");
   const auto dir = scratch() / "paths";
   const CliRun r = runVoxprm("query " + quoted(easyMap()) + " --cfg " + quoted(kData / "Easy.cfg") +
-                             " --queries " + quoted(file) + " --grow --out " + quoted(dir));
+                             " --queries " + quoted(file) + " --grow --time-limit " +
+                             testing::scaledSeconds(10) + " --out " + quoted(dir));
   EXPECT_EQ(r.status, 1) << r.err << r.out;
   EXPECT_NE(r.out.find("query 1 (line 2): solved in "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("query 2 (line 4): solved in "), std::string::npos) << r.out;
