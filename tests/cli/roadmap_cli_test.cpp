@@ -104,10 +104,9 @@ TEST(RoadmapCli, QueryTheCfgsStartAndGoalWritesAValidPath) {
   const Problem& pb = easy();
   const auto out = scratch() / "q.path";
   // No --cfg: the problem is the cfg stored in the file.
-  const CliRun r =
-      runVoxprm("query " + quoted(easyMap()) + " --start " + poseArgs(pb.start) + " --goal " +
-                poseArgs(pb.goal) + " --grow --time-limit " + testing::scaledSeconds(10) +
-                " --out " + quoted(out) + " --json");
+  const CliRun r = runVoxprm("query " + quoted(easyMap()) + " --start " + poseArgs(pb.start) +
+                             " --goal " + poseArgs(pb.goal) + " --grow --time-limit " +
+                             testing::scaledSeconds(10) + " --out " + quoted(out) + " --json");
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["queries"].size(), 1u);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/robot_radii.h"
@@ -42,8 +44,11 @@ void checkCertificates(const Case& c, int cells, int trials) {
   const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
   const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
                                 buildSphereTree(c.robot, map->voxelSize()));
+  const ClearanceCertifier spheres_only(map, std::numeric_limits<double>::infinity(),
+                                        c.world.bounds(),
+                                        buildSphereTree(c.robot, map->voxelSize()));
   Rng rng(17);
-  int certified_states = 0, certified_motions = 0, certified_poses = 0;
+  int certified_states = 0, certified_motions = 0, certified_poses = 0, tree_certified = 0;
   for (int i = 0; i < trials; ++i) {
     const Pose a{rng.inBox(c.bounds), rng.rotation()};
     if (cert.certifiesState(a.p)) {
@@ -52,10 +57,14 @@ void checkCertificates(const Case& c, int cells, int trials) {
     }
     if (cert.certifiesPose(a)) {
       ++certified_poses;
-      ASSERT_FALSE(fcl.inContact(a)) << "sphere-certified pose in contact at " << a.p.transpose()
+      ASSERT_FALSE(fcl.inContact(a)) << "certified pose in contact at " << a.p.transpose() << " q "
+                                     << a.q.coeffs().transpose();
+    }
+    // The tree alone (R = infinity turns the one-sphere test off).
+    if (spheres_only.certifiesPose(a)) {
+      ++tree_certified;
+      ASSERT_FALSE(fcl.inContact(a)) << "tree-certified pose in contact at " << a.p.transpose()
                                      << " q " << a.q.coeffs().transpose();
-    } else {
-      ASSERT_FALSE(cert.certifiesState(a.p)) << "the spheres only add to R's certificate";
     }
     // A motion to a nearby pose (any rotation change).
     Pose b{a.p + 0.05 * c.bounds.extent().norm() *
@@ -73,6 +82,7 @@ void checkCertificates(const Case& c, int cells, int trials) {
   // robot's spheres certify clearly more than its one circumscribed sphere.
   EXPECT_GT(certified_states, trials / 20);
   EXPECT_GT(certified_poses, certified_states + trials / 50);
+  EXPECT_GT(tree_certified, trials / 20);
   EXPECT_GT(certified_motions, trials / 40);
 }
 
@@ -107,9 +117,10 @@ TEST(ClearanceCertifier, SphereCertificatesHoldRightAtTheWalls) {
       if (cert.certifiesPose(x)) {
         ++certified;
         ASSERT_FALSE(contact) << "sphere-certified pose in contact at " << x.p.transpose();
-        // Certified within two voxels of contact: the test reaches the tight cases.
+        // Certified one step before contact and within a voxel of the world (FCL distance):
+        // the test reaches the tight cases.
         const Pose next{a.p + ((s + 1) / 40.0) * (target - a.p), a.q};
-        if (s < 40 && fcl.inContact(next)) ++near_misses;
+        if (s < 40 && fcl.inContact(next) && fcl.clearance(x) < map->voxelSize()) ++near_misses;
       }
       if (contact) break;
     }

@@ -1,6 +1,7 @@
 #include "voxprm/collision/clearance_certifier.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "voxprm/core/error.h"
@@ -8,7 +9,7 @@
 namespace voxprm {
 namespace {
 constexpr int kMaxDepth = 8;
-}
+}  // namespace
 
 ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
                                        const Aabb& world_bounds, SphereTree spheres)
@@ -43,29 +44,32 @@ double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
 bool ClearanceCertifier::spheresClear(const Pose& x) const {
   if (spheres_.empty()) return false;
   const Eigen::Matrix3d rot = x.q.toRotationMatrix();
+  int budget = kSphereBudget;
   auto margin = [&](const SphereTree::Node& n) {
+    --budget;
     return clearanceLowerBound(rot * n.centre + x.p) - n.radius;
   };
-  // Depth-first over the spheres that are not clear; a clear sphere's subtree is done.
-  thread_local std::vector<std::int32_t> stack;
-  stack.clear();
   if (margin(spheres_.nodes[0]) > 0) return true;
-  stack.push_back(0);
-  while (!stack.empty()) {
-    const SphereTree::Node& node = spheres_.nodes[stack.back()];
-    stack.pop_back();
-    if (node.leaf()) return false;
+  // Depth-first over the spheres that are not clear (a clear sphere's subtree is done); the
+  // stack holds at most one pending sibling per level.
+  VOXPRM_DEMAND(spheres_.depth < 62, "sphere tree deeper than the certifier's stack");
+  std::array<std::int32_t, 64> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const SphereTree::Node& node = spheres_.nodes[stack[--top]];
+    if (node.leaf() || budget < 2) return false;
     const double ml = margin(spheres_.nodes[node.left]);
     const double mr = margin(spheres_.nodes[node.right]);
     // The child nearer to failing is visited first (pushed last), so a pose in contact is
     // given up soon.
     if (ml <= 0 && mr <= 0) {
-      stack.push_back(ml < mr ? node.right : node.left);
-      stack.push_back(ml < mr ? node.left : node.right);
+      stack[top++] = ml < mr ? node.right : node.left;
+      stack[top++] = ml < mr ? node.left : node.right;
     } else if (ml <= 0) {
-      stack.push_back(node.left);
+      stack[top++] = node.left;
     } else if (mr <= 0) {
-      stack.push_back(node.right);
+      stack[top++] = node.right;
     }
   }
   return true;

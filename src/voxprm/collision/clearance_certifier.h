@@ -19,8 +19,11 @@
 // each sphere then holds no world surface, and every robot triangle lies in one of them. The
 // tree is descended from the root, children with the smaller margin first, and stops at the
 // first leaf that is not clear. This certifies poses much closer to obstacles than R does (an
-// elongated robot's R is far larger than its parts), at up to 2 * leaves lookups a pose.
-// Cost: O(1) per state, O(2^depth) lookups per motion in the worst case (usually 1-3).
+// elongated robot's R is far larger than its parts). A pose gives up (is left to FCL) after
+// kSphereBudget lookups: a robot of thousands of leaves near a wall would otherwise cost more
+// than the FCL call it saves.
+// Cost: one lookup per state by R, at most kSphereBudget by the tree (about 40 on average on
+// Easy and cubicles); O(2^depth) lookups per motion in the worst case (usually 1-3).
 #include <memory>
 
 #include "voxprm/core/types.h"
@@ -31,6 +34,10 @@ namespace voxprm {
 
 class ClearanceCertifier {
  public:
+  /// Distance-field lookups one pose may spend in the robot's sphere tree before it is left to
+  /// FCL (about 10 us of lookups, an FCL call's cost).
+  static constexpr int kSphereBudget = 256;
+
   /// @param map distance field over (a box containing) the space's bounds; shared, read-only
   /// @param robot_radius_m circumscribed radius R of the robot about its reference point
   /// @param world_bounds bounding box of the world mesh (to know whether all of it is gridded)

@@ -1,6 +1,8 @@
 #pragma once
-// Static-partition parallel loops on std::thread. Work is split into contiguous blocks by thread
-// index, so results that depend on the partition are deterministic for a given thread count.
+// Parallel loops on std::thread. parallelBlocks: a static partition into contiguous blocks by
+// thread index, so results that depend on the partition are deterministic for a given thread
+// count. parallelChunks: chunks handed to threads as they free up, for uneven work whose
+// per-index results do not depend on the thread.
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
@@ -50,8 +52,8 @@ void parallelBlocks(std::size_t n, unsigned threads, Body&& body) {
 /// one thread or one chunk suffices (dynamic scheduling: uneven work, such as collision
 /// checks near and far from obstacles, does not leave a thread idle). Which thread runs which
 /// chunk varies from run to run, so use it only where each index's result is its own (written
-/// to its own slot) and thread_index only selects per-thread scratch. Exceptions as
-/// parallelBlocks.
+/// to its own slot) and thread_index only selects per-thread scratch. The first exception is
+/// rethrown after all threads joined; chunks not yet started when it was thrown are skipped.
 template <class Body>
 void parallelChunks(std::size_t n, unsigned threads, std::size_t chunk, Body&& body) {
   chunk = std::max<std::size_t>(chunk, 1);

@@ -33,8 +33,8 @@ double longestEdgeLength(const Tri& t) {
   return (t[(i + 1) % 3] - t[i]).norm();
 }
 
-/// Halves triangles on their longest edge, longest first, until none is longer than `edge` or
-/// the cap is reached (longest first, so that a capped mesh is halved evenly).
+// Halves triangles on their longest edge until none is longer than `edge` or the cap is
+// reached, longest first, so that a capped mesh is halved evenly.
 std::vector<Tri> halve(const std::vector<Tri>& input, double edge) {
   std::vector<std::pair<double, Tri>> heap;
   heap.reserve(std::min(kMaxTriangles, std::max(input.size(), std::size_t{1}) * 4));

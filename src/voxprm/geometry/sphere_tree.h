@@ -10,8 +10,9 @@
 // longest axis of their box. A node's sphere is centred on its vertices' box with the largest
 // vertex distance as radius (it holds the vertices, hence their triangles). A node becomes a
 // leaf when its radius is at most the leaf radius or it holds one triangle.
-// Cost: O(n log^2 n) for n triangles after halving; n is capped (kMaxTriangles), so the leaf
-// radius is a wish that large meshes meet only as far as the cap allows.
+// Cost: O(n log n) for n triangles after halving (the heap, and O(n) per tree level); n is capped
+// (kMaxTriangles), so the leaf radius is a wish that large meshes meet only as far as the cap
+// allows.
 #include <cstdint>
 #include <vector>
 

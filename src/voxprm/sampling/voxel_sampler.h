@@ -34,7 +34,7 @@
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
 //                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
 //                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
-//                  candidates swept through passages and half of the others aligned, 80
+//                  candidates swept through passages and a quarter of the others aligned, 80
 //                  cells along the longest axis; chosen by the measurements in
 //                  docs/benchmarks.md)
 #include <memory>
