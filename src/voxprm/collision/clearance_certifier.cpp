@@ -22,6 +22,8 @@ ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, doub
   VOXPRM_DEMAND(map_->metric() == Metric::euclidean,
                 "certification needs the Euclidean distance field");
   VOXPRM_DEMAND(robot_radius_m >= 0, "robot radius must be non-negative");
+  // spheresClear's stack holds at most one pending sibling per level.
+  VOXPRM_DEMAND(spheres_.depth < 62, "sphere tree deeper than the certifier's stack");
   world_inside_grid_ = !world_bounds.empty() &&
                        (world_bounds.min.array() >= grid_box_.min.array()).all() &&
                        (world_bounds.max.array() <= grid_box_.max.array()).all();
@@ -52,7 +54,6 @@ bool ClearanceCertifier::spheresClear(const Pose& x) const {
   if (margin(spheres_.nodes[0]) > 0) return true;
   // Depth-first over the spheres that are not clear (a clear sphere's subtree is done); the
   // stack holds at most one pending sibling per level.
-  VOXPRM_DEMAND(spheres_.depth < 62, "sphere tree deeper than the certifier's stack");
   std::array<std::int32_t, 64> stack;
   int top = 0;
   stack[top++] = 0;

@@ -22,8 +22,9 @@
 // elongated robot's R is far larger than its parts). A pose gives up (is left to FCL) after
 // kSphereBudget lookups: a robot of thousands of leaves near a wall would otherwise cost more
 // than the FCL call it saves.
-// Cost: one lookup per state by R, at most kSphereBudget by the tree (about 40 on average on
-// Easy and cubicles); O(2^depth) lookups per motion in the worst case (usually 1-3).
+// Cost: one lookup per state by R, at most kSphereBudget by the tree (0.56-0.71 us a pose on
+// average on Easy, cubicles and Twistycool, measured); O(2^depth) lookups per motion in the worst
+// case (usually 1-3).
 #include <memory>
 
 #include "voxprm/core/types.h"
@@ -35,7 +36,7 @@ namespace voxprm {
 class ClearanceCertifier {
  public:
   /// Distance-field lookups one pose may spend in the robot's sphere tree before it is left to
-  /// FCL (about 10 us of lookups, an FCL call's cost).
+  /// FCL: at the 0.05-0.08 us measured for R's one-lookup test, 13-20 us, about an FCL call.
   static constexpr int kSphereBudget = 256;
 
   /// @param map distance field over (a box containing) the space's bounds; shared, read-only
@@ -60,7 +61,6 @@ class ClearanceCertifier {
   [[nodiscard]] bool certifiesMotion(const Vec3& a_world, const Vec3& b_world) const;
 
   [[nodiscard]] double robotRadius() const { return robot_radius_; }
-  [[nodiscard]] const SphereTree& spheres() const { return spheres_; }
   [[nodiscard]] const VoxelMap& map() const { return *map_; }
   [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }
 

@@ -20,6 +20,29 @@ inline unsigned resolveThreads(unsigned requested) {
   return hw == 0 ? 1 : hw;
 }
 
+namespace detail {
+/// Runs work(t) for t = 1..threads-1 on new threads and work(0) on this one, joins them all,
+/// then rethrows the first exception a work item threw. work catches nothing itself.
+template <class Work>
+void onThreads(unsigned threads, Work&& work) {
+  std::vector<std::exception_ptr> errors(threads);
+  auto run = [&](unsigned t) {
+    try {
+      work(t);
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(run, t);
+  run(0);
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+}  // namespace detail
+
 /// Calls body(begin, end, thread_index) on `threads` contiguous blocks of [0, n).
 /// Exceptions thrown by a block are rethrown (the first one) after all threads joined.
 template <class Body>
@@ -29,22 +52,7 @@ void parallelBlocks(std::size_t n, unsigned threads, Body&& body) {
     return;
   }
   if (threads > n) threads = static_cast<unsigned>(n);
-  std::vector<std::thread> pool;
-  std::vector<std::exception_ptr> errors(threads);
-  pool.reserve(threads - 1);
-  auto run = [&](unsigned t) {
-    const std::size_t b = n * t / threads, e = n * (t + 1) / threads;
-    try {
-      body(b, e, t);
-    } catch (...) {
-      errors[t] = std::current_exception();
-    }
-  };
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(run, t);
-  run(0);
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  detail::onThreads(threads, [&](unsigned t) { body(n * t / threads, n * (t + 1) / threads, t); });
 }
 
 /// Calls body(begin, end, thread_index) on chunks of at most `chunk` (>= 1; 0 counts as 1)
@@ -63,10 +71,7 @@ void parallelChunks(std::size_t n, unsigned threads, std::size_t chunk, Body&& b
   }
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, (n + chunk - 1) / chunk));
   std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  std::vector<std::exception_ptr> errors(threads);
-  pool.reserve(threads - 1);
-  auto run = [&](unsigned t) {
+  detail::onThreads(threads, [&](unsigned t) {
     try {
       for (;;) {
         const std::size_t b = next.fetch_add(chunk, std::memory_order_relaxed);
@@ -74,15 +79,10 @@ void parallelChunks(std::size_t n, unsigned threads, std::size_t chunk, Body&& b
         body(b, std::min(n, b + chunk), t);
       }
     } catch (...) {
-      errors[t] = std::current_exception();
       next.store(n, std::memory_order_relaxed);  // the others stop at their next chunk
+      throw;
     }
-  };
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(run, t);
-  run(0);
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  });
 }
 
 }  // namespace voxprm
