@@ -1,10 +1,13 @@
 #pragma once
-// An allocator for the voxel layer's big per-voxel buffers. Blocks of 2 MiB and more are mapped
-// directly (2 MiB-aligned, advised as transparent huge pages on Linux), so that the distance
-// passes that stride through the grid (one row per megabyte) do not miss the TLB on every row and
-// the first touch faults once per 2 MiB instead of once per 4 KiB. Memory comes zero-filled
-// (fresh pages; small blocks are cleared) and elements are default-initialized, so resize() of a
-// trivial type yields zeros without a second pass over the buffer.
+// An allocator for the voxel layer's big per-voxel buffers. Blocks of 256 KiB and more are mapped
+// directly as whole 2 MiB-aligned blocks, advised as transparent huge pages on Linux, so that the
+// distance passes that stride through the grid (one row per megabyte) do not miss the TLB on every
+// row and the first touch faults once per 2 MiB instead of once per 4 KiB. On the 2-core VM a 4 KiB
+// fault costs about 10 us: a 1.5 MiB buffer (Easy's distance field) took 3.7-4.4 ms to fault in
+// page by page and 0.07-0.28 ms as one huge page, and Easy's preprocessing median fell from 20-25
+// to 10-12 ms when the threshold went from 2 MiB to 256 KiB (docs/benchmarks.md, session 6).
+// Memory comes zero-filled (fresh pages; small blocks are cleared) and elements are
+// default-initialized, so resize() of a trivial type yields zeros without a second pass.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -22,6 +25,8 @@ template <class T>
 struct HugePageAllocator {
   using value_type = T;
   static constexpr std::size_t kHuge = std::size_t{2} << 20;
+  /// Smallest block mapped as a huge page (it then takes a whole 2 MiB page).
+  static constexpr std::size_t kMapped = std::size_t{256} << 10;
 
   HugePageAllocator() = default;
   template <class U>
@@ -31,7 +36,7 @@ struct HugePageAllocator {
     if (n > static_cast<std::size_t>(-1) / sizeof(T) - kHuge) throw std::bad_alloc();
     const std::size_t bytes = n * sizeof(T);
 #if defined(__linux__)
-    if (bytes >= kHuge) {
+    if (bytes >= kMapped) {
       const std::size_t rounded = roundUp(bytes);
       void* raw = ::mmap(nullptr, rounded + kHuge, PROT_READ | PROT_WRITE,
                          MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -54,7 +59,7 @@ struct HugePageAllocator {
   }
   void deallocate(T* p, std::size_t n) {
 #if defined(__linux__)
-    if (n * sizeof(T) >= kHuge) {
+    if (n * sizeof(T) >= kMapped) {
       ::munmap(p, roundUp(n * sizeof(T)));
       return;
     }
