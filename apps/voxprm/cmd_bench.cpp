@@ -63,7 +63,7 @@ struct Run {
   double preprocess_s{0};
   std::uint64_t collision_checks{0};
   std::uint64_t fcl_calls{0};
-  std::uint64_t certified_states{0}, certified_motions{0};
+  std::uint64_t certified_states{0}, certified_motions{0}, triangle_checks{0};
   std::size_t vertices{0}, edges{0};
   double path_length{0};
   std::size_t path_states{0};
@@ -105,6 +105,7 @@ Run runOurs(const Problem& pb, CollisionChecker& checker, const std::string& sam
   r.path_states = res.path.size();
   r.certified_states = checker.certifiedStates();
   r.certified_motions = checker.certifiedMotions();
+  r.triangle_checks = checker.triangleChecks();
   // The re-check is FCL's alone, as for OMPL's paths.
   checker.setCertifier(nullptr);
   if (r.solved) r.fine_ok = fineCheck(checker, res.path);
@@ -203,14 +204,15 @@ int runBench(const BenchOptions& o) {
   // CSV, one row per run.
   std::ostringstream csv;
   csv << "problem,planner,sampler,run,seed,solved,time_s,preprocess_s,collision_checks,fcl_calls,"
-         "certified_states,certified_motions,roadmap_vertices,roadmap_edges,path_length,path_"
+         "certified_states,certified_motions,triangle_checks,roadmap_vertices,roadmap_edges,path_"
+         "length,path_"
          "states,fine_recheck_ok\n";
   for (const auto& r : runs)
     csv << r.problem << ',' << r.config.planner << ',' << r.config.sampler << ',' << r.run << ','
         << r.seed << ',' << r.solved << ',' << std::setprecision(6) << r.time_s << ','
         << r.preprocess_s << ',' << r.collision_checks << ',' << r.fcl_calls << ','
-        << r.certified_states << ',' << r.certified_motions << ',' << r.vertices << ',' << r.edges
-        << ',' << r.path_length << ',' << r.path_states << ','
+        << r.certified_states << ',' << r.certified_motions << ',' << r.triangle_checks << ','
+        << r.vertices << ',' << r.edges << ',' << r.path_length << ',' << r.path_states << ','
         << (r.solved ? (r.fine_ok ? "1" : "0") : "") << '\n';
   writeFileAtomic(std::filesystem::path(o.out_dir) / "runs.csv", csv.str());
 

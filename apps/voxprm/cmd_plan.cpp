@@ -208,6 +208,7 @@ int runPlan(const PlanOptions& o) {
     j["medial_voxels"] = prepared.medial_voxels;
     j["certified_states"] = checker.certifiedStates();
     j["certified_motions"] = checker.certifiedMotions();
+    j["triangle_checks"] = checker.triangleChecks();
     j["motion_checks"] = checker.motionChecks();
     j["roadmap_vertices"] = s.roadmap_vertices;
     j["roadmap_edges"] = s.roadmap_edges;

@@ -47,16 +47,19 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   for (const char* key :
        {"problem", "planner", "sampler", "seed", "threads", "solved", "time_s", "preprocess_s",
         "collision_checks", "roadmap_vertices", "roadmap_edges", "path_length", "path_states",
-        "certified_states", "certified_motions", "fcl_checks", "medial_voxels"})
+        "certified_states", "certified_motions", "fcl_checks", "medial_voxels", "triangle_checks"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["problem"], "Easy");
   EXPECT_EQ(j["planner"], "prm");
   EXPECT_EQ(j["sampler"], "voxel");  // the default
   EXPECT_GT(j["medial_voxels"].get<int>(), 0);
-  // Certified states are decided without FCL: an in-bounds state check is one or the other.
+  // Certified states and triangle verdicts are decided without FCL: an in-bounds state check
+  // is one of the three.
   EXPECT_GT(j["certified_states"].get<std::int64_t>(), 0);
+  EXPECT_GT(j["triangle_checks"].get<std::int64_t>(), 0);
   EXPECT_GE(j["collision_checks"].get<std::int64_t>(),
-            j["fcl_checks"].get<std::int64_t>() + j["certified_states"].get<std::int64_t>());
+            j["fcl_checks"].get<std::int64_t>() + j["certified_states"].get<std::int64_t>() +
+                j["triangle_checks"].get<std::int64_t>());
   EXPECT_EQ(j["seed"], 3);
   EXPECT_EQ(j["threads"], 2);
   EXPECT_EQ(j["solved"], true);

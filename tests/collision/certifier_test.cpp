@@ -154,6 +154,110 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   EXPECT_LT(certified.fclCalls(), plain.fclCalls());
 }
 
+Case cubicles() {
+  const Problem pb = loadProblem(VOXPRM_DATA_DIR "/omplapp/cubicles.cfg");
+  return Case{pb.robot, pb.world, pb.bounds};
+}
+
+// Triangle verdicts against FCL, in the cases where a wrong one would show: random poses, and
+// poses walked toward a world vertex until FCL finds contact, with the contact boundary then
+// bisected to 1e-9 of the step (the last free and the first touching pose graze the world).
+// Every verdict other than kUnknown must be FCL's answer.
+void checkTriangleVerdicts(const Case& c, int cells, int walks) {
+  const Se3Space space(c.bounds);
+  const CollisionChecker fcl(c.robot, c.world, space);
+  VoxelConfig vc;
+  vc.cells_longest_axis = cells;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  const auto triangles = makeContactTriangles(c.robot, c.world, 2, 1ull << 30);
+  ASSERT_NE(triangles, nullptr);
+  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
+                                buildSphereTree(c.robot, map->voxelSize()), triangles);
+  int free_verdicts = 0, contact_verdicts = 0, grazing = 0;
+  auto check = [&](const Pose& x) {
+    const PoseVerdict v = cert.decide(x);
+    const bool contact = fcl.inContact(x);
+    if (v == PoseVerdict::kTrianglesFree) {
+      ++free_verdicts;
+      EXPECT_FALSE(contact) << "triangle verdict free, FCL contact at " << x.p.transpose();
+    } else if (v == PoseVerdict::kTrianglesContact) {
+      ++contact_verdicts;
+      EXPECT_TRUE(contact) << "triangle verdict contact, FCL free at " << x.p.transpose();
+    } else if (v == PoseVerdict::kCertified) {
+      EXPECT_FALSE(contact) << "certified pose in contact at " << x.p.transpose();
+    }
+    return contact;
+  };
+  Rng rng(29);
+  for (int i = 0; i < walks; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    check(a);
+    const Vec3 target = c.world.vertices[rng.below(c.world.vertices.size())];
+    double free_t = 0;
+    for (int s = 1; s <= 40; ++s) {
+      const double t = s / 40.0;
+      if (!check(Pose{a.p + t * (target - a.p), a.q})) {
+        free_t = t;
+        continue;
+      }
+      if (fcl.inContact(a)) break;
+      double lo = free_t, hi = t;  // free at lo, contact at hi
+      while (hi - lo > 1e-9 / 40) {
+        const double mid = 0.5 * (lo + hi);
+        (fcl.inContact(Pose{a.p + mid * (target - a.p), a.q}) ? hi : lo) = mid;
+      }
+      check(Pose{a.p + lo * (target - a.p), a.q});
+      check(Pose{a.p + hi * (target - a.p), a.q});
+      ++grazing;
+      break;
+    }
+  }
+  // The walks reach the tight cases, and the triangle tests settle many of them both ways.
+  EXPECT_GT(grazing, walks / 4);
+  EXPECT_GT(free_verdicts, walks / 2);
+  EXPECT_GT(contact_verdicts, walks / 4);
+}
+
+TEST(TriangleVerdicts, AreFclsAnswerInASyntheticWorld) { checkTriangleVerdicts(boxes(), 48, 600); }
+
+TEST(TriangleVerdicts, AreFclsAnswerOnEasy) { checkTriangleVerdicts(easy(), 80, 600); }
+
+TEST(TriangleVerdicts, AreFclsAnswerOnCubicles) { checkTriangleVerdicts(cubicles(), 80, 600); }
+
+TEST(TriangleVerdicts, CheckerGivesTheSameAnswersWithFewerFclCalls) {
+  const Case c = easy();
+  const Se3Space space(c.bounds);
+  const CollisionChecker plain(c.robot, c.world, space);
+  CollisionChecker verdicts(c.robot, c.world, space);
+  VoxelConfig vc;
+  vc.cells_longest_axis = 80;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  verdicts.setCertifier(std::make_shared<const ClearanceCertifier>(
+      map, robotRadii(c.robot).circumscribed, c.world.bounds(),
+      buildSphereTree(c.robot, map->voxelSize()),
+      makeContactTriangles(c.robot, c.world, 1, 1ull << 30)));
+  Rng rng(5);
+  for (int i = 0; i < 1500; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    const Pose b{rng.inBox(c.bounds), rng.rotation()};
+    ASSERT_EQ(plain.classify(a), verdicts.classify(a));
+    if (plain.isValid(a)) {
+      ASSERT_EQ(plain.checkMotion(a, b), verdicts.checkMotion(a, b));
+    }
+  }
+  EXPECT_GT(verdicts.triangleChecks(), 1000u);
+  EXPECT_LT(verdicts.fclCalls() * 10, plain.fclCalls());
+}
+
+TEST(TriangleVerdicts, NoneForRobotsOfTooManyTriangles) {
+  TriangleMesh robot;
+  for (int i = 0; i <= ClearanceCertifier::kMaxRobotTriangles / 12; ++i)
+    robot.append(makeBox(Vec3(i, 0, 0), Vec3(i + 0.5, 1, 1)));
+  ASSERT_GT(robot.size(), static_cast<std::size_t>(ClearanceCertifier::kMaxRobotTriangles));
+  EXPECT_EQ(makeContactTriangles(robot, boxes().world, 1, 1ull << 30), nullptr);
+  EXPECT_EQ(makeContactTriangles(TriangleMesh{}, boxes().world, 1, 1ull << 30), nullptr);
+}
+
 TEST(ClearanceCertifier, OutsideTheGridNothingIsCertified) {
   const Case c = boxes();
   VoxelConfig vc;

@@ -30,7 +30,10 @@ def test_stats_report_the_run(solved):
     assert s["roadmap_vertices"] >= 2 and s["roadmap_edges"] >= 1
     # The voxel sampler's certificate answers some checks without FCL.
     assert s["certified_states"] > 0 and s["medial_voxels"] > 0
-    assert s["collision_checks"] >= s["certified_states"]
+    # Certified states, triangle verdicts and FCL calls each answer an in-bounds check.
+    assert s["triangle_checks"] > 0
+    assert s["collision_checks"] >= (
+        s["certified_states"] + s["triangle_checks"] + s["fcl_calls"])
     assert 0 < s["preprocess_s"] <= s["time_s"]
     assert s["path_length"] > 0
     assert solved.voxel_map is not None and solved.voxel_map.stats["medial_voxels"] > 0

@@ -110,6 +110,39 @@ TEST(VoxelizeSurface, EqualsPerVoxelExactOverlapOnRandomTriangles) {
   }
 }
 
+// The bins list, for every voxel, exactly the triangles the per-voxel reference overlap test
+// finds (slack 0), in ascending order; with slack, every one of them and only triangles within
+// the widened box.
+TEST(BinTriangles, EqualPerVoxelExactOverlapOnRandomTriangles) {
+  const GridGeometry g = testGrid();
+  const Aabb region = g.bounds();
+  Rng rng(22);
+  for (double max_edge : {0.1, 0.6, 3.0, 20.0}) {
+    const TriangleMesh m = randomSoup(rng, 40, region, max_edge);
+    for (const double slack : {0.0, 0.25}) {
+      for (unsigned threads : {1u, 2u}) {
+        const TriangleBins bins = binTriangles(m, g, slack, threads);
+        ASSERT_EQ(bins.offsets.size(), g.voxelCount() + 1);
+        std::size_t listed = 0;
+        for (std::size_t v = 0; v < g.voxelCount(); ++v) {
+          const Aabb box = g.voxelBox(g.voxel(v));
+          const Vec3 pad = Vec3::Constant(slack * g.voxelSize());
+          const Aabb widened{box.min - pad, box.max + pad};
+          std::vector<std::uint32_t> expected;
+          for (std::uint32_t t = 0; t < m.size(); ++t)
+            if (referenceOverlap(widened, m.corners(t))) expected.push_back(t);
+          const auto got = bins.at(v);
+          ASSERT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), expected)
+              << "edge " << max_edge << " slack " << slack << " voxel " << g.voxel(v).transpose();
+          listed += got.size();
+        }
+        EXPECT_EQ(listed, bins.triangles.size());
+        EXPECT_GT(listed, 0u);
+      }
+    }
+  }
+}
+
 TEST(VoxelizeSurface, ThinWallAndHugeTriangle) {
   const GridGeometry g(Vec3::Zero(), 1.0, Vec3i(10, 10, 10));
   // A wall 1e-6 thick at x = 3.3 made of two triangles 100 times larger than the grid.

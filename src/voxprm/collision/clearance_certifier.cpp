@@ -1,5 +1,8 @@
 #include "voxprm/collision/clearance_certifier.h"
 
+#include <fcl/math/geometry.h>
+#include <fcl/narrowphase/detail/traversal/collision/intersect.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,21 +12,70 @@
 namespace voxprm {
 namespace {
 constexpr int kMaxDepth = 8;
+// Cells of the triangle bins at most (4 B each).
+constexpr double kMaxCells = 1 << 22;
 }  // namespace
 
+std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh& robot,
+                                                             const TriangleMesh& world,
+                                                             unsigned threads,
+                                                             std::uint64_t memory_limit_bytes) {
+  if (robot.empty() || world.empty() ||
+      robot.size() > static_cast<std::size_t>(ClearanceCertifier::kMaxRobotTriangles))
+    return nullptr;
+  // Cells of the robot's bounding radius: the posed robot's box then spans 2-3 cells an axis.
+  const Aabb robot_box = robot.bounds();
+  double radius = 0;
+  for (const Vec3& v : robot.vertices) radius = std::max(radius, (v - robot_box.center()).norm());
+  const Aabb world_box = world.bounds();
+  const double longest = world_box.extent().maxCoeff();
+  // At most about kMaxCells cells, and cells of positive size (a one-point robot or world).
+  const double cell =
+      std::max({radius, longest / std::cbrt(kMaxCells), 1e-9 * std::max(longest, 1.0)});
+  auto out = std::make_shared<ContactTriangles>(GridGeometry::fromVoxelSize(world_box, cell));
+  out->robot.reserve(robot.size());
+  out->robot_spheres.reserve(robot.size());
+  for (std::size_t t = 0; t < robot.size(); ++t) {
+    const auto c = robot.corners(t);
+    Aabb box;
+    for (const Vec3& v : c) box.extend(v);
+    ContactTriangles::Sphere s{box.center(), 0.0};
+    for (const Vec3& v : c) s.radius = std::max(s.radius, (v - s.centre).norm());
+    out->robot.push_back(c);
+    out->robot_spheres.push_back(s);
+  }
+  out->world.reserve(world.size());
+  out->world_boxes.reserve(world.size());
+  for (std::size_t t = 0; t < world.size(); ++t) {
+    const auto c = world.corners(t);
+    Aabb box;
+    for (const Vec3& v : c) box.extend(v);
+    out->world.push_back(c);
+    out->world_boxes.push_back(box);
+  }
+  out->bins = binTriangles(world, out->grid, ClearanceCertifier::kTriangleSlack, threads,
+                           memory_limit_bytes);
+  return out;
+}
+
 ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
-                                       const Aabb& world_bounds, SphereTree spheres)
+                                       const Aabb& world_bounds, SphereTree spheres,
+                                       std::shared_ptr<const ContactTriangles> triangles)
     : map_(std::move(map)),
       robot_radius_(robot_radius_m),
       half_diagonal_(0.5 * std::sqrt(3.0) * map_->voxelSize()),
       grid_box_(map_->grid().bounds()),
-      spheres_(std::move(spheres)) {
+      spheres_(std::move(spheres)),
+      triangles_(std::move(triangles)) {
   VOXPRM_DEMAND(map_ != nullptr, "certifier needs a voxel map");
   VOXPRM_DEMAND(map_->metric() == Metric::euclidean,
                 "certification needs the Euclidean distance field");
   VOXPRM_DEMAND(robot_radius_m >= 0, "robot radius must be non-negative");
   // spheresClear's stack holds at most one pending sibling per level.
   VOXPRM_DEMAND(spheres_.depth < 62, "sphere tree deeper than the certifier's stack");
+  // The triangle verdicts use the tree's root as the robot's bounding sphere.
+  VOXPRM_DEMAND(triangles_ == nullptr || !spheres_.empty(),
+                "triangle verdicts need the robot's sphere tree");
   world_inside_grid_ = !world_bounds.empty() &&
                        (world_bounds.min.array() >= grid_box_.min.array()).all() &&
                        (world_bounds.max.array() <= grid_box_.max.array()).all();
@@ -74,6 +126,76 @@ bool ClearanceCertifier::spheresClear(const Pose& x) const {
     }
   }
   return true;
+}
+
+PoseVerdict ClearanceCertifier::decide(const Pose& x) const {
+  if (certifiesState(x.p) || spheresClear(x)) return PoseVerdict::kCertified;
+  return triangles_ ? trianglesDecide(x) : PoseVerdict::kUnknown;
+}
+
+PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
+  const ContactTriangles& tri = *triangles_;
+  // The transform as CollisionChecker::inContact builds it, and the relative transform FCL's
+  // mesh traversal (orientedMeshCollide) derives from it for its triangle tests.
+  fcl::Transform3d tf1 = fcl::Transform3d::Identity();
+  tf1.linear() = x.q.toRotationMatrix();
+  tf1.translation() = x.p;
+  const fcl::Transform3d& robot_tf = tf1;
+  const fcl::Transform3d world_tf = fcl::Transform3d::Identity();
+  fcl::Matrix3d R;
+  fcl::Vector3d T;
+  fcl::relativeTransform(robot_tf.linear(), robot_tf.translation(), world_tf.linear(),
+                         world_tf.translation(), R, T);
+  const Eigen::Matrix3d& rot = robot_tf.linear();
+  const double slack = kTriangleSlack * map_->voxelSize();
+  // The world triangles binned in the cells the posed root sphere's box covers (every world
+  // triangle lies inside the bins' grid, so clamping loses none) and near the sphere.
+  const SphereTree::Node& root = spheres_.nodes[0];
+  const Vec3 c = rot * root.centre + x.p;
+  const double r = root.radius + slack;
+  const GridGeometry& grid = tri.grid;
+  const Vec3 lo = grid.toIndexSpace(c - Vec3::Constant(r)),
+             hi = grid.toIndexSpace(c + Vec3::Constant(r));
+  const Vec3i dims = grid.dims();
+  Vec3i first, last;
+  for (int a = 0; a < 3; ++a) {
+    const double top = static_cast<double>(dims[a] - 1);
+    first[a] = static_cast<int>(std::clamp(std::floor(lo[a]), 0.0, top));
+    last[a] = static_cast<int>(std::clamp(std::floor(hi[a]), 0.0, top));
+  }
+  std::array<std::uint32_t, kMaxNearTriangles> near;
+  int m = 0;
+  for (int k = first.z(); k <= last.z(); ++k)
+    for (int j = first.y(); j <= last.y(); ++j)
+      for (int i = first.x(); i <= last.x(); ++i)
+        for (const std::uint32_t t : tri.bins.at(grid.linear(Vec3i(i, j, k)))) {
+          if (std::find(near.begin(), near.begin() + m, t) != near.begin() + m) continue;
+          const Aabb& box = tri.world_boxes[t];
+          if ((box.min - c).cwiseMax(c - box.max).cwiseMax(0.0).squaredNorm() > r * r) continue;
+          if (m == kMaxNearTriangles) return PoseVerdict::kUnknown;
+          near[static_cast<std::size_t>(m++)] = t;
+        }
+  if (m == 0) return PoseVerdict::kTrianglesFree;
+  if (static_cast<std::size_t>(m) * tri.robot.size() > static_cast<std::size_t>(kPairBudget))
+    return PoseVerdict::kUnknown;
+  int tests = 0;
+  for (std::size_t ri = 0; ri < tri.robot.size(); ++ri) {
+    const ContactTriangles::Sphere& s = tri.robot_spheres[ri];
+    const Vec3 pc = rot * s.centre + x.p;
+    const double rr = s.radius + slack;
+    const auto& P = tri.robot[ri];
+    for (int b = 0; b < m; ++b) {
+      const std::uint32_t wj = near[static_cast<std::size_t>(b)];
+      const Aabb& box = tri.world_boxes[wj];
+      if ((box.min - pc).cwiseMax(pc - box.max).cwiseMax(0.0).squaredNorm() > rr * rr) continue;
+      if (++tests > kTriangleBudget) return PoseVerdict::kUnknown;
+      const auto& Q = tri.world[wj];
+      if (fcl::detail::Intersect<double>::intersect_Triangle(P[0], P[1], P[2], Q[0], Q[1], Q[2], R,
+                                                             T))
+        return PoseVerdict::kTrianglesContact;
+    }
+  }
+  return PoseVerdict::kTrianglesFree;
 }
 
 bool ClearanceCertifier::certifiesMotion(const Vec3& a, const Vec3& b) const {

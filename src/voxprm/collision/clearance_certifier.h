@@ -22,29 +22,91 @@
 // elongated robot's R is far larger than its parts). A pose gives up (is left to FCL) after
 // kSphereBudget lookups: a robot of thousands of leaves near a wall would otherwise cost more
 // than the FCL call it saves.
+// Triangle verdicts (decide(), with ContactTriangles): a pose the spheres do not certify is
+// settled without an FCL traversal when few triangles are near. The world's triangles are binned
+// on a coarse grid (cells of the robot's bounding radius); those binned in the cells the posed
+// robot's bounding sphere covers, and whose boxes meet that sphere, are paired with every robot
+// triangle; pairs whose bounding sphere and box are apart are dropped, and the rest go to FCL's
+// own triangle test (fcl::detail::Intersect::intersect_Triangle) with the relative transform FCL
+// computes: the test fcl::collide applies to the pairs its BVH traversal reaches. Why the verdict
+// equals FCL's: if FCL finds robot triangle i touching world triangle j at a point P, P is in
+// the robot's bounding sphere, in a cell of its box where j is binned, in i's bounding sphere and
+// j's box, so the pair is tested, with the same numbers. Conversely a pair found touching is one
+// FCL reaches unless its bounding volumes round apart. Every bin and bound is widened by
+// kTriangleSlack voxels against rounding. A pose near more than kMaxNearTriangles world
+// triangles, with more than kPairBudget pairs, or more than kTriangleBudget pairs left after the
+// bounds, is left to FCL; so are robots of more than kMaxRobotTriangles triangles.
 // Cost: one lookup per state by R, at most kSphereBudget by the tree (0.56-0.71 us a pose on
 // average on Easy, cubicles and Twistycool, measured); O(2^depth) lookups per motion in the worst
 // case (usually 1-3).
+#include <array>
+#include <cstdint>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "voxprm/core/types.h"
+#include "voxprm/geometry/mesh.h"
 #include "voxprm/geometry/sphere_tree.h"
 #include "voxprm/voxel/voxel_map.h"
+#include "voxprm/voxel/voxelize.h"
 
 namespace voxprm {
+
+/// The robot's and the world's triangles as the collision checker's FCL models hold them (one
+/// soup each, corners in mesh order), with bounding spheres (robot, in its frame) and boxes
+/// (world), and the world's triangles binned by voxel of the certifier's grid.
+struct ContactTriangles {
+  explicit ContactTriangles(GridGeometry bins_grid) : grid(std::move(bins_grid)) {}
+  struct Sphere {
+    Vec3 centre;
+    double radius;
+  };
+  std::vector<std::array<Vec3, 3>> robot;
+  std::vector<Sphere> robot_spheres;
+  std::vector<std::array<Vec3, 3>> world;
+  std::vector<Aabb> world_boxes;
+  GridGeometry grid;  ///< of the bins: covers the world's box
+  TriangleBins bins;
+};
+
+/// ContactTriangles of `robot` and `world`; null when either is empty or the robot has more
+/// than ClearanceCertifier::kMaxRobotTriangles triangles.
+/// @throws InputError when the bins would exceed `memory_limit_bytes`.
+[[nodiscard]] std::shared_ptr<const ContactTriangles> makeContactTriangles(
+    const TriangleMesh& robot, const TriangleMesh& world, unsigned threads,
+    std::uint64_t memory_limit_bytes);
+
+/// How ClearanceCertifier::decide settled a pose.
+enum class PoseVerdict {
+  kCertified,         ///< free by the distance field (R or the sphere tree)
+  kTrianglesFree,     ///< free by the triangle tests near the uncleared leaves
+  kTrianglesContact,  ///< in contact: a robot and a world triangle touch
+  kUnknown,           ///< left to FCL
+};
 
 class ClearanceCertifier {
  public:
   /// Distance-field lookups one pose may spend in the robot's sphere tree before it is left to
   /// FCL: at the 0.05-0.08 us measured for R's one-lookup test, 13-20 us, about an FCL call.
   static constexpr int kSphereBudget = 256;
+  /// Triangle verdicts' limits (see the file comment); beyond them a pose goes to FCL.
+  static constexpr int kMaxRobotTriangles = 1024;
+  static constexpr int kMaxNearTriangles = 128;
+  static constexpr int kPairBudget = 8192;
+  static constexpr int kTriangleBudget = 256;
+  /// Bins and bounds are widened by this many voxels against rounding.
+  static constexpr double kTriangleSlack = 1e-6;
 
   /// @param map distance field over (a box containing) the space's bounds; shared, read-only
   /// @param robot_radius_m circumscribed radius R of the robot about its reference point
   /// @param world_bounds bounding box of the world mesh (to know whether all of it is gridded)
   /// @param spheres sphere tree of the robot in its frame (optional: empty certifies by R only)
+  /// @param triangles optional: triangle verdicts in decide() (needs `spheres` of the same
+  ///        robot mesh)
   ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
-                     const Aabb& world_bounds, SphereTree spheres = {});
+                     const Aabb& world_bounds, SphereTree spheres = {},
+                     std::shared_ptr<const ContactTriangles> triangles = nullptr);
 
   /// A lower bound on the distance from p_world to the world's surface (may be negative).
   [[nodiscard]] double clearanceLowerBound(const Vec3& p_world) const;
@@ -57,6 +119,9 @@ class ClearanceCertifier {
   [[nodiscard]] bool certifiesPose(const Pose& x) const {
     return certifiesState(x.p) || spheresClear(x);
   }
+  /// certifiesPose, then (with ContactTriangles) the triangle verdicts: the same answer as
+  /// FCL's fcl::collide whenever it is not kUnknown.
+  [[nodiscard]] PoseVerdict decide(const Pose& x) const;
   /// True when every pose on the straight motion a -> b (any rotation) is collision-free.
   [[nodiscard]] bool certifiesMotion(const Vec3& a_world, const Vec3& b_world) const;
 
@@ -66,6 +131,7 @@ class ClearanceCertifier {
 
  private:
   bool spheresClear(const Pose& x) const;
+  PoseVerdict trianglesDecide(const Pose& x) const;
   bool certifySegment(const Vec3& a, double la, const Vec3& b, double lb, int depth) const;
   std::shared_ptr<const VoxelMap> map_;
   double robot_radius_;
@@ -73,6 +139,7 @@ class ClearanceCertifier {
   bool world_inside_grid_;
   Aabb grid_box_;
   SphereTree spheres_;
+  std::shared_ptr<const ContactTriangles> triangles_;
 };
 
 }  // namespace voxprm

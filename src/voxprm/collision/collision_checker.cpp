@@ -96,6 +96,7 @@ void CollisionChecker::resetCounters() {
   motion_checks_.store(0);
   certified_states_.store(0);
   certified_motions_.store(0);
+  triangle_checks_.store(0);
 }
 
 double CollisionChecker::clearance(const Pose& x) const {
@@ -125,9 +126,20 @@ bool CollisionChecker::inContact(const Pose& x) const {
 Validity CollisionChecker::classify(const Pose& x) const {
   state_checks_.fetch_add(1, std::memory_order_relaxed);
   if (!space_.satisfiesBounds(x)) return Validity::kOutOfBounds;
-  if (certifier_ && certifier_->certifiesPose(x)) {
-    certified_states_.fetch_add(1, std::memory_order_relaxed);
-    return Validity::kValid;
+  if (certifier_) {
+    switch (certifier_->decide(x)) {
+      case PoseVerdict::kCertified:
+        certified_states_.fetch_add(1, std::memory_order_relaxed);
+        return Validity::kValid;
+      case PoseVerdict::kTrianglesFree:
+        triangle_checks_.fetch_add(1, std::memory_order_relaxed);
+        return Validity::kValid;
+      case PoseVerdict::kTrianglesContact:
+        triangle_checks_.fetch_add(1, std::memory_order_relaxed);
+        return Validity::kInContact;
+      case PoseVerdict::kUnknown:
+        break;
+    }
   }
   return inContact(x) ? Validity::kInContact : Validity::kValid;
 }

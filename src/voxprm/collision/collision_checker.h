@@ -84,6 +84,9 @@ class CollisionChecker {
   /// States found valid by the certifier without FCL, and motions certified whole.
   [[nodiscard]] std::uint64_t certifiedStates() const { return certified_states_.load(); }
   [[nodiscard]] std::uint64_t certifiedMotions() const { return certified_motions_.load(); }
+  /// States the certifier's triangle verdicts settled without an FCL call (free or in contact;
+  /// see ClearanceCertifier::decide).
+  [[nodiscard]] std::uint64_t triangleChecks() const { return triangle_checks_.load(); }
   /// Sets the counters to 0 (not meant to race with checks in other threads).
   void resetCounters();
 
@@ -92,8 +95,9 @@ class CollisionChecker {
   [[nodiscard]] double clearance(const Pose& x) const;
 
   /// Lets isValid and checkMotion skip FCL where the voxel distance field proves a pose or a
-  /// whole motion collision-free (see clearance_certifier.h). Answers do not change: a certified
-  /// pose is one FCL would accept. Set before planning; not thread-safe against checks.
+  /// whole motion collision-free, or its triangle verdicts settle a pose near a wall (see
+  /// clearance_certifier.h). Answers do not change: a certified pose is one FCL would accept,
+  /// and a triangle verdict is FCL's. Set before planning; not thread-safe against checks.
   void setCertifier(std::shared_ptr<const ClearanceCertifier> certifier) {
     certifier_ = std::move(certifier);
   }
@@ -105,6 +109,7 @@ class CollisionChecker {
   std::shared_ptr<const ClearanceCertifier> certifier_;
   mutable std::atomic<std::uint64_t> certified_states_{0};
   mutable std::atomic<std::uint64_t> certified_motions_{0};
+  mutable std::atomic<std::uint64_t> triangle_checks_{0};
   Se3Space space_;
   mutable std::atomic<std::uint64_t> state_checks_{0};
   mutable std::atomic<std::uint64_t> fcl_calls_{0};

@@ -71,10 +71,12 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.robot_aware = v != 0;
     else if (key == "border")
       cfg.border_as_obstacle = v != 0;
+    else if (key == "triangles")
+      cfg.triangle_verdicts = v != 0;
     else
       throw InputError("unknown voxel sampler setting '" + key +
                        "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
-                       "dither, aligned, bridge, passage, robot_aware, border)");
+                       "dither, aligned, bridge, passage, robot_aware, border, triangles)");
   }
   // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
   // uniform), so that only explicit shares can over-fill the mixture.
@@ -115,7 +117,10 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
           guide->sharedMap(), guide->radii().circumscribed, ctx.world.bounds(),
           // Leaves of one voxel: measured best against half, two and four voxels and against
           // the root sphere alone (docs/benchmarks.md, "Robot sphere trees").
-          buildSphereTree(ctx.robot, guide->map().voxelSize()));
+          buildSphereTree(ctx.robot, guide->map().voxelSize()),
+          cfg.triangle_verdicts
+              ? makeContactTriangles(ctx.robot, ctx.world, cfg.threads, cfg.memory_limit_bytes)
+              : nullptr);
     out.medial_voxels = guide->medialVoxels();
     out.candidate_voxels = guide->candidates().size();
     out.voxel_map = guide->sharedMap();

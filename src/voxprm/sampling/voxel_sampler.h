@@ -77,6 +77,9 @@ struct VoxelSamplerConfig {
   /// plus a voxel, each picked with the same probability (the clearance weights would give a
   /// thin gap with many voxels nearly all the draws).
   double passage_fraction{0.0};
+  /// The tuned sampler's certifier also settles poses near walls by triangle tests
+  /// (ClearanceCertifier::decide) instead of FCL calls.
+  bool triangle_verdicts{true};
   unsigned attempts{kDefaultSampleAttempts};
   unsigned threads{1};
   std::uint64_t memory_limit_bytes{kDefaultMemoryLimitBytes};

@@ -21,10 +21,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "voxprm/core/error.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/core/parallel.h"
 
 namespace voxprm {
@@ -115,7 +119,8 @@ struct TriangleAxes {
   static constexpr int kAxes = 13;
   double ax[kAxes], ay[kAxes], az[kAxes], lo[kAxes], hi[kAxes];
 
-  explicit TriangleAxes(const std::array<Vec3, 3>& v) {
+  // `slack` widens the voxel by that much (index units) on every side.
+  explicit TriangleAxes(const std::array<Vec3, 3>& v, double slack = 0.0) {
     const Vec3 e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
     Vec3 axes[kAxes];
     int n = 0;
@@ -126,7 +131,7 @@ struct TriangleAxes {
     for (int a = 0; a < kAxes; ++a) {
       const Vec3& x = axes[a];
       const double p0 = x.dot(v[0]), p1 = x.dot(v[1]), p2 = x.dot(v[2]);
-      const double r = 0.5 * x.cwiseAbs().sum();
+      const double r = (0.5 + slack) * x.cwiseAbs().sum();
       ax[a] = x.x();
       ay[a] = x.y();
       az[a] = x.z();
@@ -152,15 +157,16 @@ struct TriangleAxes {
 
 namespace {
 
-// Voxelizes every triangle into the z slabs [k_begin, k_end). Returns the voxels it set.
-std::size_t voxelizeSlabs(const TriangleMesh& mesh, const std::vector<Vec3>& verts,
-                          const Vec3i& dims, std::span<std::uint8_t> flags, int k_begin,
-                          int k_end) {
+// Calls visit(triangle, voxel) for every voxel of the z slabs [k_begin, k_end) whose closed box
+// (widened by `slack` voxels) the triangle touches; skip(voxel) true skips the SAT for a voxel.
+template <class Skip, class Visit>
+void walkSlabs(const TriangleMesh& mesh, const std::vector<Vec3>& verts, const Vec3i& dims,
+               int k_begin, int k_end, double slack, Skip&& skip, Visit&& visit) {
   const std::size_t sy = static_cast<std::size_t>(dims.x()),
                     sz = sy * static_cast<std::size_t>(dims.y());
-  std::size_t count = 0;
   Poly tri, slab, row;
-  for (const auto& f : mesh.triangles) {
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& f = mesh.triangles[t];
     const std::array<Vec3, 3> c = {verts[f[0]], verts[f[1]], verts[f[2]]};
     tri.n = 3;
     tri.p[0] = c[0];
@@ -169,39 +175,51 @@ std::size_t voxelizeSlabs(const TriangleMesh& mesh, const std::vector<Vec3>& ver
     double zlo, zhi;
     rangeOf(tri, 2, zlo, zhi);
     int k0, k1;
-    cellRange(zlo, zhi, dims.z(), k0, k1);
+    cellRange(zlo - slack, zhi + slack, dims.z(), k0, k1);
     k0 = std::max(k0, k_begin);
     k1 = std::min(k1, k_end - 1);
     std::optional<TriangleAxes> sat;  // built when the triangle meets a row of these slabs
     for (int k = k0; k <= k1; ++k) {
-      clipAxis(tri, 2, k - kSlabEps, k + 1 + kSlabEps, slab);
+      clipAxis(tri, 2, k - kSlabEps - slack, k + 1 + kSlabEps + slack, slab);
       if (slab.n == 0) continue;
       double ylo, yhi;
       rangeOf(slab, 1, ylo, yhi);
       int j0, j1;
-      cellRange(ylo, yhi, dims.y(), j0, j1);
+      cellRange(ylo - slack, yhi + slack, dims.y(), j0, j1);
       for (int j = j0; j <= j1; ++j) {
-        clipAxis(slab, 1, j - kSlabEps, j + 1 + kSlabEps, row);
+        clipAxis(slab, 1, j - kSlabEps - slack, j + 1 + kSlabEps + slack, row);
         if (row.n == 0) continue;
         double xlo, xhi;
         rangeOf(row, 0, xlo, xhi);
         int i0, i1;
-        cellRange(xlo, xhi, dims.x(), i0, i1);
-        std::uint8_t* line =
-            flags.data() + static_cast<std::size_t>(k) * sz + static_cast<std::size_t>(j) * sy;
-        if (!sat) sat.emplace(c);
+        cellRange(xlo - slack, xhi + slack, dims.x(), i0, i1);
+        const std::size_t line =
+            static_cast<std::size_t>(k) * sz + static_cast<std::size_t>(j) * sy;
+        if (!sat) sat.emplace(c, slack);
         double base[TriangleAxes::kAxes];
         sat->rowBase(j, k, base);
         for (int i = i0; i <= i1; ++i) {
-          if (line[i] & kVoxelOccupied) continue;
-          if (sat->overlaps(i, base)) {
-            line[i] |= kVoxelOccupied;
-            ++count;
-          }
+          const std::size_t v = line + static_cast<std::size_t>(i);
+          if (skip(v)) continue;
+          if (sat->overlaps(i, base)) visit(t, v);
         }
       }
     }
   }
+}
+
+// Voxelizes every triangle into the z slabs [k_begin, k_end). Returns the voxels it set.
+std::size_t voxelizeSlabs(const TriangleMesh& mesh, const std::vector<Vec3>& verts,
+                          const Vec3i& dims, std::span<std::uint8_t> flags, int k_begin,
+                          int k_end) {
+  std::size_t count = 0;
+  walkSlabs(
+      mesh, verts, dims, k_begin, k_end, 0.0,
+      [&](std::size_t v) { return (flags[v] & kVoxelOccupied) != 0; },
+      [&](std::size_t, std::size_t v) {
+        flags[v] |= kVoxelOccupied;
+        ++count;
+      });
   return count;
 }
 
@@ -222,6 +240,50 @@ std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
   std::size_t total = 0;
   for (auto c : set_count) total += c;
   return total;
+}
+
+TriangleBins binTriangles(const TriangleMesh& mesh, const GridGeometry& grid, double slack_voxels,
+                          unsigned threads, std::uint64_t memory_limit_bytes) {
+  VOXPRM_DEMAND(slack_voxels >= 0 && slack_voxels < 1, "triangle bins: slack must be in [0, 1)");
+  const std::size_t n = grid.voxelCount();
+  VOXPRM_DEMAND(n < std::numeric_limits<std::uint32_t>::max() &&
+                    mesh.size() < std::numeric_limits<std::uint32_t>::max(),
+                "triangle bins need fewer than 2^32 voxels and triangles");
+  requireMemory(4 * (static_cast<std::uint64_t>(n) + 1), memory_limit_bytes, "triangle bins",
+                grid.dimsString() + " voxels at 4 B per voxel");
+  std::vector<Vec3> verts(mesh.vertices.size());
+  for (std::size_t v = 0; v < verts.size(); ++v) verts[v] = grid.toIndexSpace(mesh.vertices[v]);
+  threads = resolveThreads(threads);
+  // (voxel, triangle) pairs per thread, in slab order; then a counting sort by voxel.
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> pairs(threads);
+  parallelBlocks(static_cast<std::size_t>(grid.dims().z()), threads,
+                 [&](std::size_t k_begin, std::size_t k_end, unsigned t) {
+                   walkSlabs(
+                       mesh, verts, grid.dims(), static_cast<int>(k_begin), static_cast<int>(k_end),
+                       slack_voxels, [](std::size_t) { return false; },
+                       [&](std::size_t tri, std::size_t v) {
+                         pairs[t].emplace_back(static_cast<std::uint32_t>(v),
+                                               static_cast<std::uint32_t>(tri));
+                       });
+                 });
+  std::uint64_t total = 0;
+  for (const auto& p : pairs) total += p.size();
+  VOXPRM_DEMAND(total < std::numeric_limits<std::uint32_t>::max(),
+                "triangle bins: more than 2^32 voxel-triangle pairs");
+  requireMemory(4 * (static_cast<std::uint64_t>(n) + 1 + total), memory_limit_bytes,
+                "triangle bins", std::to_string(total) + " voxel-triangle pairs");
+  TriangleBins bins;
+  bins.offsets.assign(n + 1, 0);
+  for (const auto& p : pairs)
+    for (const auto& [v, tri] : p) ++bins.offsets[v + 1];
+  for (std::size_t v = 0; v < n; ++v) bins.offsets[v + 1] += bins.offsets[v];
+  bins.triangles.resize(total);
+  std::vector<std::uint32_t> next(bins.offsets.begin(), bins.offsets.end() - 1);
+  // Slabs ascend with the thread index and triangles ascend within a slab walk, so each
+  // voxel's list comes out in ascending triangle order.
+  for (const auto& p : pairs)
+    for (const auto& [v, tri] : p) bins.triangles[next[v]++] = tri;
+  return bins;
 }
 
 namespace {

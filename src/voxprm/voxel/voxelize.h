@@ -3,7 +3,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
+#include <vector>
 
 #include "voxprm/geometry/mesh.h"
 #include "voxprm/voxel/grid.h"
@@ -29,6 +31,28 @@ namespace voxprm {
 /// @return the number of voxels that became occupied.
 std::size_t voxelizeSurface(const TriangleMesh& mesh, const GridGeometry& grid,
                             std::span<std::uint8_t> flags, unsigned threads);
+
+/// World triangles by voxel: triangles[offsets[v], offsets[v + 1]) are the triangles (indices
+/// into the mesh, ascending) whose surface touches voxel v's closed box widened by the slack.
+struct TriangleBins {
+  std::vector<std::uint32_t> offsets;  ///< voxelCount + 1 entries
+  std::vector<std::uint32_t> triangles;
+  [[nodiscard]] std::span<const std::uint32_t> at(std::size_t voxel) const {
+    return {triangles.data() + offsets[voxel], triangles.data() + offsets[voxel + 1]};
+  }
+  [[nodiscard]] bool empty() const { return offsets.empty(); }
+};
+
+/// Bins `mesh`'s triangles into the voxels of `grid` they touch, by the same clipping and
+/// separating-axis test as voxelizeSurface, each voxel widened by `slack_voxels` (in [0, 1))
+/// on every side so that a triangle touching a voxel within rounding is listed there too.
+/// Parts of triangles outside the grid are not listed. O(rows crossed + voxels touched) per
+/// triangle; parallel over z slabs, the result does not depend on `threads`.
+/// @throws InputError when the offsets (4 B per voxel) and pairs would exceed
+///         `memory_limit_bytes`.
+[[nodiscard]] TriangleBins binTriangles(
+    const TriangleMesh& mesh, const GridGeometry& grid, double slack_voxels, unsigned threads,
+    std::uint64_t memory_limit_bytes = std::numeric_limits<std::uint64_t>::max());
 
 /// Solid fill: flood-fills the free voxels 26-connected to the grid border (the outside) and to
 /// the voxels containing `free_seeds_world` (seeds outside the grid or in occupied voxels are
