@@ -163,7 +163,26 @@ Case cubicles() {
 // poses walked toward a world vertex until FCL finds contact, with the contact boundary then
 // bisected to 1e-9 of the step (the last free and the first touching pose graze the world).
 // Every verdict other than kUnknown must be FCL's answer.
-void checkTriangleVerdicts(const Case& c, int cells, int walks) {
+// A wall of many small triangles: poses near it list more than the verdicts' limits allow.
+Case denseWall() {
+  Case c;
+  c.robot = makeBox(Vec3(-0.6, -0.2, -0.1), Vec3(0.6, 0.2, 0.1));
+  const int n = 60;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) c.world.vertices.push_back(Vec3(5, 8.0 * i / n, 8.0 * j / n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto v = static_cast<std::uint32_t>(i * (n + 1) + j);
+      c.world.triangles.push_back({v, v + 1, v + n + 1});
+      c.world.triangles.push_back({v + 1, v + n + 2, v + n + 1});
+    }
+  c.bounds = Aabb{Vec3::Zero(), Vec3(10, 8, 8)};
+  return c;
+}
+
+// expect_unknown: the world is meshed so densely near the walls that most poses there exceed
+// the verdicts' limits; then only that, and agreement where there are verdicts, is asserted.
+void checkTriangleVerdicts(const Case& c, int cells, int walks, bool expect_unknown = false) {
   const Se3Space space(c.bounds);
   const CollisionChecker fcl(c.robot, c.world, space);
   VoxelConfig vc;
@@ -173,9 +192,10 @@ void checkTriangleVerdicts(const Case& c, int cells, int walks) {
   ASSERT_NE(triangles, nullptr);
   const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
                                 buildSphereTree(c.robot, map->voxelSize()), triangles);
-  int free_verdicts = 0, contact_verdicts = 0, grazing = 0;
+  int free_verdicts = 0, contact_verdicts = 0, grazing = 0, grazing_free = 0, unknown = 0;
   auto check = [&](const Pose& x) {
     const PoseVerdict v = cert.decide(x);
+    unknown += v == PoseVerdict::kUnknown;
     const bool contact = fcl.inContact(x);
     if (v == PoseVerdict::kTrianglesFree) {
       ++free_verdicts;
@@ -206,7 +226,9 @@ void checkTriangleVerdicts(const Case& c, int cells, int walks) {
         const double mid = 0.5 * (lo + hi);
         (fcl.inContact(Pose{a.p + mid * (target - a.p), a.q}) ? hi : lo) = mid;
       }
-      check(Pose{a.p + lo * (target - a.p), a.q});
+      const Pose last_free{a.p + lo * (target - a.p), a.q};
+      check(last_free);
+      grazing_free += cert.decide(last_free) == PoseVerdict::kTrianglesFree;
       check(Pose{a.p + hi * (target - a.p), a.q});
       ++grazing;
       break;
@@ -214,8 +236,14 @@ void checkTriangleVerdicts(const Case& c, int cells, int walks) {
   }
   // The walks reach the tight cases, and the triangle tests settle many of them both ways.
   EXPECT_GT(grazing, walks / 4);
+  if (expect_unknown) {
+    EXPECT_GT(unknown, walks / 10);
+    return;
+  }
   EXPECT_GT(free_verdicts, walks / 2);
   EXPECT_GT(contact_verdicts, walks / 4);
+  // Poses a hair from contact settled free: the decisive pair survived every cull.
+  EXPECT_GT(grazing_free, grazing / 4);
 }
 
 TEST(TriangleVerdicts, AreFclsAnswerInASyntheticWorld) { checkTriangleVerdicts(boxes(), 48, 600); }
@@ -223,6 +251,21 @@ TEST(TriangleVerdicts, AreFclsAnswerInASyntheticWorld) { checkTriangleVerdicts(b
 TEST(TriangleVerdicts, AreFclsAnswerOnEasy) { checkTriangleVerdicts(easy(), 80, 600); }
 
 TEST(TriangleVerdicts, AreFclsAnswerOnCubicles) { checkTriangleVerdicts(cubicles(), 80, 600); }
+
+// Near a densely meshed wall the limits are reached: those poses go to FCL (kUnknown), the rest
+// are still FCL's answer.
+TEST(TriangleVerdicts, DenseWallsAreLeftToFcl) {
+  checkTriangleVerdicts(denseWall(), 48, 600, true);
+}
+
+TEST(TriangleVerdicts, RobotsUpToTheLimitGetThem) {
+  TriangleMesh robot;
+  while (robot.size() + 12 <= static_cast<std::size_t>(ClearanceCertifier::kMaxRobotTriangles))
+    robot.append(makeBox(Vec3(robot.size(), 0, 0), Vec3(robot.size() + 0.5, 1, 1)));
+  while (robot.size() < static_cast<std::size_t>(ClearanceCertifier::kMaxRobotTriangles))
+    robot.triangles.push_back(robot.triangles.front());
+  EXPECT_NE(makeContactTriangles(robot, boxes().world, 1, 1ull << 30), nullptr);
+}
 
 TEST(TriangleVerdicts, CheckerGivesTheSameAnswersWithFewerFclCalls) {
   const Case c = easy();

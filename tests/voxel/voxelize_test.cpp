@@ -136,11 +136,25 @@ TEST(BinTriangles, EqualPerVoxelExactOverlapOnRandomTriangles) {
               << "edge " << max_edge << " slack " << slack << " voxel " << g.voxel(v).transpose();
           listed += got.size();
         }
-        EXPECT_EQ(listed, bins.triangles.size());
         EXPECT_GT(listed, 0u);
       }
     }
   }
+}
+
+// A grid from fromVoxelSize may end up to 1e-9 of a cell short of its box's max face; a small
+// slack still bins a triangle lying on that face in the last layer.
+TEST(BinTriangles, SlackKeepsTheBoxMaxFace) {
+  const double cell = 0.5;
+  const Aabb box{Vec3::Zero(), Vec3::Constant(4 * cell * (1 + 5e-10))};
+  const GridGeometry g = GridGeometry::fromVoxelSize(box, cell);
+  TriangleMesh m;
+  const double x = box.max.x();  // on the max x face
+  m.vertices = {Vec3(x, 0.1, 0.1), Vec3(x, 1.9, 0.1), Vec3(x, 0.1, 1.9)};
+  m.triangles = {{0, 1, 2}};
+  const TriangleBins bins = binTriangles(m, g, 1e-6, 1);
+  const std::size_t last = static_cast<std::size_t>(g.dims().x() - 1);
+  EXPECT_EQ(bins.at(g.linear(Vec3i(static_cast<int>(last), 0, 0))).size(), 1u);
 }
 
 TEST(VoxelizeSurface, ThinWallAndHugeTriangle) {

@@ -23,16 +23,19 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
   if (robot.empty() || world.empty() ||
       robot.size() > static_cast<std::size_t>(ClearanceCertifier::kMaxRobotTriangles))
     return nullptr;
-  // Cells of the robot's bounding radius: the posed robot's box then spans 2-3 cells an axis.
+  // Cells of the robot's bounding radius: the posed robot's box then spans 1-3 cells an axis.
   const Aabb robot_box = robot.bounds();
   double radius = 0;
-  for (const Vec3& v : robot.vertices) radius = std::max(radius, (v - robot_box.center()).norm());
+  for (const std::array<std::uint32_t, 3>& f : robot.triangles)
+    for (const std::uint32_t v : f)
+      radius = std::max(radius, (robot.vertices[v] - robot_box.center()).norm());
   const Aabb world_box = world.bounds();
   const double longest = world_box.extent().maxCoeff();
   // At most about kMaxCells cells, and cells of positive size (a one-point robot or world).
   const double cell =
       std::max({radius, longest / std::cbrt(kMaxCells), 1e-9 * std::max(longest, 1.0)});
   auto out = std::make_shared<ContactTriangles>(GridGeometry::fromVoxelSize(world_box, cell));
+  out->robot_bound = {robot_box.center(), radius};
   out->robot.reserve(robot.size());
   out->robot_spheres.reserve(robot.size());
   for (std::size_t t = 0; t < robot.size(); ++t) {
@@ -46,12 +49,18 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
   }
   out->world.reserve(world.size());
   out->world_boxes.reserve(world.size());
+  out->world_planes.reserve(world.size());
   for (std::size_t t = 0; t < world.size(); ++t) {
     const auto c = world.corners(t);
     Aabb box;
     for (const Vec3& v : c) box.extend(v);
     out->world.push_back(c);
     out->world_boxes.push_back(box);
+    // The plane's unit normal and offset; a degenerate triangle gets a zero normal (no cut).
+    const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+    const double len = n.norm();
+    const Vec3 u = len > 0 ? Vec3(n / len) : Vec3::Zero();
+    out->world_planes.push_back({u, u.dot(c[0])});
   }
   out->bins = binTriangles(world, out->grid, ClearanceCertifier::kTriangleSlack, threads,
                            memory_limit_bytes);
@@ -73,9 +82,6 @@ ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, doub
   VOXPRM_DEMAND(robot_radius_m >= 0, "robot radius must be non-negative");
   // spheresClear's stack holds at most one pending sibling per level.
   VOXPRM_DEMAND(spheres_.depth < 62, "sphere tree deeper than the certifier's stack");
-  // The triangle verdicts use the tree's root as the robot's bounding sphere.
-  VOXPRM_DEMAND(triangles_ == nullptr || !spheres_.empty(),
-                "triangle verdicts need the robot's sphere tree");
   world_inside_grid_ = !world_bounds.empty() &&
                        (world_bounds.min.array() >= grid_box_.min.array()).all() &&
                        (world_bounds.max.array() <= grid_box_.max.array()).all();
@@ -129,7 +135,7 @@ bool ClearanceCertifier::spheresClear(const Pose& x) const {
 }
 
 PoseVerdict ClearanceCertifier::decide(const Pose& x) const {
-  if (certifiesState(x.p) || spheresClear(x)) return PoseVerdict::kCertified;
+  if (certifiesPose(x)) return PoseVerdict::kCertified;
   return triangles_ ? trianglesDecide(x) : PoseVerdict::kUnknown;
 }
 
@@ -148,11 +154,10 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
                          world_tf.translation(), R, T);
   const Eigen::Matrix3d& rot = robot_tf.linear();
   const double slack = kTriangleSlack * map_->voxelSize();
-  // The world triangles binned in the cells the posed root sphere's box covers (every world
-  // triangle lies inside the bins' grid, so clamping loses none) and near the sphere.
-  const SphereTree::Node& root = spheres_.nodes[0];
-  const Vec3 c = rot * root.centre + x.p;
-  const double r = root.radius + slack;
+  // The world triangles binned in the cells the posed robot's bounding sphere's box covers
+  // (every world triangle lies inside the bins' grid, so clamping loses none) and near it.
+  const Vec3 c = rot * tri.robot_bound.centre + x.p;
+  const double r = tri.robot_bound.radius + slack;
   const GridGeometry& grid = tri.grid;
   const Vec3 lo = grid.toIndexSpace(c - Vec3::Constant(r)),
              hi = grid.toIndexSpace(c + Vec3::Constant(r));
@@ -163,31 +168,62 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
     first[a] = static_cast<int>(std::clamp(std::floor(lo[a]), 0.0, top));
     last[a] = static_cast<int>(std::clamp(std::floor(hi[a]), 0.0, top));
   }
+  // Each world triangle once: a per-thread stamp per triangle (a triangle is binned in every
+  // cell it touches), cleared only when the call counter wraps.
+  thread_local std::vector<std::uint32_t> stamp;
+  thread_local std::uint32_t epoch = 0;
+  if (stamp.size() < tri.world.size()) {
+    stamp.assign(tri.world.size(), 0);
+    epoch = 0;
+  }
+  if (++epoch == 0) {
+    std::fill(stamp.begin(), stamp.end(), 0);
+    epoch = 1;
+  }
+  // What the cells list, before reading it: a pose near a densely meshed part is FCL's (its
+  // BVH prunes those triangles far better than a scan would).
+  std::uint32_t listed = 0;
+  for (int k = first.z(); k <= last.z(); ++k)
+    for (int j = first.y(); j <= last.y(); ++j) {
+      const std::size_t row = grid.linear(Vec3i(0, j, k));
+      listed += tri.bins.offsets[row + static_cast<std::size_t>(last.x()) + 1] -
+                tri.bins.offsets[row + static_cast<std::size_t>(first.x())];
+    }
+  if (listed > static_cast<std::uint32_t>(kMaxScanned)) return PoseVerdict::kUnknown;
   std::array<std::uint32_t, kMaxNearTriangles> near;
   int m = 0;
+  Aabb near_box;  // of the near triangles
   for (int k = first.z(); k <= last.z(); ++k)
     for (int j = first.y(); j <= last.y(); ++j)
       for (int i = first.x(); i <= last.x(); ++i)
         for (const std::uint32_t t : tri.bins.at(grid.linear(Vec3i(i, j, k)))) {
-          if (std::find(near.begin(), near.begin() + m, t) != near.begin() + m) continue;
+          if (stamp[t] == epoch) continue;
+          stamp[t] = epoch;
           const Aabb& box = tri.world_boxes[t];
           if ((box.min - c).cwiseMax(c - box.max).cwiseMax(0.0).squaredNorm() > r * r) continue;
           if (m == kMaxNearTriangles) return PoseVerdict::kUnknown;
           near[static_cast<std::size_t>(m++)] = t;
+          near_box.extend(box.min);
+          near_box.extend(box.max);
         }
   if (m == 0) return PoseVerdict::kTrianglesFree;
-  if (static_cast<std::size_t>(m) * tri.robot.size() > static_cast<std::size_t>(kPairBudget))
-    return PoseVerdict::kUnknown;
-  int tests = 0;
+  int pairs = 0, tests = 0;
   for (std::size_t ri = 0; ri < tri.robot.size(); ++ri) {
     const ContactTriangles::Sphere& s = tri.robot_spheres[ri];
     const Vec3 pc = rot * s.centre + x.p;
     const double rr = s.radius + slack;
+    const double rr2 = rr * rr;
+    if ((near_box.min - pc).cwiseMax(pc - near_box.max).cwiseMax(0.0).squaredNorm() > rr2) continue;
+    pairs += m;
+    if (pairs > kPairBudget) return PoseVerdict::kUnknown;
     const auto& P = tri.robot[ri];
     for (int b = 0; b < m; ++b) {
       const std::uint32_t wj = near[static_cast<std::size_t>(b)];
       const Aabb& box = tri.world_boxes[wj];
-      if ((box.min - pc).cwiseMax(pc - box.max).cwiseMax(0.0).squaredNorm() > rr * rr) continue;
+      if ((box.min - pc).cwiseMax(pc - box.max).cwiseMax(0.0).squaredNorm() > rr2) continue;
+      // A sphere wholly on one side of the world triangle's plane cannot reach it.
+      const ContactTriangles::Plane& plane = tri.world_planes[wj];
+      if (std::abs(plane.normal.dot(pc) - plane.offset) > rr + slack) continue;
       if (++tests > kTriangleBudget) return PoseVerdict::kUnknown;
       const auto& Q = tri.world[wj];
       if (fcl::detail::Intersect<double>::intersect_Triangle(P[0], P[1], P[2], Q[0], Q[1], Q[2], R,

@@ -25,20 +25,29 @@
 // Triangle verdicts (decide(), with ContactTriangles): a pose the spheres do not certify is
 // settled without an FCL traversal when few triangles are near. The world's triangles are binned
 // on a coarse grid (cells of the robot's bounding radius); those binned in the cells the posed
-// robot's bounding sphere covers, and whose boxes meet that sphere, are paired with every robot
-// triangle; pairs whose bounding sphere and box are apart are dropped, and the rest go to FCL's
+// robot's bounding sphere covers (cells of the robot's bounding radius: 1-3 an axis), and whose
+// boxes meet that sphere, are paired with every robot
+// triangle; pairs whose bounding sphere and box are apart, or whose robot triangle's sphere lies
+// off the world triangle's plane, are dropped, and the rest go to FCL's
 // own triangle test (fcl::detail::Intersect::intersect_Triangle) with the relative transform FCL
 // computes: the test fcl::collide applies to the pairs its BVH traversal reaches. Why the verdict
 // equals FCL's: if FCL finds robot triangle i touching world triangle j at a point P, P is in
-// the robot's bounding sphere, in a cell of its box where j is binned, in i's bounding sphere and
-// j's box, so the pair is tested, with the same numbers. Conversely a pair found touching is one
-// FCL reaches unless its bounding volumes round apart. Every bin and bound is widened by
-// kTriangleSlack voxels against rounding. A pose near more than kMaxNearTriangles world
-// triangles, with more than kPairBudget pairs, or more than kTriangleBudget pairs left after the
-// bounds, is left to FCL; so are robots of more than kMaxRobotTriangles triangles.
+// the robot's bounding sphere, in a cell of its box where j is binned, in i's bounding sphere,
+// j's box and j's plane, so the pair is tested, with the same numbers. Conversely a pair found
+// touching is one FCL reaches unless its bounding volumes round apart. (FCL's triangle test itself
+// can report a hit at a gap for an exactly collinear triangle in the other's plane; the mesh loader
+// drops zero-area triangles.) Bins are widened by kTriangleSlack of a bin cell and bounds by
+// kTriangleSlack of a voxel, far above rounding (and above GridGeometry's 1e-9-cell tolerance
+// at the grid's max face). A pose is left to FCL when its cells list more than
+// kMaxScanned entries, more than kMaxNearTriangles world triangles are near, more than
+// kPairBudget pairs need their bounds compared (robot triangles whose sphere meets the near
+// triangles' box, times their count), or more than kTriangleBudget pairs are left after the
+// bounds; so are robots of more than kMaxRobotTriangles triangles.
 // Cost: one lookup per state by R, at most kSphereBudget by the tree (0.56-0.71 us a pose on
-// average on Easy, cubicles and Twistycool, measured); O(2^depth) lookups per motion in the worst
-// case (usually 1-3).
+// average on Easy, cubicles and Twistycool, measured); a triangle verdict 3-5 us on those
+// problems against 4-10 us for an FCL call on a free pose and 14-18 us in contact (20,000 poses
+// near walls, throw-away probe, docs/benchmarks.md "Triangle verdicts"); O(2^depth) lookups per
+// motion in the worst case (usually 1-3).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -54,8 +63,8 @@
 namespace voxprm {
 
 /// The robot's and the world's triangles as the collision checker's FCL models hold them (one
-/// soup each, corners in mesh order), with bounding spheres (robot, in its frame) and boxes
-/// (world), and the world's triangles binned by voxel of the certifier's grid.
+/// soup each, corners in mesh order), with bounding spheres (robot, in its frame), boxes and
+/// planes (world), and the world's triangles binned on a coarse grid of their own.
 struct ContactTriangles {
   explicit ContactTriangles(GridGeometry bins_grid) : grid(std::move(bins_grid)) {}
   struct Sphere {
@@ -64,8 +73,14 @@ struct ContactTriangles {
   };
   std::vector<std::array<Vec3, 3>> robot;
   std::vector<Sphere> robot_spheres;
+  Sphere robot_bound{Vec3::Zero(), 0.0};  ///< holds every robot vertex (robot frame)
   std::vector<std::array<Vec3, 3>> world;
   std::vector<Aabb> world_boxes;
+  struct Plane {
+    Vec3 normal;    ///< unit, or zero for a degenerate triangle
+    double offset;  ///< normal . corner
+  };
+  std::vector<Plane> world_planes;
   GridGeometry grid;  ///< of the bins: covers the world's box
   TriangleBins bins;
 };
@@ -80,7 +95,7 @@ struct ContactTriangles {
 /// How ClearanceCertifier::decide settled a pose.
 enum class PoseVerdict {
   kCertified,         ///< free by the distance field (R or the sphere tree)
-  kTrianglesFree,     ///< free by the triangle tests near the uncleared leaves
+  kTrianglesFree,     ///< free by the triangle tests near the robot
   kTrianglesContact,  ///< in contact: a robot and a world triangle touch
   kUnknown,           ///< left to FCL
 };
@@ -92,8 +107,9 @@ class ClearanceCertifier {
   static constexpr int kSphereBudget = 256;
   /// Triangle verdicts' limits (see the file comment); beyond them a pose goes to FCL.
   static constexpr int kMaxRobotTriangles = 1024;
-  static constexpr int kMaxNearTriangles = 128;
-  static constexpr int kPairBudget = 8192;
+  static constexpr int kMaxNearTriangles = 64;
+  static constexpr int kMaxScanned = 256;
+  static constexpr int kPairBudget = 2048;
   static constexpr int kTriangleBudget = 256;
   /// Bins and bounds are widened by this many voxels against rounding.
   static constexpr double kTriangleSlack = 1e-6;
@@ -102,8 +118,7 @@ class ClearanceCertifier {
   /// @param robot_radius_m circumscribed radius R of the robot about its reference point
   /// @param world_bounds bounding box of the world mesh (to know whether all of it is gridded)
   /// @param spheres sphere tree of the robot in its frame (optional: empty certifies by R only)
-  /// @param triangles optional: triangle verdicts in decide() (needs `spheres` of the same
-  ///        robot mesh)
+  /// @param triangles optional: triangle verdicts in decide()
   ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
                      const Aabb& world_bounds, SphereTree spheres = {},
                      std::shared_ptr<const ContactTriangles> triangles = nullptr);

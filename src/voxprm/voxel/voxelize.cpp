@@ -268,9 +268,11 @@ TriangleBins binTriangles(const TriangleMesh& mesh, const GridGeometry& grid, do
                  });
   std::uint64_t total = 0;
   for (const auto& p : pairs) total += p.size();
-  VOXPRM_DEMAND(total < std::numeric_limits<std::uint32_t>::max(),
-                "triangle bins: more than 2^32 voxel-triangle pairs");
-  requireMemory(4 * (static_cast<std::uint64_t>(n) + 1 + total), memory_limit_bytes,
+  if (total >= std::numeric_limits<std::uint32_t>::max())
+    throw InputError("triangle bins: " + std::to_string(total) +
+                     " voxel-triangle pairs, more than 2^32 - 1");
+  // The pairs held now (8 B each), the offsets and the fill cursors (4 B a cell each), the lists.
+  requireMemory(12 * total + 8 * (static_cast<std::uint64_t>(n) + 1), memory_limit_bytes,
                 "triangle bins", std::to_string(total) + " voxel-triangle pairs");
   TriangleBins bins;
   bins.offsets.assign(n + 1, 0);
@@ -279,8 +281,8 @@ TriangleBins binTriangles(const TriangleMesh& mesh, const GridGeometry& grid, do
   for (std::size_t v = 0; v < n; ++v) bins.offsets[v + 1] += bins.offsets[v];
   bins.triangles.resize(total);
   std::vector<std::uint32_t> next(bins.offsets.begin(), bins.offsets.end() - 1);
-  // Slabs ascend with the thread index and triangles ascend within a slab walk, so each
-  // voxel's list comes out in ascending triangle order.
+  // One thread walks each voxel's slab, visiting triangles in ascending order, and the
+  // counting sort is stable: each voxel's list comes out in ascending triangle order.
   for (const auto& p : pairs)
     for (const auto& [v, tri] : p) bins.triangles[next[v]++] = tri;
   return bins;

@@ -48,8 +48,9 @@ struct TriangleBins {
 /// on every side so that a triangle touching a voxel within rounding is listed there too.
 /// Parts of triangles outside the grid are not listed. O(rows crossed + voxels touched) per
 /// triangle; parallel over z slabs, the result does not depend on `threads`.
-/// @throws InputError when the offsets (4 B per voxel) and pairs would exceed
-///         `memory_limit_bytes`.
+/// @throws InputError when the offsets (4 B per voxel) would exceed `memory_limit_bytes`, or
+///         the build's peak (12 B per voxel-triangle pair and 8 B per voxel) would, or there
+///         are 2^32 - 1 pairs or more.
 [[nodiscard]] TriangleBins binTriangles(
     const TriangleMesh& mesh, const GridGeometry& grid, double slack_voxels, unsigned threads,
     std::uint64_t memory_limit_bytes = std::numeric_limits<std::uint64_t>::max());
