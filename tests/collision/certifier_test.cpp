@@ -36,6 +36,33 @@ Case easy() {
   return Case{pb.robot, pb.world, pb.bounds};
 }
 
+// The tuned sampler's certifier: R, the sphere tree with leaves of one voxel, and (optionally)
+// triangle verdicts.
+std::shared_ptr<const ClearanceCertifier> certifierFor(const Case& c, int cells, bool triangles) {
+  VoxelConfig vc;
+  vc.cells_longest_axis = cells;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  return std::make_shared<const ClearanceCertifier>(
+      map, robotRadii(c.robot).circumscribed, c.world.bounds(),
+      buildSphereTree(c.robot, map->voxelSize()),
+      triangles ? makeContactTriangles(c.robot, c.world, 1, 1ull << 30) : nullptr);
+}
+
+// FCL alone and a checker with a certifier classify random poses and check random motions
+// alike.
+void expectSameAnswers(const Case& c, const CollisionChecker& plain, const CollisionChecker& with,
+                       int trials, std::uint64_t seed) {
+  Rng rng(seed);
+  for (int i = 0; i < trials; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    const Pose b{rng.inBox(c.bounds), rng.rotation()};
+    ASSERT_EQ(plain.classify(a), with.classify(a));
+    if (plain.isValid(a)) {
+      ASSERT_EQ(plain.checkMotion(a, b), with.checkMotion(a, b));
+    }
+  }
+}
+
 void checkCertificates(const Case& c, int cells, int trials) {
   const Se3Space space(c.bounds);
   const CollisionChecker fcl(c.robot, c.world, space);  // no certifier: FCL only
@@ -134,21 +161,8 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   const Se3Space space(c.bounds);
   const CollisionChecker plain(c.robot, c.world, space);
   CollisionChecker certified(c.robot, c.world, space);
-  VoxelConfig vc;
-  vc.cells_longest_axis = 64;
-  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
-  certified.setCertifier(std::make_shared<const ClearanceCertifier>(
-      map, robotRadii(c.robot).circumscribed, c.world.bounds(),
-      buildSphereTree(c.robot, map->voxelSize())));
-  Rng rng(4);
-  for (int i = 0; i < 2000; ++i) {
-    const Pose a{rng.inBox(c.bounds), rng.rotation()};
-    const Pose b{rng.inBox(c.bounds), rng.rotation()};
-    ASSERT_EQ(plain.isValid(a), certified.isValid(a));
-    if (plain.isValid(a)) {
-      ASSERT_EQ(plain.checkMotion(a, b), certified.checkMotion(a, b));
-    }
-  }
+  certified.setCertifier(certifierFor(c, 64, false));
+  expectSameAnswers(c, plain, certified, 2000, 4);
   EXPECT_GT(certified.certifiedStates(), 0u);
   EXPECT_GT(certified.certifiedMotions(), 0u);
   EXPECT_LT(certified.fclCalls(), plain.fclCalls());
@@ -272,22 +286,8 @@ TEST(TriangleVerdicts, CheckerGivesTheSameAnswersWithFewerFclCalls) {
   const Se3Space space(c.bounds);
   const CollisionChecker plain(c.robot, c.world, space);
   CollisionChecker verdicts(c.robot, c.world, space);
-  VoxelConfig vc;
-  vc.cells_longest_axis = 80;
-  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
-  verdicts.setCertifier(std::make_shared<const ClearanceCertifier>(
-      map, robotRadii(c.robot).circumscribed, c.world.bounds(),
-      buildSphereTree(c.robot, map->voxelSize()),
-      makeContactTriangles(c.robot, c.world, 1, 1ull << 30)));
-  Rng rng(5);
-  for (int i = 0; i < 1500; ++i) {
-    const Pose a{rng.inBox(c.bounds), rng.rotation()};
-    const Pose b{rng.inBox(c.bounds), rng.rotation()};
-    ASSERT_EQ(plain.classify(a), verdicts.classify(a));
-    if (plain.isValid(a)) {
-      ASSERT_EQ(plain.checkMotion(a, b), verdicts.checkMotion(a, b));
-    }
-  }
+  verdicts.setCertifier(certifierFor(c, 80, true));
+  expectSameAnswers(c, plain, verdicts, 1500, 5);
   EXPECT_GT(verdicts.triangleChecks(), 1000u);
   EXPECT_LT(verdicts.fclCalls() * 10, plain.fclCalls());
 }

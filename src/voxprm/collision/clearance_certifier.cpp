@@ -14,6 +14,12 @@ namespace {
 constexpr int kMaxDepth = 8;
 // Cells of the triangle bins at most (4 B each).
 constexpr double kMaxCells = 1 << 22;
+
+Aabb cornerBox(const std::array<Vec3, 3>& c) {
+  Aabb box;
+  for (const Vec3& v : c) box.extend(v);
+  return box;
+}
 }  // namespace
 
 std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh& robot,
@@ -40,9 +46,7 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
   out->robot_spheres.reserve(robot.size());
   for (std::size_t t = 0; t < robot.size(); ++t) {
     const auto c = robot.corners(t);
-    Aabb box;
-    for (const Vec3& v : c) box.extend(v);
-    ContactTriangles::Sphere s{box.center(), 0.0};
+    ContactTriangles::Sphere s{cornerBox(c).center(), 0.0};
     for (const Vec3& v : c) s.radius = std::max(s.radius, (v - s.centre).norm());
     out->robot.push_back(c);
     out->robot_spheres.push_back(s);
@@ -52,10 +56,8 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
   out->world_planes.reserve(world.size());
   for (std::size_t t = 0; t < world.size(); ++t) {
     const auto c = world.corners(t);
-    Aabb box;
-    for (const Vec3& v : c) box.extend(v);
     out->world.push_back(c);
-    out->world_boxes.push_back(box);
+    out->world_boxes.push_back(cornerBox(c));
     // The plane's unit normal and offset; a degenerate triangle gets a zero normal (no cut).
     const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
     const double len = n.norm();
