@@ -15,6 +15,11 @@ constexpr int kMaxDepth = 8;
 // Cells of the triangle bins at most (4 B each).
 constexpr double kMaxCells = 1 << 22;
 
+// True when the ball (c, r) and the box have no point in common.
+bool ballMissesBox(const Vec3& c, double r, const Aabb& box) {
+  return (box.min - c).cwiseMax(c - box.max).cwiseMax(0.0).squaredNorm() > r * r;
+}
+
 Aabb cornerBox(const std::array<Vec3, 3>& c) {
   Aabb box;
   for (const Vec3& v : c) box.extend(v);
@@ -170,6 +175,16 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
     first[a] = static_cast<int>(std::clamp(std::floor(lo[a]), 0.0, top));
     last[a] = static_cast<int>(std::clamp(std::floor(hi[a]), 0.0, top));
   }
+  // What the cells list, before reading it: a pose near a densely meshed part is FCL's (its
+  // BVH prunes those triangles far better than a scan would).
+  std::uint32_t listed = 0;
+  for (int k = first.z(); k <= last.z(); ++k)
+    for (int j = first.y(); j <= last.y(); ++j) {
+      const std::size_t row = grid.linear(Vec3i(0, j, k));
+      listed += tri.bins.offsets[row + static_cast<std::size_t>(last.x()) + 1] -
+                tri.bins.offsets[row + static_cast<std::size_t>(first.x())];
+    }
+  if (listed > static_cast<std::uint32_t>(kMaxScanned)) return PoseVerdict::kUnknown;
   // Each world triangle once: a per-thread stamp per triangle (a triangle is binned in every
   // cell it touches), cleared only when the call counter wraps.
   thread_local std::vector<std::uint32_t> stamp;
@@ -182,16 +197,6 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
     std::fill(stamp.begin(), stamp.end(), 0);
     epoch = 1;
   }
-  // What the cells list, before reading it: a pose near a densely meshed part is FCL's (its
-  // BVH prunes those triangles far better than a scan would).
-  std::uint32_t listed = 0;
-  for (int k = first.z(); k <= last.z(); ++k)
-    for (int j = first.y(); j <= last.y(); ++j) {
-      const std::size_t row = grid.linear(Vec3i(0, j, k));
-      listed += tri.bins.offsets[row + static_cast<std::size_t>(last.x()) + 1] -
-                tri.bins.offsets[row + static_cast<std::size_t>(first.x())];
-    }
-  if (listed > static_cast<std::uint32_t>(kMaxScanned)) return PoseVerdict::kUnknown;
   std::array<std::uint32_t, kMaxNearTriangles> near;
   int m = 0;
   Aabb near_box;  // of the near triangles
@@ -202,7 +207,7 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
           if (stamp[t] == epoch) continue;
           stamp[t] = epoch;
           const Aabb& box = tri.world_boxes[t];
-          if ((box.min - c).cwiseMax(c - box.max).cwiseMax(0.0).squaredNorm() > r * r) continue;
+          if (ballMissesBox(c, r, box)) continue;
           if (m == kMaxNearTriangles) return PoseVerdict::kUnknown;
           near[static_cast<std::size_t>(m++)] = t;
           near_box.extend(box.min);
@@ -214,15 +219,14 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
     const ContactTriangles::Sphere& s = tri.robot_spheres[ri];
     const Vec3 pc = rot * s.centre + x.p;
     const double rr = s.radius + slack;
-    const double rr2 = rr * rr;
-    if ((near_box.min - pc).cwiseMax(pc - near_box.max).cwiseMax(0.0).squaredNorm() > rr2) continue;
+    if (ballMissesBox(pc, rr, near_box)) continue;
     pairs += m;
     if (pairs > kPairBudget) return PoseVerdict::kUnknown;
     const auto& P = tri.robot[ri];
     for (int b = 0; b < m; ++b) {
       const std::uint32_t wj = near[static_cast<std::size_t>(b)];
       const Aabb& box = tri.world_boxes[wj];
-      if ((box.min - pc).cwiseMax(pc - box.max).cwiseMax(0.0).squaredNorm() > rr2) continue;
+      if (ballMissesBox(pc, rr, box)) continue;
       // A sphere wholly on one side of the world triangle's plane cannot reach it.
       const ContactTriangles::Plane& plane = tri.world_planes[wj];
       if (std::abs(plane.normal.dot(pc) - plane.offset) > rr + slack) continue;
