@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <utility>
 
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/rng.h"
@@ -261,6 +262,14 @@ void checkTriangleVerdicts(const Case& c, int cells, int walks, bool expect_unkn
 }
 
 TEST(TriangleVerdicts, AreFclsAnswerInASyntheticWorld) { checkTriangleVerdicts(boxes(), 48, 600); }
+
+// The plane culls do not depend on which way the triangles face: both meshes wound the other way.
+TEST(TriangleVerdicts, AreFclsAnswerWhicheverWayTrianglesFace) {
+  Case c = boxes();
+  for (TriangleMesh* mesh : {&c.robot, &c.world})
+    for (auto& f : mesh->triangles) std::swap(f[1], f[2]);
+  checkTriangleVerdicts(c, 48, 600);
+}
 
 TEST(TriangleVerdicts, AreFclsAnswerOnEasy) { checkTriangleVerdicts(easy(), 80, 600); }
 

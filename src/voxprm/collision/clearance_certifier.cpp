@@ -20,6 +20,21 @@ bool ballMissesBox(const Vec3& c, double r, const Aabb& box) {
   return (box.min - c).cwiseMax(c - box.max).cwiseMax(0.0).squaredNorm() > r * r;
 }
 
+// True when the corners all lie farther than `slack` on the same side of the plane
+// normal . p = offset (never for a zero normal).
+bool oneSide(const Vec3& normal, double offset, const std::array<Vec3, 3>& c, double slack) {
+  const double d0 = normal.dot(c[0]) - offset, d1 = normal.dot(c[1]) - offset,
+               d2 = normal.dot(c[2]) - offset;
+  return (d0 > slack && d1 > slack && d2 > slack) || (d0 < -slack && d1 < -slack && d2 < -slack);
+}
+
+// The unit normal of a triangle, zero when it is degenerate.
+Vec3 unitNormal(const std::array<Vec3, 3>& c) {
+  const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
+
 Aabb cornerBox(const std::array<Vec3, 3>& c) {
   Aabb box;
   for (const Vec3& v : c) box.extend(v);
@@ -49,12 +64,14 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
   out->robot_bound = {robot_box.center(), radius};
   out->robot.reserve(robot.size());
   out->robot_spheres.reserve(robot.size());
+  out->robot_normals.reserve(robot.size());
   for (std::size_t t = 0; t < robot.size(); ++t) {
     const auto c = robot.corners(t);
     ContactTriangles::Sphere s{cornerBox(c).center(), 0.0};
     for (const Vec3& v : c) s.radius = std::max(s.radius, (v - s.centre).norm());
     out->robot.push_back(c);
     out->robot_spheres.push_back(s);
+    out->robot_normals.push_back(unitNormal(c));
   }
   out->world.reserve(world.size());
   out->world_boxes.reserve(world.size());
@@ -64,9 +81,7 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
     out->world.push_back(c);
     out->world_boxes.push_back(cornerBox(c));
     // The plane's unit normal and offset; a degenerate triangle gets a zero normal (no cut).
-    const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
-    const double len = n.norm();
-    const Vec3 u = len > 0 ? Vec3(n / len) : Vec3::Zero();
+    const Vec3 u = unitNormal(c);
     out->world_planes.push_back({u, u.dot(c[0])});
   }
   out->bins = binTriangles(world, out->grid, ClearanceCertifier::kTriangleSlack, threads,
@@ -223,15 +238,21 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
     pairs += m;
     if (pairs > kPairBudget) return PoseVerdict::kUnknown;
     const auto& P = tri.robot[ri];
+    // The robot triangle posed in the world frame, and its plane there.
+    const std::array<Vec3, 3> pw{rot * P[0] + x.p, rot * P[1] + x.p, rot * P[2] + x.p};
+    const Vec3 pn = rot * tri.robot_normals[ri];
+    const double po = pn.dot(pw[0]);
     for (int b = 0; b < m; ++b) {
       const std::uint32_t wj = near[static_cast<std::size_t>(b)];
-      const Aabb& box = tri.world_boxes[wj];
-      if (ballMissesBox(pc, rr, box)) continue;
-      // A sphere wholly on one side of the world triangle's plane cannot reach it.
+      if (ballMissesBox(pc, rr, tri.world_boxes[wj])) continue;
+      // A triangle wholly on one side of the other's plane cannot touch it: FCL's own test
+      // separates such a pair along that normal (its first two axes), so these culls only
+      // spare the call. Widened by the slack, far above the rounding of either computation.
       const ContactTriangles::Plane& plane = tri.world_planes[wj];
-      if (std::abs(plane.normal.dot(pc) - plane.offset) > rr + slack) continue;
-      if (++tests > kTriangleBudget) return PoseVerdict::kUnknown;
+      if (oneSide(plane.normal, plane.offset, pw, slack)) continue;
       const auto& Q = tri.world[wj];
+      if (oneSide(pn, po, Q, slack)) continue;
+      if (++tests > kTriangleBudget) return PoseVerdict::kUnknown;
       if (fcl::detail::Intersect<double>::intersect_Triangle(P[0], P[1], P[2], Q[0], Q[1], Q[2], R,
                                                              T))
         return PoseVerdict::kTrianglesContact;

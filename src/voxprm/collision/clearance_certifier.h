@@ -26,14 +26,15 @@
 // settled without an FCL traversal when few triangles are near. The world's triangles are binned
 // on a coarse grid (cells of the robot's bounding radius); those binned in the cells the posed
 // robot's bounding sphere covers (cells of the robot's bounding radius: 1-3 an axis), and whose
-// boxes meet that sphere, are paired with every robot
-// triangle; pairs whose bounding sphere and box are apart, or whose robot triangle's sphere lies
-// off the world triangle's plane, are dropped, and the rest go to FCL's
-// own triangle test (fcl::detail::Intersect::intersect_Triangle) with the relative transform FCL
-// computes: the test fcl::collide applies to the pairs its BVH traversal reaches. Why the verdict
-// equals FCL's: if FCL finds robot triangle i touching world triangle j at a point P, P is in
-// the robot's bounding sphere, in a cell of its box where j is binned, in i's bounding sphere,
-// j's box and j's plane, so the pair is tested, with the same numbers. Conversely a pair found
+// boxes meet that sphere, are paired with every robot triangle; pairs whose bounding sphere and
+// box are apart, or of which one triangle lies wholly on one side of the other's plane, are
+// dropped, and the rest go to FCL's own triangle test (fcl::detail::Intersect::
+// intersect_Triangle) with the relative transform FCL computes: the test fcl::collide applies to
+// the pairs its BVH traversal reaches. (Its first two separating axes are the two normals, so the
+// plane culls only spare calls that would fail at once.) Why the verdict equals FCL's: if FCL
+// finds robot triangle i touching world triangle j at a point P, P is in the robot's bounding
+// sphere, in a cell of its box where j is binned, in i's bounding sphere, j's box and both
+// triangles' planes, so the pair is tested, with the same numbers. Conversely a pair found
 // touching is one FCL reaches unless its bounding volumes round apart. (FCL's triangle test itself
 // can report a hit at a gap for an exactly collinear triangle in the other's plane; the mesh loader
 // drops zero-area triangles.) Bins are widened by kTriangleSlack of a bin cell and bounds by
@@ -46,8 +47,9 @@
 // Cost: one lookup per state by R, at most kSphereBudget by the tree (0.56-0.71 us a pose on
 // average on Easy, cubicles and Twistycool, measured); a triangle verdict 3-5 us on those
 // problems against 4-10 us for an FCL call on a free pose and 14-18 us in contact (20,000 poses
-// near walls, throw-away probe, docs/benchmarks.md "Triangle verdicts"); O(2^depth) lookups per
-// motion in the worst case (usually 1-3).
+// near walls, throw-away probe, docs/benchmarks.md "Triangle verdicts"; that was before the
+// plane culls, which took 55-73 % of the FCL calls left and 19-40 % of the time off those
+// problems' runs); O(2^depth) lookups per motion in the worst case (usually 1-3).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -73,6 +75,7 @@ struct ContactTriangles {
   };
   std::vector<std::array<Vec3, 3>> robot;
   std::vector<Sphere> robot_spheres;
+  std::vector<Vec3> robot_normals;        ///< unit, or zero for a degenerate triangle (robot frame)
   Sphere robot_bound{Vec3::Zero(), 0.0};  ///< holds every robot vertex (robot frame)
   std::vector<std::array<Vec3, 3>> world;
   std::vector<Aabb> world_boxes;
