@@ -63,7 +63,7 @@ struct Run {
   double preprocess_s{0};
   std::uint64_t collision_checks{0};
   std::uint64_t fcl_calls{0};
-  std::uint64_t certified_states{0}, certified_motions{0}, triangle_checks{0};
+  std::uint64_t certified_states{0}, certified_motions{0}, triangle_checks{0}, skipped_states{0};
   std::size_t vertices{0}, edges{0};
   double path_length{0};
   std::size_t path_states{0};
@@ -106,6 +106,7 @@ Run runOurs(const Problem& pb, CollisionChecker& checker, const std::string& sam
   r.certified_states = checker.certifiedStates();
   r.certified_motions = checker.certifiedMotions();
   r.triangle_checks = checker.triangleChecks();
+  r.skipped_states = checker.skippedStates();
   // The re-check is FCL's alone, as for OMPL's paths.
   checker.setCertifier(nullptr);
   if (r.solved) r.fine_ok = fineCheck(checker, res.path);
@@ -204,7 +205,8 @@ int runBench(const BenchOptions& o) {
   // CSV, one row per run.
   std::ostringstream csv;
   csv << "problem,planner,sampler,run,seed,solved,time_s,preprocess_s,collision_checks,fcl_calls,"
-         "certified_states,certified_motions,triangle_checks,roadmap_vertices,roadmap_edges,path_"
+         "certified_states,certified_motions,triangle_checks,skipped_states,roadmap_vertices,"
+         "roadmap_edges,path_"
          "length,path_"
          "states,fine_recheck_ok\n";
   for (const auto& r : runs)
@@ -212,8 +214,8 @@ int runBench(const BenchOptions& o) {
         << r.seed << ',' << r.solved << ',' << std::setprecision(6) << r.time_s << ','
         << r.preprocess_s << ',' << r.collision_checks << ',' << r.fcl_calls << ','
         << r.certified_states << ',' << r.certified_motions << ',' << r.triangle_checks << ','
-        << r.vertices << ',' << r.edges << ',' << r.path_length << ',' << r.path_states << ','
-        << (r.solved ? (r.fine_ok ? "1" : "0") : "") << '\n';
+        << r.skipped_states << ',' << r.vertices << ',' << r.edges << ',' << r.path_length << ','
+        << r.path_states << ',' << (r.solved ? (r.fine_ok ? "1" : "0") : "") << '\n';
   writeFileAtomic(std::filesystem::path(o.out_dir) / "runs.csv", csv.str());
 
   // Summary per (problem, planner, sampler). Unsolved runs count at the time limit in the

@@ -209,6 +209,7 @@ int runPlan(const PlanOptions& o) {
     j["certified_states"] = checker.certifiedStates();
     j["certified_motions"] = checker.certifiedMotions();
     j["triangle_checks"] = checker.triangleChecks();
+    j["skipped_states"] = checker.skippedStates();
     j["motion_checks"] = checker.motionChecks();
     j["roadmap_vertices"] = s.roadmap_vertices;
     j["roadmap_edges"] = s.roadmap_edges;

@@ -214,7 +214,7 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
   std::shared_ptr<const VoxelMap> map;
   std::size_t medial_voxels = 0;
   std::uint64_t checks = 0, fcl = 0, motions = 0, certified_states = 0, certified_motions = 0,
-                triangle_checks = 0;
+                triangle_checks = 0, skipped_states = 0;
   double time_s = 0.0, preprocess_s = 0.0;
   {
     py::gil_scoped_release release;
@@ -237,6 +237,7 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
     certified_states = c.certifiedStates();
     certified_motions = c.certifiedMotions();
     triangle_checks = c.triangleChecks();
+    skipped_states = c.skippedStates();
     medial_voxels = setup.sampler().medial_voxels;
     map = setup.sampler().voxel_map;
   }
@@ -259,6 +260,7 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
   d["certified_states"] = certified_states;
   d["certified_motions"] = certified_motions;
   d["triangle_checks"] = triangle_checks;
+  d["skipped_states"] = skipped_states;
   d["medial_voxels"] = medial_voxels;
   d["roadmap_vertices"] = s.roadmap_vertices;
   d["roadmap_edges"] = s.roadmap_edges;
@@ -411,6 +413,7 @@ PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uin
   out.build_stats["certified_states"] = c.certifiedStates();
   out.build_stats["certified_motions"] = c.certifiedMotions();
   out.build_stats["triangle_checks"] = c.triangleChecks();
+  out.build_stats["skipped_states"] = c.skippedStates();
   return out;
 }
 

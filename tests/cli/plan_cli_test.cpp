@@ -44,10 +44,10 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   const PlanRun r = plan(kEasy + " --seed 3 --time-limit 60 --out " + quoted(out) + " --json");
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key :
-       {"problem", "planner", "sampler", "seed", "threads", "solved", "time_s", "preprocess_s",
-        "collision_checks", "roadmap_vertices", "roadmap_edges", "path_length", "path_states",
-        "certified_states", "certified_motions", "fcl_checks", "medial_voxels", "triangle_checks"})
+  for (const char* key : {"problem", "planner", "sampler", "seed", "threads", "solved", "time_s",
+                          "preprocess_s", "collision_checks", "roadmap_vertices", "roadmap_edges",
+                          "path_length", "path_states", "certified_states", "certified_motions",
+                          "fcl_checks", "medial_voxels", "triangle_checks", "skipped_states"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["problem"], "Easy");
   EXPECT_EQ(j["planner"], "prm");
@@ -57,6 +57,7 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   // is one of the three.
   EXPECT_GT(j["certified_states"].get<std::int64_t>(), 0);
   EXPECT_GT(j["triangle_checks"].get<std::int64_t>(), 0);
+  EXPECT_GT(j["skipped_states"].get<std::int64_t>(), 0);  // not state checks: not counted there
   EXPECT_GE(j["collision_checks"].get<std::int64_t>(),
             j["fcl_checks"].get<std::int64_t>() + j["certified_states"].get<std::int64_t>() +
                 j["triangle_checks"].get<std::int64_t>());

@@ -166,7 +166,39 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   expectSameAnswers(c, plain, certified, 2000, 4);
   EXPECT_GT(certified.certifiedStates(), 0u);
   EXPECT_GT(certified.certifiedMotions(), 0u);
+  EXPECT_GT(certified.skippedStates(), 0u);
   EXPECT_LT(certified.fclCalls(), plain.fclCalls());
+}
+
+// States skipped because a certified neighbour's margin covers them never hide a contact:
+// motions that turn while heading for a world vertex (so that many end at or just past a wall),
+// and motions that turn almost on the spot, at the checker's resolution and 10x finer, answered
+// as FCL alone answers them.
+TEST(ClearanceCertifier, SkippedStatesNeverHideAContact) {
+  for (const Case& c : {boxes(), easy()}) {
+    const Se3Space space(c.bounds);
+    const CollisionChecker plain(c.robot, c.world, space);
+    CollisionChecker certified(c.robot, c.world, space);
+    certified.setCertifier(certifierFor(c, 64, true));
+    Rng rng(17);
+    int valid = 0, invalid = 0;
+    for (int i = 0; i < 400; ++i) {
+      const Pose a{rng.inBox(c.bounds), rng.rotation()};
+      if (!plain.isValid(a)) continue;
+      // Every other motion mostly turns: the rotation, not the translation, meets the wall.
+      const Vec3 target = c.world.vertices[rng.below(c.world.vertices.size())];
+      const double t = rng.uniform01() * (i % 2 == 0 ? 1.0 : 0.02);
+      const Pose b{a.p + t * (target - a.p), rng.rotation()};
+      for (const double scale : {1.0, 0.1}) {
+        const bool ok = plain.checkMotion(a, b, scale);
+        ASSERT_EQ(ok, certified.checkMotion(a, b, scale)) << "motion " << i << " scale " << scale;
+        (ok ? valid : invalid) += 1;
+      }
+    }
+    EXPECT_GT(valid, 100);
+    EXPECT_GT(invalid, 100);
+    EXPECT_GT(certified.skippedStates(), certified.stateChecks() / 4);
+  }
 }
 
 Case cubicles() {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "voxprm/core/error.h"
 
@@ -123,7 +124,8 @@ double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
   return bound;
 }
 
-bool ClearanceCertifier::spheresClear(const Pose& x) const {
+bool ClearanceCertifier::spheresClear(const Pose& x, double speed, double turn,
+                                      double* reach) const {
   if (spheres_.empty()) return false;
   const Eigen::Matrix3d rot = x.q.toRotationMatrix();
   int budget = kSphereBudget;
@@ -131,7 +133,20 @@ bool ClearanceCertifier::spheresClear(const Pose& x) const {
     --budget;
     return clearanceLowerBound(rot * n.centre + x.p) - n.radius;
   };
-  if (margin(spheres_.nodes[0]) > 0) return true;
+  // A clear sphere ends its branch of the cut; with `reach`, it bounds how far the pose may move.
+  double s = std::numeric_limits<double>::infinity();
+  auto clear = [&](const SphereTree::Node& n, double m) {
+    if (reach != nullptr) s = std::min(s, reachOf(m, speed + turn * n.centre.norm()));
+  };
+  auto done = [&] {
+    if (reach != nullptr) *reach = s;
+    return true;
+  };
+  const double m0 = margin(spheres_.nodes[0]);
+  if (m0 > 0) {
+    clear(spheres_.nodes[0], m0);
+    return done();
+  }
   // Depth-first over the spheres that are not clear (a clear sphere's subtree is done); the
   // stack holds at most one pending sibling per level.
   std::array<std::int32_t, 64> stack;
@@ -140,24 +155,58 @@ bool ClearanceCertifier::spheresClear(const Pose& x) const {
   while (top > 0) {
     const SphereTree::Node& node = spheres_.nodes[stack[--top]];
     if (node.leaf() || budget < 2) return false;
-    const double ml = margin(spheres_.nodes[node.left]);
-    const double mr = margin(spheres_.nodes[node.right]);
+    const SphereTree::Node& left = spheres_.nodes[node.left];
+    const SphereTree::Node& right = spheres_.nodes[node.right];
+    const double ml = margin(left);
+    const double mr = margin(right);
     // The child nearer to failing is visited first (pushed last), so a pose in contact is
     // given up soon.
     if (ml <= 0 && mr <= 0) {
       stack[top++] = ml < mr ? node.right : node.left;
       stack[top++] = ml < mr ? node.left : node.right;
     } else if (ml <= 0) {
+      clear(right, mr);
       stack[top++] = node.left;
     } else if (mr <= 0) {
+      clear(left, ml);
       stack[top++] = node.right;
+    } else {
+      clear(left, ml);
+      clear(right, mr);
     }
   }
-  return true;
+  return done();
 }
 
 PoseVerdict ClearanceCertifier::decide(const Pose& x) const {
   if (certifiesPose(x)) return PoseVerdict::kCertified;
+  return triangles_ ? trianglesDecide(x) : PoseVerdict::kUnknown;
+}
+
+double ClearanceCertifier::reachOf(double margin, double rate) const {
+  // The margin is shrunk by a hair of a voxel and the fraction by a part in 1e9, so that the
+  // rounding of the interpolated poses cannot carry a pose past its proof.
+  const double m = margin - kTriangleSlack * map_->voxelSize();
+  if (!(m > 0)) return 0.0;
+  if (!(rate > 0)) return std::numeric_limits<double>::infinity();  // nothing moves
+  return m / rate * (1 - 1e-9);
+}
+
+double ClearanceCertifier::certifiedReach(const Pose& x, double speed, double turn) const {
+  const double by_r = clearanceLowerBound(x.p) - robot_radius_;
+  if (by_r > 0) return reachOf(by_r, speed);
+  double s = 0;
+  return spheresClear(x, speed, turn, &s) ? s : -1.0;
+}
+
+PoseVerdict ClearanceCertifier::decide(const Pose& x, double speed, double turn,
+                                       double& reach) const {
+  reach = 0;
+  const double s = certifiedReach(x, speed, turn);
+  if (s >= 0) {
+    reach = s;
+    return PoseVerdict::kCertified;
+  }
   return triangles_ ? trianglesDecide(x) : PoseVerdict::kUnknown;
 }
 

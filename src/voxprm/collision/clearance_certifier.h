@@ -140,6 +140,17 @@ class ClearanceCertifier {
   /// certifiesPose, then (with ContactTriangles) the triangle verdicts: the same answer as
   /// FCL's fcl::collide whenever it is not kUnknown.
   [[nodiscard]] PoseVerdict decide(const Pose& x) const;
+  /// decide() for a pose on a motion whose position moves `speed` metres and whose rotation
+  /// turns `turn` radians (rotation angle, not the quaternion half-angle) per unit of the
+  /// motion's fraction. On kCertified, `reach` is set to the fraction s > 0 the proof carries:
+  /// every pose within s * speed of x.p and s * turn of x.q is free too; else to 0. Why: a
+  /// robot point at distance rho from the reference moves at most s (speed + turn rho), and the
+  /// distance bound L is 1-Lipschitz, so a clear sphere (margin m = L(c) - radius) stays clear
+  /// while that is below m. By R the turn does not matter (any orientation is free).
+  [[nodiscard]] PoseVerdict decide(const Pose& x, double speed, double turn, double& reach) const;
+  /// The reach decide() gives when x is certified (>= 0), without triangle verdicts; -1 when x
+  /// is not certified.
+  [[nodiscard]] double certifiedReach(const Pose& x, double speed, double turn) const;
   /// True when every pose on the straight motion a -> b (any rotation) is collision-free.
   [[nodiscard]] bool certifiesMotion(const Vec3& a_world, const Vec3& b_world) const;
 
@@ -148,7 +159,11 @@ class ClearanceCertifier {
   [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }
 
  private:
-  bool spheresClear(const Pose& x) const;
+  /// With `reach`, also the smallest margin / (speed + turn |centre|) over the clear cut.
+  bool spheresClear(const Pose& x, double speed = 0, double turn = 0,
+                    double* reach = nullptr) const;
+  /// The fraction a clear margin carries at `rate` metres per unit fraction (slightly less).
+  double reachOf(double margin, double rate) const;
   PoseVerdict trianglesDecide(const Pose& x) const;
   bool certifySegment(const Vec3& a, double la, const Vec3& b, double lb, int depth) const;
   std::shared_ptr<const VoxelMap> map_;

@@ -14,7 +14,10 @@
 // over the bisection tree of [1, n-1] (mid = (first + last) / 2, then the left and the right
 // halves), stopping at the first invalid one. The answer equals "all n states valid" (every
 // index in [1, n-1] is visited exactly once); the order only decides how soon a collision is
-// found, and it is kept because check counts are compared with OMPL's.
+// found, and it is kept because check counts are compared with OMPL's. With a certifier, a state
+// the distance field certifies also proves free the states within its margin along the motion
+// (ClearanceCertifier::decide with a rate), and those are skipped, not checked: the answer is
+// still "all n states valid", with fewer checks (skippedStates counts them).
 #include "voxprm/collision/collision_checker.h"
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -97,6 +100,7 @@ void CollisionChecker::resetCounters() {
   certified_states_.store(0);
   certified_motions_.store(0);
   triangle_checks_.store(0);
+  skipped_states_.store(0);
 }
 
 double CollisionChecker::clearance(const Pose& x) const {
@@ -124,10 +128,18 @@ bool CollisionChecker::inContact(const Pose& x) const {
 }
 
 Validity CollisionChecker::classify(const Pose& x) const {
+  double reach = 0;
+  return classifyOnMotion(x, -1.0, 0.0, reach);
+}
+
+Validity CollisionChecker::classifyOnMotion(const Pose& x, double speed, double turn,
+                                            double& reach) const {
   state_checks_.fetch_add(1, std::memory_order_relaxed);
+  reach = 0;
   if (!space_.satisfiesBounds(x)) return Validity::kOutOfBounds;
   if (certifier_) {
-    switch (certifier_->decide(x)) {
+    // speed < 0: a lone pose, no reach wanted.
+    switch (speed < 0 ? certifier_->decide(x) : certifier_->decide(x, speed, turn, reach)) {
       case PoseVerdict::kCertified:
         certified_states_.fetch_add(1, std::memory_order_relaxed);
         return Validity::kValid;
@@ -142,6 +154,14 @@ Validity CollisionChecker::classify(const Pose& x) const {
     }
   }
   return inContact(x) ? Validity::kInContact : Validity::kValid;
+}
+
+unsigned CollisionChecker::stepsWithin(double reach, unsigned n) {
+  // States i with |i - j| / n < reach are covered by state j's proof (reach is already a hair
+  // short of the true bound).
+  if (!(reach > 0)) return 0;
+  const double steps = reach * n;
+  return steps >= n ? n : static_cast<unsigned>(std::ceil(steps)) - 1;
 }
 
 bool CollisionChecker::isValid(const Pose& x) const { return classify(x) == Validity::kValid; }
@@ -166,20 +186,48 @@ bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_
     certified_motions_.fetch_add(1, std::memory_order_relaxed);
     return true;
   }
-  if (!isValid(b)) return false;
+  // The motion's rate per unit fraction: slerp turns through the rotation angle
+  // 2 acos|q_a . q_b| uniformly (rotationDistance is 0 exactly when slerp falls back to the end
+  // rotation for every fraction). Skipped states lie on the segment between two in-bounds
+  // positions, so inside the bounds' box.
+  const double speed = (b.p - a.p).norm();
+  const double turn = 2.0 * rotationDistance(a.q, b.q);
+  double reach = 0;
+  if (classifyOnMotion(b, speed, turn, reach) != Validity::kValid) return false;
   const unsigned n = segmentCount(a, b, segment_scale);
   if (n < 2) return true;
+  // Interior states 1..n-1 not covered by b's proof (from n down) or by a's (from 0 up; a's
+  // pose as the interpolation gives it, so that it is the one its neighbours turn from).
+  unsigned first = 1, last = n - 1;
+  const unsigned by_b = stepsWithin(reach, n);
+  if (by_b >= last) {
+    skipped_states_.fetch_add(n - 1, std::memory_order_relaxed);
+    return true;
+  }
+  last -= by_b;
+  if (certifier_)
+    first += stepsWithin(certifier_->certifiedReach(space_.interpolate(a, b, 0.0), speed, turn), n);
+  if (first > last) {
+    skipped_states_.fetch_add(n - 1, std::memory_order_relaxed);
+    return true;
+  }
+  std::uint64_t checked = 0;
   auto& queue = bisectionQueue();
   queue.clear();
-  queue.emplace_back(1u, n - 1);
+  queue.emplace_back(first, last);
   // Every range pushed is non-empty and ranges never overlap, so at most n - 1 are pushed.
   for (std::size_t head = 0; head < queue.size(); ++head) {
-    const auto [first, last] = queue[head];
-    const unsigned mid = (first + last) / 2;
-    if (!isValid(space_.interpolate(a, b, static_cast<double>(mid) / n))) return false;
-    if (first < mid) queue.emplace_back(first, mid - 1);
-    if (last > mid) queue.emplace_back(mid + 1, last);
+    const auto [lo, hi] = queue[head];
+    const unsigned mid = (lo + hi) / 2;
+    ++checked;
+    if (classifyOnMotion(space_.interpolate(a, b, static_cast<double>(mid) / n), speed, turn,
+                         reach) != Validity::kValid)
+      return false;
+    const unsigned k = stepsWithin(reach, n);
+    if (mid > lo + k) queue.emplace_back(lo, mid - k - 1);
+    if (hi > mid + k) queue.emplace_back(mid + k + 1, hi);
   }
+  skipped_states_.fetch_add(n - 1 - checked, std::memory_order_relaxed);
   return true;
 }
 

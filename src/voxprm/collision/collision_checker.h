@@ -51,7 +51,11 @@ class CollisionChecker {
   /// OMPL's DiscreteMotionValidator::checkMotion: `a` is assumed valid; `b` is checked first,
   /// then the interior states at i/n (n = space.validSegmentCount(a, b)) in bisection order,
   /// stopping at the first invalid one. `segment_scale` < 1 checks finer (0.1 = 10x finer; see
-  /// segmentCount). Counts one motion check plus the state checks it makes.
+  /// segmentCount). With a certifier, a state the distance field certifies also proves its
+  /// neighbours along the motion free as far as its margin carries (ClearanceCertifier::
+  /// decide with a rate); those are skipped, and so is the stretch from `a` that a's own margin
+  /// covers. The answer is still "all n states valid". Counts one motion check plus the state
+  /// checks it makes, and the states it skipped (skippedStates).
   /// @pre segment_scale > 0 and finite (else InternalError)
   [[nodiscard]] bool checkMotion(const Pose& a, const Pose& b, double segment_scale = 1.0) const;
   /// Whether the certifier proves the motion a -> b free whole without FCL (b in bounds, every
@@ -87,6 +91,9 @@ class CollisionChecker {
   /// States the certifier's triangle verdicts settled without an FCL call (free or in contact;
   /// see ClearanceCertifier::decide).
   [[nodiscard]] std::uint64_t triangleChecks() const { return triangle_checks_.load(); }
+  /// Interior states of motions that checkMotion did not check because a certified neighbour's
+  /// margin covers them.
+  [[nodiscard]] std::uint64_t skippedStates() const { return skipped_states_.load(); }
   /// Sets the counters to 0 (not meant to race with checks in other threads).
   void resetCounters();
 
@@ -104,12 +111,18 @@ class CollisionChecker {
   [[nodiscard]] const ClearanceCertifier* certifier() const { return certifier_.get(); }
 
  private:
+  /// classify() of a state on a motion moving at (speed, turn) per unit fraction; `reach` as
+  /// ClearanceCertifier::decide's (0 unless certified).
+  Validity classifyOnMotion(const Pose& x, double speed, double turn, double& reach) const;
+  /// The interior states a reach covers on each side of its state, of a motion of n segments.
+  static unsigned stepsWithin(double reach, unsigned n);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::shared_ptr<const ClearanceCertifier> certifier_;
   mutable std::atomic<std::uint64_t> certified_states_{0};
   mutable std::atomic<std::uint64_t> certified_motions_{0};
   mutable std::atomic<std::uint64_t> triangle_checks_{0};
+  mutable std::atomic<std::uint64_t> skipped_states_{0};
   Se3Space space_;
   mutable std::atomic<std::uint64_t> state_checks_{0};
   mutable std::atomic<std::uint64_t> fcl_calls_{0};
