@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <vector>
+
 #include "voxprm/core/error.h"
 #include "voxprm/core/rng.h"
 
@@ -57,6 +61,40 @@ TEST(GridGeometry, IndexAndWorldRoundTrip) {
   EXPECT_EQ(g.linearAt(g.bounds().max), g.voxelCount() - 1);  // the max corner is inside
   EXPECT_FALSE(g.linearAt(Vec3(1e300, 0, 0)));
   EXPECT_FALSE(g.linearAt(Vec3(std::nan(""), 2, 1)));
+}
+
+// locate() is linearAt() inline: the same voxel or none, on random points in and around the
+// grid, on voxel faces, at the max face and for non-finite points.
+TEST(GridGeometry, LocateAgreesWithLinearAt) {
+  const auto g = GridGeometry::fromVoxelSize(Aabb({-2, 1, 0.5}, {1, 3, 2}), 0.25);
+  Rng rng(8);
+  const Aabb around{g.bounds().min - Vec3::Constant(0.6), g.bounds().max + Vec3::Constant(0.6)};
+  std::vector<Vec3> points;
+  for (int i = 0; i < 20000; ++i) {
+    Vec3 p = rng.inBox(around);
+    // Snap some coordinates to voxel faces (the max face among them).
+    for (int a = 0; a < 3; ++a)
+      if (rng.uniform01() < 0.3)
+        p[a] = g.origin()[a] + 0.25 * static_cast<double>(rng.below(g.dims()[a] + 3)) - 0.25;
+    points.push_back(p);
+  }
+  points.push_back(g.bounds().max);
+  points.push_back(g.bounds().min);
+  points.push_back(Vec3(std::nan(""), 2, 1));
+  points.push_back(Vec3(0, std::numeric_limits<double>::infinity(), 1));
+  points.push_back(Vec3(-1e300, 2, 1));
+  int inside = 0;
+  for (const Vec3& p : points) {
+    Vec3i ijk = Vec3i::Zero();
+    std::size_t id = 0;
+    const auto expected = g.linearAt(p);
+    ASSERT_EQ(g.locate(p, ijk, id), expected.has_value()) << p.transpose();
+    if (!expected) continue;
+    ++inside;
+    ASSERT_EQ(id, *expected) << p.transpose();
+    ASSERT_EQ(g.linear(ijk), id);
+  }
+  EXPECT_GT(inside, 5000);
 }
 
 TEST(GridGeometry, BadInputMessages) {

@@ -111,11 +111,12 @@ ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, doub
 }
 
 double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
-  const auto id = map_->grid().linearAt(p);
-  if (!id) return -1.0;  // outside the grid: nothing known
-  if (map_->occupied(*id)) return -1.0;
-  const double f = map_->distance()[*id];
-  const Vec3 c = map_->grid().centre(*id);
+  Vec3i ijk = Vec3i::Zero();
+  std::size_t id = 0;
+  if (!map_->grid().locate(p, ijk, id)) return -1.0;  // outside the grid: nothing known
+  if (map_->occupied(id)) return -1.0;
+  const double f = map_->distance()[id];
+  const Vec3 c = map_->grid().centre(ijk);
   double bound = f - half_diagonal_ - (p - c).norm();
   if (!world_inside_grid_) {
     const double to_face = std::min((p - grid_box_.min).minCoeff(), (grid_box_.max - p).minCoeff());

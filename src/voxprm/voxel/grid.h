@@ -2,6 +2,7 @@
 // Dense voxel grid geometry: where voxels are in the world and how they are numbered.
 // Index space (Vec3i ijk, linear indices) and world space (Vec3 p_world, metres) are kept apart:
 // every conversion between them goes through this class.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -83,6 +84,18 @@ class GridGeometry {
   [[nodiscard]] Vec3i voxelContaining(const Vec3& p_world) const;
   /// Linear index of the voxel containing p_world, nullopt when p_world is outside bounds().
   [[nodiscard]] std::optional<std::size_t> linearAt(const Vec3& p_world) const;
+  /// linearAt with the voxel's indices too, inline for hot lookups: false when p_world is
+  /// outside bounds() (or not finite), else ijk and its linear index are set.
+  [[nodiscard]] bool locate(const Vec3& p_world, Vec3i& ijk, std::size_t& linear_index) const {
+    const Vec3 q = toIndexSpace(p_world);
+    for (int a = 0; a < 3; ++a) {
+      // Written so that NaN fails too; the max face belongs to the last voxel (voxelContaining).
+      if (!(q[a] >= 0.0 && q[a] <= static_cast<double>(dims_[a]))) return false;
+      ijk[a] = std::min(static_cast<int>(q[a]), dims_[a] - 1);
+    }
+    linear_index = linear(ijk);
+    return true;
+  }
   /// Centre of voxel ijk in world space (ijk may be outside the grid).
   [[nodiscard]] Vec3 centre(const Vec3i& ijk) const {
     return origin_ + (ijk.cast<double>().array() + 0.5).matrix() * h_;
