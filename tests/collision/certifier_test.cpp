@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -172,8 +173,8 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
 
 // States skipped because a certified neighbour's margin covers them never hide a contact:
 // motions that turn while heading for a world vertex (so that many end at or just past a wall),
-// and motions that turn almost on the spot, at the checker's resolution and 10x finer, answered
-// as FCL alone answers them.
+// motions that turn almost on the spot and motions that barely turn, at the checker's resolution
+// and 10x finer, answered as FCL alone answers them.
 TEST(ClearanceCertifier, SkippedStatesNeverHideAContact) {
   for (const Case& c : {boxes(), easy()}) {
     const Se3Space space(c.bounds);
@@ -185,10 +186,14 @@ TEST(ClearanceCertifier, SkippedStatesNeverHideAContact) {
     for (int i = 0; i < 400; ++i) {
       const Pose a{rng.inBox(c.bounds), rng.rotation()};
       if (!plain.isValid(a)) continue;
-      // Every other motion mostly turns: the rotation, not the translation, meets the wall.
+      // One motion in three mostly turns: the rotation, not the translation, meets the wall.
+      // One in three turns by less than slerp resolves (about 1e-5 rad): slerp then keeps b's
+      // rotation all along, and a's reach must be taken at that rotation, not at a's.
       const Vec3 target = c.world.vertices[rng.below(c.world.vertices.size())];
-      const double t = rng.uniform01() * (i % 2 == 0 ? 1.0 : 0.02);
-      const Pose b{a.p + t * (target - a.p), rng.rotation()};
+      const double t = rng.uniform01() * (i % 3 == 1 ? 0.02 : 1.0);
+      const Quat q = i % 3 == 2 ? Quat(a.q * Eigen::AngleAxisd(1e-5, Vec3::UnitX())).normalized()
+                                : rng.rotation();
+      const Pose b{a.p + t * (target - a.p), q};
       for (const double scale : {1.0, 0.1}) {
         const bool ok = plain.checkMotion(a, b, scale);
         ASSERT_EQ(ok, certified.checkMotion(a, b, scale)) << "motion " << i << " scale " << scale;
@@ -340,6 +345,34 @@ TEST(TriangleVerdicts, NoneForRobotsOfTooManyTriangles) {
   ASSERT_GT(robot.size(), static_cast<std::size_t>(ClearanceCertifier::kMaxRobotTriangles));
   EXPECT_EQ(makeContactTriangles(robot, boxes().world, 1, 1ull << 30), nullptr);
   EXPECT_EQ(makeContactTriangles(TriangleMesh{}, boxes().world, 1, 1ull << 30), nullptr);
+}
+
+// A sliver's computed normal can point anywhere: its plane is not used to cull (zero normal),
+// while a well-shaped triangle's is its unit normal.
+TEST(TriangleVerdicts, SliversGetNoPlane) {
+  TriangleMesh world;
+  world.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0),       Vec3(0, 1, 0),  // right angle
+                    Vec3(0, 0, 0), Vec3(7.3, 1.1, 0.2), Vec3(14.6, 2.2, 0.4 + 1e-7)};  // sliver
+  world.triangles = {{0, 1, 2}, {3, 4, 5}};
+  const auto tri = makeContactTriangles(makeBox(Vec3::Zero(), Vec3::Ones()), world, 1, 1ull << 30);
+  ASSERT_NE(tri, nullptr);
+  ASSERT_EQ(tri->world_planes.size(), 2u);
+  EXPECT_NEAR(tri->world_planes[0].normal.z(), 1.0, 1e-15);
+  EXPECT_EQ(tri->world_planes[1].normal, Vec3::Zero());
+  for (const Vec3& n : tri->robot_normals) EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+}
+
+// A position that is not finite passes OMPL's bounds test (NaN compares false); the verdicts
+// leave it to FCL rather than index bins with it.
+TEST(TriangleVerdicts, NonFinitePositionsAreFcls) {
+  const Case c = boxes();
+  const auto cert = certifierFor(c, 48, true);
+  for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_EQ(cert->decide(Pose{Vec3(bad, 1, 1), Quat::Identity()}), PoseVerdict::kUnknown);
+  double reach = 1;
+  EXPECT_EQ(cert->decide(Pose{Vec3(std::nan(""), 1, 1), Quat::Identity()}, 1.0, 1.0, reach),
+            PoseVerdict::kUnknown);
+  EXPECT_EQ(reach, 0.0);
 }
 
 TEST(ClearanceCertifier, OutsideTheGridNothingIsCertified) {

@@ -29,11 +29,15 @@ bool oneSide(const Vec3& normal, double offset, const std::array<Vec3, 3>& c, do
   return (d0 > slack && d1 > slack && d2 > slack) || (d0 < -slack && d1 < -slack && d2 < -slack);
 }
 
-// The unit normal of a triangle, zero when it is degenerate.
+// The unit normal of a triangle; zero (no plane cull) when it is degenerate or a sliver. The
+// cross product's rounding is about 1e-16 |e1| |e2|, so below an angle of 1e-4 rad between the
+// edges the normal's direction could be off by more than 1e-12, and the plane through c[0]
+// could miss the other corners by more than the slack on a long triangle.
 Vec3 unitNormal(const std::array<Vec3, 3>& c) {
-  const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+  const Vec3 e1 = c[1] - c[0], e2 = c[2] - c[0];
+  const Vec3 n = e1.cross(e2);
   const double len = n.norm();
-  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+  return len > 1e-4 * e1.norm() * e2.norm() ? Vec3(n / len) : Vec3::Zero();
 }
 
 Aabb cornerBox(const std::array<Vec3, 3>& c) {
@@ -189,7 +193,8 @@ double ClearanceCertifier::reachOf(double margin, double rate) const {
   // rounding of the interpolated poses cannot carry a pose past its proof.
   const double m = margin - kTriangleSlack * map_->voxelSize();
   if (!(m > 0)) return 0.0;
-  if (!(rate > 0)) return std::numeric_limits<double>::infinity();  // nothing moves
+  if (rate == 0) return std::numeric_limits<double>::infinity();  // nothing moves
+  if (!(rate > 0)) return 0.0;                                    // NaN: no proof
   return m / rate * (1 - 1e-9);
 }
 
@@ -228,6 +233,8 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
   const double slack = kTriangleSlack * map_->voxelSize();
   // The world triangles binned in the cells the posed robot's bounding sphere's box covers
   // (every world triangle lies inside the bins' grid, so clamping loses none) and near it.
+  // A non-finite position (in bounds by OMPL's test, which NaN passes) is FCL's.
+  if (!x.p.allFinite()) return PoseVerdict::kUnknown;
   const Vec3 c = rot * tri.robot_bound.centre + x.p;
   const double r = tri.robot_bound.radius + slack;
   const GridGeometry& grid = tri.grid;
