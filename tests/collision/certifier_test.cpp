@@ -363,7 +363,7 @@ TEST(TriangleVerdicts, SliversGetNoPlane) {
 }
 
 // A position that is not finite passes OMPL's bounds test (NaN compares false); the verdicts
-// leave it to FCL rather than index bins with it.
+// leave it to FCL rather than index bins with it. A rate that is not a number gives no reach.
 TEST(TriangleVerdicts, NonFinitePositionsAreFcls) {
   const Case c = boxes();
   const auto cert = certifierFor(c, 48, true);
@@ -373,6 +373,15 @@ TEST(TriangleVerdicts, NonFinitePositionsAreFcls) {
   EXPECT_EQ(cert->decide(Pose{Vec3(std::nan(""), 1, 1), Quat::Identity()}, 1.0, 1.0, reach),
             PoseVerdict::kUnknown);
   EXPECT_EQ(reach, 0.0);
+  // A pose far from every box: certified, and how far its proof carries depends on the rate.
+  const Pose open{Vec3(5, 7.5, 4), Quat::Identity()};
+  ASSERT_EQ(cert->decide(open, 1.0, 1.0, reach), PoseVerdict::kCertified);
+  EXPECT_GT(reach, 0.0);
+  EXPECT_LT(reach, 10.0);
+  EXPECT_EQ(cert->decide(open, 0.0, 0.0, reach), PoseVerdict::kCertified);
+  EXPECT_EQ(reach, std::numeric_limits<double>::infinity());  // nothing moves
+  EXPECT_EQ(cert->decide(open, std::nan(""), 0.0, reach), PoseVerdict::kCertified);
+  EXPECT_EQ(reach, 0.0);  // a NaN rate proves nothing beyond the pose itself
 }
 
 TEST(ClearanceCertifier, OutsideTheGridNothingIsCertified) {
