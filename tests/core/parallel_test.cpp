@@ -6,6 +6,9 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <system_error>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace voxprm {
@@ -38,6 +41,30 @@ TEST(ParallelChunks, RethrowsAnExceptionFromABody) {
                               [](std::size_t b, std::size_t, unsigned) {
                                 if (b == 40) throw std::runtime_error("chunk 40");
                               }),
+               std::runtime_error);
+}
+
+// When threads cannot be started, their shares run on the calling thread: every share once, the
+// started threads joined (else the program would terminate), a work item's exception still
+// reaching the caller.
+TEST(OnThreads, RunsTheSharesOfThreadsThatFailToStart) {
+  int calls = 0;
+  auto flaky = [&calls](auto&& f) {
+    if (calls++ % 2 == 1)
+      throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again));
+    return std::thread(std::forward<decltype(f)>(f));
+  };
+  std::vector<std::atomic<int>> runs(5);
+  detail::onThreadsWith(
+      5, [&](unsigned t) { ++runs[t]; }, flaky);
+  for (unsigned t = 0; t < 5; ++t) EXPECT_EQ(runs[t].load(), 1) << "share " << t;
+  EXPECT_EQ(calls, 4);
+  EXPECT_THROW(detail::onThreadsWith(
+                   3,
+                   [](unsigned t) {
+                     if (t == 2) throw std::runtime_error("share 2");
+                   },
+                   flaky),
                std::runtime_error);
 }
 

@@ -8,7 +8,9 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace voxprm {
@@ -21,10 +23,14 @@ inline unsigned resolveThreads(unsigned requested) {
 }
 
 namespace detail {
-/// Runs work(t) for t = 1..threads-1 on new threads and work(0) on this one, joins them all,
-/// then rethrows the first exception a work item threw. work catches nothing itself.
-template <class Work>
-void onThreads(unsigned threads, Work&& work) {
+/// Runs work(t) for t = 1..threads-1 on threads made by spawn(callable) (a std::thread) and
+/// work(0) on this one, joins them all, then rethrows the first exception a work item threw.
+/// work catches nothing itself. A thread that cannot be started (spawn throws
+/// std::system_error) has its share run here afterwards: no work is lost, and the started
+/// threads are still joined (a joinable std::thread destroyed by the unwinding would terminate
+/// the program). No work item may wait for another.
+template <class Work, class Spawn>
+void onThreadsWith(unsigned threads, Work&& work, Spawn&& spawn) {
   std::vector<std::exception_ptr> errors(threads);
   auto run = [&](unsigned t) {
     try {
@@ -35,11 +41,25 @@ void onThreads(unsigned threads, Work&& work) {
   };
   std::vector<std::thread> pool;
   pool.reserve(threads - 1);
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(run, t);
+  std::vector<unsigned> here;
+  for (unsigned t = 1; t < threads; ++t) {
+    try {
+      pool.push_back(spawn([&run, t] { run(t); }));
+    } catch (const std::system_error&) {
+      here.push_back(t);
+    }
+  }
   run(0);
+  for (const unsigned t : here) run(t);
   for (auto& th : pool) th.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+/// onThreadsWith on std::thread.
+template <class Work>
+void onThreads(unsigned threads, Work&& work) {
+  onThreadsWith(threads, work, [](auto&& f) { return std::thread(std::forward<decltype(f)>(f)); });
 }
 }  // namespace detail
 
