@@ -206,9 +206,7 @@ int runBench(const BenchOptions& o) {
   std::ostringstream csv;
   csv << "problem,planner,sampler,run,seed,solved,time_s,preprocess_s,collision_checks,fcl_calls,"
          "certified_states,certified_motions,triangle_checks,skipped_states,roadmap_vertices,"
-         "roadmap_edges,path_"
-         "length,path_"
-         "states,fine_recheck_ok\n";
+         "roadmap_edges,path_length,path_states,fine_recheck_ok\n";
   for (const auto& r : runs)
     csv << r.problem << ',' << r.config.planner << ',' << r.config.sampler << ',' << r.run << ','
         << r.seed << ',' << r.solved << ',' << std::setprecision(6) << r.time_s << ','

@@ -63,9 +63,10 @@ TEST(GridGeometry, IndexAndWorldRoundTrip) {
   EXPECT_FALSE(g.linearAt(Vec3(std::nan(""), 2, 1)));
 }
 
-// locate() is linearAt() inline: the same voxel or none, on random points in and around the
-// grid, on voxel faces, at the max face and for non-finite points.
-TEST(GridGeometry, LocateAgreesWithLinearAt) {
+// locate() (and linearAt(), built on it) name the voxel voxelContaining() names, or none when
+// it is outside the grid or the point is not finite: on random points in and around the grid,
+// on voxel faces, at the max face and for non-finite points.
+TEST(GridGeometry, LocateAgreesWithVoxelContaining) {
   const auto g = GridGeometry::fromVoxelSize(Aabb({-2, 1, 0.5}, {1, 3, 2}), 0.25);
   Rng rng(8);
   const Aabb around{g.bounds().min - Vec3::Constant(0.6), g.bounds().max + Vec3::Constant(0.6)};
@@ -87,12 +88,16 @@ TEST(GridGeometry, LocateAgreesWithLinearAt) {
   for (const Vec3& p : points) {
     Vec3i ijk = Vec3i::Zero();
     std::size_t id = 0;
-    const auto expected = g.linearAt(p);
-    ASSERT_EQ(g.locate(p, ijk, id), expected.has_value()) << p.transpose();
-    if (!expected) continue;
+    // The reference: the voxel voxelContaining names, when the point is finite and it exists.
+    const Vec3i want = g.voxelContaining(p);
+    const bool in = p.allFinite() && g.contains(want);
+    ASSERT_EQ(g.locate(p, ijk, id), in) << p.transpose();
+    ASSERT_EQ(g.linearAt(p).has_value(), in) << p.transpose();
+    if (!in) continue;
     ++inside;
-    ASSERT_EQ(id, *expected) << p.transpose();
-    ASSERT_EQ(g.linear(ijk), id);
+    ASSERT_EQ(ijk, want) << p.transpose();
+    ASSERT_EQ(id, g.linear(want));
+    ASSERT_EQ(g.linearAt(p), id);
   }
   EXPECT_GT(inside, 5000);
 }

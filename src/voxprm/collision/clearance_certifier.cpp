@@ -217,6 +217,8 @@ PoseVerdict ClearanceCertifier::decide(const Pose& x, double speed, double turn,
 }
 
 PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
+  // A non-finite position (in bounds by OMPL's test, which NaN passes) is FCL's.
+  if (!x.p.allFinite()) return PoseVerdict::kUnknown;
   const ContactTriangles& tri = *triangles_;
   // The transform as CollisionChecker::inContact builds it, and the relative transform FCL's
   // mesh traversal (orientedMeshCollide) derives from it for its triangle tests.
@@ -233,8 +235,6 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
   const double slack = kTriangleSlack * map_->voxelSize();
   // The world triangles binned in the cells the posed robot's bounding sphere's box covers
   // (every world triangle lies inside the bins' grid, so clamping loses none) and near it.
-  // A non-finite position (in bounds by OMPL's test, which NaN passes) is FCL's.
-  if (!x.p.allFinite()) return PoseVerdict::kUnknown;
   const Vec3 c = rot * tri.robot_bound.centre + x.p;
   const double r = tri.robot_bound.radius + slack;
   const GridGeometry& grid = tri.grid;

@@ -129,17 +129,16 @@ bool CollisionChecker::inContact(const Pose& x) const {
 
 Validity CollisionChecker::classify(const Pose& x) const {
   double reach = 0;
-  return classifyOnMotion(x, -1.0, 0.0, reach);
+  return classifyAt(x, nullptr, reach);
 }
 
-Validity CollisionChecker::classifyOnMotion(const Pose& x, double speed, double turn,
-                                            double& reach) const {
+Validity CollisionChecker::classifyAt(const Pose& x, const Rate* rate, double& reach) const {
   state_checks_.fetch_add(1, std::memory_order_relaxed);
   reach = 0;
   if (!space_.satisfiesBounds(x)) return Validity::kOutOfBounds;
   if (certifier_) {
-    // speed < 0: a lone pose, no reach wanted.
-    switch (speed < 0 ? certifier_->decide(x) : certifier_->decide(x, speed, turn, reach)) {
+    switch (rate == nullptr ? certifier_->decide(x)
+                            : certifier_->decide(x, rate->speed, rate->turn, reach)) {
       case PoseVerdict::kCertified:
         certified_states_.fetch_add(1, std::memory_order_relaxed);
         return Validity::kValid;
@@ -190,23 +189,19 @@ bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_
   // 2 acos|q_a . q_b| uniformly (rotationDistance is 0 exactly when slerp falls back to the end
   // rotation for every fraction). Skipped states lie on the segment between two in-bounds
   // positions, so inside the bounds' box.
-  const double speed = (b.p - a.p).norm();
-  const double turn = 2.0 * rotationDistance(a.q, b.q);
+  const Rate rate{(b.p - a.p).norm(), 2.0 * rotationDistance(a.q, b.q)};
   double reach = 0;
-  if (classifyOnMotion(b, speed, turn, reach) != Validity::kValid) return false;
+  if (classifyAt(b, &rate, reach) != Validity::kValid) return false;
   const unsigned n = segmentCount(a, b, segment_scale);
   if (n < 2) return true;
   // Interior states 1..n-1 not covered by b's proof (from n down) or by a's (from 0 up; a's
   // pose as the interpolation gives it, so that it is the one its neighbours turn from).
-  unsigned first = 1, last = n - 1;
   const unsigned by_b = stepsWithin(reach, n);
-  if (by_b >= last) {
-    skipped_states_.fetch_add(n - 1, std::memory_order_relaxed);
-    return true;
-  }
-  last -= by_b;
-  if (certifier_)
-    first += stepsWithin(certifier_->certifiedReach(space_.interpolate(a, b, 0.0), speed, turn), n);
+  unsigned first = 1;
+  const unsigned last = by_b >= n - 1 ? 0 : n - 1 - by_b;
+  if (certifier_ && first <= last)
+    first += stepsWithin(
+        certifier_->certifiedReach(space_.interpolate(a, b, 0.0), rate.speed, rate.turn), n);
   if (first > last) {
     skipped_states_.fetch_add(n - 1, std::memory_order_relaxed);
     return true;
@@ -220,8 +215,8 @@ bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_
     const auto [lo, hi] = queue[head];
     const unsigned mid = (lo + hi) / 2;
     ++checked;
-    if (classifyOnMotion(space_.interpolate(a, b, static_cast<double>(mid) / n), speed, turn,
-                         reach) != Validity::kValid)
+    if (classifyAt(space_.interpolate(a, b, static_cast<double>(mid) / n), &rate, reach) !=
+        Validity::kValid)
       return false;
     const unsigned k = stepsWithin(reach, n);
     if (mid > lo + k) queue.emplace_back(lo, mid - k - 1);

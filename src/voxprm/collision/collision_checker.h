@@ -111,9 +111,13 @@ class CollisionChecker {
   [[nodiscard]] const ClearanceCertifier* certifier() const { return certifier_.get(); }
 
  private:
-  /// classify() of a state on a motion moving at (speed, turn) per unit fraction; `reach` as
-  /// ClearanceCertifier::decide's (0 unless certified).
-  Validity classifyOnMotion(const Pose& x, double speed, double turn, double& reach) const;
+  /// A motion's rate per unit fraction: metres moved and radians turned (rotation angle).
+  struct Rate {
+    double speed, turn;
+  };
+  /// classify(), and for a state on a motion at `rate` (null: a lone pose) the reach of its
+  /// proof as ClearanceCertifier::decide gives it (0 unless certified).
+  Validity classifyAt(const Pose& x, const Rate* rate, double& reach) const;
   /// The interior states a reach covers on each side of its state, of a motion of n segments.
   static unsigned stepsWithin(double reach, unsigned n);
   struct Impl;

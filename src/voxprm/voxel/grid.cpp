@@ -101,10 +101,10 @@ Vec3i GridGeometry::voxelContaining(const Vec3& p_world) const {
 }
 
 std::optional<std::size_t> GridGeometry::linearAt(const Vec3& p_world) const {
-  if (!p_world.allFinite()) return std::nullopt;
-  const Vec3i ijk = voxelContaining(p_world);
-  if (!contains(ijk)) return std::nullopt;
-  return linear(ijk);
+  Vec3i ijk = Vec3i::Zero();
+  std::size_t id = 0;
+  if (!locate(p_world, ijk, id)) return std::nullopt;
+  return id;
 }
 
 Aabb GridGeometry::voxelBox(const Vec3i& ijk) const {

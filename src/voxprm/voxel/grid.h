@@ -85,7 +85,8 @@ class GridGeometry {
   /// Linear index of the voxel containing p_world, nullopt when p_world is outside bounds().
   [[nodiscard]] std::optional<std::size_t> linearAt(const Vec3& p_world) const;
   /// linearAt with the voxel's indices too, inline for hot lookups: false when p_world is
-  /// outside bounds() (or not finite), else ijk and its linear index are set.
+  /// outside bounds() (or not finite), else ijk (= voxelContaining) and its linear index are
+  /// set.
   [[nodiscard]] bool locate(const Vec3& p_world, Vec3i& ijk, std::size_t& linear_index) const {
     const Vec3 q = toIndexSpace(p_world);
     for (int a = 0; a < 3; ++a) {
