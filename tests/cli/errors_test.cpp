@@ -237,7 +237,8 @@ const std::vector<BadInput> kCatalogue = {
      "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)", "p.path"},
     {"PlanUnknownSamplerSetting", "plan easy.cfg --sampler voxel:colour=1 --out p.path",
      "unknown voxel sampler setting 'colour' (valid: resolution, relaxation, band, alpha, "
-     "uniform, gaussian, refine, dither, aligned, bridge, passage, robot_aware, border, triangles)",
+     "uniform, gaussian, refine, dither, aligned, bridge, late_bridge, late_after, passage, "
+     "robot_aware, border, triangles)",
      "p.path"},
     {"PlanSamplerRelaxationOutOfRange", "plan easy.cfg --sampler voxel:relaxation=30 --out p.path",
      "voxel sampler setting 'relaxation' must be a whole number in 0..26, got '30'", "p.path"},

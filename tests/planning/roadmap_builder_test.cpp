@@ -106,5 +106,42 @@ TEST(RoadmapBuilder, ExpansionIsTheSameForAnyThreadCount) {
   }
 }
 
+// Records what the builder tells it before each batch, and draws uniformly.
+class ProgressRecorder final : public StateSampler {
+ public:
+  ProgressRecorder(const CollisionChecker& checker, std::vector<std::uint64_t>* seen)
+      : inner_(checker), seen_(seen) {}
+  bool sample(Rng& rng, Pose& out) override { return inner_.sample(rng, out); }
+  [[nodiscard]] std::string_view name() const override { return "recorder"; }
+  void beginBatch(std::uint64_t samples_drawn) override { seen_->push_back(samples_drawn); }
+
+ private:
+  UniformSampler inner_;
+  std::vector<std::uint64_t>* seen_;
+};
+
+TEST(RoadmapBuilder, TellsEverySamplerTheSamplesDrawnBeforeEachBatch) {
+  SyntheticProblem p = testing::wallWithHole(1.4);
+  PlannerConfig config;
+  config.seed = 5;
+  config.threads = 2;
+  config.batch_size = 16;
+  std::vector<std::vector<std::uint64_t>> seen(config.threads);
+  std::size_t made = 0;
+  const CollisionChecker* checker = p.checker.get();
+  RoadmapBuilder b(
+      PrmVariant::kPrm, *checker,
+      [&]() -> std::unique_ptr<StateSampler> {
+        return std::make_unique<ProgressRecorder>(*checker, &seen[made++]);
+      },
+      config);
+  grow(b, 3);
+  ASSERT_EQ(made, config.threads);
+  // Each thread's sampler hears the same counts, the batch starts, whatever it drew itself.
+  const std::vector<std::uint64_t> expected{0, 16, 32};
+  EXPECT_EQ(seen[0], expected);
+  EXPECT_EQ(seen[1], expected);
+}
+
 }  // namespace
 }  // namespace voxprm

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "../support/input_error.h"
 #include "voxprm/core/error.h"
@@ -259,8 +260,8 @@ TEST(VoxelSampler, AnEmptyPassagePoolLeavesTheDrawsAsWithoutIt) {
   const auto valid = [&](const Pose& x) { return checker.isValid(x); };
   for (int i = 0; i < 200; ++i) {
     Pose pa, pb;
-    ASSERT_EQ(without->drawValid(a, space.bounds(), 10, valid, pa),
-              with->drawValid(b, space.bounds(), 10, valid, pb));
+    ASSERT_EQ(without->drawValid(a, space.bounds(), 10, 0.0, valid, pa),
+              with->drawValid(b, space.bounds(), 10, 0.0, valid, pb));
     ASSERT_EQ(pa.p, pb.p) << i;
     ASSERT_EQ(pa.q.coeffs(), pb.q.coeffs()) << i;
   }
@@ -343,12 +344,12 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
   const CollisionChecker checker(robot, world, space);
   const SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
-  auto meanClearance = [&](const std::string& name, int at_least = 200) {
+  auto meanClearance = [&](const std::string& name, int at_least = 200, int calls = 300) {
     const PreparedSampler prepared = prepareSampler(name, ctx);
     auto s = prepared.allocator();
     double sum = 0;
     int n = 0;
-    for (int i = 0; i < 300; ++i) {
+    for (int i = 0; i < calls; ++i) {
       Rng rng(77 + i);
       Pose x;
       if (!s->sample(rng, x)) continue;
@@ -365,12 +366,13 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   EXPECT_LT(gaussian, 0.7 * uniform) << gaussian << " vs " << uniform;
   EXPECT_NEAR(gaussian, ompl_gaussian, 0.15 * ompl_gaussian);
   // The bridge share likewise: midpoints of two invalid poses, so on the cube's surface. Few
-  // succeed here (both ends must touch the cube; 7-9 of 300 calls, as for OMPL's bridge test),
-  // but each one is close to it.
-  const double bridge = meanClearance("voxel:uniform=0,gaussian=0,bridge=1", 3);
-  const double ompl_bridge = meanClearance("bridge", 3);
+  // succeed here (both ends must touch the cube; about 3 % of calls, as for OMPL's bridge
+  // test), but each one is close to it.
+  const double bridge = meanClearance("voxel:uniform=0,gaussian=0,bridge=1", 30, 2000);
+  const double ompl_bridge = meanClearance("bridge", 30, 2000);
   EXPECT_LT(bridge, 0.2 * uniform) << bridge << " vs " << uniform;
   EXPECT_LT(ompl_bridge, 0.2 * uniform) << ompl_bridge << " vs " << uniform;
+  EXPECT_NEAR(bridge, ompl_bridge, 0.25 * ompl_bridge);
 
   VoxelSamplerConfig c;
   c.uniform_fraction = 0.7;
@@ -388,6 +390,69 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
             "voxel sampler: bridge fraction = 0.2 must be in [0, 1 - uniform fraction - "
             "gaussian fraction]");
+}
+
+TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
+  const TriangleMesh robot = makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  const TriangleMesh world = makeBox(Vec3::Constant(30), Vec3::Constant(70));
+  const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
+  const CollisionChecker checker(robot, world, space);
+  const SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
+  auto draws = [&](const std::string& name, std::optional<std::uint64_t> drawn) {
+    auto s = prepareSampler(name, ctx).allocator();
+    if (drawn) s->beginBatch(*drawn);
+    std::vector<std::optional<Pose>> out;
+    for (int i = 0; i < 200; ++i) {
+      Rng rng(300 + i);
+      Pose x;
+      out.push_back(s->sample(rng, x) ? std::optional<Pose>(x) : std::nullopt);
+    }
+    return out;
+  };
+  auto same = [](const std::vector<std::optional<Pose>>& a,
+                 const std::vector<std::optional<Pose>>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].has_value() != b[i].has_value()) return false;
+      if (a[i] && (a[i]->p != b[i]->p || a[i]->q.coeffs() != b[i]->q.coeffs())) return false;
+    }
+    return true;
+  };
+  const std::string late = "voxel:uniform=0,gaussian=0,late_bridge=1,late_after=10";
+  const auto no_bridge = draws("voxel:uniform=0,gaussian=0", std::nullopt);
+  const auto all_bridge = draws("voxel:uniform=0,gaussian=0,bridge=1", std::nullopt);
+  ASSERT_FALSE(same(no_bridge, all_bridge));
+  // Up to late_after samples the mixture is the start's; from 2 late_after on, the late one.
+  EXPECT_TRUE(same(draws(late, std::nullopt), no_bridge));
+  EXPECT_TRUE(same(draws(late, 10), no_bridge));
+  EXPECT_TRUE(same(draws(late, 20), all_bridge));
+  EXPECT_TRUE(same(draws(late, 1000), all_bridge));
+  // Half way, neither: some draws are bridge tests (few succeed here), some are candidates.
+  const auto half = draws(late, 15);
+  EXPECT_FALSE(same(half, no_bridge));
+  EXPECT_FALSE(same(half, all_bridge));
+  std::size_t failed = 0, failed_all = 0;
+  for (std::size_t i = 0; i < half.size(); ++i) {
+    failed += half[i] ? 0 : 1;
+    failed_all += all_bridge[i] ? 0 : 1;
+  }
+  EXPECT_GT(failed, failed_all / 4) << failed << " of " << half.size();
+  EXPECT_LT(failed, failed_all * 3 / 4) << failed << " of " << half.size();
+  // The default's late share fits into the room that shares given leave: all uniform stays so.
+  EXPECT_TRUE(same(draws("voxel:uniform=1", 1000000), draws("voxel:uniform=1", std::nullopt)));
+  EXPECT_FALSE(same(draws("voxel", 1000000), draws("voxel", std::nullopt)));
+
+  VoxelSamplerConfig c;
+  c.uniform_fraction = 0.5;
+  c.gaussian_fraction = 0.25;
+  c.late_bridge_fraction = 0.5;
+  EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
+            "voxel sampler: late bridge fraction = 0.5 must be in [0, 1 - uniform fraction - "
+            "gaussian fraction]");
+  c.late_bridge_fraction = 0.25;
+  c.late_after = 0;
+  EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
+            "voxel sampler: late after = 0 must be positive");
 }
 
 }  // namespace

@@ -83,8 +83,10 @@ bool OmplVoxelSampler::valid(const Pose& x, ob::State* state) {
 bool OmplVoxelSampler::sample(ob::State* state) {
   // voxprm's stream (not OMPL's global RNG), so a seed gives the same states.
   Pose x;
+  // OMPL's planners do not say how far a run is, so the bridge share stays at its start.
   if (!guide_->drawValid(
-          rng_, bounds_, attempts_, [&](const Pose& p) { return valid(p, state); }, x))
+          rng_, bounds_, attempts_, guide_->bridgeShare(0),
+          [&](const Pose& p) { return valid(p, state); }, x))
     return false;
   // The accepted pose, not the last one checked: a Gaussian pair checks both and may keep the
   // first.

@@ -127,6 +127,7 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
   std::vector<char> ok(batch, 0);
   std::atomic<bool> aborted{false};
 
+  for (auto& s : samplers_) s->beginBatch(next_sample_);
   Stopwatch sampling;
   parallelChunks(batch, threads, 1, [&](std::size_t b, std::size_t e, unsigned t) {
     for (std::size_t i = b; i < e; ++i) {

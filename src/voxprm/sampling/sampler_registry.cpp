@@ -32,7 +32,7 @@ int optionInteger(const std::string& key, const std::string& value, double v, in
 }
 
 void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
-  bool gaussian_given = false;
+  bool gaussian_given = false, late_bridge_given = false;
   std::size_t start = 0;
   while (start < options.size()) {
     std::size_t end = options.find(',', start);
@@ -65,6 +65,11 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.aligned_fraction = v;
     else if (key == "bridge")
       cfg.bridge_fraction = v;
+    else if (key == "late_bridge") {
+      cfg.late_bridge_fraction = v;
+      late_bridge_given = true;
+    } else if (key == "late_after")
+      cfg.late_after = static_cast<std::uint64_t>(optionInteger(key, value, v, 1, 1 << 30));
     else if (key == "passage")
       cfg.passage_fraction = v;
     else if (key == "robot_aware")
@@ -74,14 +79,21 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
     else if (key == "triangles")
       cfg.triangle_verdicts = v != 0;
     else
-      throw InputError("unknown voxel sampler setting '" + key +
-                       "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
-                       "dither, aligned, bridge, passage, robot_aware, border, triangles)");
+      throw InputError(
+          "unknown voxel sampler setting '" + key +
+          "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
+          "dither, aligned, bridge, late_bridge, late_after, passage, robot_aware, border, "
+          "triangles)");
   }
   // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
   // uniform), so that only explicit shares can over-fill the mixture.
   if (!gaussian_given && cfg.uniform_fraction >= 0 && cfg.uniform_fraction <= 1)
     cfg.gaussian_fraction = std::min(cfg.gaussian_fraction, 1.0 - cfg.uniform_fraction);
+  // The late bridge share likewise fits into what the shares given leave.
+  if (!late_bridge_given && cfg.late_bridge_fraction)
+    cfg.late_bridge_fraction = std::max(
+        0.0,
+        std::min(*cfg.late_bridge_fraction, 1.0 - cfg.uniform_fraction - cfg.gaussian_fraction));
   cfg.validate();
 }
 

@@ -34,8 +34,9 @@ struct SamplerStats {
 /// Draws valid poses (in bounds, collision-free under the checker it was built with).
 ///
 /// Contract, which the planners' determinism relies on: the pose returned by sample() is a
-/// function of the Rng stream alone (no hidden state carried from one call to the next changes
-/// the result), and sample() may be called concurrently on different sampler objects.
+/// function of the Rng stream and of the last beginBatch() value alone (no hidden state carried
+/// from one call to the next changes the result), and sample() may be called concurrently on
+/// different sampler objects.
 class StateSampler {
  public:
   virtual ~StateSampler() = default;
@@ -50,6 +51,10 @@ class StateSampler {
   [[nodiscard]] virtual bool sample(Rng& rng, Pose& out) = 0;
   /// The registry name ("uniform").
   [[nodiscard]] virtual std::string_view name() const = 0;
+  /// Told by a planner, before each batch of samples, how many samples the run has drawn so
+  /// far (the same value for every thread's sampler), so that a sampler may change its mixture
+  /// as a run goes on without a solution. Callers that never call it get the sampler as at 0.
+  virtual void beginBatch(std::uint64_t samples_drawn) { (void)samples_drawn; }
 
   [[nodiscard]] const SamplerStats& stats() const { return stats_; }
   void resetStats() { stats_ = {}; }

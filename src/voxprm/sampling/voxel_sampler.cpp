@@ -64,6 +64,11 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     // Easy 0.158 -> 0.058 s, Twistycool 0.41 -> 0.27 s, cubicles 0.23 -> 0.29 s; preprocessing
     // 3-4x cheaper).
     c.cells_longest_axis = 80;
+    // Bridge tests late in a run: docs/benchmarks.md "Late bridge tests" (alpha-1.5, seeds
+    // 101-120, 10 s: 17/20 solved against 9/20 without; bugtrap and Apartment, which solve
+    // before 3000 samples, alike).
+    c.late_bridge_fraction = 0.5;
+    c.late_after = 3000;
   }
   return c;
 }
@@ -90,6 +95,12 @@ void VoxelSamplerConfig::validate() const {
         bridge_fraction <= 1 - uniform_fraction - gaussian_fraction + kSlack))
     bad("bridge fraction", bridge_fraction,
         "must be in [0, 1 - uniform fraction - gaussian fraction]");
+  if (late_bridge_fraction &&
+      !(*late_bridge_fraction >= 0 &&
+        *late_bridge_fraction <= 1 - uniform_fraction - gaussian_fraction + kSlack))
+    bad("late bridge fraction", *late_bridge_fraction,
+        "must be in [0, 1 - uniform fraction - gaussian fraction]");
+  if (late_after == 0) bad("late after", 0, "must be positive");
   if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
     bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
   if (!(aligned_fraction >= 0 && aligned_fraction <= 1))
@@ -186,6 +197,7 @@ VoxelSampler::VoxelSampler(const CollisionChecker& checker, std::shared_ptr<cons
                            std::string name)
     : checker_(checker), guide_(std::move(guide)), name_(std::move(name)) {
   VOXPRM_DEMAND(guide_ != nullptr, "voxel sampler needs a guide");
+  bridge_ = guide_->bridgeShare(0);
 }
 
 Pose VoxelGuide::candidate(Rng& rng, const Aabb& bounds, bool* aligned_out) const {
@@ -285,10 +297,21 @@ bool VoxelSampler::accept(const Pose& x) {
   return checker_.isValid(x);
 }
 
+double VoxelGuide::bridgeShare(std::uint64_t samples_drawn) const {
+  if (!config_.late_bridge_fraction) return config_.bridge_fraction;
+  const double n = static_cast<double>(config_.late_after);
+  const double t = std::clamp((static_cast<double>(samples_drawn) - n) / n, 0.0, 1.0);
+  return config_.bridge_fraction + (*config_.late_bridge_fraction - config_.bridge_fraction) * t;
+}
+
+void VoxelSampler::beginBatch(std::uint64_t samples_drawn) {
+  bridge_ = guide_->bridgeShare(samples_drawn);
+}
+
 bool VoxelSampler::sample(Rng& rng, Pose& out) {
   ++stats_.calls;
   const bool ok = guide_->drawValid(
-      rng, checker_.space().bounds(), guide_->config().attempts,
+      rng, checker_.space().bounds(), guide_->config().attempts, bridge_,
       [this](const Pose& x) { return accept(x); }, out);
   if (ok) ++stats_.successes;
   return ok;

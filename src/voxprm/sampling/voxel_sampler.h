@@ -38,6 +38,7 @@
 //                  cells along the longest axis; chosen by the measurements in
 //                  docs/benchmarks.md)
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,13 @@ struct VoxelSamplerConfig {
   /// mixture: share of bridge tests (Hsu et al. 2003: two invalid poses a Gaussian step apart,
   /// their midpoint kept when valid); uniform + gaussian + this <= 1
   double bridge_fraction{0.0};
+  /// The bridge share later in a run: it moves linearly from bridge_fraction to this between
+  /// late_after and 2 late_after samples drawn (StateSampler::beginBatch), taking its room from
+  /// the voxel candidates; unset, bridge_fraction throughout. Bridge tests find the narrow
+  /// passages of rotation puzzles but cost about a hundred checks per sample, so a run pays for
+  /// them only once the cheap draws have failed for a while. uniform + gaussian + this <= 1.
+  std::optional<double> late_bridge_fraction{};
+  std::uint64_t late_after{3000};
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
   unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
   double refine_rotation_rad{0.3};
@@ -155,15 +163,20 @@ class VoxelGuide {
   /// reference point surely reaches the world's surface (only with robot_aware; a sampler's
   /// choice, never a validity verdict).
   [[nodiscard]] bool surelyInContact(const Vec3& p_world) const;
+  /// The bridge share after `samples_drawn` samples of a run: bridge_fraction up to late_after,
+  /// then linear to late_bridge_fraction at 2 late_after, then constant.
+  [[nodiscard]] double bridgeShare(std::uint64_t samples_drawn) const;
 
   /// The voxel samplers' draw loop, shared by VoxelSampler and the OMPL adapter: up to
   /// `attempts` times, a uniform pose (share uniform_fraction, or always without candidates), a
   /// Gaussian pair (share gaussian_fraction; the valid one when exactly one is valid), a bridge
-  /// test (share bridge_fraction; the midpoint of two invalid poses when it is valid) or
-  /// a weighted candidate followed by refine_attempts perturbations, until `valid(pose)` accepts
-  /// one. @return false when none was accepted (out is then unspecified).
+  /// test (share `bridge`, see bridgeShare; the midpoint of two invalid poses when it is valid;
+  /// once chosen it keeps the remaining attempts) or a weighted candidate followed by
+  /// refine_attempts perturbations, until `valid(pose)` accepts one. @return false when none was
+  /// accepted (out is then unspecified).
   template <class Valid>
-  bool drawValid(Rng& rng, const Aabb& bounds, unsigned attempts, Valid&& valid, Pose& out) const {
+  bool drawValid(Rng& rng, const Aabb& bounds, unsigned attempts, double bridge, Valid&& valid,
+                 Pose& out) const {
     const bool have_voxels = !candidates_.empty();
     for (unsigned i = 0; i < attempts; ++i) {
       const double u = have_voxels ? rng.uniform01() : 0.0;
@@ -180,9 +193,12 @@ class VoxelGuide {
         out = va ? a : b;
         return true;
       }
-      if (u < config_.uniform_fraction + config_.gaussian_fraction + config_.bridge_fraction) {
-        if (bridgeTest(bounds, gaussian_stddev_, rng, valid, out)) return true;
-        continue;
+      if (u < config_.uniform_fraction + config_.gaussian_fraction + bridge) {
+        // A bridge draw keeps the remaining attempts: one test in a hundred succeeds in open
+        // worlds, so falling through would make its share of the samples far below F.
+        for (; i < attempts; ++i)
+          if (bridgeTest(bounds, gaussian_stddev_, rng, valid, out)) return true;
+        return false;
       }
       bool aligned = false;
       Pose x;
@@ -225,12 +241,14 @@ class VoxelSampler final : public StateSampler {
                std::string name);
   [[nodiscard]] bool sample(Rng& rng, Pose& out) override;
   [[nodiscard]] std::string_view name() const override { return name_; }
+  void beginBatch(std::uint64_t samples_drawn) override;
 
  private:
   bool accept(const Pose& x);
   const CollisionChecker& checker_;
   std::shared_ptr<const VoxelGuide> guide_;
   std::string name_;
+  double bridge_;  // guide_->bridgeShare of the last beginBatch (of 0 before any)
 };
 
 /// Registry names of the voxel modes: "medial", "medial-band", "voxel".
