@@ -3,7 +3,8 @@
 // For each sampler, N valid samples are drawn; each falls in a voxel of the problem's Euclidean
 // distance field. The density at clearance c is the share of samples whose voxel clearance is in
 // c's bin divided by the share of free voxels in that bin: 1 means "as uniform in the free
-// workspace", above 1 over-sampled, below 1 under-sampled.
+// workspace", above 1 over-sampled, below 1 under-sampled. The samplers draw as at a run's
+// start (no StateSampler::beginBatch), so the voxel sampler's late bridge share does not show.
 #include <cmath>
 #include <iomanip>
 #include <iostream>

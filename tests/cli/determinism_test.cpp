@@ -4,6 +4,7 @@
 // in separate processes, and - for a solved run - whatever the thread count.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -89,9 +90,15 @@ TEST_P(DeterminismTest, SameSeedSameResultAcrossProcessesAndThreadCounts) {
 
 INSTANTIATE_TEST_SUITE_P(Easy, DeterminismTest,
                          ::testing::Values(Config{"prm", "uniform", 7}, Config{"prm", "voxel", 7},
+                                           // the late bridge share from the second batch on
+                                           Config{"prm", "voxel:late_after=1", 7},
                                            Config{"lazyprm", "uniform", 7}),
                          [](const auto& info) {
-                           return std::string(info.param.planner) + "_" + info.param.sampler;
+                           std::string name =
+                               std::string(info.param.planner) + "_" + info.param.sampler;
+                           for (char& ch : name)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return name;
                          });
 
 // The seed matters: another seed gives another roadmap (else the tests above prove nothing).

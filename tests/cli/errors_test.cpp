@@ -242,6 +242,8 @@ const std::vector<BadInput> kCatalogue = {
      "p.path"},
     {"PlanSamplerRelaxationOutOfRange", "plan easy.cfg --sampler voxel:relaxation=30 --out p.path",
      "voxel sampler setting 'relaxation' must be a whole number in 0..26, got '30'", "p.path"},
+    {"PlanSamplerLateBridgeTooLarge", "plan easy.cfg --sampler voxel:late_bridge=1.5 --out p.path",
+     "voxel sampler: late bridge fraction = 1.5 must be in [0, 1]", "p.path"},
     {"PlanSamplerResolutionOverflow", "plan easy.cfg --sampler voxel:resolution=1e12 --out p.path",
      "voxel sampler setting 'resolution' must be a whole number in 2..2048, got '1e12'", "p.path"},
     {"PlanSamplerRefineNegative", "plan easy.cfg --sampler voxel:refine=-5 --out p.path",

@@ -65,7 +65,6 @@ TEST(OmplAdapter, VoxelSamplerGivesValidStatesThroughOmplsChecker) {
   // checked (the adapter once returned the second pose of a pair whose first was the valid one).
   cfg.uniform_fraction = 0.0;
   cfg.gaussian_fraction = 1.0;
-  cfg.late_bridge_fraction.reset();  // no room left for it
   const auto pairs =
       omplVoxelSamplerAllocator(VoxelGuide::build(w.world, w.robot, w.bounds, cfg), 7);
   auto g = pairs(si.get());

@@ -126,6 +126,7 @@ TEST(RoadmapBuilder, TellsEverySamplerTheSamplesDrawnBeforeEachBatch) {
   config.seed = 5;
   config.threads = 2;
   config.batch_size = 16;
+  config.expand_every = 0;  // sample batches only
   std::vector<std::vector<std::uint64_t>> seen(config.threads);
   std::size_t made = 0;
   const CollisionChecker* checker = p.checker.get();

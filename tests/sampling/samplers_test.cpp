@@ -438,17 +438,22 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   }
   EXPECT_GT(failed, failed_all / 4) << failed << " of " << half.size();
   EXPECT_LT(failed, failed_all * 3 / 4) << failed << " of " << half.size();
-  // The default's late share fits into the room that shares given leave: all uniform stays so.
+  // Shares given without a late share hold for the whole run: all uniform stays so.
   EXPECT_TRUE(same(draws("voxel:uniform=1", 1000000), draws("voxel:uniform=1", std::nullopt)));
   EXPECT_FALSE(same(draws("voxel", 1000000), draws("voxel", std::nullopt)));
+  // A bridge share given alone holds for the whole run.
+  EXPECT_TRUE(same(draws("voxel:bridge=0.25", 1000000), draws("voxel:bridge=0.25", std::nullopt)));
+  EXPECT_FALSE(same(draws("voxel:bridge=0.25,late_bridge=0.5", 1000000),
+                    draws("voxel:bridge=0.25,late_bridge=0.5", std::nullopt)));
 
   VoxelSamplerConfig c;
   c.uniform_fraction = 0.5;
-  c.gaussian_fraction = 0.25;
-  c.late_bridge_fraction = 0.5;
+  c.gaussian_fraction = 0.5;
+  c.late_bridge_fraction = 0.5;  // the other shares make room
+  EXPECT_NO_THROW(c.validate());
+  c.late_bridge_fraction = 1.5;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: late bridge fraction = 0.5 must be in [0, 1 - uniform fraction - "
-            "gaussian fraction]");
+            "voxel sampler: late bridge fraction = 1.5 must be in [0, 1]");
   c.late_bridge_fraction = 0.25;
   c.late_after = 0;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),

@@ -32,7 +32,7 @@ int optionInteger(const std::string& key, const std::string& value, double v, in
 }
 
 void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
-  bool gaussian_given = false, late_bridge_given = false;
+  bool gaussian_given = false, share_given = false, late_bridge_given = false;
   std::size_t start = 0;
   while (start < options.size()) {
     std::size_t end = options.find(',', start);
@@ -52,20 +52,22 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       cfg.band_width_voxels = v;
     else if (key == "alpha")
       cfg.clearance_alpha = v;
-    else if (key == "uniform")
+    else if (key == "uniform") {
       cfg.uniform_fraction = v;
-    else if (key == "gaussian") {
+      share_given = true;
+    } else if (key == "gaussian") {
       cfg.gaussian_fraction = v;
-      gaussian_given = true;
+      gaussian_given = share_given = true;
     } else if (key == "refine")
       cfg.refine_attempts = static_cast<unsigned>(optionInteger(key, value, v, 0, 1000));
     else if (key == "dither")
       cfg.dither_sigma_voxels = v;
     else if (key == "aligned")
       cfg.aligned_fraction = v;
-    else if (key == "bridge")
+    else if (key == "bridge") {
       cfg.bridge_fraction = v;
-    else if (key == "late_bridge") {
+      share_given = true;
+    } else if (key == "late_bridge") {
       cfg.late_bridge_fraction = v;
       late_bridge_given = true;
     } else if (key == "late_after")
@@ -89,11 +91,8 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
   // uniform), so that only explicit shares can over-fill the mixture.
   if (!gaussian_given && cfg.uniform_fraction >= 0 && cfg.uniform_fraction <= 1)
     cfg.gaussian_fraction = std::min(cfg.gaussian_fraction, 1.0 - cfg.uniform_fraction);
-  // The late bridge share likewise fits into what the shares given leave.
-  if (!late_bridge_given && cfg.late_bridge_fraction)
-    cfg.late_bridge_fraction = std::max(
-        0.0,
-        std::min(*cfg.late_bridge_fraction, 1.0 - cfg.uniform_fraction - cfg.gaussian_fraction));
+  // Mixture shares given without a late bridge share hold for the whole run.
+  if (share_given && !late_bridge_given) cfg.late_bridge_fraction.reset();
   cfg.validate();
 }
 

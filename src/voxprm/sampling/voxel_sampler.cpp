@@ -95,11 +95,8 @@ void VoxelSamplerConfig::validate() const {
         bridge_fraction <= 1 - uniform_fraction - gaussian_fraction + kSlack))
     bad("bridge fraction", bridge_fraction,
         "must be in [0, 1 - uniform fraction - gaussian fraction]");
-  if (late_bridge_fraction &&
-      !(*late_bridge_fraction >= 0 &&
-        *late_bridge_fraction <= 1 - uniform_fraction - gaussian_fraction + kSlack))
-    bad("late bridge fraction", *late_bridge_fraction,
-        "must be in [0, 1 - uniform fraction - gaussian fraction]");
+  if (late_bridge_fraction && !(*late_bridge_fraction >= 0 && *late_bridge_fraction <= 1))
+    bad("late bridge fraction", *late_bridge_fraction, "must be in [0, 1]");
   if (late_after == 0) bad("late after", 0, "must be positive");
   if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
     bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");

@@ -31,12 +31,17 @@
 // candidates is swept instead (passageCandidate): a narrow medial voxel picked uniformly, an
 // aligned rotation, the robot moved along its longest axis by up to its length, so that the
 // entry and exit of a passage are sampled too.
+// A share of the draws can be bridge tests (Hsu et al. 2003): bridge_fraction, moving to
+// late_bridge_fraction as the run's sample count (StateSampler::beginBatch) goes from late_after
+// to 2 late_after, the other kinds keeping their ratios in the rest. Each attempt of a sample
+// call picks its kind; once a bridge test is picked, the call's remaining attempts are all
+// bridge tests, so at least that share of the calls are.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
 //                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
 //                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
 //                  candidates swept through passages and a quarter of the others aligned, 80
-//                  cells along the longest axis; chosen by the measurements in
-//                  docs/benchmarks.md)
+//                  cells along the longest axis, bridge share 0 growing to LATE between 3000
+//                  and 6000 samples; chosen by the measurements in docs/benchmarks.md)
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,10 +71,11 @@ struct VoxelSamplerConfig {
   /// their midpoint kept when valid); uniform + gaussian + this <= 1
   double bridge_fraction{0.0};
   /// The bridge share later in a run: it moves linearly from bridge_fraction to this between
-  /// late_after and 2 late_after samples drawn (StateSampler::beginBatch), taking its room from
-  /// the voxel candidates; unset, bridge_fraction throughout. Bridge tests find the narrow
-  /// passages of rotation puzzles but cost about a hundred checks per sample, so a run pays for
-  /// them only once the cheap draws have failed for a while. uniform + gaussian + this <= 1.
+  /// late_after and 2 late_after samples drawn (StateSampler::beginBatch), and the other kinds
+  /// (uniform, Gaussian, voxel candidates) keep their ratios in the rest; unset,
+  /// bridge_fraction throughout. Bridge tests find the narrow passages of rotation puzzles but
+  /// cost about a hundred checks per sample, so a run pays for them only once the cheap draws
+  /// have failed for a while. In [0, 1].
   std::optional<double> late_bridge_fraction{};
   std::uint64_t late_after{3000};
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
@@ -178,14 +184,19 @@ class VoxelGuide {
   bool drawValid(Rng& rng, const Aabb& bounds, unsigned attempts, double bridge, Valid&& valid,
                  Pose& out) const {
     const bool have_voxels = !candidates_.empty();
+    // The other kinds keep their ratios in the room a changed bridge share leaves.
+    const double b0 = config_.bridge_fraction;
+    const double scale = bridge == b0 || b0 >= 1 ? 1.0 : (1 - bridge) / (1 - b0);
+    const double to_uniform = config_.uniform_fraction * scale;
+    const double to_gaussian = to_uniform + config_.gaussian_fraction * scale;
     for (unsigned i = 0; i < attempts; ++i) {
       const double u = have_voxels ? rng.uniform01() : 0.0;
-      if (!have_voxels || u < config_.uniform_fraction) {
+      if (!have_voxels || u < to_uniform) {
         out = Pose{rng.inBox(bounds), rng.rotation()};  // braces: position drawn first
         if (valid(out)) return true;
         continue;
       }
-      if (u < config_.uniform_fraction + config_.gaussian_fraction) {
+      if (u < to_gaussian) {
         const Pose a{rng.inBox(bounds), rng.rotation()};
         const Pose b = gaussianPose(bounds, a, gaussian_stddev_, rng);
         const bool va = valid(a), vb = valid(b);
@@ -193,7 +204,7 @@ class VoxelGuide {
         out = va ? a : b;
         return true;
       }
-      if (u < config_.uniform_fraction + config_.gaussian_fraction + bridge) {
+      if (u < to_gaussian + bridge) {
         // A bridge draw keeps the remaining attempts: one test in a hundred succeeds in open
         // worlds, so falling through would make its share of the samples far below F.
         for (; i < attempts; ++i)
