@@ -64,9 +64,9 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     // Easy 0.158 -> 0.058 s, Twistycool 0.41 -> 0.27 s, cubicles 0.23 -> 0.29 s; preprocessing
     // 3-4x cheaper).
     c.cells_longest_axis = 80;
-    // Bridge tests late in a run: docs/benchmarks.md "Late bridge tests" (alpha-1.5, seeds
-    // 101-120, 10 s: 17/20 solved against 9/20 without; bugtrap and Apartment, which solve
-    // before 3000 samples, alike).
+    // Bridge tests late in a run: docs/benchmarks.md "Late bridge tests" (alpha-1.5, 10 s:
+    // 5/10 solved without, 8/10 and 16/20 with; bugtrap 10/10 and 20/20 as without; Easy,
+    // Twistycool and cubicles solve before 3000 samples).
     c.late_bridge_fraction = 0.5;
     c.late_after = 3000;
   }

@@ -40,7 +40,7 @@
 //                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
 //                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
 //                  candidates swept through passages and a quarter of the others aligned, 80
-//                  cells along the longest axis, bridge share 0 growing to LATE between 3000
+//                  cells along the longest axis, bridge share 0 growing to 0.5 between 3000
 //                  and 6000 samples; chosen by the measurements in docs/benchmarks.md)
 #include <memory>
 #include <optional>
