@@ -334,16 +334,23 @@ TEST(GaussianPose, StaysInBoundsAndNearForSmallDeviation) {
   EXPECT_NEAR(mean_rot, 0.1, 0.04);
 }
 
+// An open 100 m cube with one 40 m block in the middle and a 1 m cube robot, on a 32-cell grid.
+struct BlockInCube {
+  TriangleMesh robot = makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  TriangleMesh world = makeBox(Vec3::Constant(30), Vec3::Constant(70));
+  Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
+  CollisionChecker checker{robot, world, space};
+  SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
+};
+
 // The voxel sampler's Gaussian share (Boor et al.'s pairs) keeps samples near the obstacle: in
 // an open 100 m cube with one 40 m block in the middle, all-Gaussian samples are much closer to
 // the block than all-uniform ones, and as close as the Gaussian sampler's (the pair and its
 // standard deviation are OMPL's, 17 m here).
 TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
-  const TriangleMesh robot = makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.5));
-  const TriangleMesh world = makeBox(Vec3::Constant(30), Vec3::Constant(70));
-  const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
-  const CollisionChecker checker(robot, world, space);
-  const SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
+  const BlockInCube w;
+  const CollisionChecker& checker = w.checker;
+  const SamplerContext& ctx = w.ctx;
   auto meanClearance = [&](const std::string& name, int at_least = 200, int calls = 300) {
     const PreparedSampler prepared = prepareSampler(name, ctx);
     auto s = prepared.allocator();
@@ -393,11 +400,8 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
 }
 
 TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
-  const TriangleMesh robot = makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.5));
-  const TriangleMesh world = makeBox(Vec3::Constant(30), Vec3::Constant(70));
-  const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
-  const CollisionChecker checker(robot, world, space);
-  const SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
+  const BlockInCube w;
+  const SamplerContext& ctx = w.ctx;
   auto draws = [&](const std::string& name, std::optional<std::uint64_t> drawn) {
     auto s = prepareSampler(name, ctx).allocator();
     if (drawn) s->beginBatch(*drawn);
