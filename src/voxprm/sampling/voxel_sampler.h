@@ -175,7 +175,9 @@ class VoxelGuide {
 
   /// The voxel samplers' draw loop, shared by VoxelSampler and the OMPL adapter: up to
   /// `attempts` times, a uniform pose (share uniform_fraction, or always without candidates), a
-  /// Gaussian pair (share gaussian_fraction; the valid one when exactly one is valid), a bridge
+  /// Gaussian pair (share gaussian_fraction; the valid one when exactly one is valid; both
+  /// shares, and the candidates', scaled to the room `bridge` leaves when it is not
+  /// bridge_fraction), a bridge
   /// test (share `bridge`, see bridgeShare; the midpoint of two invalid poses when it is valid;
   /// once chosen it keeps the remaining attempts) or a weighted candidate followed by
   /// refine_attempts perturbations, until `valid(pose)` accepts one. @return false when none was
@@ -206,7 +208,7 @@ class VoxelGuide {
       }
       if (u < to_gaussian + bridge) {
         // A bridge draw keeps the remaining attempts: one test in a hundred succeeds in open
-        // worlds, so falling through would make its share of the samples far below F.
+        // worlds, so falling through would make its share of the samples far below `bridge`.
         for (; i < attempts; ++i)
           if (bridgeTest(bounds, gaussian_stddev_, rng, valid, out)) return true;
         return false;
