@@ -48,6 +48,19 @@ struct BenchOptions {
   std::string out_dir{"bench-out"};
 };
 
+// A CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a quote or a
+// line break, as a sampler's settings do ("voxel:uniform=0.5,gaussian=0.25").
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q.push_back('"');
+    q.push_back(c);
+  }
+  q.push_back('"');
+  return q;
+}
+
 struct Config {
   std::string planner;  // "voxprm-prm" or "ompl-prm"
   std::string sampler;
@@ -208,12 +221,13 @@ int runBench(const BenchOptions& o) {
          "certified_states,certified_motions,triangle_checks,skipped_states,roadmap_vertices,"
          "roadmap_edges,path_length,path_states,fine_recheck_ok\n";
   for (const auto& r : runs)
-    csv << r.problem << ',' << r.config.planner << ',' << r.config.sampler << ',' << r.run << ','
-        << r.seed << ',' << r.solved << ',' << std::setprecision(6) << r.time_s << ','
-        << r.preprocess_s << ',' << r.collision_checks << ',' << r.fcl_calls << ','
-        << r.certified_states << ',' << r.certified_motions << ',' << r.triangle_checks << ','
-        << r.skipped_states << ',' << r.vertices << ',' << r.edges << ',' << r.path_length << ','
-        << r.path_states << ',' << (r.solved ? (r.fine_ok ? "1" : "0") : "") << '\n';
+    csv << csvField(r.problem) << ',' << csvField(r.config.planner) << ','
+        << csvField(r.config.sampler) << ',' << r.run << ',' << r.seed << ',' << r.solved << ','
+        << std::setprecision(6) << r.time_s << ',' << r.preprocess_s << ',' << r.collision_checks
+        << ',' << r.fcl_calls << ',' << r.certified_states << ',' << r.certified_motions << ','
+        << r.triangle_checks << ',' << r.skipped_states << ',' << r.vertices << ',' << r.edges
+        << ',' << r.path_length << ',' << r.path_states << ','
+        << (r.solved ? (r.fine_ok ? "1" : "0") : "") << '\n';
   writeFileAtomic(std::filesystem::path(o.out_dir) / "runs.csv", csv.str());
 
   // Summary per (problem, planner, sampler). Unsolved runs count at the time limit in the

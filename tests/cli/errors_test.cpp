@@ -237,13 +237,15 @@ const std::vector<BadInput> kCatalogue = {
      "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)", "p.path"},
     {"PlanUnknownSamplerSetting", "plan easy.cfg --sampler voxel:colour=1 --out p.path",
      "unknown voxel sampler setting 'colour' (valid: resolution, relaxation, band, alpha, "
-     "uniform, gaussian, refine, dither, aligned, bridge, late_bridge, late_after, passage, "
-     "robot_aware, border, triangles)",
+     "uniform, gaussian, refine, dither, aligned, bridge, late_bridge, late_after, "
+     "bridge_sigma, bridge_near, passage, robot_aware, border, triangles)",
      "p.path"},
     {"PlanSamplerRelaxationOutOfRange", "plan easy.cfg --sampler voxel:relaxation=30 --out p.path",
      "voxel sampler setting 'relaxation' must be a whole number in 0..26, got '30'", "p.path"},
     {"PlanSamplerLateBridgeTooLarge", "plan easy.cfg --sampler voxel:late_bridge=1.5 --out p.path",
      "voxel sampler: late bridge fraction = 1.5 must be in [0, 1]", "p.path"},
+    {"PlanSamplerBridgeNearNegative", "plan easy.cfg --sampler voxel:bridge_near=-1 --out p.path",
+     "voxel sampler: bridge near = -1 must be a finite number >= 0", "p.path"},
     {"PlanSamplerResolutionOverflow", "plan easy.cfg --sampler voxel:resolution=1e12 --out p.path",
      "voxel sampler setting 'resolution' must be a whole number in 2..2048, got '1e12'", "p.path"},
     {"PlanSamplerRefineNegative", "plan easy.cfg --sampler voxel:refine=-5 --out p.path",

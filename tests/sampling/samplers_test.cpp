@@ -129,6 +129,49 @@ TEST(VoxelSampler, PutsAClearlyHigherShareInTheSlotThanUniform) {
   EXPECT_GT(voxel, 1.5 * std::max(uniform, 0.003));
 }
 
+// A bridge test whose first pose is drawn near the walls (bridge_near: free voxels within the
+// robot's circumscribed radius of the world) starts from an invalid pose far more often than
+// one drawn anywhere. Two 10 m plates 1.3 m apart in an open 20 m cube, a 1 m cube robot: a
+// uniform pose touches a plate a few times in a hundred, a near one far more often, so
+// near bridge tests need several times fewer validity checks per sample (13x here). Every
+// sample is valid, and most lie between the plates, where the bridges are.
+TEST(VoxelSampler, NearBridgeTestsNeedFewerChecksThanUniformOnes) {
+  const TriangleMesh robot = makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  TriangleMesh world = makeBox({5, 5, 9.15}, {15, 15, 9.35});
+  world.append(makeBox({5, 5, 10.65}, {15, 15, 10.85}));
+  const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(20)}};
+  const CollisionChecker checker(robot, world, space);
+  const SamplerContext ctx{checker, robot, world, 1, {Vec3(1, 1, 1)}, 64, -1};
+  // The second pose a robot radius away (bridge_sigma=1), as wide as the gap.
+  const std::string all_bridge = "voxel:uniform=0,gaussian=0,bridge=1,bridge_sigma=1";
+  struct Result {
+    double checks_per_sample;
+    double between_share;
+  };
+  auto run = [&](const std::string& name) {
+    auto s = prepareSampler(name, ctx).allocator();
+    int between = 0;
+    for (int i = 0; i < 200; ++i) {
+      Rng rng(900 + i);
+      Pose x;
+      if (!s->sample(rng, x)) continue;
+      EXPECT_TRUE(checker.isValid(x)) << name;
+      between += x.p.z() > 9.35 && x.p.z() < 10.65;
+    }
+    const double n = static_cast<double>(std::max<std::uint64_t>(s->stats().successes, 1));
+    EXPECT_GT(s->stats().successes, 0u) << name;
+    return Result{static_cast<double>(s->stats().validity_checks) / n, between / n};
+  };
+  const Result plain = run(all_bridge + ",bridge_near=0");
+  const Result near = run(all_bridge + ",bridge_near=1");
+  std::printf(
+      "bridge samples: first pose anywhere %.1f checks each, %.2f between the plates; "
+      "near %.1f, %.2f\n",
+      plain.checks_per_sample, plain.between_share, near.checks_per_sample, near.between_share);
+  EXPECT_LT(near.checks_per_sample, plain.checks_per_sample / 3);
+  EXPECT_GT(near.between_share, 0.5);
+}
+
 TEST(VoxelSampler, AlignedRotationsFitARodThroughTheSlot) {
   // A rod (0.1 x 0.1 x 1.2, long along its z) fits the 0.6 x 0.6 x 2 slot only lying along x,
   // within about 22 degrees (every voxel centre in the slot is at least 0.097 from its walls).
@@ -341,6 +384,28 @@ struct BlockInCube {
   Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
   CollisionChecker checker{robot, world, space};
   SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
+
+  using Draws = std::vector<std::optional<Pose>>;
+  /// 200 sample calls of sampler `name`, one seed each, after beginBatch(drawn) when given.
+  [[nodiscard]] Draws draws(const std::string& name, std::optional<std::uint64_t> drawn) const {
+    auto s = prepareSampler(name, ctx).allocator();
+    if (drawn) s->beginBatch(*drawn);
+    Draws out;
+    for (int i = 0; i < 200; ++i) {
+      Rng rng(300 + i);
+      Pose x;
+      out.push_back(s->sample(rng, x) ? std::optional<Pose>(x) : std::nullopt);
+    }
+    return out;
+  }
+  [[nodiscard]] static bool same(const Draws& a, const Draws& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].has_value() != b[i].has_value()) return false;
+      if (a[i] && (a[i]->p != b[i]->p || a[i]->q.coeffs() != b[i]->q.coeffs())) return false;
+    }
+    return true;
+  }
 };
 
 // The voxel sampler's Gaussian share (Boor et al.'s pairs) keeps samples near the obstacle: in
@@ -401,27 +466,10 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
 
 TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   const BlockInCube w;
-  const SamplerContext& ctx = w.ctx;
   auto draws = [&](const std::string& name, std::optional<std::uint64_t> drawn) {
-    auto s = prepareSampler(name, ctx).allocator();
-    if (drawn) s->beginBatch(*drawn);
-    std::vector<std::optional<Pose>> out;
-    for (int i = 0; i < 200; ++i) {
-      Rng rng(300 + i);
-      Pose x;
-      out.push_back(s->sample(rng, x) ? std::optional<Pose>(x) : std::nullopt);
-    }
-    return out;
+    return w.draws(name, drawn);
   };
-  auto same = [](const std::vector<std::optional<Pose>>& a,
-                 const std::vector<std::optional<Pose>>& b) {
-    if (a.size() != b.size()) return false;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      if (a[i].has_value() != b[i].has_value()) return false;
-      if (a[i] && (a[i]->p != b[i]->p || a[i]->q.coeffs() != b[i]->q.coeffs())) return false;
-    }
-    return true;
-  };
+  const auto same = &BlockInCube::same;
   const std::string late = "voxel:uniform=0,gaussian=0,late_bridge=1,late_after=10";
   const auto no_bridge = draws("voxel:uniform=0,gaussian=0", std::nullopt);
   const auto all_bridge = draws("voxel:uniform=0,gaussian=0,bridge=1", std::nullopt);
@@ -462,6 +510,27 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   c.late_after = 0;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
             "voxel sampler: late after = 0 must be positive");
+}
+
+// The late bridge share takes its room from every other kind in proportion (b7059a2; taking it
+// from the voxel candidates alone starved bugtrap of its swept passage candidates). So a late
+// mixture at a given share draws exactly what the constant mixture with the scaled shares
+// draws: same thresholds on the same random stream.
+TEST(VoxelSampler, TheLateBridgeShareScalesTheOtherSharesInProportion) {
+  const BlockInCube w;
+  const std::string late = "voxel:uniform=0.5,gaussian=0.25,late_bridge=0.5,late_after=10";
+  // From 2 late_after on: bridge 0.5, the others halved (candidates 0.25 -> 0.125).
+  const auto full = w.draws(late, 20);
+  EXPECT_TRUE(BlockInCube::same(full, w.draws("voxel:uniform=0.25,gaussian=0.125,bridge=0.5", {})));
+  // Half way: bridge 0.25, the others scaled by 0.75.
+  EXPECT_TRUE(BlockInCube::same(w.draws(late, 15),
+                                w.draws("voxel:uniform=0.375,gaussian=0.1875,bridge=0.25", {})));
+  // Taken from the candidates alone, uniform and Gaussian would keep 0.5 and 0.25.
+  EXPECT_FALSE(BlockInCube::same(full, w.draws("voxel:uniform=0.5,gaussian=0.25,bridge=0.25", {})));
+  // A full late share leaves no room: every draw a bridge test, whatever the start's mixture.
+  EXPECT_TRUE(
+      BlockInCube::same(w.draws("voxel:uniform=0.5,gaussian=0.5,late_bridge=1,late_after=10", 20),
+                        w.draws("voxel:uniform=0,gaussian=0,bridge=1", {})));
 }
 
 }  // namespace

@@ -72,6 +72,10 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       late_bridge_given = true;
     } else if (key == "late_after")
       cfg.late_after = static_cast<std::uint64_t>(optionInteger(key, value, v, 1, 1 << 30));
+    else if (key == "bridge_sigma")
+      cfg.bridge_sigma_radii = v;
+    else if (key == "bridge_near")
+      cfg.bridge_near_radii = v;
     else if (key == "passage")
       cfg.passage_fraction = v;
     else if (key == "robot_aware")
@@ -84,8 +88,8 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       throw InputError(
           "unknown voxel sampler setting '" + key +
           "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
-          "dither, aligned, bridge, late_bridge, late_after, passage, robot_aware, border, "
-          "triangles)");
+          "dither, aligned, bridge, late_bridge, late_after, bridge_sigma, bridge_near, passage, "
+          "robot_aware, border, triangles)");
   }
   // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
   // uniform), so that only explicit shares can over-fill the mixture.

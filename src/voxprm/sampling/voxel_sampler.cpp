@@ -98,6 +98,10 @@ void VoxelSamplerConfig::validate() const {
   if (late_bridge_fraction && !(*late_bridge_fraction >= 0 && *late_bridge_fraction <= 1))
     bad("late bridge fraction", *late_bridge_fraction, "must be in [0, 1]");
   if (late_after == 0) bad("late after", 0, "must be positive");
+  if (!(bridge_sigma_radii >= 0) || !std::isfinite(bridge_sigma_radii))
+    bad("bridge sigma", bridge_sigma_radii, "must be a finite number >= 0");
+  if (!(bridge_near_radii >= 0) || !std::isfinite(bridge_near_radii))
+    bad("bridge near", bridge_near_radii, "must be a finite number >= 0");
   if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
     bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
   if (!(aligned_fraction >= 0 && aligned_fraction <= 1))
@@ -176,6 +180,15 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
     const double narrow = 0.5 * guide->axes_.extents[1] + map.voxelSize();
     for (std::size_t id : guide->candidates_)
       if (map.medial(id) && map.distance()[id] < narrow) guide->passage_.push_back(id);
+  }
+  guide->bridge_stddev_ = config.bridge_sigma_radii > 0
+                              ? config.bridge_sigma_radii * guide->radii_.circumscribed
+                              : guide->gaussian_stddev_;
+  if (config.bridge_near_radii > 0) {
+    VoxelQuery nq;
+    nq.max_clearance_m = config.bridge_near_radii * guide->radii_.circumscribed +
+                         0.5 * std::sqrt(3.0) * map.voxelSize();
+    guide->near_ = map.select(nq);
   }
   guide->build_s_ = watch.seconds();
   return guide;

@@ -78,6 +78,13 @@ struct VoxelSamplerConfig {
   /// have failed for a while. In [0, 1].
   std::optional<double> late_bridge_fraction{};
   std::uint64_t late_after{3000};
+  /// Standard deviation of a bridge test's second pose, in robot circumscribed radii; 0: OMPL's
+  /// (0.1 x the space's maximum extent).
+  double bridge_sigma_radii{0.0};
+  /// When > 0, a bridge test's first pose is at a free voxel within this many robot
+  /// circumscribed radii (plus the voxel error) of the world, instead of anywhere in the
+  /// bounds: at 1, where some rotation collides.
+  double bridge_near_radii{0.0};
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
   unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
   double refine_rotation_rad{0.3};
@@ -210,7 +217,9 @@ class VoxelGuide {
         // A bridge draw keeps the remaining attempts: one test in a hundred succeeds in open
         // worlds, so falling through would make its share of the samples far below `bridge`.
         for (; i < attempts; ++i)
-          if (bridgeTest(bounds, gaussian_stddev_, rng, valid, out)) return true;
+          if (near_.empty() ? bridgeTest(bounds, bridge_stddev_, rng, valid, out)
+                            : nearBridgeTest(bounds, rng, valid, out))
+            return true;
         return false;
       }
       bool aligned = false;
@@ -236,6 +245,20 @@ class VoxelGuide {
 
  private:
   VoxelGuide() = default;
+  /// bridgeTest with the first pose at a near voxel (bridge_near).
+  template <class Valid>
+  bool nearBridgeTest(const Aabb& bounds, Rng& rng, Valid&& valid, Pose& out) const {
+    Pose a;
+    a.p = dither(map_->grid().centre(near_[rng.below(near_.size())]), rng)
+              .cwiseMax(bounds.min)
+              .cwiseMin(bounds.max);
+    a.q = rng.rotation();
+    if (valid(a)) return false;
+    const Pose b = gaussianPose(bounds, a, bridge_stddev_, rng);
+    if (valid(b)) return false;
+    out = Pose{b.p + (a.p - b.p) * 0.5, slerp(b.q, a.q, 0.5)};
+    return valid(out);
+  }
   std::shared_ptr<const VoxelMap> map_;
   RobotRadii radii_;
   PrincipalAxes axes_;
@@ -243,7 +266,9 @@ class VoxelGuide {
   std::vector<std::size_t> candidates_;
   std::vector<double> prefix_;  // prefix_[i] = sum of weights of candidates_[0..i]
   std::vector<std::size_t> passage_;
-  double gaussian_stddev_{0};  // OMPL's: 0.1 x the space's maximum extent
+  double gaussian_stddev_{0};      // OMPL's: 0.1 x the space's maximum extent
+  double bridge_stddev_{0};        // bridge_sigma_radii R, or gaussian_stddev_
+  std::vector<std::size_t> near_;  // free voxels within bridge_near_radii R + e of the world
   double build_s_{0};
 };
 
