@@ -439,8 +439,10 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   EXPECT_NEAR(gaussian, ompl_gaussian, 0.15 * ompl_gaussian);
   // The bridge share likewise: midpoints of two invalid poses, so on the cube's surface. Few
   // succeed here (both ends must touch the cube; about 3 % of calls, as for OMPL's bridge
-  // test), but each one is close to it.
-  const double bridge = meanClearance("voxel:uniform=0,gaussian=0,bridge=1", 30, 2000);
+  // test), but each one is close to it. The first pose anywhere, as OMPL's (near the walls, a
+  // bridge over one convex block has no free midpoint: bridge_near finds none here).
+  const double bridge =
+      meanClearance("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", 30, 2000);
   const double ompl_bridge = meanClearance("bridge", 30, 2000);
   EXPECT_LT(bridge, 0.2 * uniform) << bridge << " vs " << uniform;
   EXPECT_LT(ompl_bridge, 0.2 * uniform) << ompl_bridge << " vs " << uniform;

@@ -69,6 +69,10 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     // Twistycool and cubicles solve before 3000 samples).
     c.late_bridge_fraction = 0.5;
     c.late_after = 3000;
+    // Their first pose near the walls: docs/benchmarks.md "Near bridge tests" (alpha-1.5, 10 s:
+    // seeds 1-10 8/10, 3.74 s -> 10/10, 1.64 s; seeds 101-120 14/20, 8.64 s -> 18/20, 2.12 s;
+    // bugtrap seeds 101-120 20/20 -> 18/20 at the same median, seeds 1-10 10/10, 0.94 -> 2.07 s).
+    c.bridge_near_radii = 1.0;
   }
   return c;
 }

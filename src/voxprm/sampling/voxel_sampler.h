@@ -33,7 +33,9 @@
 // entry and exit of a passage are sampled too.
 // A share of the draws can be bridge tests (Hsu et al. 2003): bridge_fraction, moving to
 // late_bridge_fraction as the run's sample count (StateSampler::beginBatch) goes from late_after
-// to 2 late_after, the other kinds keeping their ratios in the rest. Each attempt of a sample
+// to 2 late_after, the other kinds keeping their ratios in the rest. With bridge_near_radii,
+// a bridge test's first pose is at a free voxel near the walls: a uniform pose in a large open
+// volume is nearly always free, and a bridge needs it in collision. Each attempt of a sample
 // call picks its kind; once a bridge test is picked, the call's remaining attempts are all
 // bridge tests, so at least that share of the calls are.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
@@ -41,7 +43,8 @@
 //                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
 //                  candidates swept through passages and a quarter of the others aligned, 80
 //                  cells along the longest axis, bridge share 0 growing to 0.5 between 3000
-//                  and 6000 samples; chosen by the measurements in docs/benchmarks.md)
+//                  and 6000 samples, each bridge test's first pose within a robot radius of
+//                  the walls; chosen by the measurements in docs/benchmarks.md)
 #include <memory>
 #include <optional>
 #include <string>
