@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -472,9 +473,12 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
     return w.draws(name, drawn);
   };
   const auto same = &BlockInCube::same;
-  const std::string late = "voxel:uniform=0,gaussian=0,late_bridge=1,late_after=10";
+  // First poses anywhere (bridge_near=0): near the one convex block no bridge succeeds, and
+  // all-failures would compare equal whatever the shares.
+  const std::string late = "voxel:uniform=0,gaussian=0,late_bridge=1,late_after=10,bridge_near=0";
   const auto no_bridge = draws("voxel:uniform=0,gaussian=0", std::nullopt);
-  const auto all_bridge = draws("voxel:uniform=0,gaussian=0,bridge=1", std::nullopt);
+  const auto all_bridge = draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", std::nullopt);
+  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 195);
   ASSERT_FALSE(same(no_bridge, all_bridge));
   // Up to late_after samples the mixture is the start's; from 2 late_after on, the late one.
   EXPECT_TRUE(same(draws(late, std::nullopt), no_bridge));
@@ -512,6 +516,14 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   c.late_after = 0;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
             "voxel sampler: late after = 0 must be positive");
+  c.late_after = 10;
+  c.bridge_sigma_radii = -1;
+  EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
+            "voxel sampler: bridge sigma = -1 must be a finite number >= 0");
+  c.bridge_sigma_radii = 0;
+  c.bridge_near_radii = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
+            "voxel sampler: bridge near = inf must be a finite number >= 0");
 }
 
 // The late bridge share takes its room from every other kind in proportion (b7059a2; taking it
@@ -530,9 +542,15 @@ TEST(VoxelSampler, TheLateBridgeShareScalesTheOtherSharesInProportion) {
   // Taken from the candidates alone, uniform and Gaussian would keep 0.5 and 0.25.
   EXPECT_FALSE(BlockInCube::same(full, w.draws("voxel:uniform=0.5,gaussian=0.25,bridge=0.25", {})));
   // A full late share leaves no room: every draw a bridge test, whatever the start's mixture.
-  EXPECT_TRUE(
-      BlockInCube::same(w.draws("voxel:uniform=0.5,gaussian=0.5,late_bridge=1,late_after=10", 20),
-                        w.draws("voxel:uniform=0,gaussian=0,bridge=1", {})));
+  // (First poses anywhere, so that some bridges succeed and the draws are not all failures.)
+  const auto all_bridge = w.draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", {});
+  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 195);
+  EXPECT_TRUE(BlockInCube::same(
+      w.draws("voxel:uniform=0.5,gaussian=0.5,late_bridge=1,late_after=10,bridge_near=0", 20),
+      all_bridge));
+  // The bridges' Gaussian step is a setting of its own: a robot radius instead of OMPL's 17 m.
+  EXPECT_FALSE(BlockInCube::same(
+      all_bridge, w.draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0,bridge_sigma=1", {})));
 }
 
 }  // namespace

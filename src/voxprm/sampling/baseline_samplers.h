@@ -18,20 +18,28 @@ inline constexpr double kGaussianStdDevFraction = 0.1;
 /// The same within position bounds `bounds`.
 [[nodiscard]] Pose gaussianPose(const Aabb& bounds, const Pose& near, double stddev, Rng& rng);
 
-/// One bridge test (Hsu et al. 2003): a uniform pose a in `bounds`; when it is invalid, a
-/// Gaussian neighbour b (gaussianPose); when that is invalid too, their midpoint
+/// The rest of a bridge test (Hsu et al. 2003) from its first pose a: when a is invalid, a
+/// Gaussian neighbour b in `bounds` (gaussianPose); when that is invalid too, their midpoint
 /// (Se3Space::interpolate(b, a, 0.5)). @return true, with out = the midpoint, when `valid`
-/// accepts it. Shared by BridgeSampler and the voxel samplers' mixture.
+/// accepts it.
 template <class Valid>
-bool bridgeTest(const Aabb& bounds, double stddev, Rng& rng, Valid&& valid, Pose& out) {
-  Pose a;
-  a.p = rng.inBox(bounds);  // position drawn first, as UniformSampler::uniformPose
-  a.q = rng.rotation();
+bool bridgeFrom(const Pose& a, const Aabb& bounds, double stddev, Rng& rng, Valid&& valid,
+                Pose& out) {
   if (valid(a)) return false;
   const Pose b = gaussianPose(bounds, a, stddev, rng);
   if (valid(b)) return false;
   out = Pose{b.p + (a.p - b.p) * 0.5, slerp(b.q, a.q, 0.5)};
   return valid(out);
+}
+
+/// One bridge test from a uniform pose in `bounds` (bridgeFrom). Shared by BridgeSampler and the
+/// voxel samplers' mixture.
+template <class Valid>
+bool bridgeTest(const Aabb& bounds, double stddev, Rng& rng, Valid&& valid, Pose& out) {
+  Pose a;
+  a.p = rng.inBox(bounds);  // position drawn first, as UniformSampler::uniformPose
+  a.q = rng.rotation();
+  return bridgeFrom(a, bounds, stddev, rng, valid, out);
 }
 
 /// Boor, Overmars, van der Stappen, "The Gaussian sampling strategy for probabilistic roadmap

@@ -30,7 +30,8 @@ struct SamplerContext {
   int relaxation{-1};
   /// Voxel samplers: "key=value" settings from a name such as "voxel:uniform=0.3,band=4"
   /// (keys: resolution, relaxation, band, alpha, uniform, gaussian, refine, dither, aligned,
-  /// bridge, late_bridge, late_after, passage, robot_aware, border, triangles). A uniform share
+  /// bridge, late_bridge, late_after, bridge_sigma, bridge_near, passage, robot_aware, border,
+  /// triangles). A uniform share
   /// given without a Gaussian share lowers the Gaussian share to fit. Mixture shares (uniform,
   /// gaussian, bridge) given without late_bridge hold for the whole run.
   std::string options{};

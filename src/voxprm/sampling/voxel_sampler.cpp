@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "voxprm/core/error.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/core/timer.h"
 
 namespace voxprm {
@@ -167,6 +168,10 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
     q.medial_only = true;
   else
     q.max_medial_distance_m = config.band_width_voxels * map.voxelSize();
+  // The selection, the candidates and their prefix sums: 24 bytes a free voxel at most.
+  requireMemory(map.stats().free_voxels * (2 * sizeof(std::size_t) + sizeof(double)),
+                config.memory_limit_bytes, "voxel candidate lists",
+                "up to " + std::to_string(map.stats().free_voxels) + " free voxels");
   std::vector<std::size_t> selected = map.select(q);
   guide->candidates_.reserve(selected.size());
   guide->prefix_.reserve(selected.size());
@@ -188,8 +193,15 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
   guide->bridge_stddev_ = config.bridge_sigma_radii > 0
                               ? config.bridge_sigma_radii * guide->radii_.circumscribed
                               : guide->gaussian_stddev_;
-  if (config.bridge_near_radii > 0) {
+  // Only when a bridge or late bridge share is set: the list can be large (8 bytes a near
+  // voxel). The OMPL adapter and the density command, which draw at a run's start, build it
+  // without using it; on Easy that costs nothing measurable (docs/benchmarks.md).
+  const bool bridges = config.bridge_fraction > 0 || config.late_bridge_fraction.value_or(0.0) > 0;
+  if (config.bridge_near_radii > 0 && bridges) {
     VoxelQuery nq;
+    requireMemory(map.stats().free_voxels * sizeof(std::size_t), config.memory_limit_bytes,
+                  "bridge near voxel list",
+                  "up to " + std::to_string(map.stats().free_voxels) + " free voxels");
     nq.max_clearance_m = config.bridge_near_radii * guide->radii_.circumscribed +
                          0.5 * std::sqrt(3.0) * map.voxelSize();
     guide->near_ = map.select(nq);

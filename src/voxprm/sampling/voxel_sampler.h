@@ -43,8 +43,9 @@
 //                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
 //                  candidates swept through passages and a quarter of the others aligned, 80
 //                  cells along the longest axis, bridge share 0 growing to 0.5 between 3000
-//                  and 6000 samples, each bridge test's first pose within a robot radius of
-//                  the walls; chosen by the measurements in docs/benchmarks.md)
+//                  and 6000 samples, each bridge test's first pose at a voxel within the
+//                  robot's circumscribed radius (+ the voxel error) of the walls; chosen by the
+//                  measurements in docs/benchmarks.md)
 #include <memory>
 #include <optional>
 #include <string>
@@ -81,12 +82,17 @@ struct VoxelSamplerConfig {
   /// have failed for a while. In [0, 1].
   std::optional<double> late_bridge_fraction{};
   std::uint64_t late_after{3000};
-  /// Standard deviation of a bridge test's second pose, in robot circumscribed radii; 0: OMPL's
-  /// (0.1 x the space's maximum extent).
+  /// Standard deviation of a bridge test's second pose, in robot circumscribed radii R; 0:
+  /// OMPL's (0.1 x the space's maximum extent). As in gaussianPose, it sets the rotation step too
+  /// (2 sd / sqrt(3) radians per tangent component), so for a large robot any setting gives a
+  /// nearly uniform rotation and only the translation step changes.
   double bridge_sigma_radii{0.0};
-  /// When > 0, a bridge test's first pose is at a free voxel within this many robot
-  /// circumscribed radii (plus the voxel error) of the world, instead of anywhere in the
-  /// bounds: at 1, where some rotation collides.
+  /// When > 0, a bridge test's first pose is at a free voxel whose clearance is at most this many
+  /// robot circumscribed radii plus the voxel error e, instead of anywhere in the bounds: at 1,
+  /// about where some rotation can collide. The voxel is picked uniformly, the point placed in it
+  /// as a voxel candidate's (dither). Without such voxels (or without a bridge share, when the
+  /// list is not built) the first pose is uniform in the bounds. With border_as_obstacle the
+  /// grid's border counts as a wall here too, though the collision checker has none there.
   double bridge_near_radii{0.0};
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
   unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
@@ -188,7 +194,8 @@ class VoxelGuide {
   /// Gaussian pair (share gaussian_fraction; the valid one when exactly one is valid; both
   /// shares, and the candidates', scaled to the room `bridge` leaves when it is not
   /// bridge_fraction), a bridge
-  /// test (share `bridge`, see bridgeShare; the midpoint of two invalid poses when it is valid;
+  /// test (share `bridge`, see bridgeShare; the midpoint of two invalid poses when it is valid,
+  /// the first pose near the walls with bridge_near_radii, the second bridge_sigma_radii away;
   /// once chosen it keeps the remaining attempts) or a weighted candidate followed by
   /// refine_attempts perturbations, until `valid(pose)` accepts one. @return false when none was
   /// accepted (out is then unspecified).
@@ -248,7 +255,7 @@ class VoxelGuide {
 
  private:
   VoxelGuide() = default;
-  /// bridgeTest with the first pose at a near voxel (bridge_near).
+  /// A bridge test whose first pose is at a near voxel (bridge_near_radii), placed by dither.
   template <class Valid>
   bool nearBridgeTest(const Aabb& bounds, Rng& rng, Valid&& valid, Pose& out) const {
     Pose a;
@@ -256,11 +263,7 @@ class VoxelGuide {
               .cwiseMax(bounds.min)
               .cwiseMin(bounds.max);
     a.q = rng.rotation();
-    if (valid(a)) return false;
-    const Pose b = gaussianPose(bounds, a, bridge_stddev_, rng);
-    if (valid(b)) return false;
-    out = Pose{b.p + (a.p - b.p) * 0.5, slerp(b.q, a.q, 0.5)};
-    return valid(out);
+    return bridgeFrom(a, bounds, bridge_stddev_, rng, valid, out);
   }
   std::shared_ptr<const VoxelMap> map_;
   RobotRadii radii_;
