@@ -210,6 +210,16 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
   return guide;
 }
 
+Pose VoxelGuide::bridgeStart(const Aabb& bounds, Rng& rng) const {
+  Pose a;  // position drawn first, as bridgeTest
+  a.p = near_.empty() ? rng.inBox(bounds)
+                      : dither(map_->grid().centre(near_[rng.below(near_.size())]), rng)
+                            .cwiseMax(bounds.min)
+                            .cwiseMin(bounds.max);
+  a.q = rng.rotation();
+  return a;
+}
+
 std::size_t VoxelGuide::pickVoxel(Rng& rng) const {
   VOXPRM_DEMAND(!candidates_.empty(), "pickVoxel without candidates");
   const double u = rng.uniform01() * prefix_.back();

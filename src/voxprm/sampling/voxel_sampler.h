@@ -34,8 +34,8 @@
 // A share of the draws can be bridge tests (Hsu et al. 2003): bridge_fraction, moving to
 // late_bridge_fraction as the run's sample count (StateSampler::beginBatch) goes from late_after
 // to 2 late_after, the other kinds keeping their ratios in the rest. With bridge_near_radii,
-// a bridge test's first pose is at a free voxel near the walls: a uniform pose in a large open
-// volume is nearly always free, and a bridge needs it in collision. Each attempt of a sample
+// a bridge test's first pose is at a free voxel near the walls: a uniform pose is often free,
+// with the robot clear of the world, and a bridge needs it in collision. Each attempt of a sample
 // call picks its kind; once a bridge test is picked, the call's remaining attempts are all
 // bridge tests, so at least that share of the calls are.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
@@ -227,8 +227,7 @@ class VoxelGuide {
         // A bridge draw keeps the remaining attempts: one test in a hundred succeeds in open
         // worlds, so falling through would make its share of the samples far below `bridge`.
         for (; i < attempts; ++i)
-          if (near_.empty() ? bridgeTest(bounds, bridge_stddev_, rng, valid, out)
-                            : nearBridgeTest(bounds, rng, valid, out))
+          if (bridgeFrom(bridgeStart(bounds, rng), bounds, bridge_stddev_, rng, valid, out))
             return true;
         return false;
       }
@@ -255,16 +254,9 @@ class VoxelGuide {
 
  private:
   VoxelGuide() = default;
-  /// A bridge test whose first pose is at a near voxel (bridge_near_radii), placed by dither.
-  template <class Valid>
-  bool nearBridgeTest(const Aabb& bounds, Rng& rng, Valid&& valid, Pose& out) const {
-    Pose a;
-    a.p = dither(map_->grid().centre(near_[rng.below(near_.size())]), rng)
-              .cwiseMax(bounds.min)
-              .cwiseMin(bounds.max);
-    a.q = rng.rotation();
-    return bridgeFrom(a, bounds, bridge_stddev_, rng, valid, out);
-  }
+  /// A bridge test's first pose: at a near voxel (bridge_near_radii), placed by dither, or
+  /// without near voxels uniform in `bounds` (as bridgeTest); the rotation uniform.
+  [[nodiscard]] Pose bridgeStart(const Aabb& bounds, Rng& rng) const;
   std::shared_ptr<const VoxelMap> map_;
   RobotRadii radii_;
   PrincipalAxes axes_;
