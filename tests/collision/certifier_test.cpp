@@ -384,15 +384,136 @@ TEST(TriangleVerdicts, NonFinitePositionsAreFcls) {
   EXPECT_EQ(reach, 0.0);  // a NaN rate proves nothing beyond the pose itself
 }
 
-TEST(ClearanceCertifier, OutsideTheGridNothingIsCertified) {
-  const Case c = boxes();
+// Outside the grid the bound steps from the nearest grid point q: L(p) = max(|p - q|, L(q) -
+// |p - q|) when the grid holds the world, and nothing is known when it does not.
+TEST(ClearanceCertifier, OutsideTheGridTheBoundStepsFromTheNearestGridPoint) {
+  const Case c = boxes();  // the world lies inside the bounds, hence inside the grid
   VoxelConfig vc;
   vc.cells_longest_axis = 32;
-  const ClearanceCertifier cert(
-      std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc)), 0.0,
-      c.world.bounds());
-  EXPECT_FALSE(cert.certifiesState(Vec3(-1, 4, 4)));
-  EXPECT_FALSE(cert.certifiesMotion(Vec3(0.5, 0.5, 0.5), Vec3(-1, 0.5, 0.5)));
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  const ClearanceCertifier cert(map, 0.0, c.world.bounds());
+  ASSERT_TRUE(cert.worldInsideGrid());
+  const Aabb grid = map->grid().bounds();
+  Rng rng(5);
+  int certified = 0;
+  for (int i = 0; i < 500; ++i) {
+    // A point up to 3 m outside a random face of the grid.
+    Vec3 p = rng.inBox(grid);
+    const int axis = static_cast<int>(rng.below(3));
+    p[axis] = rng.uniform01() < 0.5 ? grid.min[axis] - 3 * rng.uniform01() - 1e-3
+                                    : grid.max[axis] + 3 * rng.uniform01() + 1e-3;
+    const Vec3 q = p.cwiseMax(grid.min).cwiseMin(grid.max);
+    const double out = (p - q).norm();
+    ASSERT_EQ(cert.clearanceLowerBound(p), std::max(out, cert.clearanceLowerBound(q) - out));
+    // A lower bound on the true distance to the boxes (exact: the nearest box corner region).
+    double truth = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < 6; ++b) {
+      const double x = 1 + 1.5 * b;
+      const Aabb box{Vec3(x, 1 + 0.5 * b, 0), Vec3(x + 0.5, 3 + 0.5 * b, 8)};
+      truth = std::min(truth, (box.min - p).cwiseMax(p - box.max).cwiseMax(0.0).norm());
+    }
+    ASSERT_LE(cert.clearanceLowerBound(p), truth + 1e-9) << p.transpose();
+    certified += cert.certifiesState(p);
+  }
+  EXPECT_GT(certified, 400);  // a point robot outside the grid is clear of a world inside it
+  // A world reaching past the grid (its bounds say so): outside the grid nothing is known.
+  Aabb wide = c.world.bounds();
+  wide.extend(Vec3(-5, 4, 4));
+  const ClearanceCertifier blind(map, 0.0, wide);
+  EXPECT_FALSE(blind.worldInsideGrid());
+  EXPECT_EQ(blind.clearanceLowerBound(Vec3(-1, 4, 4)), -1.0);
+  EXPECT_FALSE(blind.certifiesState(Vec3(-1, 4, 4)));
+  EXPECT_FALSE(blind.certifiesMotion(Vec3(0.5, 0.5, 0.5), Vec3(-1, 0.5, 0.5)));
+}
+
+// A rod longer than the space is wide sticks out of the grid near its faces: poses whose spheres
+// leave the grid are certified there, and none of the certified poses is in contact (FCL).
+TEST(ClearanceCertifier, RobotsStickingOutOfTheGridAreCertifiedSoundly) {
+  Case c = boxes();
+  c.robot = makeBox(Vec3(-3, -0.15, -0.15), Vec3(3, 0.15, 0.15));
+  const Se3Space space(c.bounds);
+  const CollisionChecker fcl(c.robot, c.world, space);
+  VoxelConfig vc;
+  vc.cells_longest_axis = 64;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
+                                buildSphereTree(c.robot, map->voxelSize()));
+  const Aabb grid = map->grid().bounds();
+  Rng rng(29);
+  int sticking_out = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    if (!cert.certifiesPose(a)) continue;
+    ASSERT_FALSE(fcl.inContact(a)) << "certified pose in contact at " << a.p.transpose();
+    bool out = false;
+    for (const Vec3& v : c.robot.vertices) out = out || !grid.contains(a.apply(v));
+    sticking_out += out;
+  }
+  EXPECT_GT(sticking_out, 100);
+}
+
+// A world that reaches far past the bounds: the certifier's grid holds only the part within R of
+// them (ClearanceCertifier::reachableWorld), and with the bounds given, certified poses are never
+// in contact with the whole world (FCL), and clearly more are certified than with a grid over the
+// bounds alone; poses outside the bounds are not certified.
+TEST(ClearanceCertifier, AWorldPastTheBoundsIsClippedToTheRobotsReach) {
+  Case c = boxes();
+  const double radius = robotRadii(c.robot).circumscribed;          // 0.64
+  c.world.append(makeBox(Vec3(-40, -40, -1), Vec3(50, 50, -0.3)));  // a floor just below z = 0
+  c.world.append(makeBox(Vec3(-40, 8.3, -40), Vec3(50, 9, 50)));    // a wall just past y = 8
+  c.world.append(makeBox(Vec3(30, 0, 0), Vec3(31, 8, 8)));          // out of reach
+  const Aabb reach = ClearanceCertifier::reachableWorld(c.world.bounds(), c.bounds, radius);
+  ASSERT_FALSE(reach.empty());
+  EXPECT_NEAR(reach.max.x(), c.bounds.max.x() + radius, 1e-12);
+  EXPECT_NEAR(reach.max.y(), c.bounds.max.y() + radius, 1e-12);
+  EXPECT_NEAR(reach.min.z(), -radius, 1e-12);
+  EXPECT_TRUE(ClearanceCertifier::reachableWorld(c.world.bounds(), Aabb{}, radius).empty());
+  EXPECT_TRUE(
+      ClearanceCertifier::reachableWorld(Aabb{Vec3(20, 0, 0), Vec3(21, 1, 1)}, c.bounds, radius)
+          .empty());
+  Aabb box = c.bounds;
+  box.extend(reach.min);
+  box.extend(reach.max);
+  VoxelConfig vc;
+  vc.cells_longest_axis = 64;
+  vc.fill_solid = false;
+  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, box, vc));
+  const SphereTree tree = buildSphereTree(c.robot, map->voxelSize());
+  const ClearanceCertifier clipped(map, radius, c.world.bounds(), tree, nullptr, c.bounds);
+  const ClearanceCertifier unclipped(map, radius, c.world.bounds(), tree);
+  EXPECT_TRUE(clipped.worldInsideGrid());
+  EXPECT_FALSE(unclipped.worldInsideGrid());
+  // The sampler's kind of map, over the bounds alone: capped by the distance to its faces.
+  vc.voxel_size_m = map->voxelSize();
+  const auto bounds_map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
+  const ClearanceCertifier bounds_only(bounds_map, radius, c.world.bounds(), tree, nullptr,
+                                       c.bounds);
+  EXPECT_FALSE(bounds_only.worldInsideGrid());
+  const Se3Space space(c.bounds);
+  const CollisionChecker fcl(c.robot, c.world, space);
+  Rng rng(31);
+  int certified = 0, only_clipped = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    const bool ok = clipped.certifiesPose(a);
+    if (ok) {
+      ++certified;
+      ASSERT_FALSE(fcl.inContact(a)) << "certified pose in contact at " << a.p.transpose();
+    }
+    only_clipped += ok && !bounds_only.certifiesPose(a);
+    Pose b{a.p + 2.0 * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized(), a.q};
+    b.p = b.p.cwiseMax(c.bounds.min).cwiseMin(c.bounds.max);
+    if (clipped.certifiesMotion(a.p, b.p)) {
+      ASSERT_TRUE(fcl.checkMotion(a, b, 0.05)) << a.p.transpose() << " -> " << b.p.transpose();
+    }
+    // Outside the bounds the grid may miss the world (the box at x = 30): never certified.
+    const Pose away{Vec3(29.5, 4, 4), a.q};
+    ASSERT_FALSE(clipped.certifiesPose(away));
+    ASSERT_EQ(clipped.certifiedReach(away, 1, 1), -1.0);
+    ASSERT_FALSE(clipped.certifiesMotion(a.p, away.p));
+  }
+  EXPECT_GT(certified, 1000);
+  EXPECT_GT(only_clipped, 100);
 }
 
 }  // namespace

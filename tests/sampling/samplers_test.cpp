@@ -345,6 +345,47 @@ TEST(VoxelSampler, WeightThinsOpenSpaceAndDropsSureCollisions) {
   EXPECT_EQ(guide->weight(0.0), 0.0);        // every orientation collides where d < r - e
 }
 
+// The two rooms' outer walls stand 0.2 m past the bounds, within the cube's reach (R = 0.26):
+// without triangle verdicts the certifier gets a map of its own that holds them, at the
+// sampler's voxel size, and so certifies more poses near the walls, none in contact (FCL); with
+// them, or when the reachable world would grow the map past 4x, the sampler's map serves.
+TEST(VoxelSampler, WithoutTriangleVerdictsTheCertifierMapHoldsTheReachableWorld) {
+  TwoRooms w;
+  const PreparedSampler shared = prepareSampler("voxel", w.context());
+  const PreparedSampler own = prepareSampler("voxel:triangles=0", w.context());
+  ASSERT_NE(shared.certifier, nullptr);
+  ASSERT_NE(own.certifier, nullptr);
+  EXPECT_EQ(&shared.certifier->map(), shared.voxel_map.get());
+  EXPECT_FALSE(shared.certifier->worldInsideGrid());
+  EXPECT_NE(&own.certifier->map(), own.voxel_map.get());
+  EXPECT_TRUE(own.certifier->worldInsideGrid());
+  EXPECT_EQ(own.certifier->map().voxelSize(), own.voxel_map->voxelSize());
+  const Aabb reach = ClearanceCertifier::reachableWorld(w.world.bounds(), w.space.bounds(),
+                                                        own.certifier->robotRadius());
+  const Aabb grid = own.certifier->map().grid().bounds();
+  EXPECT_TRUE(grid.contains(reach.min) && grid.contains(reach.max));
+  Rng rng(41);
+  int by_shared = 0, by_own = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Pose x{rng.inBox(w.space.bounds()), rng.rotation()};
+    by_shared += shared.certifier->certifiesPose(x);
+    if (own.certifier->certifiesPose(x)) {
+      ++by_own;
+      ASSERT_FALSE(w.checker->inContact(x)) << x.p.transpose();
+    }
+  }
+  EXPECT_GT(by_own, by_shared + by_shared / 20) << by_own << " against " << by_shared;
+  // A rod of R = 6 in a 10 x 4 x 4 space, over a floor 5 m below that reaches 6 m past the
+  // rooms: its reachable world is some 20x the bounds' volume.
+  const TriangleMesh rod = makeBox(Vec3(-6, -0.05, -0.05), Vec3(6, 0.05, 0.05));
+  TriangleMesh world = w.world;
+  world.append(makeBox(Vec3(-6, -6, -5.5), Vec3(16, 10, -5)));
+  const CollisionChecker checker(rod, world, w.space);
+  const SamplerContext ctx{checker, rod, world, 1, {}, 64, -1};
+  const PreparedSampler big = prepareSampler("voxel:triangles=0", ctx);
+  EXPECT_EQ(&big.certifier->map(), big.voxel_map.get());
+}
+
 TEST(VoxelSamplerConfig, RejectsBadValues) {
   VoxelSamplerConfig c;
   c.relaxation = 27;

@@ -96,7 +96,8 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
 
 ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
                                        const Aabb& world_bounds, SphereTree spheres,
-                                       std::shared_ptr<const ContactTriangles> triangles)
+                                       std::shared_ptr<const ContactTriangles> triangles,
+                                       const Aabb& pose_bounds)
     : map_(std::move(map)),
       robot_radius_(robot_radius_m),
       half_diagonal_(0.5 * std::sqrt(3.0) * map_->voxelSize()),
@@ -109,15 +110,28 @@ ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, doub
   VOXPRM_DEMAND(robot_radius_m >= 0, "robot radius must be non-negative");
   // spheresClear's stack holds at most one pending sibling per level.
   VOXPRM_DEMAND(spheres_.depth < 62, "sphere tree deeper than the certifier's stack");
-  world_inside_grid_ = !world_bounds.empty() &&
-                       (world_bounds.min.array() >= grid_box_.min.array()).all() &&
-                       (world_bounds.max.array() <= grid_box_.max.array()).all();
+  const auto inside = [&](const Aabb& box) {
+    return (box.min.array() >= grid_box_.min.array()).all() &&
+           (box.max.array() <= grid_box_.max.array()).all();
+  };
+  world_inside_grid_ = !world_bounds.empty() && inside(world_bounds);
+  if (!world_inside_grid_ && !world_bounds.empty() && !pose_bounds.empty()) {
+    const Aabb reachable = reachableWorld(world_bounds, pose_bounds, robot_radius_m);
+    clipped_ = world_inside_grid_ = reachable.empty() || inside(reachable);
+    pose_bounds_ = pose_bounds;
+  }
 }
 
-double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
-  Vec3i ijk = Vec3i::Zero();
-  std::size_t id = 0;
-  if (!map_->grid().locate(p, ijk, id)) return -1.0;  // outside the grid: nothing known
+Aabb ClearanceCertifier::reachableWorld(const Aabb& world_bounds, const Aabb& pose_bounds,
+                                        double robot_radius_m) {
+  Aabb out;
+  if (world_bounds.empty() || pose_bounds.empty()) return out;
+  out.min = world_bounds.min.cwiseMax(pose_bounds.min - Vec3::Constant(robot_radius_m));
+  out.max = world_bounds.max.cwiseMin(pose_bounds.max + Vec3::Constant(robot_radius_m));
+  return out.empty() ? Aabb{} : out;
+}
+
+double ClearanceCertifier::boundInGrid(const Vec3& p, const Vec3i& ijk, std::size_t id) const {
   if (map_->occupied(id)) return -1.0;
   const double f = map_->distance()[id];
   const Vec3 c = map_->grid().centre(ijk);
@@ -129,9 +143,22 @@ double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
   return bound;
 }
 
+double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
+  Vec3i ijk = Vec3i::Zero();
+  std::size_t id = 0;
+  if (map_->grid().locate(p, ijk, id)) return boundInGrid(p, ijk, id);
+  // Outside the grid: nothing known unless the grid holds the world; then from the nearest
+  // point q of the grid's box (see the file comment).
+  if (!world_inside_grid_ || !p.allFinite()) return -1.0;
+  const Vec3 q = p.cwiseMax(grid_box_.min).cwiseMin(grid_box_.max);
+  const double out = (p - q).norm();
+  if (!map_->grid().locate(q, ijk, id)) return out;
+  return std::max(out, boundInGrid(q, ijk, id) - out);
+}
+
 bool ClearanceCertifier::spheresClear(const Pose& x, double speed, double turn,
                                       double* reach) const {
-  if (spheres_.empty()) return false;
+  if (spheres_.empty() || !posable(x.p)) return false;
   const Eigen::Matrix3d rot = x.q.toRotationMatrix();
   int budget = kSphereBudget;
   auto margin = [&](const SphereTree::Node& n) {
@@ -199,6 +226,7 @@ double ClearanceCertifier::reachOf(double margin, double rate) const {
 }
 
 double ClearanceCertifier::certifiedReach(const Pose& x, double speed, double turn) const {
+  if (!posable(x.p)) return -1.0;
   const double by_r = clearanceLowerBound(x.p) - robot_radius_;
   if (by_r > 0) return reachOf(by_r, speed);
   double s = 0;
@@ -319,6 +347,8 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
 }
 
 bool ClearanceCertifier::certifiesMotion(const Vec3& a, const Vec3& b) const {
+  // The segment stays in the pose box when both ends are in it (a box is convex).
+  if (!posable(a) || !posable(b)) return false;
   const double la = clearanceLowerBound(a);
   if (la <= robot_radius_) return false;
   const double lb = clearanceLowerBound(b);

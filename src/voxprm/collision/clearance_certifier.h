@@ -8,7 +8,14 @@
 // h sqrt(3)/2 of s, hence D(c) >= f(c) - h sqrt(3)/2 and
 //     D(p) >= L(p) := f(c) - h sqrt(3)/2 - |p - c|.
 // Obstacles outside the grid are farther than p's distance to the grid's box, so L also takes the
-// minimum with that distance unless the whole world lies inside the grid.
+// minimum with that distance unless the whole world lies inside the grid. Only the world the
+// robot can reach matters: with the box its reference point stays in (the space's bounds), every
+// robot point lies within R of it, so "the whole world" may be read as the world's part within
+// that box grown by R; poses whose reference point leaves the box are then never certified.
+// When the world lies inside the grid, a point p outside it is at least |p - q| from the world,
+// q the nearest point of the grid's box, and D(p) >= D(q) - |p - q| (1-Lipschitz), so
+// L(p) = max(|p - q|, L(q) - |p - q|): a robot that sticks out of the grid can still be
+// certified (on alpha-1.5 this took 71 % of the FCL calls on free poses off, measured).
 // Every point of the robot is within its circumscribed radius R of the reference point, so a
 // pose whose reference point has L(p) > R is collision-free whatever its orientation.
 // A straight motion from a to b (length l) keeps min D >= (D(a) + D(b) - l) / 2 >= (L(a) + L(b)
@@ -122,16 +129,30 @@ class ClearanceCertifier {
   /// @param world_bounds bounding box of the world mesh (to know whether all of it is gridded)
   /// @param spheres sphere tree of the robot in its frame (optional: empty certifies by R only)
   /// @param triangles optional: triangle verdicts in decide()
+  /// @param pose_bounds optional: the box the robot's reference point stays in (the space's
+  /// bounds). Given, the grid need only hold the world's part within R of it (see the file
+  /// comment), and poses outside it are never certified. Empty: poses anywhere.
   ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
                      const Aabb& world_bounds, SphereTree spheres = {},
-                     std::shared_ptr<const ContactTriangles> triangles = nullptr);
+                     std::shared_ptr<const ContactTriangles> triangles = nullptr,
+                     const Aabb& pose_bounds = {});
 
-  /// A lower bound on the distance from p_world to the world's surface (may be negative).
+  /// The part of `world_bounds` a robot of circumscribed radius `robot_radius_m` can reach with
+  /// its reference point in `pose_bounds` (their intersection after growing pose_bounds by the
+  /// radius; empty when they are apart).
+  [[nodiscard]] static Aabb reachableWorld(const Aabb& world_bounds, const Aabb& pose_bounds,
+                                           double robot_radius_m);
+
+  /// A lower bound on the distance from p_world to the world's surface (may be negative); with
+  /// pose_bounds, to the part of it the robot can reach.
   [[nodiscard]] double clearanceLowerBound(const Vec3& p_world) const;
   /// True when a robot with its reference point at p_world cannot touch the world.
   [[nodiscard]] bool certifiesState(const Vec3& p_world) const {
-    return clearanceLowerBound(p_world) > robot_radius_;
+    return posable(p_world) && clearanceLowerBound(p_world) > robot_radius_;
   }
+  /// True when the grid holds every world surface point the robot can reach (so that no
+  /// distance to the grid's faces bounds the clearance).
+  [[nodiscard]] bool worldInsideGrid() const { return world_inside_grid_; }
   /// True when the robot at pose x cannot touch the world: by R (certifiesState), else by the
   /// robot's sphere tree.
   [[nodiscard]] bool certifiesPose(const Pose& x) const {
@@ -166,10 +187,16 @@ class ClearanceCertifier {
   double reachOf(double margin, double rate) const;
   PoseVerdict trianglesDecide(const Pose& x) const;
   bool certifySegment(const Vec3& a, double la, const Vec3& b, double lb, int depth) const;
+  /// L(p) for a point p in voxel ijk (linear index id) of the grid.
+  double boundInGrid(const Vec3& p, const Vec3i& ijk, std::size_t id) const;
+  /// False when the grid holds only the world's reachable part and p is outside pose_bounds.
+  [[nodiscard]] bool posable(const Vec3& p) const { return !clipped_ || pose_bounds_.contains(p); }
   std::shared_ptr<const VoxelMap> map_;
   double robot_radius_;
   double half_diagonal_;
   bool world_inside_grid_;
+  bool clipped_{false};  ///< world_inside_grid_ holds only for the reachable part
+  Aabb pose_bounds_;
   Aabb grid_box_;
   SphereTree spheres_;
   std::shared_ptr<const ContactTriangles> triangles_;

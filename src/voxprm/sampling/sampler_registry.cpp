@@ -100,6 +100,45 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
   cfg.validate();
 }
 
+// The certifier's voxel map. The sampler's grid covers the space's bounds, where the reference
+// point stays, but the robot reaches R beyond them, and world surfaces there are not in the
+// sampler's field: near the grid's faces its clearance is then capped by the distance to the face
+// (ClearanceCertifier's file comment), and robot spheres there are rarely certified. So when the
+// world's reachable part sticks out of the sampler's grid, the certifier gets a map of its own
+// over both, at the same voxel size, surfaces only (FCL tests surfaces, so no solid fill). Only
+// for robots without triangle verdicts: with them, the poses near a face are settled without FCL
+// anyway, and the second map costs about what the first did (8-10 ms on Easy, against a 20 ms
+// solve). On Apartment it took 58 % of the FCL calls on free poses off (seed 1, measured). Kept
+// to at most kMaxCertifierGrowth times the sampler's voxels and within the memory limit; else the
+// sampler's map serves.
+constexpr double kMaxCertifierGrowth = 4.0;
+
+std::shared_ptr<const VoxelMap> certifierMap(const VoxelGuide& guide, const SamplerContext& ctx,
+                                             const VoxelSamplerConfig& cfg, bool triangles) {
+  std::shared_ptr<const VoxelMap> own = guide.sharedMap();
+  if (triangles) return own;
+  const Aabb grid_box = own->grid().bounds();
+  const Aabb reachable = ClearanceCertifier::reachableWorld(
+      ctx.world.bounds(), ctx.checker.space().bounds(), guide.radii().circumscribed);
+  if (reachable.empty() || ((reachable.min.array() >= grid_box.min.array()).all() &&
+                            (reachable.max.array() <= grid_box.max.array()).all()))
+    return own;
+  Aabb box = grid_box;
+  box.extend(reachable.min);
+  box.extend(reachable.max);
+  VoxelConfig vc;
+  vc.voxel_size_m = own->voxelSize();
+  vc.fill_solid = false;
+  vc.threads = cfg.threads;
+  vc.memory_limit_bytes = cfg.memory_limit_bytes;
+  const GridGeometry grid = voxelGridFor(box, vc);
+  if (static_cast<double>(grid.voxelCount()) >
+          kMaxCertifierGrowth * static_cast<double>(own->grid().voxelCount()) ||
+      voxelMapBytes(grid, vc) > cfg.memory_limit_bytes)
+    return own;
+  return std::make_shared<const VoxelMap>(buildVoxelMap(ctx.world, box, vc));
+}
+
 template <class Sampler>
 SamplerFactory simple() {
   return [](const SamplerContext& ctx) {
@@ -127,15 +166,18 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
       return std::make_unique<VoxelSampler>(*checker, guide, name);
     };
     // Only the tuned sampler certifies: the report's samplers are reproduced as they were.
-    if (mode == VoxelSamplerMode::kVoxel && guide->map().metric() == Metric::euclidean)
-      out.certifier = std::make_shared<const ClearanceCertifier>(
-          guide->sharedMap(), guide->radii().circumscribed, ctx.world.bounds(),
-          // Leaves of one voxel: measured best against half, two and four voxels and against
-          // the root sphere alone (docs/benchmarks.md, "Robot sphere trees").
-          buildSphereTree(ctx.robot, guide->map().voxelSize()),
+    if (mode == VoxelSamplerMode::kVoxel && guide->map().metric() == Metric::euclidean) {
+      std::shared_ptr<const ContactTriangles> triangles =
           cfg.triangle_verdicts
               ? makeContactTriangles(ctx.robot, ctx.world, cfg.threads, cfg.memory_limit_bytes)
-              : nullptr);
+              : nullptr;
+      out.certifier = std::make_shared<const ClearanceCertifier>(
+          certifierMap(*guide, ctx, cfg, triangles != nullptr), guide->radii().circumscribed,
+          ctx.world.bounds(),
+          // Leaves of one voxel: measured best against half, two and four voxels and against
+          // the root sphere alone (docs/benchmarks.md, "Robot sphere trees").
+          buildSphereTree(ctx.robot, guide->map().voxelSize()), std::move(triangles), bounds);
+    }
     out.medial_voxels = guide->medialVoxels();
     out.candidate_voxels = guide->candidates().size();
     out.voxel_map = guide->sharedMap();
