@@ -15,7 +15,8 @@
 // When the world lies inside the grid, a point p outside it is at least |p - q| from the world,
 // q the nearest point of the grid's box, and D(p) >= D(q) - |p - q| (1-Lipschitz), so
 // L(p) = max(|p - q|, L(q) - |p - q|): a robot that sticks out of the grid can still be
-// certified (on alpha-1.5 this took 71 % of the FCL calls on free poses off, measured).
+// certified. On alpha-1.5 (seeds 3-10) that made 2.3-4.7x fewer FCL calls but only 1-10 % less
+// time: the calls saved were the cheap ones, with the robot clear of the world.
 // Every point of the robot is within its circumscribed radius R of the reference point, so a
 // pose whose reference point has L(p) > R is collision-free whatever its orientation.
 // A straight motion from a to b (length l) keeps min D >= (D(a) + D(b) - l) / 2 >= (L(a) + L(b)
