@@ -171,6 +171,40 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   EXPECT_LT(certified.fclCalls(), plain.fclCalls());
 }
 
+// checkEdge answers as checkMotion between valid poses; without a certifier it makes exactly one
+// FCL call fewer (the end pose's), and with one it never makes more.
+TEST(ClearanceCertifier, CheckEdgeSkipsTheValidEndsCheck) {
+  const Case c = boxes();
+  const Se3Space space(c.bounds);
+  const CollisionChecker plain(c.robot, c.world, space);
+  CollisionChecker certified(c.robot, c.world, space);
+  certified.setCertifier(certifierFor(c, 64, true));
+  Rng rng(43);
+  int pairs = 0, valid = 0;
+  while (pairs < 400) {
+    const Pose a{rng.inBox(c.bounds), rng.rotation()};
+    const Pose b{(a.p + 3.0 * Vec3(rng.normal(), rng.normal(), rng.normal()))
+                     .cwiseMax(c.bounds.min)
+                     .cwiseMin(c.bounds.max),
+                 rng.rotation()};
+    if (!plain.isValid(a) || !plain.isValid(b)) continue;
+    ++pairs;
+    const std::uint64_t f0 = plain.fclCalls();
+    const bool by_motion = plain.checkMotion(a, b);
+    const std::uint64_t f1 = plain.fclCalls();
+    ASSERT_EQ(plain.checkEdge(a, b), by_motion);
+    ASSERT_EQ(plain.fclCalls() - f1 + 1, f1 - f0);
+    const std::uint64_t g0 = certified.fclCalls();
+    ASSERT_EQ(certified.checkMotion(a, b), by_motion);
+    const std::uint64_t g1 = certified.fclCalls();
+    ASSERT_EQ(certified.checkEdge(a, b), by_motion);
+    ASSERT_LE(certified.fclCalls() - g1, g1 - g0);
+    valid += by_motion;
+  }
+  EXPECT_GT(valid, 40);
+  EXPECT_LT(valid, 360);
+}
+
 // States skipped because a certified neighbour's margin covers them never hide a contact:
 // motions that turn while heading for a world vertex (so that many end at or just past a wall),
 // motions that turn almost on the spot and motions that barely turn, at the checker's resolution

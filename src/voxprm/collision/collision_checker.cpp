@@ -25,6 +25,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -178,6 +179,15 @@ unsigned CollisionChecker::segmentCount(const Pose& a, const Pose& b, double seg
 }
 
 bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_scale) const {
+  return motion(a, b, segment_scale, false);
+}
+
+bool CollisionChecker::checkEdge(const Pose& a, const Pose& b) const {
+  return motion(a, b, 1.0, true);
+}
+
+bool CollisionChecker::motion(const Pose& a, const Pose& b, double segment_scale,
+                              bool b_valid) const {
   motion_checks_.fetch_add(1, std::memory_order_relaxed);
   // a is valid (the validator's precondition) and the bounds are a box, so a certified segment
   // with b in bounds is valid whole.
@@ -191,7 +201,11 @@ bool CollisionChecker::checkMotion(const Pose& a, const Pose& b, double segment_
   // positions, so inside the bounds' box.
   const Rate rate{(b.p - a.p).norm(), 2.0 * rotationDistance(a.q, b.q)};
   double reach = 0;
-  if (classifyAt(b, &rate, reach) != Validity::kValid) return false;
+  if (!b_valid) {
+    if (classifyAt(b, &rate, reach) != Validity::kValid) return false;
+  } else if (certifier_) {
+    reach = std::max(0.0, certifier_->certifiedReach(b, rate.speed, rate.turn));
+  }
   const unsigned n = segmentCount(a, b, segment_scale);
   if (n < 2) return true;
   // Interior states 1..n-1 not covered by b's proof (from n down) or by a's (from 0 up; a's

@@ -58,6 +58,10 @@ class CollisionChecker {
   /// checks it makes, and the states it skipped (skippedStates).
   /// @pre segment_scale > 0 and finite (else InternalError)
   [[nodiscard]] bool checkMotion(const Pose& a, const Pose& b, double segment_scale = 1.0) const;
+  /// checkMotion between two poses both known valid (roadmap vertices): `b` is not checked
+  /// again (OMPL's validator checks it, at an FCL call when it is near a wall), only its
+  /// certified reach is taken. Same answer as checkMotion whenever b is valid.
+  [[nodiscard]] bool checkEdge(const Pose& a, const Pose& b) const;
   /// Whether the certifier proves the motion a -> b free whole without FCL (b in bounds, every
   /// reference point of the segment clear; `a` assumed valid as by checkMotion). Counts
   /// nothing; false without a certifier.
@@ -120,6 +124,7 @@ class CollisionChecker {
   Validity classifyAt(const Pose& x, const Rate* rate, double& reach) const;
   /// The interior states a reach covers on each side of its state, of a motion of n segments.
   static unsigned stepsWithin(double reach, unsigned n);
+  bool motion(const Pose& a, const Pose& b, double segment_scale, bool b_valid) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::shared_ptr<const ClearanceCertifier> certifier_;

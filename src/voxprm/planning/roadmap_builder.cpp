@@ -223,7 +223,7 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
             return;
           }
           const Candidate& c = candidates[round[i]];
-          valid[round[i]] = checker_.checkMotion(poseOf(c.from), poseOf(c.to)) ? 1 : 0;
+          valid[round[i]] = checker_.checkEdge(poseOf(c.from), poseOf(c.to)) ? 1 : 0;
         }
       });
       std::size_t kept = 0;
@@ -364,8 +364,8 @@ RoadmapBuilder::QueryOutcome RoadmapBuilder::findPath(std::uint32_t from, std::u
                      [&](std::size_t b, std::size_t e, unsigned) {
                        for (std::size_t i = b; i < e; ++i) {
                          const std::size_t s = unchecked[i];
-                         valid[i] = checker_.checkMotion(roadmap_.pose((*vertices)[s]),
-                                                         roadmap_.pose((*vertices)[s + 1]))
+                         valid[i] = checker_.checkEdge(roadmap_.pose((*vertices)[s]),
+                                                       roadmap_.pose((*vertices)[s + 1]))
                                         ? 1
                                         : 0;
                        }
