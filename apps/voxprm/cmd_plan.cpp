@@ -83,8 +83,8 @@ Scene planScene(const Problem& pb, const PlanResult& r, const Planner& planner,
     scene.line_sets.push_back(std::move(edges));
     scene.point_sets.push_back(std::move(vertices));
   }
-  if (prepared.certifier) {
-    PointSet medial = medialPointSet(prepared.certifier->map());
+  if (prepared.voxel_map) {
+    PointSet medial = medialPointSet(*prepared.voxel_map);
     medial.visible = false;
     scene.point_sets.push_back(std::move(medial));
   }
@@ -96,8 +96,8 @@ Scene planScene(const Problem& pb, const PlanResult& r, const Planner& planner,
 void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const PlanResult& r,
                      const Planner& planner, const PreparedSampler& prepared) {
   std::shared_ptr<const VoxelMap> map;
-  if (prepared.certifier) {
-    map = prepared.certifier->sharedMap();
+  if (prepared.voxel_map) {
+    map = prepared.voxel_map;
   } else {
     VoxelConfig vc;
     vc.free_seeds_world = {pb.start.p, pb.goal.p};

@@ -460,11 +460,15 @@ TEST(ClearanceCertifier, OutsideTheGridTheBoundStepsFromTheNearestGridPoint) {
   EXPECT_FALSE(blind.certifiesMotion(Vec3(0.5, 0.5, 0.5), Vec3(-1, 0.5, 0.5)));
 }
 
-// A rod longer than the space is wide sticks out of the grid near its faces: poses whose spheres
-// leave the grid are certified there, and none of the certified poses is in contact (FCL).
+// A rod longer than the space is wide, its reference point at one end, sticks out of the grid
+// near its faces: poses whose spheres leave the grid are certified there, and none of the
+// certified poses is in contact (FCL). With the reference point at a corner of the bounds and
+// the rod pointing diagonally out, the rod lies outside the grid but for its first voxel, so
+// every sphere holding its far tip has its centre outside too: such poses are certified only by
+// the step from the nearest grid point.
 TEST(ClearanceCertifier, RobotsStickingOutOfTheGridAreCertifiedSoundly) {
   Case c = boxes();
-  c.robot = makeBox(Vec3(-3, -0.15, -0.15), Vec3(3, 0.15, 0.15));
+  c.robot = makeBox(Vec3(0, -0.15, -0.15), Vec3(6, 0.15, 0.15));
   const Se3Space space(c.bounds);
   const CollisionChecker fcl(c.robot, c.world, space);
   VoxelConfig vc;
@@ -473,17 +477,26 @@ TEST(ClearanceCertifier, RobotsStickingOutOfTheGridAreCertifiedSoundly) {
   const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
                                 buildSphereTree(c.robot, map->voxelSize()));
   const Aabb grid = map->grid().bounds();
+  const Vec3 corners[] = {grid.min, Vec3(grid.max.x(), grid.min.y(), grid.min.z()),
+                          Vec3(grid.min.x(), grid.max.y(), grid.max.z()), grid.max};
+  for (const Vec3& corner : corners) {
+    // +x of the rod along the outward diagonal at this corner.
+    const Vec3 out = (corner - grid.center()).cwiseSign();
+    const Pose x{corner.cwiseMax(c.bounds.min).cwiseMin(c.bounds.max),
+                 Quat::FromTwoVectors(Vec3::UnitX(), out.normalized())};
+    ASSERT_FALSE(grid.contains(x.apply(Vec3(6, 0, 0))));
+    EXPECT_TRUE(cert.certifiesPose(x)) << corner.transpose();
+    EXPECT_FALSE(fcl.inContact(x));
+  }
   Rng rng(29);
-  int sticking_out = 0;
+  int certified = 0;
   for (int i = 0; i < 3000; ++i) {
     const Pose a{rng.inBox(c.bounds), rng.rotation()};
     if (!cert.certifiesPose(a)) continue;
+    ++certified;
     ASSERT_FALSE(fcl.inContact(a)) << "certified pose in contact at " << a.p.transpose();
-    bool out = false;
-    for (const Vec3& v : c.robot.vertices) out = out || !grid.contains(a.apply(v));
-    sticking_out += out;
   }
-  EXPECT_GT(sticking_out, 100);
+  EXPECT_GT(certified, 300);
 }
 
 // A world that reaches far past the bounds: the certifier's grid holds only the part within R of
@@ -498,9 +511,13 @@ TEST(ClearanceCertifier, AWorldPastTheBoundsIsClippedToTheRobotsReach) {
   c.world.append(makeBox(Vec3(30, 0, 0), Vec3(31, 8, 8)));          // out of reach
   const Aabb reach = ClearanceCertifier::reachableWorld(c.world.bounds(), c.bounds, radius);
   ASSERT_FALSE(reach.empty());
-  EXPECT_NEAR(reach.max.x(), c.bounds.max.x() + radius, 1e-12);
-  EXPECT_NEAR(reach.max.y(), c.bounds.max.y() + radius, 1e-12);
-  EXPECT_NEAR(reach.min.z(), -radius, 1e-12);
+  // R and a hair more (rounding of the bounds test and of the rotation).
+  EXPECT_GE(reach.max.x(), c.bounds.max.x() + radius);
+  EXPECT_LT(reach.max.x(), c.bounds.max.x() + radius + 1e-5);
+  EXPECT_GE(reach.max.y(), c.bounds.max.y() + radius);
+  EXPECT_LT(reach.max.y(), c.bounds.max.y() + radius + 1e-5);
+  EXPECT_LE(reach.min.z(), -radius);
+  EXPECT_GT(reach.min.z(), -radius - 1e-5);
   EXPECT_TRUE(ClearanceCertifier::reachableWorld(c.world.bounds(), Aabb{}, radius).empty());
   EXPECT_TRUE(
       ClearanceCertifier::reachableWorld(Aabb{Vec3(20, 0, 0), Vec3(21, 1, 1)}, c.bounds, radius)
@@ -526,7 +543,7 @@ TEST(ClearanceCertifier, AWorldPastTheBoundsIsClippedToTheRobotsReach) {
   const Se3Space space(c.bounds);
   const CollisionChecker fcl(c.robot, c.world, space);
   Rng rng(31);
-  int certified = 0, only_clipped = 0;
+  int certified = 0, only_clipped = 0, certified_motions = 0;
   for (int i = 0; i < 3000; ++i) {
     const Pose a{rng.inBox(c.bounds), rng.rotation()};
     const bool ok = clipped.certifiesPose(a);
@@ -538,6 +555,7 @@ TEST(ClearanceCertifier, AWorldPastTheBoundsIsClippedToTheRobotsReach) {
     Pose b{a.p + 2.0 * Vec3(rng.normal(), rng.normal(), rng.normal()).normalized(), a.q};
     b.p = b.p.cwiseMax(c.bounds.min).cwiseMin(c.bounds.max);
     if (clipped.certifiesMotion(a.p, b.p)) {
+      ++certified_motions;
       ASSERT_TRUE(fcl.checkMotion(a, b, 0.05)) << a.p.transpose() << " -> " << b.p.transpose();
     }
     // Outside the bounds the grid may miss the world (the box at x = 30): never certified.
@@ -548,6 +566,7 @@ TEST(ClearanceCertifier, AWorldPastTheBoundsIsClippedToTheRobotsReach) {
   }
   EXPECT_GT(certified, 1000);
   EXPECT_GT(only_clipped, 100);
+  EXPECT_GT(certified_motions, 300);
 }
 
 }  // namespace

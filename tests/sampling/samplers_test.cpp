@@ -384,6 +384,7 @@ TEST(VoxelSampler, WithoutTriangleVerdictsTheCertifierMapHoldsTheReachableWorld)
   const SamplerContext ctx{checker, rod, world, 1, {}, 64, -1};
   const PreparedSampler big = prepareSampler("voxel:triangles=0", ctx);
   EXPECT_EQ(&big.certifier->map(), big.voxel_map.get());
+  EXPECT_FALSE(big.certifier->worldInsideGrid());
 }
 
 TEST(VoxelSamplerConfig, RejectsBadValues) {

@@ -126,8 +126,11 @@ Aabb ClearanceCertifier::reachableWorld(const Aabb& world_bounds, const Aabb& po
                                         double robot_radius_m) {
   Aabb out;
   if (world_bounds.empty() || pose_bounds.empty()) return out;
-  out.min = world_bounds.min.cwiseMax(pose_bounds.min - Vec3::Constant(robot_radius_m));
-  out.max = world_bounds.max.cwiseMin(pose_bounds.max + Vec3::Constant(robot_radius_m));
+  // Grown by a hair beyond R: the space's bounds test and the rotation's unit norm both allow
+  // about 1e-9 of rounding.
+  const double reach = robot_radius_m * (1 + 1e-6) + 1e-9 * pose_bounds.extent().maxCoeff();
+  out.min = world_bounds.min.cwiseMax(pose_bounds.min - Vec3::Constant(reach));
+  out.max = world_bounds.max.cwiseMin(pose_bounds.max + Vec3::Constant(reach));
   return out.empty() ? Aabb{} : out;
 }
 
@@ -152,7 +155,9 @@ double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
   if (!world_inside_grid_ || !p.allFinite()) return -1.0;
   const Vec3 q = p.cwiseMax(grid_box_.min).cwiseMin(grid_box_.max);
   const double out = (p - q).norm();
-  if (!map_->grid().locate(q, ijk, id)) return out;
+  // q is on the box; should rounding put it past the last voxel, that voxel is q's.
+  ijk = map_->grid().voxelContaining(q).cwiseMax(0).cwiseMin(map_->grid().dims() - Vec3i::Ones());
+  id = map_->grid().linear(ijk);
   return std::max(out, boundInGrid(q, ijk, id) - out);
 }
 

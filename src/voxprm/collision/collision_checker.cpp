@@ -203,6 +203,8 @@ bool CollisionChecker::motion(const Pose& a, const Pose& b, double segment_scale
   double reach = 0;
   if (!b_valid) {
     if (classifyAt(b, &rate, reach) != Validity::kValid) return false;
+  } else if (!space_.satisfiesBounds(b)) {
+    return false;  // not the valid pose the caller promised; the bounds test costs nothing
   } else if (certifier_) {
     reach = std::max(0.0, certifier_->certifiedReach(b, rate.speed, rate.turn));
   }

@@ -182,8 +182,8 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
 
   // Groups of candidates checked one after another: per component, the candidates of one new
   // vertex that lie in one component of the roadmap as it was before the batch (a batch mate is
-  // a component of its own), nearest first; otherwise every candidate alone. Round r checks the
-  // r-th candidate of every group whose earlier checks all failed, in parallel. The groups
+  // a component of its own), nearest first; otherwise every candidate alone. A group's next
+  // candidate is checked only when the motions to all its earlier ones failed. The groups
   // depend only on the roadmap and the batch, so what is checked does not depend on threads.
   std::vector<std::vector<std::size_t>> groups;
   const bool per_component =
@@ -208,31 +208,24 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   }
 
   std::vector<char> valid(candidates.size(), variant_ == PrmVariant::kLazyPrm ? 1 : 0);
-  std::vector<std::size_t> checked;  // candidates whose motion was checked
+  // Candidates whose motion was checked: a group's leading run up to its first valid one.
+  std::vector<char> tried(candidates.size(), 0);
   if (variant_ != PrmVariant::kLazyPrm) {
-    std::vector<std::size_t> active(groups.size()), next(groups.size(), 0), round;
-    for (std::size_t g = 0; g < groups.size(); ++g) active[g] = g;
-    while (!active.empty() && !aborted) {
-      round.clear();
-      for (auto g : active) round.push_back(groups[g][next[g]]);
-      checked.insert(checked.end(), round.begin(), round.end());
-      parallelChunks(round.size(), threads, 1, [&](std::size_t b, std::size_t e, unsigned) {
-        for (std::size_t i = b; i < e; ++i) {
+    // A group's checks depend on nothing outside it, so each group is checked in order by one
+    // thread, all groups in one parallel pass (one wait a batch, not one a round).
+    parallelChunks(groups.size(), threads, 1, [&](std::size_t b, std::size_t e, unsigned) {
+      for (std::size_t g = b; g < e; ++g)
+        for (const std::size_t c : groups[g]) {
           if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
             aborted = true;
             return;
           }
-          const Candidate& c = candidates[round[i]];
-          valid[round[i]] = checker_.checkEdge(poseOf(c.from), poseOf(c.to)) ? 1 : 0;
+          tried[c] = 1;
+          valid[c] =
+              checker_.checkEdge(poseOf(candidates[c].from), poseOf(candidates[c].to)) ? 1 : 0;
+          if (valid[c]) break;
         }
-      });
-      std::size_t kept = 0;
-      for (std::size_t i = 0; i < active.size(); ++i) {
-        const std::size_t g = active[i];
-        if (!valid[round[i]] && ++next[g] < groups[g].size()) active[kept++] = g;
-      }
-      active.resize(kept);
-    }
+    });
   }
   if (aborted) {
     stats.connect_s += connecting.seconds();
@@ -245,7 +238,8 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (valid[i]) roadmap_.addEdge(candidates[i].from, candidates[i].to, state);
   if (variant_ != PrmVariant::kLazyPrm) {
-    for (auto g : checked) {
+    for (std::size_t g = 0; g < candidates.size(); ++g) {
+      if (!tried[g]) continue;
       const Candidate& c = candidates[g];
       ++attempts_[c.from];
       ++attempts_[c.to];

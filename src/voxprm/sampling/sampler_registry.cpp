@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <optional>
 
 #include "voxprm/core/error.h"
 #include "voxprm/geometry/sphere_tree.h"
@@ -123,19 +124,29 @@ std::shared_ptr<const VoxelMap> certifierMap(const VoxelGuide& guide, const Samp
   if (reachable.empty() || ((reachable.min.array() >= grid_box.min.array()).all() &&
                             (reachable.max.array() <= grid_box.max.array()).all()))
     return own;
+  // Half a voxel more on each side, so that the grid's rounding at its max faces cannot leave
+  // the reachable world a hair outside it.
+  const double h = own->voxelSize();
   Aabb box = grid_box;
-  box.extend(reachable.min);
-  box.extend(reachable.max);
+  box.extend(reachable.min - Vec3::Constant(0.5 * h));
+  box.extend(reachable.max + Vec3::Constant(0.5 * h));
+  // The size before the grid: a grid too large for GridGeometry would throw.
+  const Vec3 cells = (box.extent() / h).array().ceil();
+  if (cells.prod() > kMaxCertifierGrowth * static_cast<double>(own->grid().voxelCount()))
+    return own;
   VoxelConfig vc;
-  vc.voxel_size_m = own->voxelSize();
+  vc.voxel_size_m = h;
   vc.fill_solid = false;
   vc.threads = cfg.threads;
   vc.memory_limit_bytes = cfg.memory_limit_bytes;
-  const GridGeometry grid = voxelGridFor(box, vc);
-  if (static_cast<double>(grid.voxelCount()) >
-          kMaxCertifierGrowth * static_cast<double>(own->grid().voxelCount()) ||
-      voxelMapBytes(grid, vc) > cfg.memory_limit_bytes)
-    return own;
+  std::optional<GridGeometry> grid;
+  try {
+    grid = voxelGridFor(box, vc);
+  } catch (const InputError&) {
+    return own;  // an axis too long for exact float distances: the sampler's map serves
+  }
+  // Both maps stay resident.
+  if (voxelMapBytes(*grid, vc) + own->stats().buffer_bytes > cfg.memory_limit_bytes) return own;
   return std::make_shared<const VoxelMap>(buildVoxelMap(ctx.world, box, vc));
 }
 
