@@ -130,11 +130,9 @@ TEST(ClearanceCertifier, SphereCertificatesHoldRightAtTheWalls) {
   const Case c = easy();
   const Se3Space space(c.bounds);
   const CollisionChecker fcl(c.robot, c.world, space);
-  VoxelConfig vc;
-  vc.cells_longest_axis = 80;
-  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
-  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
-                                buildSphereTree(c.robot, map->voxelSize()));
+  const auto shared_cert = certifierFor(c, 80, false);
+  const ClearanceCertifier& cert = *shared_cert;
+  const VoxelMap* map = &cert.map();
   Rng rng(23);
   int certified = 0, near_misses = 0;
   for (int i = 0; i < 300; ++i) {
@@ -471,12 +469,9 @@ TEST(ClearanceCertifier, RobotsStickingOutOfTheGridAreCertifiedSoundly) {
   c.robot = makeBox(Vec3(0, -0.15, -0.15), Vec3(6, 0.15, 0.15));
   const Se3Space space(c.bounds);
   const CollisionChecker fcl(c.robot, c.world, space);
-  VoxelConfig vc;
-  vc.cells_longest_axis = 64;
-  const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
-  const ClearanceCertifier cert(map, robotRadii(c.robot).circumscribed, c.world.bounds(),
-                                buildSphereTree(c.robot, map->voxelSize()));
-  const Aabb grid = map->grid().bounds();
+  const auto shared_cert = certifierFor(c, 64, false);
+  const ClearanceCertifier& cert = *shared_cert;
+  const Aabb grid = cert.map().grid().bounds();
   const Vec3 corners[] = {grid.min, Vec3(grid.max.x(), grid.min.y(), grid.min.z()),
                           Vec3(grid.min.x(), grid.max.y(), grid.max.z()), grid.max};
   for (const Vec3& corner : corners) {
