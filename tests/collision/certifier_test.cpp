@@ -50,6 +50,16 @@ std::shared_ptr<const ClearanceCertifier> certifierFor(const Case& c, int cells,
       triangles ? makeContactTriangles(c.robot, c.world, 1, 1ull << 30) : nullptr);
 }
 
+// FCL alone and a checker with the tuned sampler's certifier (certifierFor), for one case.
+struct PlainAndCertified {
+  PlainAndCertified(const Case& c, int cells, bool triangles)
+      : plain(c.robot, c.world, Se3Space(c.bounds)),
+        certified(c.robot, c.world, Se3Space(c.bounds)) {
+    certified.setCertifier(certifierFor(c, cells, triangles));
+  }
+  CollisionChecker plain, certified;
+};
+
 // FCL alone and a checker with a certifier classify random poses and check random motions
 // alike.
 void expectSameAnswers(const Case& c, const CollisionChecker& plain, const CollisionChecker& with,
@@ -158,10 +168,9 @@ TEST(ClearanceCertifier, SphereCertificatesHoldRightAtTheWalls) {
 
 TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   const Case c = boxes();
-  const Se3Space space(c.bounds);
-  const CollisionChecker plain(c.robot, c.world, space);
-  CollisionChecker certified(c.robot, c.world, space);
-  certified.setCertifier(certifierFor(c, 64, false));
+  PlainAndCertified k(c, 64, false);
+  const CollisionChecker& plain = k.plain;
+  CollisionChecker& certified = k.certified;
   expectSameAnswers(c, plain, certified, 2000, 4);
   EXPECT_GT(certified.certifiedStates(), 0u);
   EXPECT_GT(certified.certifiedMotions(), 0u);
@@ -173,10 +182,9 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
 // FCL call fewer (the end pose's), and with one it never makes more.
 TEST(ClearanceCertifier, CheckEdgeSkipsTheValidEndsCheck) {
   const Case c = boxes();
-  const Se3Space space(c.bounds);
-  const CollisionChecker plain(c.robot, c.world, space);
-  CollisionChecker certified(c.robot, c.world, space);
-  certified.setCertifier(certifierFor(c, 64, true));
+  PlainAndCertified k(c, 64, true);
+  const CollisionChecker& plain = k.plain;
+  const CollisionChecker& certified = k.certified;
   Rng rng(43);
   int pairs = 0, valid = 0;
   while (pairs < 400) {
@@ -209,10 +217,9 @@ TEST(ClearanceCertifier, CheckEdgeSkipsTheValidEndsCheck) {
 // and 10x finer, answered as FCL alone answers them.
 TEST(ClearanceCertifier, SkippedStatesNeverHideAContact) {
   for (const Case& c : {boxes(), easy()}) {
-    const Se3Space space(c.bounds);
-    const CollisionChecker plain(c.robot, c.world, space);
-    CollisionChecker certified(c.robot, c.world, space);
-    certified.setCertifier(certifierFor(c, 64, true));
+    PlainAndCertified k(c, 64, true);
+    const CollisionChecker& plain = k.plain;
+    const CollisionChecker& certified = k.certified;
     Rng rng(17);
     int valid = 0, invalid = 0;
     for (int i = 0; i < 400; ++i) {
@@ -361,10 +368,9 @@ TEST(TriangleVerdicts, RobotsUpToTheLimitGetThem) {
 
 TEST(TriangleVerdicts, CheckerGivesTheSameAnswersWithFewerFclCalls) {
   const Case c = easy();
-  const Se3Space space(c.bounds);
-  const CollisionChecker plain(c.robot, c.world, space);
-  CollisionChecker verdicts(c.robot, c.world, space);
-  verdicts.setCertifier(certifierFor(c, 80, true));
+  PlainAndCertified k(c, 80, true);
+  const CollisionChecker& plain = k.plain;
+  const CollisionChecker& verdicts = k.certified;
   expectSameAnswers(c, plain, verdicts, 1500, 5);
   EXPECT_GT(verdicts.triangleChecks(), 1000u);
   EXPECT_LT(verdicts.fclCalls() * 10, plain.fclCalls());
