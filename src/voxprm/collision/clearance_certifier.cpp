@@ -110,14 +110,10 @@ ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, doub
   VOXPRM_DEMAND(robot_radius_m >= 0, "robot radius must be non-negative");
   // spheresClear's stack holds at most one pending sibling per level.
   VOXPRM_DEMAND(spheres_.depth < 62, "sphere tree deeper than the certifier's stack");
-  const auto inside = [&](const Aabb& box) {
-    return (box.min.array() >= grid_box_.min.array()).all() &&
-           (box.max.array() <= grid_box_.max.array()).all();
-  };
-  world_inside_grid_ = !world_bounds.empty() && inside(world_bounds);
+  world_inside_grid_ = !world_bounds.empty() && grid_box_.contains(world_bounds);
   if (!world_inside_grid_ && !world_bounds.empty() && !pose_bounds.empty()) {
-    const Aabb reachable = reachableWorld(world_bounds, pose_bounds, robot_radius_m);
-    clipped_ = world_inside_grid_ = reachable.empty() || inside(reachable);
+    clipped_ = world_inside_grid_ =
+        grid_box_.contains(reachableWorld(world_bounds, pose_bounds, robot_radius_m));
     pose_bounds_ = pose_bounds;
   }
 }

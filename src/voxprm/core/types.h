@@ -24,6 +24,10 @@ struct Aabb {
   [[nodiscard]] bool contains(const Vec3& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
+  /// True when `box` lies wholly inside (an empty box is inside any box).
+  [[nodiscard]] bool contains(const Aabb& box) const {
+    return box.empty() || (contains(box.min) && contains(box.max));
+  }
   void extend(const Vec3& p) {
     min = min.cwiseMin(p);
     max = max.cwiseMax(p);

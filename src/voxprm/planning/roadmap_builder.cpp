@@ -208,8 +208,6 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   }
 
   std::vector<char> valid(candidates.size(), variant_ == PrmVariant::kLazyPrm ? 1 : 0);
-  // Candidates whose motion was checked: a group's leading run up to its first valid one.
-  std::vector<char> tried(candidates.size(), 0);
   if (variant_ != PrmVariant::kLazyPrm) {
     // A group's checks depend on nothing outside it, so each group is checked in order by one
     // thread, all groups in one parallel pass (one wait a batch, not one a round).
@@ -220,7 +218,6 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
             aborted = true;
             return;
           }
-          tried[c] = 1;
           valid[c] =
               checker_.checkEdge(poseOf(candidates[c].from), poseOf(candidates[c].to)) ? 1 : 0;
           if (valid[c]) break;
@@ -238,16 +235,18 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (valid[i]) roadmap_.addEdge(candidates[i].from, candidates[i].to, state);
   if (variant_ != PrmVariant::kLazyPrm) {
-    for (std::size_t g = 0; g < candidates.size(); ++g) {
-      if (!tried[g]) continue;
-      const Candidate& c = candidates[g];
-      ++attempts_[c.from];
-      ++attempts_[c.to];
-      if (valid[g]) {
-        ++successes_[c.from];
-        ++successes_[c.to];
+    // The checked candidates: each group's run up to its first valid one.
+    for (const auto& group : groups)
+      for (const std::size_t g : group) {
+        const Candidate& c = candidates[g];
+        ++attempts_[c.from];
+        ++attempts_[c.to];
+        if (valid[g]) {
+          ++successes_[c.from];
+          ++successes_[c.to];
+          break;
+        }
       }
-    }
   }
   stats.connect_s += connecting.seconds();
   return true;

@@ -32,8 +32,8 @@ bool bridgeFrom(const Pose& a, const Aabb& bounds, double stddev, Rng& rng, Vali
   return valid(out);
 }
 
-/// One bridge test from a uniform pose in `bounds` (bridgeFrom). Shared by BridgeSampler and the
-/// voxel samplers' mixture.
+/// One bridge test from a uniform pose in `bounds` (bridgeFrom): BridgeSampler's. The voxel
+/// samplers' mixture starts bridgeFrom at VoxelGuide::bridgeStart instead.
 template <class Valid>
 bool bridgeTest(const Aabb& bounds, double stddev, Rng& rng, Valid&& valid, Pose& out) {
   Pose a;

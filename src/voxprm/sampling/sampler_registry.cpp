@@ -121,9 +121,7 @@ std::shared_ptr<const VoxelMap> certifierMap(const VoxelGuide& guide, const Samp
   const Aabb grid_box = own->grid().bounds();
   const Aabb reachable = ClearanceCertifier::reachableWorld(
       ctx.world.bounds(), ctx.checker.space().bounds(), guide.radii().circumscribed);
-  if (reachable.empty() || ((reachable.min.array() >= grid_box.min.array()).all() &&
-                            (reachable.max.array() <= grid_box.max.array()).all()))
-    return own;
+  if (grid_box.contains(reachable)) return own;
   // Half a voxel more on each side, so that the grid's rounding at its max faces cannot leave
   // the reachable world a hair outside it.
   const double h = own->voxelSize();
