@@ -108,7 +108,7 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
 // world's reachable part sticks out of the sampler's grid, the certifier gets a map of its own
 // over both, at the same voxel size, surfaces only (FCL tests surfaces, so no solid fill). Only
 // for robots without triangle verdicts: with them, the poses near a face are settled without FCL
-// anyway, and the second map costs about what the first did (8-10 ms on Easy, against a 20 ms
+// anyway, and the second map costs about what the first did (7-10 ms on Easy, against a 20 ms
 // solve). On Apartment (seeds 1-5) 1.5-1.9x fewer FCL calls, 4-10 % less time (measured). Kept
 // to at most kMaxCertifierGrowth times the sampler's voxels and within the memory limit; else the
 // sampler's map serves.
