@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "voxprm/collision/collision_checker.h"
@@ -176,6 +177,55 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   EXPECT_GT(certified.certifiedMotions(), 0u);
   EXPECT_GT(certified.skippedStates(), 0u);
   EXPECT_LT(certified.fclCalls(), plain.fclCalls());
+}
+
+// settle gives isValid's answer whenever it gives one, counts one state check and no FCL call;
+// it leaves open only what FCL must decide (without a certifier: every pose in bounds).
+TEST(ClearanceCertifier, SettleIsIsValidWithoutFcl) {
+  const Case c = boxes();
+  for (const bool triangles : {false, true}) {
+    PlainAndCertified k(c, 64, triangles);
+    const CollisionChecker& plain = k.plain;
+    const CollisionChecker& certified = k.certified;
+    Rng rng(47);
+    int settled = 0, settled_invalid = 0, open = 0;
+    for (int i = 0; i < 1500; ++i) {
+      // A tenth of the poses a little out of bounds.
+      const Vec3 p = rng.inBox(c.bounds) + (i % 10 == 0 ? Vec3(0, 0, 8.5) : Vec3::Zero());
+      const Pose x{p, rng.rotation()};
+      const bool valid = plain.isValid(x);
+      for (const CollisionChecker* k : {&plain, &certified}) {
+        const std::uint64_t s0 = k->stateChecks(), f0 = k->fclCalls();
+        const std::optional<bool> v = k->settle(x);
+        ASSERT_EQ(k->stateChecks(), s0 + 1);
+        ASSERT_EQ(k->fclCalls(), f0);
+        if (k == &plain) {
+          ASSERT_EQ(v.has_value(), i % 10 == 0);  // only the bounds settle without a certifier
+          if (v) {
+            ASSERT_FALSE(*v);
+          }
+          continue;
+        }
+        if (!v) {
+          ++open;
+          continue;
+        }
+        ASSERT_EQ(*v, valid) << i;
+        ++settled;
+        settled_invalid += !*v;
+      }
+    }
+    EXPECT_GT(settled, 900);
+    if (!triangles) {
+      EXPECT_GT(open, 20);  // near the walls (triangle verdicts settle them all)
+    }
+    // Without triangle verdicts only the 150 poses out of bounds are settled invalid.
+    if (triangles) {
+      EXPECT_GT(settled_invalid, 150 + 20);
+    } else {
+      EXPECT_EQ(settled_invalid, 150);
+    }
+  }
 }
 
 // checkEdge answers as checkMotion between valid poses; without a certifier it makes exactly one

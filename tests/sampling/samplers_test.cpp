@@ -302,13 +302,57 @@ TEST(VoxelSampler, AnEmptyPassagePoolLeavesTheDrawsAsWithoutIt) {
   ASSERT_FALSE(with->candidates().empty());
   Rng a(4), b(4);
   const auto valid = [&](const Pose& x) { return checker.isValid(x); };
+  const auto settle = [&](const Pose& x) { return checker.settle(x); };
+  const auto by_fcl = [&](const Pose& x) { return !checker.inContact(x); };
   for (int i = 0; i < 200; ++i) {
     Pose pa, pb;
-    ASSERT_EQ(without->drawValid(a, space.bounds(), 10, 0.0, valid, pa),
-              with->drawValid(b, space.bounds(), 10, 0.0, valid, pb));
+    ASSERT_EQ(without->drawValid(a, space.bounds(), 10, 0.0, valid, settle, by_fcl, pa),
+              with->drawValid(b, space.bounds(), 10, 0.0, valid, settle, by_fcl, pb));
     ASSERT_EQ(pa.p, pb.p) << i;
     ASSERT_EQ(pa.q.coeffs(), pb.q.coeffs()) << i;
   }
+}
+
+// The voxel mixture's bridge test (lazyBridgeFrom) accepts exactly the midpoints bridgeFrom
+// accepts from the same first pose and stream, with fewer FCL calls: first poses near the walls
+// (a world vertex and a Gaussian step), as the mixture's are. Without triangle verdicts, so that
+// FCL decides the poses near the walls.
+TEST(VoxelSampler, TheLazyBridgeTestAcceptsWhatTheBridgeTestAccepts) {
+  TwoRooms w;
+  SamplerContext context = w.context();
+  context.options = "triangles=0";
+  const PreparedSampler prepared = prepareSampler("voxel", context);
+  ASSERT_NE(prepared.certifier, nullptr);
+  CollisionChecker eager(w.robot, w.world, w.space), lazy(w.robot, w.world, w.space);
+  eager.setCertifier(prepared.certifier);
+  lazy.setCertifier(prepared.certifier);
+  const auto valid = [&](const Pose& x) { return eager.isValid(x); };
+  const auto settle = [&](const Pose& x) { return lazy.settle(x); };
+  const auto by_fcl = [&](const Pose& x) { return !lazy.inContact(x); };
+  const Aabb& bounds = w.space.bounds();
+  int accepted = 0;
+  Rng draw(11);
+  for (int i = 0; i < 6000; ++i) {
+    const Vec3 v = w.world.vertices[draw.below(w.world.vertices.size())];
+    const Vec3 p = (v + 0.2 * Vec3(draw.normal(), draw.normal(), draw.normal()))
+                       .cwiseMax(bounds.min)
+                       .cwiseMin(bounds.max);
+    const Pose a{p, draw.rotation()};
+    Rng ra(100 + i), rb(100 + i);
+    Pose oa, ob;
+    const bool ok_eager = bridgeFrom(a, bounds, 0.3, ra, valid, oa);
+    const bool ok_lazy = lazyBridgeFrom(a, bounds, 0.3, rb, settle, by_fcl, ob);
+    ASSERT_EQ(ok_eager, ok_lazy) << i;
+    if (!ok_eager) continue;
+    ++accepted;
+    ASSERT_EQ(oa.p, ob.p) << i;
+    ASSERT_EQ(oa.q.coeffs(), ob.q.coeffs()) << i;
+  }
+  EXPECT_GT(accepted, 20);
+  EXPECT_LT(lazy.fclCalls(), eager.fclCalls());
+  std::printf("bridge tests: %d accepted, FCL calls eager %llu, lazy %llu\n", accepted,
+              static_cast<unsigned long long>(eager.fclCalls()),
+              static_cast<unsigned long long>(lazy.fclCalls()));
 }
 
 TEST(VoxelSampler, MedialModeDrawsOnlyNearMedialVoxels) {
@@ -520,7 +564,7 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   const std::string late = "voxel:uniform=0,gaussian=0,late_bridge=1,late_after=10,bridge_near=0";
   const auto no_bridge = draws("voxel:uniform=0,gaussian=0", std::nullopt);
   const auto all_bridge = draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", std::nullopt);
-  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 195);
+  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 198);  // 5 succeed
   ASSERT_FALSE(same(no_bridge, all_bridge));
   // Up to late_after samples the mixture is the start's; from 2 late_after on, the late one.
   EXPECT_TRUE(same(draws(late, std::nullopt), no_bridge));
@@ -586,7 +630,7 @@ TEST(VoxelSampler, TheLateBridgeShareScalesTheOtherSharesInProportion) {
   // A full late share leaves no room: every draw a bridge test, whatever the start's mixture.
   // (First poses anywhere, so that some bridges succeed and the draws are not all failures.)
   const auto all_bridge = w.draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", {});
-  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 195);
+  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 198);  // 5 succeed
   EXPECT_TRUE(BlockInCube::same(
       w.draws("voxel:uniform=0.5,gaussian=0.5,late_bridge=1,late_after=10,bridge_near=0", 20),
       all_bridge));

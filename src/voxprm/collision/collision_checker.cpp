@@ -135,25 +135,38 @@ Validity CollisionChecker::classify(const Pose& x) const {
 
 Validity CollisionChecker::classifyAt(const Pose& x, const Rate* rate, double& reach) const {
   state_checks_.fetch_add(1, std::memory_order_relaxed);
+  if (const auto v = settleAt(x, rate, reach)) return *v;
+  return inContact(x) ? Validity::kInContact : Validity::kValid;
+}
+
+std::optional<Validity> CollisionChecker::settleAt(const Pose& x, const Rate* rate,
+                                                   double& reach) const {
   reach = 0;
   if (!space_.satisfiesBounds(x)) return Validity::kOutOfBounds;
-  if (certifier_) {
-    switch (rate == nullptr ? certifier_->decide(x)
-                            : certifier_->decide(x, rate->speed, rate->turn, reach)) {
-      case PoseVerdict::kCertified:
-        certified_states_.fetch_add(1, std::memory_order_relaxed);
-        return Validity::kValid;
-      case PoseVerdict::kTrianglesFree:
-        triangle_checks_.fetch_add(1, std::memory_order_relaxed);
-        return Validity::kValid;
-      case PoseVerdict::kTrianglesContact:
-        triangle_checks_.fetch_add(1, std::memory_order_relaxed);
-        return Validity::kInContact;
-      case PoseVerdict::kUnknown:
-        break;
-    }
+  if (!certifier_) return std::nullopt;
+  switch (rate == nullptr ? certifier_->decide(x)
+                          : certifier_->decide(x, rate->speed, rate->turn, reach)) {
+    case PoseVerdict::kCertified:
+      certified_states_.fetch_add(1, std::memory_order_relaxed);
+      return Validity::kValid;
+    case PoseVerdict::kTrianglesFree:
+      triangle_checks_.fetch_add(1, std::memory_order_relaxed);
+      return Validity::kValid;
+    case PoseVerdict::kTrianglesContact:
+      triangle_checks_.fetch_add(1, std::memory_order_relaxed);
+      return Validity::kInContact;
+    case PoseVerdict::kUnknown:
+      break;
   }
-  return inContact(x) ? Validity::kInContact : Validity::kValid;
+  return std::nullopt;
+}
+
+std::optional<bool> CollisionChecker::settle(const Pose& x) const {
+  state_checks_.fetch_add(1, std::memory_order_relaxed);
+  double reach = 0;
+  const auto v = settleAt(x, nullptr, reach);
+  if (!v) return std::nullopt;
+  return *v == Validity::kValid;
 }
 
 unsigned CollisionChecker::stepsWithin(double reach, unsigned n) {

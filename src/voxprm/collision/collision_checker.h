@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "voxprm/collision/clearance_certifier.h"
@@ -47,6 +48,11 @@ class CollisionChecker {
   [[nodiscard]] Validity classify(const Pose& x) const;
   /// The FCL contact test alone (no bounds check). Counts one FCL check.
   [[nodiscard]] bool inContact(const Pose& x) const;
+  /// isValid's answer when the bounds or the certifier settle it without FCL; nullopt when only
+  /// FCL can tell (then !inContact(x) is isValid's answer). Counts one state check either way,
+  /// so that a caller which settles some poses cheaply and tests the rest with inContact counts
+  /// what isValid would.
+  [[nodiscard]] std::optional<bool> settle(const Pose& x) const;
 
   /// OMPL's DiscreteMotionValidator::checkMotion: `a` is assumed valid; `b` is checked first,
   /// then the interior states at i/n (n = space.validSegmentCount(a, b)) in bisection order,
@@ -122,6 +128,8 @@ class CollisionChecker {
   /// classify(), and for a state on a motion at `rate` (null: a lone pose) the reach of its
   /// proof as ClearanceCertifier::decide gives it (0 unless certified).
   Validity classifyAt(const Pose& x, const Rate* rate, double& reach) const;
+  /// classifyAt without the state count and the FCL call: nullopt when FCL must decide.
+  std::optional<Validity> settleAt(const Pose& x, const Rate* rate, double& reach) const;
   /// The interior states a reach covers on each side of its state, of a motion of n segments.
   static unsigned stepsWithin(double reach, unsigned n);
   bool motion(const Pose& a, const Pose& b, double segment_scale, bool b_valid) const;

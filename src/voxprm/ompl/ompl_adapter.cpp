@@ -86,6 +86,8 @@ bool OmplVoxelSampler::sample(ob::State* state) {
   // OMPL's planners do not say how far a run is, so the bridge share stays at its start.
   if (!guide_->drawValid(
           rng_, bounds_, attempts_, guide_->bridgeShare(0),
+          [&](const Pose& p) { return valid(p, state); },
+          [](const Pose&) { return std::optional<bool>(); },  // OMPL's checker: no cheap verdicts
           [&](const Pose& p) { return valid(p, state); }, x))
     return false;
   // The accepted pose, not the last one checked: a Gaussian pair checks both and may keep the

@@ -333,6 +333,13 @@ bool VoxelSampler::accept(const Pose& x) {
   return checker_.isValid(x);
 }
 
+std::optional<bool> VoxelSampler::settle(const Pose& x) {
+  ++stats_.attempts;
+  if (guide_->surelyInContact(x.p)) return false;
+  ++stats_.validity_checks;
+  return checker_.settle(x);
+}
+
 double VoxelGuide::bridgeShare(std::uint64_t samples_drawn) const {
   if (!config_.late_bridge_fraction) return config_.bridge_fraction;
   const double n = static_cast<double>(config_.late_after);
@@ -348,7 +355,8 @@ bool VoxelSampler::sample(Rng& rng, Pose& out) {
   ++stats_.calls;
   const bool ok = guide_->drawValid(
       rng, checker_.space().bounds(), guide_->config().attempts, bridge_,
-      [this](const Pose& x) { return accept(x); }, out);
+      [this](const Pose& x) { return accept(x); }, [this](const Pose& x) { return settle(x); },
+      [this](const Pose& x) { return !checker_.inContact(x); }, out);
   if (ok) ++stats_.successes;
   return ok;
 }

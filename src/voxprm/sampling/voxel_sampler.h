@@ -35,7 +35,9 @@
 // late_bridge_fraction as the run's sample count (StateSampler::beginBatch) goes from late_after
 // to 2 late_after, the other kinds keeping their ratios in the rest. With bridge_near_radii,
 // a bridge test's first pose is at a free voxel near the walls: a uniform pose is often free,
-// with the robot clear of the world, and a bridge needs it in collision. Each attempt of a sample
+// with the robot clear of the world, and a bridge needs it in collision. The three poses go to
+// the certifier before any goes to FCL (lazyBridgeFrom): the same test, with fewer FCL calls
+// (alpha-1.5, 12,000 samples: 2.93 s to grow the roadmap -> 2.17 s). Each attempt of a sample
 // call picks its kind; once a bridge test is picked, the call's remaining attempts are all
 // bridge tests, so at least that share of the calls are.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
@@ -197,11 +199,12 @@ class VoxelGuide {
   /// test (share `bridge`, see bridgeShare; the midpoint of two invalid poses when it is valid,
   /// the first pose near the walls with bridge_near_radii, the second bridge_sigma_radii away;
   /// once chosen it keeps the remaining attempts) or a weighted candidate followed by
-  /// refine_attempts perturbations, until `valid(pose)` accepts one. @return false when none was
-  /// accepted (out is then unspecified).
-  template <class Valid>
+  /// refine_attempts perturbations, until `valid(pose)` accepts one. Bridge tests run as
+  /// lazyBridgeFrom with `settle` and `by_fcl` (valid's answer is settle's when it gives one, else
+  /// by_fcl's). @return false when none was accepted (out is then unspecified).
+  template <class Valid, class Settle, class ByFcl>
   bool drawValid(Rng& rng, const Aabb& bounds, unsigned attempts, double bridge, Valid&& valid,
-                 Pose& out) const {
+                 Settle&& settle, ByFcl&& by_fcl, Pose& out) const {
     const bool have_voxels = !candidates_.empty();
     // The other kinds keep their ratios in the room a changed bridge share leaves.
     const double b0 = config_.bridge_fraction;
@@ -227,7 +230,8 @@ class VoxelGuide {
         // A bridge draw keeps the remaining attempts: one test in a hundred succeeds in open
         // worlds, so falling through would make its share of the samples far below `bridge`.
         for (; i < attempts; ++i)
-          if (bridgeFrom(bridgeStart(bounds, rng), bounds, bridge_stddev_, rng, valid, out))
+          if (lazyBridgeFrom(bridgeStart(bounds, rng), bounds, bridge_stddev_, rng, settle, by_fcl,
+                             out))
             return true;
         return false;
       }
@@ -281,6 +285,9 @@ class VoxelSampler final : public StateSampler {
 
  private:
   bool accept(const Pose& x);
+  /// accept's answer when the sampler's robot-aware test, the bounds or the certifier give it
+  /// without FCL (counted as accept counts); nullopt for FCL to tell.
+  std::optional<bool> settle(const Pose& x);
   const CollisionChecker& checker_;
   std::shared_ptr<const VoxelGuide> guide_;
   std::string name_;
