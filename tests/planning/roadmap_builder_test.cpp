@@ -138,10 +138,45 @@ TEST(RoadmapBuilder, TellsEverySamplerTheSamplesDrawnBeforeEachBatch) {
       config);
   grow(b, 3);
   ASSERT_EQ(made, config.threads);
-  // Each thread's sampler hears the same counts, the batch starts, whatever it drew itself.
-  const std::vector<std::uint64_t> expected{0, 16, 32};
+  // Each thread's sampler hears the same counts, the batch starts, whatever it drew itself: the
+  // three batches' and the fourth's, drawn ahead during the third batch's edge checks.
+  const std::vector<std::uint64_t> expected{0, 16, 32, 48};
   EXPECT_EQ(seen[0], expected);
   EXPECT_EQ(seen[1], expected);
+  EXPECT_EQ(b.samplesDrawn(), 48u);
+}
+
+// The vertices are exactly the valid samples of streams 0 .. kB-1, in sample order, whether a
+// batch was drawn in its own pass or ahead, in the last batch's edge checks (an oracle: the
+// uniform sampler run on each stream here), with any thread count; and the samplers' totals
+// count the drawn batches only.
+TEST(RoadmapBuilder, VerticesAreTheValidSamplesOfTheRunsStreamsInOrder) {
+  SyntheticProblem p = testing::wallWithHole(1.4);
+  std::vector<Pose> expected;
+  UniformSampler oracle(*p.checker);
+  const Rng root = Rng(9).fork(0);  // RoadmapBuilder's sample_root_
+  for (std::uint64_t j = 0; j < 4 * 16; ++j) {
+    Rng rng = root.fork(j);
+    Pose x;
+    if (oracle.sample(rng, x)) expected.push_back(x);
+  }
+  ASSERT_GT(expected.size(), 40u);
+  for (const unsigned threads : {1u, 2u}) {
+    PlannerConfig config;
+    config.seed = 9;
+    config.threads = threads;
+    config.batch_size = 16;
+    config.expand_every = 0;
+    RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), config);
+    grow(b, 4);
+    ASSERT_EQ(b.roadmap().vertexCount(), expected.size()) << threads;
+    for (std::uint32_t v = 0; v < expected.size(); ++v) {
+      ASSERT_EQ(b.roadmap().pose(v).p, expected[v].p) << threads << " " << v;
+      ASSERT_EQ(b.roadmap().pose(v).q.coeffs(), expected[v].q.coeffs()) << threads << " " << v;
+    }
+    EXPECT_EQ(b.samplerTotals().calls, 64u);
+    EXPECT_EQ(b.samplerTotals().successes, expected.size());
+  }
 }
 
 }  // namespace

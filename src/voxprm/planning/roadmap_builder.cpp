@@ -19,8 +19,10 @@
 // parallel, sample j of the run from its own stream sample_root.fork(j); (2) finds, in sample
 // order, each new vertex's k nearest among the roadmap and the batch's earlier samples (exact:
 // the kd-tree for the roadmap, a scan for the batch, merged by (distance, index)); (3) checks
-// all candidate edges in parallel (PRM, PRM*) - each check is a pure function of its two poses;
-// (4) commits the batch in sample order. A batch is atomic: when the deadline passes during
+// all candidate edges in parallel (PRM, PRM*) - each check is a pure function of its two poses -
+// and in the same parallel pass draws the next batch's B samples (they do not depend on the
+// roadmap), which step (1) of the next batch then takes as drawn; (4) commits the batch in sample
+// order. A batch is atomic: when the deadline passes during
 // (1) or (3) it is discarded and the roadmap is as before. After each batch, when union-find
 // says start and goal may be connected, the query runs: A* (SE(3) distance heuristic); for
 // LazyPRM the path's unchecked edges are checked (in parallel), invalid ones removed, and A*
@@ -91,6 +93,7 @@ void RoadmapBuilder::clear() {
   attempts_.clear();
   successes_.clear();
   next_sample_ = 0;
+  next_batch_.reset();
   next_query_ = 0;
   next_expansion_ = 0;
   growth_batches_ = 0;
@@ -105,6 +108,12 @@ std::uint32_t RoadmapBuilder::addVertex(const Pose& x) {
 }
 
 SamplerStats RoadmapBuilder::samplerTotals() const {
+  SamplerStats total = rawSamplerTotals();
+  if (next_batch_) total -= next_batch_->sampler;
+  return total;
+}
+
+SamplerStats RoadmapBuilder::rawSamplerTotals() const {
   SamplerStats total;
   for (const auto& s : samplers_) total += s->stats();
   return total;
@@ -120,32 +129,50 @@ std::size_t RoadmapBuilder::neighborCount(std::size_t existing) const {
   return variant_ == PrmVariant::kLazyPrm ? kLazyPrmNeighbors : kPrmNeighbors;
 }
 
+bool RoadmapBuilder::drawInto(DrawnBatch& b, std::size_t begin, std::size_t end, unsigned thread,
+                              const Deadline& deadline, std::atomic<bool>& aborted) {
+  for (std::size_t i = begin; i < end; ++i) {
+    if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
+      aborted = true;
+      return false;
+    }
+    Rng rng = sample_root_.fork(b.first + i);
+    b.ok[i] = samplers_[thread]->sample(rng, b.drawn[i]) ? 1 : 0;
+  }
+  return true;
+}
+
 bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
   const std::size_t batch = config_.batch_size;
   const unsigned threads = config_.threads;
-  std::vector<Pose> drawn(batch);
-  std::vector<char> ok(batch, 0);
-  std::atomic<bool> aborted{false};
-
-  for (auto& s : samplers_) s->beginBatch(next_sample_);
-  Stopwatch sampling;
-  parallelChunks(batch, threads, 1, [&](std::size_t b, std::size_t e, unsigned t) {
-    for (std::size_t i = b; i < e; ++i) {
-      if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
-        aborted = true;
-        return;
-      }
-      Rng rng = sample_root_.fork(next_sample_ + i);
-      ok[i] = samplers_[t]->sample(rng, drawn[i]) ? 1 : 0;
-    }
-  });
-  stats.sampling_s += sampling.seconds();
-  if (aborted) return false;
+  // This batch's samples: drawn during the last batch's edge checks when that was this batch,
+  // else now.
+  DrawnBatch current;
+  if (next_batch_ && next_batch_->first == next_sample_ && next_batch_->drawn.size() == batch) {
+    current = std::move(*next_batch_);
+  } else {
+    current = DrawnBatch{next_sample_, std::vector<Pose>(batch), std::vector<char>(batch, 0)};
+    std::atomic<bool> aborted{false};
+    for (auto& s : samplers_) s->beginBatch(next_sample_);
+    Stopwatch sampling;
+    parallelChunks(batch, threads, 1, [&](std::size_t b, std::size_t e, unsigned t) {
+      drawInto(current, b, e, t, deadline, aborted);
+    });
+    stats.sampling_s += sampling.seconds();
+    if (aborted) return false;
+  }
+  next_batch_.reset();
 
   std::vector<Pose> fresh;
   for (std::size_t i = 0; i < batch; ++i)
-    if (ok[i]) fresh.push_back(drawn[i]);
-  if (!connectFresh(fresh, deadline, stats)) return false;
+    if (current.ok[i]) fresh.push_back(current.drawn[i]);
+  // The next batch is drawn in the edge checks' pass: one wait a batch instead of two, and the
+  // threads that finish their edge groups first draw samples instead of idling. Samples do not
+  // depend on the roadmap, so this changes no draw; a batch drawn before the run ends is drawn in
+  // vain (its checks are counted).
+  DrawnBatch next{next_sample_ + batch, std::vector<Pose>(batch), std::vector<char>(batch, 0)};
+  if (!connectFresh(fresh, deadline, stats, &next)) return false;
+  next_batch_ = std::move(next);
   next_sample_ += batch;
   ++stats.batches;
   ++growth_batches_;
@@ -156,7 +183,7 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
 }
 
 bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
-                                  PlanStats& stats) {
+                                  PlanStats& stats, DrawnBatch* next) {
   const unsigned threads = config_.threads;
   std::atomic<bool> aborted{false};
   Stopwatch connecting;
@@ -208,24 +235,53 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   }
 
   std::vector<char> valid(candidates.size(), variant_ == PrmVariant::kLazyPrm ? 1 : 0);
-  if (variant_ != PrmVariant::kLazyPrm) {
-    // A group's checks depend on nothing outside it, so each group is checked in order by one
-    // thread, all groups in one parallel pass (one wait a batch, not one a round).
-    parallelChunks(groups.size(), threads, 1, [&](std::size_t b, std::size_t e, unsigned) {
-      for (std::size_t g = b; g < e; ++g)
-        for (const std::size_t c : groups[g]) {
-          if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
-            aborted = true;
-            return;
+  // LazyPRM checks no edge here; the others check each group in order in one thread (a group's
+  // checks depend on nothing outside it), all groups in one parallel pass, and `next`'s samples
+  // after them in the same pass.
+  const std::size_t edge_items = variant_ == PrmVariant::kLazyPrm ? 0 : groups.size();
+  const std::size_t sample_items = next != nullptr ? next->drawn.size() : 0;
+  if (next != nullptr)
+    for (auto& s : samplers_) s->beginBatch(next->first);
+  // Busy time per kind, to split the pass's wall time between connect_s and sampling_s.
+  std::vector<double> sampling_busy(threads, 0.0), edge_busy(threads, 0.0);
+  const SamplerStats sampler0 = rawSamplerTotals();
+  Stopwatch pass;
+  parallelChunks(
+      edge_items + sample_items, threads, 1, [&](std::size_t b, std::size_t e, unsigned t) {
+        for (std::size_t item = b; item < e; ++item) {
+          const Stopwatch busy;
+          if (item >= edge_items) {
+            const std::size_t j = item - edge_items;
+            const bool done = drawInto(*next, j, j + 1, t, deadline, aborted);
+            sampling_busy[t] += busy.seconds();
+            if (!done) return;
+            continue;
           }
-          valid[c] =
-              checker_.checkEdge(poseOf(candidates[c].from), poseOf(candidates[c].to)) ? 1 : 0;
-          if (valid[c]) break;
+          for (const std::size_t c : groups[item]) {
+            if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
+              aborted = true;
+              return;
+            }
+            valid[c] =
+                checker_.checkEdge(poseOf(candidates[c].from), poseOf(candidates[c].to)) ? 1 : 0;
+            if (valid[c]) break;
+          }
+          edge_busy[t] += busy.seconds();
         }
-    });
+      });
+  double sampled = 0, checked = 0;
+  for (unsigned t = 0; t < threads; ++t) {
+    sampled += sampling_busy[t];
+    checked += edge_busy[t];
+  }
+  const double sampling_share = sampled > 0 ? pass.seconds() * sampled / (sampled + checked) : 0.0;
+  stats.sampling_s += sampling_share;
+  if (next != nullptr) {  // only the sample items count in the samplers
+    next->sampler = rawSamplerTotals();
+    next->sampler -= sampler0;
   }
   if (aborted) {
-    stats.connect_s += connecting.seconds();
+    stats.connect_s += connecting.seconds() - sampling_share;
     return false;
   }
 
@@ -248,7 +304,7 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
         }
       }
   }
-  stats.connect_s += connecting.seconds();
+  stats.connect_s += connecting.seconds() - sampling_share;
   return true;
 }
 

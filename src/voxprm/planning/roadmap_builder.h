@@ -1,8 +1,10 @@
 #pragma once
 // The roadmap construction and query steps of the PRM family, shared by Prm (one start/goal
 // query) and multi-query roadmaps (built once, saved, queried many times).
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "voxprm/planning/nearest_neighbors.h"
@@ -63,7 +65,8 @@ class RoadmapBuilder {
   [[nodiscard]] Roadmap& roadmap() { return roadmap_; }
   [[nodiscard]] const Roadmap& roadmap() const { return roadmap_; }
   [[nodiscard]] const Se3NearestNeighbors& neighbors() const { return nn_; }
-  /// The samplers' counters summed over threads.
+  /// The samplers' counters summed over threads, for the batches drawn so far (not the next
+  /// batch, drawn ahead during the last edge checks).
   [[nodiscard]] SamplerStats samplerTotals() const;
 
   /// Samples drawn so far (whole batches): sample j of the run comes from its own stream, so a
@@ -78,10 +81,23 @@ class RoadmapBuilder {
   void clear();
 
  private:
+  SamplerStats rawSamplerTotals() const;
+  /// A batch of samples: sample `first` + j of the run in drawn[j], ok[j] when it was valid.
+  struct DrawnBatch {
+    std::uint64_t first{0};
+    std::vector<Pose> drawn;
+    std::vector<char> ok;
+    SamplerStats sampler{};  ///< the samplers' counts for drawing it
+  };
+  /// Draws sample `b.first` + j into b for j in [begin, end) with sampler `thread`; false when
+  /// the deadline passed (or `aborted` was set) first.
+  bool drawInto(DrawnBatch& b, std::size_t begin, std::size_t end, unsigned thread,
+                const Deadline& deadline, std::atomic<bool>& aborted);
   /// Adds `fresh` as vertices with their k-nearest edges (checked per the strategy); false,
-  /// adding nothing, when the deadline passes.
+  /// adding nothing, when the deadline passes. With `next`, its samples are drawn in the same
+  /// parallel pass as the edge checks (after them in the queue).
   [[nodiscard]] bool connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
-                                  PlanStats& stats);
+                                  PlanStats& stats, DrawnBatch* next = nullptr);
 
   PrmVariant variant_;
   const CollisionChecker& checker_;
@@ -93,7 +109,9 @@ class RoadmapBuilder {
   Rng query_root_;
   Rng expand_root_;
   std::vector<std::uint32_t> attempts_, successes_;  // connection attempts per vertex
-  std::vector<std::size_t> checked_;                 // candidates checked by the last connectFresh
+  // The next sample batch, drawn while the last batch's edges were checked; used when its first
+  // sample is next_sample_ (so clear() and setSamplesDrawn need not know of it).
+  std::optional<DrawnBatch> next_batch_;
   std::uint64_t next_sample_{0};
   std::uint64_t next_query_{0};
   std::uint64_t next_expansion_{0};

@@ -29,6 +29,13 @@ struct SamplerStats {
     validity_checks += o.validity_checks;
     return *this;
   }
+  SamplerStats& operator-=(const SamplerStats& o) {
+    calls -= o.calls;
+    successes -= o.successes;
+    attempts -= o.attempts;
+    validity_checks -= o.validity_checks;
+    return *this;
+  }
 };
 
 /// Draws valid poses (in bounds, collision-free under the checker it was built with).
