@@ -194,12 +194,12 @@ TEST(ClearanceCertifier, SettleIsIsValidWithoutFcl) {
       const Vec3 p = rng.inBox(c.bounds) + (i % 10 == 0 ? Vec3(0, 0, 8.5) : Vec3::Zero());
       const Pose x{p, rng.rotation()};
       const bool valid = plain.isValid(x);
-      for (const CollisionChecker* k : {&plain, &certified}) {
-        const std::uint64_t s0 = k->stateChecks(), f0 = k->fclCalls();
-        const std::optional<bool> v = k->settle(x);
-        ASSERT_EQ(k->stateChecks(), s0 + 1);
-        ASSERT_EQ(k->fclCalls(), f0);
-        if (k == &plain) {
+      for (const CollisionChecker* checker : {&plain, &certified}) {
+        const std::uint64_t s0 = checker->stateChecks(), f0 = checker->fclCalls();
+        const std::optional<bool> v = checker->settle(x);
+        ASSERT_EQ(checker->stateChecks(), s0 + 1);
+        ASSERT_EQ(checker->fclCalls(), f0);
+        if (checker == &plain) {
           ASSERT_EQ(v.has_value(), i % 10 == 0);  // only the bounds settle without a certifier
           if (v) {
             ASSERT_FALSE(*v);

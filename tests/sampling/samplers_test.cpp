@@ -355,6 +355,33 @@ TEST(VoxelSampler, TheLazyBridgeTestAcceptsWhatTheBridgeTestAccepts) {
               static_cast<unsigned long long>(lazy.fclCalls()));
 }
 
+// Through the sampler (VoxelSampler::settle and accept), all-bridge draws count each pose they
+// ask about once: the sampler's validity checks are the checker's state checks, its attempts
+// add the poses the robot-aware test turned down, and every accepted pose is valid.
+TEST(VoxelSampler, BridgeDrawsCountEachPoseAskedAboutOnce) {
+  TwoRooms w;
+  SamplerContext context = w.context();
+  context.options = "uniform=0,gaussian=0,bridge=1,triangles=0";
+  const PreparedSampler prepared = prepareSampler("voxel", context);
+  w.checker->setCertifier(prepared.certifier);
+  auto sampler = prepared.allocator();
+  const std::uint64_t checks0 = w.checker->stateChecks();
+  int found = 0;
+  for (int i = 0; i < 300; ++i) {
+    Rng rng(500 + i);
+    Pose x;
+    if (!sampler->sample(rng, x)) continue;
+    ++found;
+    ASSERT_TRUE(w.checker->isValid(x));
+  }
+  const SamplerStats& st = sampler->stats();
+  EXPECT_GT(found, 20);
+  EXPECT_EQ(st.successes, static_cast<std::uint64_t>(found));
+  EXPECT_EQ(st.validity_checks + found, w.checker->stateChecks() - checks0);  // + the isValid
+  EXPECT_GE(st.attempts, st.validity_checks);
+  EXPECT_GT(w.checker->certifiedStates(), 0u);
+}
+
 TEST(VoxelSampler, MedialModeDrawsOnlyNearMedialVoxels) {
   TwoRooms w;
   VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kMedial);
@@ -473,12 +500,13 @@ struct BlockInCube {
   SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
 
   using Draws = std::vector<std::optional<Pose>>;
-  /// 200 sample calls of sampler `name`, one seed each, after beginBatch(drawn) when given.
+  /// kCalls sample calls of sampler `name`, one seed each, after beginBatch(drawn) when given.
+  static constexpr int kCalls = 600;
   [[nodiscard]] Draws draws(const std::string& name, std::optional<std::uint64_t> drawn) const {
     auto s = prepareSampler(name, ctx).allocator();
     if (drawn) s->beginBatch(*drawn);
     Draws out;
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0; i < kCalls; ++i) {
       Rng rng(300 + i);
       Pose x;
       out.push_back(s->sample(rng, x) ? std::optional<Pose>(x) : std::nullopt);
@@ -564,7 +592,11 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   const std::string late = "voxel:uniform=0,gaussian=0,late_bridge=1,late_after=10,bridge_near=0";
   const auto no_bridge = draws("voxel:uniform=0,gaussian=0", std::nullopt);
   const auto all_bridge = draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", std::nullopt);
-  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 198);  // 5 succeed
+  // Some bridges succeed (12 of the 600 calls), so that the comparisons below are not of
+  // all-failure draws.
+  ASSERT_GE(
+      std::count_if(all_bridge.begin(), all_bridge.end(), [](auto& x) { return x.has_value(); }),
+      8);
   ASSERT_FALSE(same(no_bridge, all_bridge));
   // Up to late_after samples the mixture is the start's; from 2 late_after on, the late one.
   EXPECT_TRUE(same(draws(late, std::nullopt), no_bridge));
@@ -630,7 +662,11 @@ TEST(VoxelSampler, TheLateBridgeShareScalesTheOtherSharesInProportion) {
   // A full late share leaves no room: every draw a bridge test, whatever the start's mixture.
   // (First poses anywhere, so that some bridges succeed and the draws are not all failures.)
   const auto all_bridge = w.draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", {});
-  ASSERT_LT(std::count(all_bridge.begin(), all_bridge.end(), std::nullopt), 198);  // 5 succeed
+  // Some bridges succeed (12 of the 600 calls), so that the comparisons below are not of
+  // all-failure draws.
+  ASSERT_GE(
+      std::count_if(all_bridge.begin(), all_bridge.end(), [](auto& x) { return x.has_value(); }),
+      8);
   EXPECT_TRUE(BlockInCube::same(
       w.draws("voxel:uniform=0.5,gaussian=0.5,late_bridge=1,late_after=10,bridge_near=0", 20),
       all_bridge));

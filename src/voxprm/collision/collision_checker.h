@@ -90,7 +90,7 @@ class CollisionChecker {
                                       double segment_scale = 1.0) const;
 
   [[nodiscard]] const Se3Space& space() const { return space_; }
-  /// Pose checks (isValid/classify, including those inside motion checks), FCL calls and
+  /// Pose checks (isValid/classify/settle, including those inside motion checks), FCL calls and
   /// motion checks (checkMotion/firstInvalid) so far, summed over threads.
   [[nodiscard]] std::uint64_t stateChecks() const { return state_checks_.load(); }
   [[nodiscard]] std::uint64_t fclCalls() const { return fcl_calls_.load(); }

@@ -87,7 +87,9 @@ bool OmplVoxelSampler::sample(ob::State* state) {
   if (!guide_->drawValid(
           rng_, bounds_, attempts_, guide_->bridgeShare(0),
           [&](const Pose& p) { return valid(p, state); },
-          [](const Pose&) { return std::optional<bool>(); },  // OMPL's checker: no cheap verdicts
+          // OMPL's checker has no cheap verdicts: every verdict is its own, in the bridge test's
+          // order a, b, m with its early exits (by_fcl is then never asked).
+          [&](const Pose& p) { return std::optional<bool>(valid(p, state)); },
           [&](const Pose& p) { return valid(p, state); }, x))
     return false;
   // The accepted pose, not the last one checked: a Gaussian pair checks both and may keep the

@@ -30,7 +30,7 @@ std::vector<Pose> shortcutPath(const CollisionChecker& checker, std::vector<Pose
   std::set<std::pair<std::uint32_t, std::uint32_t>> failed;
   auto shortcut = [&](std::size_t i, std::size_t j) {
     if (failed.contains({id[i], id[j]})) return false;
-    if (checker.checkMotion(path[i], path[j])) {
+    if (checker.checkEdge(path[i], path[j])) {
       path.erase(path.begin() + static_cast<Diff>(i + 1), path.begin() + static_cast<Diff>(j));
       id.erase(id.begin() + static_cast<Diff>(i + 1), id.begin() + static_cast<Diff>(j));
       return true;

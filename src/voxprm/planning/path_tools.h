@@ -13,10 +13,11 @@ namespace voxprm {
 
 /// Random shortcutting (Geraerts & Overmars 2007, "Creating high-quality paths for motion
 /// planning"): `attempts` times pick two non-adjacent states at random and, when the straight
-/// motion between them passes checker.checkMotion, drop the states in between; then one greedy
-/// pass drops every state whose neighbours connect directly. Each accepted segment passed
-/// checkMotion and the kept states were valid, so the result is valid at the checker's
-/// resolution whenever the input was. Endpoints are kept. Deterministic in `rng`.
+/// motion between them passes checker.checkEdge, drop the states in between; then one greedy
+/// pass drops every state whose neighbours connect directly. checkEdge does not check the end
+/// state again, which is right for a valid input (its states are valid): each accepted segment
+/// then passed checkMotion's test and the kept states are valid, so the result is valid at the
+/// checker's resolution whenever the input was. Endpoints are kept. Deterministic in `rng`.
 [[nodiscard]] std::vector<Pose> shortcutPath(const CollisionChecker& checker,
                                              std::vector<Pose> path, Rng& rng, unsigned attempts);
 

@@ -35,8 +35,10 @@ struct PlanStats {
   std::size_t queries{0};         ///< A* searches on the roadmap
   std::size_t rejected_paths{0};  ///< candidate paths that failed the fine re-validation
   double preprocess_s{0.0};       ///< as handed in by the caller (sampler preparation)
-  double sampling_s{0.0};         ///< wall time drawing samples
-  double connect_s{0.0};          ///< wall time finding neighbours and checking edges
+  /// Wall time drawing samples, and (connect_s) finding neighbours and checking edges; the pass
+  /// that checks a batch's edges and draws the next batch is split between them by busy time.
+  double sampling_s{0.0};
+  double connect_s{0.0};
   double query_s{0.0};      ///< wall time in A*, lazy edge checks, shortcutting, re-validation
   double solve_s{0.0};      ///< wall time of the whole call
   double path_length{0.0};  ///< sum of Se3Space distances along the path (0 when unsolved)

@@ -46,7 +46,7 @@ void Prm::connectStartGoal() {
   builder_.addVertex(context_.goal);
   if (builder_.variant() == PrmVariant::kLazyPrm)
     roadmap.addEdge(0, 1, EdgeState::kUnchecked);
-  else if (builder_.checker().checkMotion(context_.start, context_.goal))
+  else if (builder_.checker().checkEdge(context_.start, context_.goal))  // both checked valid
     roadmap.addEdge(0, 1, EdgeState::kValid);
   started_ = true;
 }

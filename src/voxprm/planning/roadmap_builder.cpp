@@ -21,9 +21,10 @@
 // the kd-tree for the roadmap, a scan for the batch, merged by (distance, index)); (3) checks
 // all candidate edges in parallel (PRM, PRM*) - each check is a pure function of its two poses -
 // and in the same parallel pass draws the next batch's B samples (they do not depend on the
-// roadmap), which step (1) of the next batch then takes as drawn; (4) commits the batch in sample
-// order. A batch is atomic: when the deadline passes during
-// (1) or (3) it is discarded and the roadmap is as before. After each batch, when union-find
+// roadmap), which step (1) of the next batch then takes as drawn; (4) commits the batch in
+// sample order. A batch is atomic: when the deadline passes during (1) or its edge checks in (3)
+// it is discarded and the roadmap is as before (a deadline that cuts only the drawing ahead
+// leaves the batch whole, and the next batch is drawn anew). After each batch, when union-find
 // says start and goal may be connected, the query runs: A* (SE(3) distance heuristic); for
 // LazyPRM the path's unchecked edges are checked (in parallel), invalid ones removed, and A*
 // repeats; a path whose edges are all valid is shortcut (seeded stream query_root.fork(q)) and

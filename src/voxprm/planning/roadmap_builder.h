@@ -65,14 +65,18 @@ class RoadmapBuilder {
   [[nodiscard]] Roadmap& roadmap() { return roadmap_; }
   [[nodiscard]] const Roadmap& roadmap() const { return roadmap_; }
   [[nodiscard]] const Se3NearestNeighbors& neighbors() const { return nn_; }
-  /// The samplers' counters summed over threads, for the batches drawn so far (not the next
-  /// batch, drawn ahead during the last edge checks).
+  /// The samplers' counters summed over threads: the batches drawn so far and draws a deadline
+  /// cut short, not a whole batch held for the next call (drawn ahead during the last edge
+  /// checks, or drawn for a batch the deadline then stopped).
   [[nodiscard]] SamplerStats samplerTotals() const;
 
   /// Samples drawn so far (whole batches): sample j of the run comes from its own stream, so a
   /// roadmap restored with setSamplesDrawn(n) grows on exactly as the original would have.
   [[nodiscard]] std::uint64_t samplesDrawn() const { return next_sample_; }
-  void setSamplesDrawn(std::uint64_t n) { next_sample_ = n; }
+  void setSamplesDrawn(std::uint64_t n) {
+    next_sample_ = n;
+    if (next_batch_ && next_batch_->first != n) next_batch_.reset();
+  }
   /// Queries answered so far (each takes its own shortcut stream).
   [[nodiscard]] std::uint64_t queriesRun() const { return next_query_; }
   void setQueriesRun(std::uint64_t n) { next_query_ = n; }
@@ -88,6 +92,7 @@ class RoadmapBuilder {
     std::vector<Pose> drawn;
     std::vector<char> ok;
     SamplerStats sampler{};  ///< the samplers' counts for drawing it
+    bool complete{false};    ///< drawn ahead whole (connectFresh sets it)
   };
   /// Draws sample `b.first` + j into b for j in [begin, end) with sampler `thread`; false when
   /// the deadline passed (or `aborted` was set) first.
@@ -95,7 +100,8 @@ class RoadmapBuilder {
                 const Deadline& deadline, std::atomic<bool>& aborted);
   /// Adds `fresh` as vertices with their k-nearest edges (checked per the strategy); false,
   /// adding nothing, when the deadline passes. With `next`, its samples are drawn in the same
-  /// parallel pass as the edge checks (after them in the queue).
+  /// parallel pass as the edge checks (after them in the queue), and next->complete says whether
+  /// all were (a deadline during them alone still adds `fresh`).
   [[nodiscard]] bool connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
                                   PlanStats& stats, DrawnBatch* next = nullptr);
 
@@ -109,8 +115,9 @@ class RoadmapBuilder {
   Rng query_root_;
   Rng expand_root_;
   std::vector<std::uint32_t> attempts_, successes_;  // connection attempts per vertex
-  // The next sample batch, drawn while the last batch's edges were checked; used when its first
-  // sample is next_sample_ (so clear() and setSamplesDrawn need not know of it).
+  // A whole batch of samples not yet added: the next one, drawn while the last batch's edges
+  // were checked, or one a deadline stopped before its edges were. Used when its first sample is
+  // next_sample_.
   std::optional<DrawnBatch> next_batch_;
   std::uint64_t next_sample_{0};
   std::uint64_t next_query_{0};

@@ -123,7 +123,8 @@ std::pair<std::size_t, std::size_t> RoadmapPlanner::connect(const Pose& start, c
   auto tryEdge = [&](std::uint32_t q, std::uint32_t other) {
     if (map.maybeConnected(q, other)) return;
     ++checks;
-    if (!checker.checkMotion(map.pose(q), map.pose(other))) return;
+    // Both ends are valid: the query poses were classified before, the others are vertices.
+    if (!checker.checkEdge(map.pose(q), map.pose(other))) return;
     map.addEdge(q, other, EdgeState::kValid);
     if (q == s) ++start_edges;
     if (q == g || other == g) ++goal_edges;

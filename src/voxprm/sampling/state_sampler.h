@@ -20,7 +20,7 @@ struct SamplerStats {
   std::uint64_t calls{0};            ///< sample() calls
   std::uint64_t successes{0};        ///< calls that returned a valid pose
   std::uint64_t attempts{0};         ///< candidate poses drawn
-  std::uint64_t validity_checks{0};  ///< CollisionChecker::isValid/classify calls made
+  std::uint64_t validity_checks{0};  ///< CollisionChecker::isValid/classify/settle calls made
 
   SamplerStats& operator+=(const SamplerStats& o) {
     calls += o.calls;

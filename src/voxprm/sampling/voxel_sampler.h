@@ -36,8 +36,9 @@
 // to 2 late_after, the other kinds keeping their ratios in the rest. With bridge_near_radii,
 // a bridge test's first pose is at a free voxel near the walls: a uniform pose is often free,
 // with the robot clear of the world, and a bridge needs it in collision. The three poses go to
-// the certifier before any goes to FCL (lazyBridgeFrom): the same test, with fewer FCL calls
-// (alpha-1.5, 12,000 samples: 2.93 s to grow the roadmap -> 2.17 s). Each attempt of a sample
+// the certifier before any goes to FCL (lazyBridgeFrom): the same acceptance rule with fewer
+// FCL calls (alpha-1.5, 12,000 samples: 2.93 s to grow the roadmap -> 2.17 s), though other
+// draws (the second pose is drawn even when the first is free). Each attempt of a sample
 // call picks its kind; once a bridge test is picked, the call's remaining attempts are all
 // bridge tests, so at least that share of the calls are.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
