@@ -127,23 +127,27 @@ TEST(RoadmapBuilder, TellsEverySamplerTheSamplesDrawnBeforeEachBatch) {
   config.threads = 2;
   config.batch_size = 16;
   config.expand_every = 0;  // sample batches only
-  std::vector<std::vector<std::uint64_t>> seen(config.threads);
-  std::size_t made = 0;
-  const CollisionChecker* checker = p.checker.get();
-  RoadmapBuilder b(
-      PrmVariant::kPrm, *checker,
-      [&]() -> std::unique_ptr<StateSampler> {
-        return std::make_unique<ProgressRecorder>(*checker, &seen[made++]);
-      },
-      config);
-  grow(b, 3);
-  ASSERT_EQ(made, config.threads);
   // Each thread's sampler hears the same counts, the batch starts, whatever it drew itself: the
-  // three batches' and the fourth's, drawn ahead during the third batch's edge checks.
-  const std::vector<std::uint64_t> expected{0, 16, 32, 48};
-  EXPECT_EQ(seen[0], expected);
-  EXPECT_EQ(seen[1], expected);
-  EXPECT_EQ(b.samplesDrawn(), 48u);
+  // three batches' and, for PRM, the fourth's, drawn ahead during the third batch's edge checks.
+  // LazyPRM checks no edges while it grows, so it draws nothing ahead.
+  for (const auto& [variant, expected] :
+       {std::pair{PrmVariant::kPrm, std::vector<std::uint64_t>{0, 16, 32, 48}},
+        std::pair{PrmVariant::kLazyPrm, std::vector<std::uint64_t>{0, 16, 32}}}) {
+    std::vector<std::vector<std::uint64_t>> seen(config.threads);
+    std::size_t made = 0;
+    const CollisionChecker* checker = p.checker.get();
+    RoadmapBuilder b(
+        variant, *checker,
+        [&]() -> std::unique_ptr<StateSampler> {
+          return std::make_unique<ProgressRecorder>(*checker, &seen[made++]);
+        },
+        config);
+    grow(b, 3);
+    ASSERT_EQ(made, config.threads);
+    EXPECT_EQ(seen[0], expected);
+    EXPECT_EQ(seen[1], expected);
+    EXPECT_EQ(b.samplesDrawn(), 48u);
+  }
 }
 
 // The vertices are exactly the valid samples of streams 0 .. kB-1, in sample order, whether a

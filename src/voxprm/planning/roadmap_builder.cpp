@@ -155,11 +155,14 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
     current = DrawnBatch{next_sample_, std::vector<Pose>(batch), std::vector<char>(batch, 0)};
     std::atomic<bool> aborted{false};
     for (auto& s : samplers_) s->beginBatch(next_sample_);
+    const SamplerStats sampler0 = rawSamplerTotals();
     Stopwatch sampling;
     parallelChunks(batch, threads, 1, [&](std::size_t b, std::size_t e, unsigned t) {
       drawInto(current, b, e, t, deadline, aborted);
     });
     stats.sampling_s += sampling.seconds();
+    current.sampler = rawSamplerTotals();
+    current.sampler -= sampler0;
     if (aborted) return false;
   }
   next_batch_.reset();
@@ -167,13 +170,18 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
   std::vector<Pose> fresh;
   for (std::size_t i = 0; i < batch; ++i)
     if (current.ok[i]) fresh.push_back(current.drawn[i]);
-  // The next batch is drawn in the edge checks' pass: one wait a batch instead of two, and the
-  // threads that finish their edge groups first draw samples instead of idling. Samples do not
-  // depend on the roadmap, so this changes no draw; a batch drawn before the run ends is drawn in
-  // vain (its checks are counted).
-  DrawnBatch next{next_sample_ + batch, std::vector<Pose>(batch), std::vector<char>(batch, 0)};
-  if (!connectFresh(fresh, deadline, stats, &next)) return false;
-  next_batch_ = std::move(next);
+  // PRM and PRM* draw the next batch in the edge checks' pass: one wait a batch instead of two,
+  // and the threads that finish their edge groups first draw samples instead of idling. Samples
+  // do not depend on the roadmap, so this changes no draw; a batch drawn before the run ends is
+  // drawn in vain (its checks are counted). LazyPRM checks no edges there, so nothing overlaps.
+  const bool ahead = variant_ != PrmVariant::kLazyPrm;
+  DrawnBatch next{next_sample_ + batch, std::vector<Pose>(ahead ? batch : 0),
+                  std::vector<char>(ahead ? batch : 0, 0)};
+  if (!connectFresh(fresh, deadline, stats, ahead ? &next : nullptr)) {
+    next_batch_ = std::move(current);  // whole and unused: the next call takes it as drawn
+    return false;
+  }
+  if (next.complete) next_batch_ = std::move(next);
   next_sample_ += batch;
   ++stats.batches;
   ++growth_batches_;
@@ -246,14 +254,17 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   // Busy time per kind, to split the pass's wall time between connect_s and sampling_s.
   std::vector<double> sampling_busy(threads, 0.0), edge_busy(threads, 0.0);
   const SamplerStats sampler0 = rawSamplerTotals();
+  // The drawing ahead stops on its own flag: a deadline that cuts only it leaves this batch whole.
+  std::atomic<bool> next_aborted{false};
   Stopwatch pass;
   parallelChunks(
       edge_items + sample_items, threads, 1, [&](std::size_t b, std::size_t e, unsigned t) {
         for (std::size_t item = b; item < e; ++item) {
           const Stopwatch busy;
           if (item >= edge_items) {
+            if (aborted.load(std::memory_order_relaxed)) return;
             const std::size_t j = item - edge_items;
-            const bool done = drawInto(*next, j, j + 1, t, deadline, aborted);
+            const bool done = drawInto(*next, j, j + 1, t, deadline, next_aborted);
             sampling_busy[t] += busy.seconds();
             if (!done) return;
             continue;
@@ -280,6 +291,7 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   if (next != nullptr) {  // only the sample items count in the samplers
     next->sampler = rawSamplerTotals();
     next->sampler -= sampler0;
+    next->complete = !aborted && !next_aborted;
   }
   if (aborted) {
     stats.connect_s += connecting.seconds() - sampling_share;
