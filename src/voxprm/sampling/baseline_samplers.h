@@ -20,9 +20,14 @@ inline constexpr double kGaussianStdDevFraction = 0.1;
 /// The same within position bounds `bounds`.
 [[nodiscard]] Pose gaussianPose(const Aabb& bounds, const Pose& near, double stddev, Rng& rng);
 
+/// A bridge test's midpoint of a and its neighbour b (Se3Space::interpolate(b, a, 0.5)).
+[[nodiscard]] inline Pose bridgeMidpoint(const Pose& a, const Pose& b) {
+  return Pose{b.p + (a.p - b.p) * 0.5, slerp(b.q, a.q, 0.5)};
+}
+
 /// The rest of a bridge test (Hsu et al. 2003) from its first pose a: when a is invalid, a
 /// Gaussian neighbour b in `bounds` (gaussianPose); when that is invalid too, their midpoint
-/// (Se3Space::interpolate(b, a, 0.5)). @return true, with out = the midpoint, when `valid`
+/// (bridgeMidpoint). @return true, with out = the midpoint, when `valid`
 /// accepts it.
 template <class Valid>
 bool bridgeFrom(const Pose& a, const Aabb& bounds, double stddev, Rng& rng, Valid&& valid,
@@ -30,7 +35,7 @@ bool bridgeFrom(const Pose& a, const Aabb& bounds, double stddev, Rng& rng, Vali
   if (valid(a)) return false;
   const Pose b = gaussianPose(bounds, a, stddev, rng);
   if (valid(b)) return false;
-  out = Pose{b.p + (a.p - b.p) * 0.5, slerp(b.q, a.q, 0.5)};
+  out = bridgeMidpoint(a, b);
   return valid(out);
 }
 
@@ -50,7 +55,7 @@ bool lazyBridgeFrom(const Pose& a, const Aabb& bounds, double stddev, Rng& rng, 
   if (sa == true) return false;
   const std::optional<bool> sb = settle(b);
   if (sb == true) return false;
-  const Pose m{b.p + (a.p - b.p) * 0.5, slerp(b.q, a.q, 0.5)};
+  const Pose m = bridgeMidpoint(a, b);
   const std::optional<bool> sm = settle(m);
   if (sm == false) return false;
   // FCL on the midpoint first: it rejects the most per call (alpha-1.5, 12,000 samples, same

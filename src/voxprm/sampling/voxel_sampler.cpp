@@ -327,10 +327,9 @@ bool VoxelGuide::surelyInContact(const Vec3& p) const {
 }
 
 bool VoxelSampler::accept(const Pose& x) {
-  ++stats_.attempts;
-  if (guide_->surelyInContact(x.p)) return false;
-  ++stats_.validity_checks;
-  return checker_.isValid(x);
+  // settle counts what isValid would; FCL decides the rest.
+  const std::optional<bool> settled = settle(x);
+  return settled ? *settled : !checker_.inContact(x);
 }
 
 std::optional<bool> VoxelSampler::settle(const Pose& x) {
