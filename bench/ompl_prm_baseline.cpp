@@ -99,6 +99,7 @@ Outcome runOurs(const Problem& pb, CollisionChecker& checker, double limit, std:
   // OMPL's own connection rule, so that this compares the same algorithm (voxprm's default
   // per-component rule is measured in the head-to-head).
   config.connection = ConnectionStrategy::kAllNearest;
+  config.neighbor_rotation_weight = 1.0;  // OMPL's SE3 metric, also for the neighbours
   const CollisionChecker* c = &checker;
   auto planner = makePlanner(
       "prm",

@@ -17,6 +17,7 @@
 
 #include "command.h"
 #include "output_paths.h"
+#include "planner_options.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
@@ -41,6 +42,7 @@ struct BenchOptions {
   std::optional<double> time_limit;  // absent: each cfg's own
   std::uint64_t seed{1};
   unsigned threads{2};
+  double rotation_weight{0.0};  // voxprm's PRM: PlannerConfig::neighbor_rotation_weight
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
                                 "maxclear", "medial",   "medial-band", "voxel"};
   std::vector<std::string> ompl{"uniform", "gaussian", "obstacle", "bridge", "voxel"};
@@ -93,7 +95,7 @@ bool fineCheck(const CollisionChecker& checker, const std::vector<Pose>& path) {
 }
 
 Run runOurs(const Problem& pb, CollisionChecker& checker, const std::string& sampler, double limit,
-            std::uint64_t seed, unsigned threads) {
+            std::uint64_t seed, unsigned threads, double rotation_weight) {
   Run r;
   checker.resetCounters();
   Stopwatch watch;
@@ -105,6 +107,7 @@ Run runOurs(const Problem& pb, CollisionChecker& checker, const std::string& sam
   PlannerConfig pc;
   pc.threads = threads;
   pc.seed = seed;
+  pc.neighbor_rotation_weight = rotation_weight;
   auto planner =
       makePlanner("prm", PlanningContext{&checker, pb.start, pb.goal, alloc, r.preprocess_s}, pc);
   const PlanResult res = planner->solve(Deadline(limit - r.preprocess_s));
@@ -165,6 +168,7 @@ std::string fmt(double v, int prec = 3) {
 int runBench(const BenchOptions& o) {
   if (o.runs < 1) throw InputError("--runs: must be at least 1, got " + std::to_string(o.runs));
   if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
+  requireRotationWeight(o.rotation_weight);
   if (o.time_limit && (!(*o.time_limit > 0) || !std::isfinite(*o.time_limit)))
     throw InputError("--time-limit: must be positive, got " + fmt(*o.time_limit));
   requireOutputFolder("--out-dir", o.out_dir);
@@ -203,7 +207,7 @@ int runBench(const BenchOptions& o) {
           r = runOmpl(pb, checker, c.sampler, limit, seed, o.threads);
         else
 #endif
-          r = runOurs(pb, checker, c.sampler, limit, seed, o.threads);
+          r = runOurs(pb, checker, c.sampler, limit, seed, o.threads, o.rotation_weight);
         r.problem = pb.name;
         r.config = c;
         r.run = run;
@@ -284,6 +288,7 @@ const Registrar reg(
       sub.add_option(
           "--ours", o->ours,
           "voxprm samplers to run (space-separated; voxel settings as voxel:uniform=0.3,band=4)");
+      addRotationWeightOption(sub, o->rotation_weight);
       sub.add_option("--ompl", o->ompl, "OMPL samplers to run with OMPL's PRM (space-separated)");
       sub.add_flag("--no-ompl", o->no_ompl, "Run only voxprm's planner");
       sub.add_option("--out-dir", o->out_dir, "Where to write runs.csv, summary.md, the plot")

@@ -11,6 +11,7 @@
 
 #include "command.h"
 #include "output_paths.h"
+#include "planner_options.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
@@ -19,6 +20,7 @@
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
 #include "voxprm/planning/prm.h"
+#include "voxprm/planning/roadmap_builder.h"
 #include "voxprm/problem/planning_setup.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
@@ -46,6 +48,7 @@ struct PlanOptions {
   unsigned threads{2};
   std::string connect{"component"};
   unsigned expand_every{0};
+  double rotation_weight{0.0};  // 0 = the robot's (PlannerConfig::neighbor_rotation_weight)
   std::string out;
   bool json{false};
 };
@@ -142,6 +145,7 @@ int runPlan(const PlanOptions& o) {
   // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
   requireKnown("sampler", o.sampler.substr(0, o.sampler.find(':')), samplerNames());
   requireKnown("--connect strategy", o.connect, {"all", "component"});
+  requireRotationWeight(o.rotation_weight);
   requireOutputFile("--out", o.out);
   requireOutputFile("--html", o.html);
   requireOutputFile("--glb", o.glb);
@@ -170,6 +174,7 @@ int runPlan(const PlanOptions& o) {
   config.connection =
       o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   config.expand_every = o.expand_every;
+  config.neighbor_rotation_weight = o.rotation_weight;
   Progress progress("roadmap samples", 0, !quiet() && !o.json);
   config.progress = &progress;
   auto planner = makePlanner(o.planner, setup.planningContext(), config);
@@ -197,6 +202,7 @@ int runPlan(const PlanOptions& o) {
     j["sampler"] = o.sampler;
     j["seed"] = o.seed;
     j["threads"] = o.threads;
+    j["neighbor_rotation_weight"] = RoadmapBuilder::neighborRotationWeight(checker, config);
     j["time_limit_s"] = time_limit_s;
     j["solved"] = r.solved();
     j["status"] = std::string(toString(r.status));
@@ -274,6 +280,7 @@ const Registrar reg(
                      "prm/prmstar: a roadmap-expansion batch (random bounce walks, as OMPL's "
                      "PRM) after every N sample batches; 0 = never")
           ->capture_default_str();
+      addRotationWeightOption(sub, o->rotation_weight);
       sub.add_option("--resolution", o->resolution,
                      "voxel samplers: grid cells along the bounds' longest axis");
       sub.add_option("--relaxation", o->relaxation,

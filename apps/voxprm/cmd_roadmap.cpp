@@ -11,6 +11,7 @@
 #include <string>
 
 #include "command.h"
+#include "planner_options.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
 #include "voxprm/core/progress.h"
@@ -54,6 +55,7 @@ int runBuild(BuildOptions& o) {
     throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.roadmap.relaxation));
   requireKnown("planner", o.roadmap.planner, plannerNames());
   requireKnown("--connect strategy", o.connect, {"all", "component"});
+  requireRotationWeight(o.roadmap.neighbor_rotation_weight);
   o.roadmap.connection =
       o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   requireKnown("sampler", o.roadmap.sampler.substr(0, o.roadmap.sampler.find(':')), samplerNames());
@@ -134,6 +136,7 @@ int runInfo(const std::string& file, bool json) {
     j["planner"] = c.options.planner;
     j["sampler"] = c.options.sampler;
     j["seed"] = c.options.seed;
+    j["neighbor_rotation_weight"] = c.options.neighbor_rotation_weight;
     j["samples"] = c.samples_drawn;
     j["queries"] = c.queries_run;
     j["vertices"] = c.poses.size();
@@ -187,6 +190,7 @@ const Registrar reg(
                        "PRM: try all k nearest (all, as OMPL) or the nearest of each component "
                        "(component)")
           ->capture_default_str();
+      addRotationWeightOption(*build, o->roadmap.neighbor_rotation_weight);
       build->add_option("--resolution", o->roadmap.resolution,
                         "voxel samplers: grid cells along the bounds' longest axis");
       build->add_option("--relaxation", o->roadmap.relaxation,

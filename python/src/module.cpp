@@ -768,6 +768,7 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
                                d["relaxation"] = o.relaxation;
                                d["seed"] = o.seed;
                                d["neighbors"] = o.neighbors;
+                               d["neighbor_rotation_weight"] = o.neighbor_rotation_weight;
                                d["batch_size"] = o.batch_size;
                                d["threads"] = o.threads;
                                return d;

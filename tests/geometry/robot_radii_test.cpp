@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -132,6 +133,44 @@ TEST(RobotRadii, PointTriangleDistanceAgainstSampling) {
     ASSERT_LE(exact, best + 1e-12);
     ASSERT_NEAR(exact, best, 0.02 * ((b - a).norm() + (c - a).norm()));
   }
+}
+
+// The mean of |x|^2 over a face x = 1 of [-1, 1]^3 is 1 + 1/3 + 1/3.
+TEST(SurfaceRmsRadius, OfABoxAboutItsCentre) {
+  EXPECT_NEAR(surfaceRmsRadius(makeBox(Vec3(-1, -1, -1), Vec3(1, 1, 1))), std::sqrt(5.0 / 3.0),
+              1e-12);
+  EXPECT_EQ(surfaceRmsRadius(TriangleMesh{}), 0.0);
+}
+
+// Against points drawn uniformly on the surface (a triangle by area, then a point in it), on a
+// bundled robot whose triangles differ in size by orders of magnitude; a copy of every triangle
+// (a double-sided mesh) changes nothing.
+TEST(SurfaceRmsRadius, IsTheRmsDistanceOfUniformSurfacePoints) {
+  const LoadedMesh m = loadMesh(VOXPRM_DATA_DIR "/omplapp/bugtrap_robot.dae");
+  const TriangleMesh& robot = m.mesh;
+  std::vector<double> prefix;
+  double area = 0;
+  for (std::size_t t = 0; t < robot.size(); ++t) {
+    const auto [a, b, c] = robot.corners(t);
+    area += 0.5 * (b - a).cross(c - a).norm();
+    prefix.push_back(area);
+  }
+  Rng rng(5);
+  double sum = 0;
+  constexpr int kPoints = 400000;
+  for (int i = 0; i < kPoints; ++i) {
+    const auto t =
+        std::upper_bound(prefix.begin(), prefix.end(), rng.uniform01() * area) - prefix.begin();
+    const auto [a, b, c] = robot.corners(std::min<std::size_t>(t, robot.size() - 1));
+    double u = rng.uniform01(), v = rng.uniform01();
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    sum += (a + u * (b - a) + v * (c - a)).squaredNorm();
+  }
+  const double rms = surfaceRmsRadius(robot);
+  EXPECT_NEAR(rms, std::sqrt(sum / kPoints), 0.005 * rms);
+  TriangleMesh twice = robot;
+  twice.append(robot);
+  EXPECT_NEAR(surfaceRmsRadius(twice), rms, 1e-9 * rms);
 }
 
 TEST(RobotRadii, CircumscribedBoundsEveryVertexOfABundledRobot) {

@@ -192,6 +192,15 @@ TEST(PlannerFactory, NamesAndErrors) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "planner threads must be at least 1, got 0");
   }
+  PlannerConfig negative;
+  negative.neighbor_rotation_weight = -0.5;
+  try {
+    (void)plannerFor("prm", p, negative);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "planner neighbour rotation weight must be finite and at least 0, got -0.5");
+  }
 }
 
 }  // namespace

@@ -4,7 +4,12 @@
 // deterministic across thread counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <set>
+
 #include "synthetic_problems.h"
+#include "voxprm/geometry/robot_radii.h"
 #include "voxprm/planning/roadmap_builder.h"
 #include "voxprm/sampling/uniform_sampler.h"
 
@@ -181,6 +186,52 @@ TEST(RoadmapBuilder, VerticesAreTheValidSamplesOfTheRunsStreamsInOrder) {
     EXPECT_EQ(b.samplerTotals().calls, 64u);
     EXPECT_EQ(b.samplerTotals().successes, expected.size());
   }
+}
+
+// Each new vertex's candidates are its k nearest among the earlier vertices in the space's
+// metric with the rotation weighted by the robot's size (2 sqrt(2/3) x its surface RMS radius):
+// an oracle by brute force over that metric, in a world whose one obstacle is out of reach, so
+// that every candidate edge is valid and, with all k tried, every candidate is an edge. The
+// same samples under OMPL's weight 1 pick other neighbours, so the test tells the two apart.
+TEST(RoadmapBuilder, NeighboursAreNearestInTheRobotAwareMetric) {
+  TriangleMesh far_box = makeBox(Vec3::Constant(100), Vec3::Constant(101));
+  SyntheticProblem p =
+      testing::finish(makeBox(Vec3(-2, -1, -0.5), Vec3(2, 1, 0.5)), std::move(far_box),
+                      testing::cube(0, 10), testing::at(1, 1, 1), testing::at(9, 9, 9));
+  PlannerConfig config;
+  config.seed = 3;
+  config.batch_size = 16;
+  config.neighbors = 5;
+  config.connection = ConnectionStrategy::kAllNearest;
+  const double w = RoadmapBuilder::neighborRotationWeight(*p.checker, config);
+  EXPECT_NEAR(w, 2 * std::sqrt(2.0 / 3.0) * surfaceRmsRadius(p.robot), 1e-12);
+  EXPECT_GT(w, 2.0);
+  RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), config);
+  EXPECT_EQ(b.neighborSpace().weights().rotation, w);
+  grow(b, 4);
+  const Roadmap& map = b.roadmap();
+  ASSERT_EQ(map.vertexCount(), 64u);
+  std::vector<std::set<std::uint32_t>> earlier(map.vertexCount());
+  map.forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState) { earlier[v].insert(u); });
+  auto nearestBefore = [&](std::uint32_t v, double rotation_weight) {
+    const Se3Space metric(p.space->bounds(), Se3Weights{1.0, rotation_weight});
+    std::vector<Neighbor> all;
+    for (std::uint32_t u = 0; u < v; ++u)
+      all.push_back({u, metric.distance(map.pose(v), map.pose(u))});
+    std::sort(all.begin(), all.end());
+    std::set<std::uint32_t> k;
+    for (std::size_t i = 0; i < std::min<std::size_t>(5, all.size()); ++i) k.insert(all[i].index);
+    return k;
+  };
+  int differ = 0;
+  for (std::uint32_t v = 0; v < map.vertexCount(); ++v) {
+    ASSERT_EQ(earlier[v], nearestBefore(v, w)) << "vertex " << v;
+    differ += earlier[v] != nearestBefore(v, 1.0);
+  }
+  EXPECT_GT(differ, 10);
+
+  config.neighbor_rotation_weight = 1.0;
+  EXPECT_EQ(RoadmapBuilder::neighborRotationWeight(*p.checker, config), 1.0);
 }
 
 }  // namespace

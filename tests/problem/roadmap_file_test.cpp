@@ -104,6 +104,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   const Problem pb = wallProblem();
   RoadmapOptions o = uniformOptions();
   o.connection = ConnectionStrategy::kAllNearest;  // not the default: stored and used again
+  o.neighbor_rotation_weight = 2.5;                // so is this
   ProblemRoadmap built(pb, o);
   PlanStats stats;
   built.planner().growTo(320, Deadline(kGenerous), stats);
@@ -117,6 +118,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   EXPECT_EQ(c.options.planner, "prm");
   EXPECT_EQ(c.options.seed, 3u);
   EXPECT_EQ(c.options.connection, ConnectionStrategy::kAllNearest);
+  EXPECT_EQ(c.options.neighbor_rotation_weight, 2.5);
   EXPECT_EQ(c.samples_drawn, 320u);
   EXPECT_EQ(c.queries_run, built.planner().builder().queriesRun());
   EXPECT_EQ(c.cfg_path, "");
@@ -125,6 +127,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
 
   const auto loaded = ProblemRoadmap::load(file, pb, 1);
   EXPECT_EQ(loaded->planner().config().connection, ConnectionStrategy::kAllNearest);
+  EXPECT_EQ(loaded->planner().builder().neighborSpace().weights().rotation, 2.5);
   expectSameRoadmap(built.planner(), loaded->planner());
   EXPECT_EQ(loaded->planner().componentCount(), built.planner().componentCount());
   // Saved again, the same bytes.
@@ -266,10 +269,12 @@ TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
   EXPECT_EQ(refused(""), b + ": not a voxprm roadmap file (bad magic)");
   EXPECT_EQ(refused("solid cube\nfacet normal 0 0 1\n"),
             b + ": not a voxprm roadmap file (bad magic)");
-  std::string v2 = bytes;
-  v2[8] = 2;
-  EXPECT_EQ(refused(v2),
-            b + ": roadmap file version 2 is not supported (this voxprm reads version 1)");
+  for (const char version : {1, 3}) {
+    std::string other = bytes;
+    other[8] = version;
+    EXPECT_EQ(refused(other), b + ": roadmap file version " + std::to_string(version) +
+                                  " is not supported (this voxprm reads version 2)");
+  }
   EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(scratch() / "none.vxr"); }),
             "cannot read roadmap file '" + (scratch() / "none.vxr").string() + "': no such file");
   // Every truncation is refused, never parsed.

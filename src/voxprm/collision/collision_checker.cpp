@@ -31,6 +31,7 @@
 #include <utility>
 
 #include "voxprm/core/error.h"
+#include "voxprm/geometry/robot_radii.h"
 
 namespace voxprm {
 
@@ -87,7 +88,7 @@ struct CollisionChecker::Impl {
 
 CollisionChecker::CollisionChecker(const TriangleMesh& robot, const TriangleMesh& world,
                                    const Se3Space& space)
-    : impl_(std::make_unique<Impl>()), space_(space) {
+    : impl_(std::make_unique<Impl>()), space_(space), robot_rms_radius_(surfaceRmsRadius(robot)) {
   impl_->robot = buildModel(robot, "robot");
   impl_->world = buildModel(world, "world");
 }

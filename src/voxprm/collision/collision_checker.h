@@ -119,6 +119,9 @@ class CollisionChecker {
     certifier_ = std::move(certifier);
   }
   [[nodiscard]] const ClearanceCertifier* certifier() const { return certifier_.get(); }
+  /// surfaceRmsRadius of the robot mesh (geometry/robot_radii.h): how far its surface moves in
+  /// root mean square per radian turned, over sqrt(2/3).
+  [[nodiscard]] double robotRmsRadius() const { return robot_rms_radius_; }
 
  private:
   /// A motion's rate per unit fraction: metres moved and radians turned (rotation angle).
@@ -141,6 +144,7 @@ class CollisionChecker {
   mutable std::atomic<std::uint64_t> triangle_checks_{0};
   mutable std::atomic<std::uint64_t> skipped_states_{0};
   Se3Space space_;
+  double robot_rms_radius_{0.0};
   mutable std::atomic<std::uint64_t> state_checks_{0};
   mutable std::atomic<std::uint64_t> fcl_calls_{0};
   mutable std::atomic<std::uint64_t> motion_checks_{0};

@@ -141,6 +141,19 @@ RobotRadii robotRadii(const TriangleMesh& robot) {
   return r;
 }
 
+double surfaceRmsRadius(const TriangleMesh& robot) {
+  double area = 0, moment = 0;
+  for (std::size_t t = 0; t < robot.size(); ++t) {
+    const auto [a, b, c] = robot.corners(t);
+    const double w = 0.5 * (b - a).cross(c - a).norm();
+    area += w;
+    moment +=
+        w * (a.squaredNorm() + b.squaredNorm() + c.squaredNorm() + a.dot(b) + b.dot(c) + c.dot(a)) /
+        6.0;
+  }
+  return area > 0 ? std::sqrt(moment / area) : 0.0;
+}
+
 PrincipalAxes principalAxes(const TriangleMesh& robot) {
   // Area-weighted first and second moments of the surface: a triangle (a, b, c) of area A has
   // integral of x = A (a + b + c) / 3 and of x x^T = A / 12 (sum v v^T + s s^T), s = a + b + c.

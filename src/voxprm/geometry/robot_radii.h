@@ -25,6 +25,14 @@ struct RobotRadii {
 /// O(triangles). @pre the mesh is in the robot frame (reference point at the origin).
 [[nodiscard]] RobotRadii robotRadii(const TriangleMesh& robot);
 
+/// Root-mean-square distance of the robot's surface points from the reference point, each
+/// triangle weighted by its area (so that vertex density does not matter): the mean of |x|^2
+/// over a triangle (a, b, c) is (|a|^2 + |b|^2 + |c|^2 + a.b + b.c + c.a) / 6. A rotation by a
+/// small angle t about a uniformly random axis moves a point x by t |u x x|, whose mean square
+/// over the axes is (2/3) t^2 |x|^2, so the surface's points move sqrt(2/3) t times this radius
+/// in root mean square. O(triangles); 0 for a mesh without area.
+[[nodiscard]] double surfaceRmsRadius(const TriangleMesh& robot);
+
 /// The robot's principal axes in its own frame: the eigenvectors of the surface's second moment
 /// about its area centroid (each triangle weighted by its area, so that vertex density does not
 /// matter), ordered by the robot's extent along them, thinnest first. A passage-aligned

@@ -1,4 +1,7 @@
 #include "voxprm/planning/planner.h"
+
+#include <cmath>
+#include <sstream>
 #include "voxprm/core/names.h"
 
 #include "voxprm/core/error.h"
@@ -26,6 +29,12 @@ std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext cont
                                      const PlannerConfig& config) {
   if (config.threads == 0) throw InputError("planner threads must be at least 1, got 0");
   if (config.batch_size == 0) throw InputError("planner batch size must be at least 1, got 0");
+  if (!(config.neighbor_rotation_weight >= 0.0 && std::isfinite(config.neighbor_rotation_weight))) {
+    std::ostringstream m;
+    m << "planner neighbour rotation weight must be finite and at least 0, got "
+      << config.neighbor_rotation_weight;
+    throw InputError(m.str());
+  }
   if (!(config.revalidate_scale > 0.0 && config.revalidate_scale <= 1.0))
     throw InputError("planner re-validation scale must be in (0, 1], got " +
                      std::to_string(config.revalidate_scale));

@@ -99,6 +99,14 @@ struct PlannerConfig {
   unsigned threads{2};  ///< sampling and edge-check threads. @pre > 0
   std::uint64_t seed{1};
   unsigned neighbors{0};  ///< k; 0 = the planner's default (PRM 10, LazyPRM 5, as OMPL)
+  /// Weight of the rotation distance in the metric that picks a new vertex's k nearest (and a
+  /// query pose's); the translation weight stays the space's. 0 = the robot's: 2 sqrt(2/3) x
+  /// CollisionChecker::robotRmsRadius, so that a rotation counts as far as it moves the robot's
+  /// surface in root mean square (OMPL's rotation distance is half the angle). 1 = OMPL's SE3
+  /// metric, which on a robot tens of metres across picks neighbours by position alone.
+  /// Edge costs, path lengths and the motion resolution keep the space's metric either way.
+  /// @pre >= 0 and finite
+  double neighbor_rotation_weight{0.0};
   ConnectionStrategy connection{ConnectionStrategy::kPerComponent};
   /// PRM/PRM*: one roadmap-expansion batch (random bounce walks from poorly connected
   /// vertices, as OMPL's PRM::expandRoadmap) after every `expand_every` sample batches;

@@ -4,7 +4,12 @@
 // high-dimensional configuration spaces", IEEE T-RA 1996 (PRM); Karaman & Frazzoli,
 // "Sampling-based algorithms for optimal motion planning", IJRR 2011 (PRM*, k-nearest form with
 // OMPL's constant k = e + e/d, d = 6); Bohlin & Kavraki, "Path planning using lazy PRM",
-// ICRA 2000 (LazyPRM). Connection: a new vertex tries its k nearest neighbours, either all of
+// ICRA 2000 (LazyPRM). Neighbours are nearest in the space's metric with the rotation weighted
+// by the robot's size (PlannerConfig::neighbor_rotation_weight: a rotation counts as far as it
+// moves the robot's surface), not OMPL's weight 1, under which a robot tens of metres across
+// gets neighbours by position alone and its edges to them turn through the walls (alpha-1.5,
+// 30 seeds: median time to solve 2.00 -> 0.86 s; docs/benchmarks.md "Neighbours by a
+// robot-aware metric"). Connection: a new vertex tries its k nearest neighbours, either all of
 // them whatever their component (OMPL 1.5's PRM; PRM* and LazyPRM always), or, by default for
 // PRM, per component: the nearest candidate of each component first, the next one of that
 // component only when the motion to the previous failed (the original PRM's "different
@@ -74,7 +79,11 @@ RoadmapBuilder::RoadmapBuilder(PrmVariant variant, const CollisionChecker& check
       checker_(checker),
       config_(config),
       roadmap_(checker.space()),
-      nn_(checker.space()),
+      nn_space_(checker.space().bounds(),
+                Se3Weights{checker.space().weights().translation,
+                           neighborRotationWeight(checker, config)},
+                checker.space().segmentFraction()),
+      nn_(nn_space_),
       sample_root_(Rng(config.seed).fork(0)),
       query_root_(Rng(config.seed).fork(1)),
       expand_root_(Rng(config.seed).fork(2)) {
@@ -118,6 +127,13 @@ SamplerStats RoadmapBuilder::rawSamplerTotals() const {
   SamplerStats total;
   for (const auto& s : samplers_) total += s->stats();
   return total;
+}
+
+double RoadmapBuilder::neighborRotationWeight(const CollisionChecker& checker,
+                                              const PlannerConfig& config) {
+  if (config.neighbor_rotation_weight > 0) return config.neighbor_rotation_weight;
+  const double w = 2 * std::sqrt(2.0 / 3.0) * checker.robotRmsRadius();
+  return w > 0 ? w : checker.space().weights().rotation;
 }
 
 std::size_t RoadmapBuilder::neighborCount(std::size_t existing) const {
@@ -204,12 +220,12 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
     std::uint32_t from, to;  // neighbour, new vertex
   };
   std::vector<Candidate> candidates;
-  const Se3Space& space = checker_.space();
   for (std::size_t j = 0; j < fresh.size(); ++j) {
     const std::size_t k = neighborCount(base + j);
     std::vector<Neighbor> near = nn_.nearest(fresh[j], k);
     for (std::size_t m = 0; m < j; ++m)
-      near.push_back({static_cast<std::uint32_t>(base + m), space.distance(fresh[j], fresh[m])});
+      near.push_back(
+          {static_cast<std::uint32_t>(base + m), nn_space_.distance(fresh[j], fresh[m])});
     std::sort(near.begin(), near.end());
     if (near.size() > k) near.resize(k);
     for (const auto& n : near)

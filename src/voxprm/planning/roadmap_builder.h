@@ -65,6 +65,12 @@ class RoadmapBuilder {
   [[nodiscard]] Roadmap& roadmap() { return roadmap_; }
   [[nodiscard]] const Roadmap& roadmap() const { return roadmap_; }
   [[nodiscard]] const Se3NearestNeighbors& neighbors() const { return nn_; }
+  /// The metric of neighbors(): the space's, with config.neighbor_rotation_weight.
+  [[nodiscard]] const Se3Space& neighborSpace() const { return nn_space_; }
+  /// The rotation weight config.neighbor_rotation_weight asks for (0: the robot's; the space's
+  /// own weight when the robot has no surface).
+  [[nodiscard]] static double neighborRotationWeight(const CollisionChecker& checker,
+                                                     const PlannerConfig& config);
   /// The samplers' counters summed over threads: the batches drawn so far and draws a deadline
   /// cut short, not a whole batch held for the next call (drawn ahead during the last edge
   /// checks, or drawn for a batch the deadline then stopped).
@@ -110,6 +116,7 @@ class RoadmapBuilder {
   PlannerConfig config_;
   std::vector<std::unique_ptr<StateSampler>> samplers_;  // one per thread
   Roadmap roadmap_;
+  Se3Space nn_space_;  // before nn_, which copies it
   Se3NearestNeighbors nn_;
   Rng sample_root_;
   Rng query_root_;

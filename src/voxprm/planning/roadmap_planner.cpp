@@ -129,7 +129,7 @@ std::pair<std::size_t, std::size_t> RoadmapPlanner::connect(const Pose& start, c
     if (q == s) ++start_edges;
     if (q == g || other == g) ++goal_edges;
   };
-  const double d_sg = checker.space().distance(start, goal);
+  const double d_sg = builder_.neighborSpace().distance(start, goal);
   if (near_start.size() < k || d_sg <= near_start.back().distance) tryEdge(s, g);
   for (const auto& n : near_start) tryEdge(s, n.index);
   for (const auto& n : near_goal) tryEdge(g, n.index);

@@ -1,6 +1,7 @@
 // The .vxr roadmap file and a problem's roadmap.
 //
-// Byte layout (version 1), all integers and floats little-endian, no padding:
+// Byte layout (version 2; version 1 had no neighbour rotation weight), all integers and floats
+// little-endian, no padding:
 //   header (32 bytes): magic "VOXPRMRM" | u32 version | u32 0 | u64 payload bytes |
 //                      u64 contentHash64(payload)
 //   payload:
@@ -8,7 +9,8 @@
 //                f64 segment fraction | f64 translation weight | f64 rotation weight
 //     options:   str planner | str sampler | i32 resolution | i32 relaxation | u64 seed |
 //                u32 neighbors | u8 connection (0 all nearest, 1 per component) |
-//                u64 batch size | u32 shortcut attempts | f64 revalidate scale
+//                u64 batch size | u32 shortcut attempts | f64 revalidate scale |
+//                f64 neighbour rotation weight (0 = the robot's)
 //     str cfg path | u64 samples drawn | u64 queries run
 //     u64 V | f64[7 V] poses (x y z qx qy qz qw per vertex)
 //     u64 E | u32[E] u | u32[E] v | u8[E] edge state (0 unchecked, 1 valid)
@@ -28,6 +30,7 @@
 
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <iomanip>
 #include <sstream>
@@ -317,6 +320,7 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
   w.put(static_cast<std::uint64_t>(o.batch_size));
   w.put(static_cast<std::uint32_t>(o.shortcut_attempts));
   w.put(o.revalidate_scale);
+  w.put(o.neighbor_rotation_weight);
   w.putString(c.cfg_path);
   w.put(c.samples_drawn);
   w.put(c.queries_run);
@@ -415,6 +419,9 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
   o.batch_size = static_cast<std::size_t>(r.get<std::uint64_t>("options"));
   o.shortcut_attempts = r.get<std::uint32_t>("options");
   o.revalidate_scale = r.get<double>("options");
+  o.neighbor_rotation_weight = r.get<double>("options");
+  if (!(o.neighbor_rotation_weight >= 0.0 && std::isfinite(o.neighbor_rotation_weight)))
+    r.corrupt("neighbour rotation weight " + std::to_string(o.neighbor_rotation_weight));
   c.cfg_path = r.getString("cfg path");
   c.samples_drawn = r.get<std::uint64_t>("counters");
   c.queries_run = r.get<std::uint64_t>("counters");
@@ -538,6 +545,7 @@ void ProblemRoadmap::prepare(const std::shared_ptr<const VoxelMap>& prebuilt) {
   config.batch_size = o.batch_size;
   config.shortcut_attempts = o.shortcut_attempts;
   config.revalidate_scale = o.revalidate_scale;
+  config.neighbor_rotation_weight = o.neighbor_rotation_weight;
   config.progress = o.progress;
   planner_ = std::make_unique<RoadmapPlanner>(variant, *checker_, prepared_.allocator, config);
 }

@@ -59,7 +59,9 @@ struct RoadmapOptions {
   std::size_t batch_size{32};       ///< samples per batch
   unsigned shortcut_attempts{100};  ///< per query path
   double revalidate_scale{0.1};     ///< fine re-validation scale of query paths
-  unsigned threads{2};              ///< not stored: results do not depend on it. @pre > 0
+  /// PlannerConfig::neighbor_rotation_weight as given (0 = the robot's).
+  double neighbor_rotation_weight{0.0};
+  unsigned threads{2};  ///< not stored: results do not depend on it. @pre > 0
   /// Not stored: counts samples as the roadmap grows (a progress bar); not owned, may be null.
   Progress* progress{nullptr};
 };
@@ -89,7 +91,7 @@ struct RoadmapFile {
 };
 
 /// The file format version this build writes and reads.
-inline constexpr std::uint32_t kRoadmapFileVersion = 1;
+inline constexpr std::uint32_t kRoadmapFileVersion = 2;
 
 /// Writes the file atomically (temporary name in the same folder, fsync, rename): a reader or a
 /// killed writer never leaves a partial file at `file`. Temporary files of earlier writers of

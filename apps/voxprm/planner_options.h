@@ -1,0 +1,28 @@
+#pragma once
+// Planner options several subcommands share.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <sstream>
+
+#include "voxprm/core/error.h"
+
+namespace voxprm::cli {
+
+/// --rotation-weight: PlannerConfig::neighbor_rotation_weight (0, the default, = the robot's).
+inline void addRotationWeightOption(CLI::App& sub, double& weight) {
+  sub.add_option("--rotation-weight", weight,
+                 "weight of the rotation distance in the metric that picks each new vertex's "
+                 "nearest neighbours: 0 = the robot's (a rotation counts as far as it moves the "
+                 "robot's surface), 1 = OMPL's SE3 metric")
+      ->capture_default_str();
+}
+
+/// @throws InputError "--rotation-weight: must be 0 (the robot's) or a positive number, got W"
+inline void requireRotationWeight(double weight) {
+  if (weight >= 0.0 && std::isfinite(weight)) return;
+  std::ostringstream m;
+  m << "--rotation-weight: must be 0 (the robot's) or a positive number, got " << weight;
+  throw InputError(m.str());
+}
+
+}  // namespace voxprm::cli
