@@ -53,7 +53,8 @@ std::string fmt(double x, int digits = 1) {
 }
 
 /// A 100k-vertex roadmap shaped like a PRM's: uniform poses in the problem's bounds, each joined
-/// to its 5 nearest earlier vertices (the SE(3) metric).
+/// to its 5 nearest earlier vertices (OMPL's SE(3) metric; the PRM's own neighbours weight the
+/// rotation by the robot's size, which changes which 5, not the roadmap's size or shape).
 void syntheticRoadmap(const Problem& pb, std::size_t n, std::vector<Pose>& poses,
                       std::vector<RoadmapEdge>& edges) {
   Rng rng(1);

@@ -213,6 +213,10 @@ TEST(RoadmapCli, BadInputExitsTwoWithItsMessage) {
   EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
                           "--samples 0")),
             "voxprm: error: --samples: must be at least 1, got 0\n");
+  EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
+                          "--rotation-weight -3")),
+            "voxprm: error: --rotation-weight: must be 0 (the robot's) or a positive number, got "
+            "-3\n");
   const auto missing = scratch() / "missing.vxr";
   EXPECT_EQ(err(runVoxprm("query " + quoted(missing) + " --start " + poseArgs(pb.start) +
                           " --goal " + poseArgs(pb.goal))),

@@ -280,6 +280,17 @@ TEST(RoadmapPlanner, BadConfigAndPlannerNames) {
         }
       },
       InputError);
+  // The same checks as makePlanner's: a roadmap's planner never runs with a weight its file
+  // would refuse.
+  PlannerConfig nan_weight;
+  nan_weight.neighbor_rotation_weight = std::nan("");
+  try {
+    RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), nan_weight);
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "planner neighbour rotation weight must be finite and at least 0, got nan");
+  }
   EXPECT_EQ(prmVariant("lazyprm"), PrmVariant::kLazyPrm);
   EXPECT_EQ(prmVariantName(PrmVariant::kPrmStar), "prmstar");
   try {

@@ -269,6 +269,12 @@ TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
   EXPECT_EQ(refused(""), b + ": not a voxprm roadmap file (bad magic)");
   EXPECT_EQ(refused("solid cube\nfacet normal 0 0 1\n"),
             b + ": not a voxprm roadmap file (bad magic)");
+  // A file whose checksum holds but whose contents do not make sense (written by hand here).
+  RoadmapFile odd = readRoadmapFile(good);
+  odd.options.neighbor_rotation_weight = -1;
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (neighbour rotation weight -1)");
   for (const char version : {1, 3}) {
     std::string other = bytes;
     other[8] = version;

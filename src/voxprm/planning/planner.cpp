@@ -25,8 +25,7 @@ std::string_view toString(PlanStatus status) {
 
 std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar"}; }
 
-std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,
-                                     const PlannerConfig& config) {
+void validatePlannerConfig(const PlannerConfig& config) {
   if (config.threads == 0) throw InputError("planner threads must be at least 1, got 0");
   if (config.batch_size == 0) throw InputError("planner batch size must be at least 1, got 0");
   if (!(config.neighbor_rotation_weight >= 0.0 && std::isfinite(config.neighbor_rotation_weight))) {
@@ -38,6 +37,11 @@ std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext cont
   if (!(config.revalidate_scale > 0.0 && config.revalidate_scale <= 1.0))
     throw InputError("planner re-validation scale must be in (0, 1], got " +
                      std::to_string(config.revalidate_scale));
+}
+
+std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,
+                                     const PlannerConfig& config) {
+  validatePlannerConfig(config);
   VOXPRM_DEMAND(context.checker != nullptr, "a planner needs a collision checker");
   VOXPRM_DEMAND(context.sampler != nullptr, "a planner needs a sampler allocator");
   requireKnown("planner", name, plannerNames());

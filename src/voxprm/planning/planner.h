@@ -121,6 +121,10 @@ struct PlannerConfig {
   Progress* progress{nullptr};
 };
 
+/// @throws InputError for threads == 0, batch_size == 0, a neighbour rotation weight below 0 or
+///         not finite, or revalidate_scale outside (0, 1] (one line naming the setting).
+void validatePlannerConfig(const PlannerConfig& config);
+
 /// "prm", "lazyprm", "prmstar".
 [[nodiscard]] std::vector<std::string> plannerNames();
 /// @throws InputError "unknown planner '<name>' (valid: prm, lazyprm, prmstar)", or for

@@ -74,11 +74,7 @@ std::string_view prmVariantName(PrmVariant variant) {
 
 namespace {
 const PlannerConfig& validated(const PlannerConfig& config) {
-  if (config.threads == 0) throw InputError("planner threads must be at least 1, got 0");
-  if (config.batch_size == 0) throw InputError("planner batch size must be at least 1, got 0");
-  if (!(config.revalidate_scale > 0.0 && config.revalidate_scale <= 1.0))
-    throw InputError("planner re-validation scale must be in (0, 1], got " +
-                     std::to_string(config.revalidate_scale));
+  validatePlannerConfig(config);
   return config;
 }
 }  // namespace

@@ -420,8 +420,11 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
   o.shortcut_attempts = r.get<std::uint32_t>("options");
   o.revalidate_scale = r.get<double>("options");
   o.neighbor_rotation_weight = r.get<double>("options");
-  if (!(o.neighbor_rotation_weight >= 0.0 && std::isfinite(o.neighbor_rotation_weight)))
-    r.corrupt("neighbour rotation weight " + std::to_string(o.neighbor_rotation_weight));
+  if (!(o.neighbor_rotation_weight >= 0.0 && std::isfinite(o.neighbor_rotation_weight))) {
+    std::ostringstream m;
+    m << "neighbour rotation weight " << o.neighbor_rotation_weight;
+    r.corrupt(m.str());
+  }
   c.cfg_path = r.getString("cfg path");
   c.samples_drawn = r.get<std::uint64_t>("counters");
   c.queries_run = r.get<std::uint64_t>("counters");

@@ -100,7 +100,7 @@ inline constexpr std::uint32_t kRoadmapFileVersion = 2;
 void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& contents);
 /// Reads and checks a file. @throws InputError with one line naming the file:
 ///   "<file>: not a voxprm roadmap file (bad magic)",
-///   "<file>: roadmap file version <v> is not supported (this voxprm reads version 1)",
+///   "<file>: roadmap file version <v> is not supported (this voxprm reads version 2)",
 ///   "<file>: truncated roadmap file (<n> bytes, expected <m>)",
 ///   "<file>: corrupt roadmap file (checksum mismatch)",
 ///   "<file>: corrupt roadmap file (<what>)" for inconsistent contents; or readFile's message.
