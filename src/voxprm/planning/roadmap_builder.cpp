@@ -220,17 +220,25 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
     std::uint32_t from, to;  // neighbour, new vertex
   };
   std::vector<Candidate> candidates;
-  for (std::size_t j = 0; j < fresh.size(); ++j) {
-    const std::size_t k = neighborCount(base + j);
-    std::vector<Neighbor> near = nn_.nearest(fresh[j], k);
-    for (std::size_t m = 0; m < j; ++m)
-      near.push_back(
-          {static_cast<std::uint32_t>(base + m), nn_space_.distance(fresh[j], fresh[m])});
-    std::sort(near.begin(), near.end());
-    if (near.size() > k) near.resize(k);
-    for (const auto& n : near)
+  // Each new vertex's neighbours are a pure function of the roadmap before the batch and its
+  // batch mates, so they are found in parallel (under the robot-aware weight the search is
+  // about a tenth of alpha-1.5's CPU time) and listed in sample order.
+  std::vector<std::vector<Neighbor>> nears(fresh.size());
+  parallelChunks(fresh.size(), threads, 4, [&](std::size_t b, std::size_t e, unsigned) {
+    for (std::size_t j = b; j < e; ++j) {
+      const std::size_t k = neighborCount(base + j);
+      std::vector<Neighbor>& near = nears[j];
+      near = nn_.nearest(fresh[j], k);
+      for (std::size_t m = 0; m < j; ++m)
+        near.push_back(
+            {static_cast<std::uint32_t>(base + m), nn_space_.distance(fresh[j], fresh[m])});
+      std::sort(near.begin(), near.end());
+      if (near.size() > k) near.resize(k);
+    }
+  });
+  for (std::size_t j = 0; j < fresh.size(); ++j)
+    for (const auto& n : nears[j])
       candidates.push_back({n.index, static_cast<std::uint32_t>(base + j)});
-  }
 
   // Groups of candidates checked one after another: per component, the candidates of one new
   // vertex that lie in one component of the roadmap as it was before the batch (a batch mate is
