@@ -7,14 +7,14 @@
 // ICRA 2000 (LazyPRM). Neighbours are nearest in the space's metric with the rotation weighted
 // by the robot's size (PlannerConfig::neighbor_rotation_weight: a rotation counts as far as it
 // moves the robot's surface), not OMPL's weight 1, under which a robot tens of metres across
-// gets neighbours by position alone and its edges to them turn through the walls (alpha-1.5,
-// 30 seeds: median time to solve 2.00 -> 0.86 s; docs/benchmarks.md "Neighbours by a
-// robot-aware metric"). Connection: a new vertex tries its k nearest neighbours, either all of
-// them whatever their component (OMPL 1.5's PRM; PRM* and LazyPRM always), or, by default for
-// PRM, per component: the nearest candidate of each component first, the next one of that
-// component only when the motion to the previous failed (the original PRM's "different
-// components" rule, with retries). An edge inside a component adds no connectivity, and in open
-// space a new vertex joins its neighbours' component with its first check: about one motion
+// gets neighbours by position alone and its edges to them turn through the walls (seeds 1-10,
+// median time to solve: alpha-1.5 1.85 -> 0.92 s, bugtrap 1.74 -> 0.44 s; docs/benchmarks.md
+// "Neighbours by a robot-aware metric"). Connection: a new vertex tries its k nearest
+// neighbours, either all of them whatever their component (OMPL 1.5's PRM; PRM* and LazyPRM
+// always), or, by default for PRM, per component: the nearest candidate of each component first,
+// the next one of that component only when the motion to the previous failed (the original PRM's
+// "different components" rule, with retries). An edge inside a component adds no connectivity, and
+// in open space a new vertex joins its neighbours' component with its first check: about one motion
 // check per vertex instead of k. Expansion (PRM, PRM*): as OMPL's PRM::expandRoadmap, after
 // every expand_every sample batches a batch of random bounce walks (Kavraki et al. 1996's
 // expansion step) starts from vertices drawn with weight failed/attempted connections, so
