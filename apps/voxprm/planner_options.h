@@ -1,10 +1,10 @@
 #pragma once
 // Planner options several subcommands share.
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <sstream>
 
 #include "voxprm/core/error.h"
+#include "voxprm/planning/planner.h"
 
 namespace voxprm::cli {
 
@@ -19,7 +19,7 @@ inline void addRotationWeightOption(CLI::App& sub, double& weight) {
 
 /// @throws InputError "--rotation-weight: must be 0 (the robot's) or a positive number, got W"
 inline void requireRotationWeight(double weight) {
-  if (weight >= 0.0 && std::isfinite(weight)) return;
+  if (validNeighborRotationWeight(weight)) return;
   std::ostringstream m;
   m << "--rotation-weight: must be 0 (the robot's) or a positive number, got " << weight;
   throw InputError(m.str());

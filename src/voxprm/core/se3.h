@@ -37,10 +37,16 @@ class Se3Space {
 
   [[nodiscard]] const Aabb& bounds() const { return bounds_; }
   [[nodiscard]] const Se3Weights& weights() const { return weights_; }
-  /// Weighted sum of translation and rotation distance (OMPL's CompoundStateSpace::distance).
+  /// Weighted sum of translation and rotation distance (OMPL's CompoundStateSpace::distance):
+  /// translationTerm + rotationTerm, each >= 0.
   [[nodiscard]] double distance(const Pose& a, const Pose& b) const {
-    return weights_.translation * (a.p - b.p).norm() +
-           weights_.rotation * rotationDistance(a.q, b.q);
+    return translationTerm(a, b) + rotationTerm(a, b);
+  }
+  [[nodiscard]] double translationTerm(const Pose& a, const Pose& b) const {
+    return weights_.translation * (a.p - b.p).norm();
+  }
+  [[nodiscard]] double rotationTerm(const Pose& a, const Pose& b) const {
+    return weights_.rotation * rotationDistance(a.q, b.q);
   }
   /// Lerp of the position, slerp of the rotation; t in [0, 1].
   [[nodiscard]] Pose interpolate(const Pose& a, const Pose& b, double t) const;

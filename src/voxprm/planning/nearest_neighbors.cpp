@@ -81,14 +81,13 @@ void Se3NearestNeighbors::searchNearest(std::int32_t node, const Pose& q, std::s
                                         std::vector<Neighbor>& heap) const {
   const Node& n = nodes_[node];
   if (n.left < 0) {
-    const double w_t = space_.weights().translation, w_r = space_.weights().rotation;
     for (auto i : n.items) {
       // The translation term alone already exceeds the k-th distance: the rotation term (an
       // acos, the cost of a search under a large rotation weight) cannot bring it back, since
-      // fl(t + r) >= t for r >= 0. The same sum as Se3Space::distance when it is computed.
-      const double t = w_t * (q.p - poses_[i].p).norm();
+      // fl(t + r) >= t for r >= 0. t + r is Se3Space::distance's sum.
+      const double t = space_.translationTerm(q, poses_[i]);
       if (heap.size() == k && t > heap.front().distance) continue;
-      const Neighbor c{i, t + w_r * rotationDistance(q.q, poses_[i].q)};
+      const Neighbor c{i, t + space_.rotationTerm(q, poses_[i])};
       if (heap.size() < k) {
         heap.push_back(c);
         std::push_heap(heap.begin(), heap.end());

@@ -1,6 +1,5 @@
 #include "voxprm/planning/planner.h"
 
-#include <cmath>
 #include <sstream>
 #include "voxprm/core/names.h"
 
@@ -28,7 +27,7 @@ std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar"}; 
 void validatePlannerConfig(const PlannerConfig& config) {
   if (config.threads == 0) throw InputError("planner threads must be at least 1, got 0");
   if (config.batch_size == 0) throw InputError("planner batch size must be at least 1, got 0");
-  if (!(config.neighbor_rotation_weight >= 0.0 && std::isfinite(config.neighbor_rotation_weight))) {
+  if (!validNeighborRotationWeight(config.neighbor_rotation_weight)) {
     std::ostringstream m;
     m << "planner neighbour rotation weight must be finite and at least 0, got "
       << config.neighbor_rotation_weight;

@@ -1,6 +1,7 @@
 #pragma once
 // The planner plug point (OMPL's Planner: solve under a time limit, clear) and the result every
 // planner reports. Normal outcomes (time out, invalid start or goal) are statuses.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -120,6 +121,11 @@ struct PlannerConfig {
   /// may be null. Never changes what is planned.
   Progress* progress{nullptr};
 };
+
+/// Whether `weight` may be PlannerConfig::neighbor_rotation_weight: finite and >= 0.
+[[nodiscard]] inline bool validNeighborRotationWeight(double weight) {
+  return weight >= 0.0 && std::isfinite(weight);
+}
 
 /// @throws InputError for threads == 0, batch_size == 0, a neighbour rotation weight below 0 or
 ///         not finite, or revalidate_scale outside (0, 1] (one line naming the setting).

@@ -30,7 +30,6 @@
 
 #include <bit>
 #include <cerrno>
-#include <cmath>
 #include <cstring>
 #include <iomanip>
 #include <sstream>
@@ -420,7 +419,7 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
   o.shortcut_attempts = r.get<std::uint32_t>("options");
   o.revalidate_scale = r.get<double>("options");
   o.neighbor_rotation_weight = r.get<double>("options");
-  if (!(o.neighbor_rotation_weight >= 0.0 && std::isfinite(o.neighbor_rotation_weight))) {
+  if (!validNeighborRotationWeight(o.neighbor_rotation_weight)) {
     std::ostringstream m;
     m << "neighbour rotation weight " << o.neighbor_rotation_weight;
     r.corrupt(m.str());
