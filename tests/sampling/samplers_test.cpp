@@ -521,6 +521,10 @@ struct BlockInCube {
     }
     return true;
   }
+  /// The calls that returned a pose.
+  [[nodiscard]] static std::ptrdiff_t successes(const Draws& d) {
+    return std::count_if(d.begin(), d.end(), [](const auto& x) { return x.has_value(); });
+  }
 };
 
 // The voxel sampler's Gaussian share (Boor et al.'s pairs) keeps samples near the obstacle: in
@@ -594,9 +598,7 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   const auto all_bridge = draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", std::nullopt);
   // Some bridges succeed (12 of the 600 calls), so that the comparisons below are not of
   // all-failure draws.
-  ASSERT_GE(
-      std::count_if(all_bridge.begin(), all_bridge.end(), [](auto& x) { return x.has_value(); }),
-      8);
+  ASSERT_GE(BlockInCube::successes(all_bridge), 8);
   ASSERT_FALSE(same(no_bridge, all_bridge));
   // Up to late_after samples the mixture is the start's; from 2 late_after on, the late one.
   EXPECT_TRUE(same(draws(late, std::nullopt), no_bridge));
@@ -664,9 +666,7 @@ TEST(VoxelSampler, TheLateBridgeShareScalesTheOtherSharesInProportion) {
   const auto all_bridge = w.draws("voxel:uniform=0,gaussian=0,bridge=1,bridge_near=0", {});
   // Some bridges succeed (12 of the 600 calls), so that the comparisons below are not of
   // all-failure draws.
-  ASSERT_GE(
-      std::count_if(all_bridge.begin(), all_bridge.end(), [](auto& x) { return x.has_value(); }),
-      8);
+  ASSERT_GE(BlockInCube::successes(all_bridge), 8);
   EXPECT_TRUE(BlockInCube::same(
       w.draws("voxel:uniform=0.5,gaussian=0.5,late_bridge=1,late_after=10,bridge_near=0", 20),
       all_bridge));
