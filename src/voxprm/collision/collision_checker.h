@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "voxprm/collision/check_counters.h"
 #include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/core/se3.h"
 #include "voxprm/geometry/mesh.h"
@@ -104,6 +105,13 @@ class CollisionChecker {
   /// Interior states of motions that checkMotion did not check because a certified neighbour's
   /// margin covers them.
   [[nodiscard]] std::uint64_t skippedStates() const { return skipped_states_.load(); }
+  /// Every counter at once (each read atomically; checks running meanwhile may land in some
+  /// fields and not yet in others).
+  [[nodiscard]] CheckCounters counters() const {
+    return {state_checks_.load(),     fcl_calls_.load(),         motion_checks_.load(),
+            certified_states_.load(), certified_motions_.load(), triangle_checks_.load(),
+            skipped_states_.load()};
+  }
   /// Sets the counters to 0 (not meant to race with checks in other threads).
   void resetCounters();
 
