@@ -1,3 +1,3 @@
 voxprm_add_layer(core
-  SOURCES error.cpp rng.cpp memory.cpp progress.cpp file_io.cpp se3.cpp
+  SOURCES error.cpp checks.cpp rng.cpp memory.cpp progress.cpp file_io.cpp se3.cpp
   PUBLIC_DEPS Eigen3::Eigen Threads::Threads)
