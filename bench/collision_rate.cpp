@@ -1,4 +1,4 @@
-// Collision checks per second on each bundled OMPL.app problem: CollisionChecker::isValid on
+// Collision checks per second on each bundled OMPL.app problem: MeshChecker::isValid on
 // uniform random poses in the problem's bounds (uniform rotations), 1 and 2 threads sharing one
 // checker, checkMotion on random short motions, and FCL distance (clearance) at valid poses.
 // Medians over repetitions.
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/problem/problem.h"
 
@@ -23,7 +23,7 @@ constexpr std::size_t kPool = 4096;  // poses per thread, cycled
 
 struct Loaded {
   Problem problem;
-  std::unique_ptr<CollisionChecker> checker;
+  std::unique_ptr<MeshChecker> checker;
   std::vector<std::vector<Pose>> poses;  // per thread
   double valid_fraction{0};
 };
@@ -31,8 +31,8 @@ struct Loaded {
 std::unique_ptr<Loaded> load(const std::string& name) {
   auto l = std::make_unique<Loaded>();
   l->problem = loadProblem(std::filesystem::path(VOXPRM_DATA_DIR) / "omplapp" / (name + ".cfg"));
-  l->checker = std::make_unique<CollisionChecker>(l->problem.robot, l->problem.world,
-                                                  Se3Space(l->problem.bounds));
+  l->checker = std::make_unique<MeshChecker>(l->problem.robot, l->problem.world,
+                                             Se3Space(l->problem.bounds));
   const Rng root(12345);
   std::size_t valid = 0;
   for (unsigned t = 0; t < 2; ++t) {
@@ -69,7 +69,7 @@ void motionChecks(benchmark::State& state, const Loaded* l) {
   const auto& pool = l->poses[static_cast<std::size_t>(state.thread_index()) % l->poses.size()];
   const Se3Space& space = l->checker->space();
   std::size_t i = 0;
-  const std::uint64_t before = l->checker->stateChecks();
+  const std::uint64_t before = l->checker->counters().state_checks;
   for (auto _ : state) {
     const Pose& a = pool[i];
     const Pose& c = pool[(i + 1) % pool.size()];
@@ -80,10 +80,10 @@ void motionChecks(benchmark::State& state, const Loaded* l) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
   state.counters["states_per_motion"] = benchmark::Counter(
-      static_cast<double>(l->checker->stateChecks() - before) / state.iterations());
+      static_cast<double>(l->checker->counters().state_checks - before) / state.iterations());
 }
 
-// FCL distance (CollisionChecker::clearance) at the pool's valid poses: what a distance-based
+// FCL distance (MeshChecker::clearance) at the pool's valid poses: what a distance-based
 // motion certificate would pay per query, against isValid's cost.
 void clearanceQueries(benchmark::State& state, const Loaded* l) {
   std::vector<Pose> valid;

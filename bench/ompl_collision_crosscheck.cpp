@@ -1,6 +1,6 @@
 // Cross-check driver: voxprm's motion validator against OMPL 1.5's own
 // ompl::base::DiscreteMotionValidator on the bundled OMPL.app problems. Both use the same
-// CollisionChecker for states, so any difference is in the segment count, the interpolation or
+// MeshChecker for states, so any difference is in the segment count, the interpolation or
 // the bisection order. For each motion (every stored-solution pair plus random motions) it
 // compares the answer, the number of states checked and the segment count; exits 1 on any
 // mismatch.
@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/problem/problem.h"
 
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   for (const char* name : {"Easy", "Twistycool", "cubicles", "bugtrap", "alpha-1.5", "Apartment"}) {
     const Problem pb = loadProblem(data / (std::string(name) + ".cfg"));
     const Se3Space space(pb.bounds);
-    const CollisionChecker checker(pb.robot, pb.world, space);
+    const MeshChecker checker(pb.robot, pb.world, space);
 
     auto ompl_space = std::make_shared<ob::SE3StateSpace>();
     ob::RealVectorBounds bounds(3);
@@ -95,9 +95,9 @@ int main(int argc, char** argv) {
       const bool theirs = validator.checkMotion(s1, s2);
       const long their_checks = ompl_checks.load();
       const unsigned their_segments = ompl_space->validSegmentCount(s1, s2);
-      const std::uint64_t before = checker.stateChecks();
+      const std::uint64_t before = checker.counters().state_checks;
       const bool ours = checker.checkMotion(a, b);
-      const auto our_checks = static_cast<long>(checker.stateChecks() - before);
+      const auto our_checks = static_cast<long>(checker.counters().state_checks - before);
       const unsigned our_segments = checker.segmentCount(a, b);
       invalid += !ours;
       if (theirs != ours || their_checks != our_checks || their_segments != our_segments) {

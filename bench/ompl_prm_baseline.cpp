@@ -1,5 +1,5 @@
 // Uniform-sampling PRM: voxprm's planners against OMPL 1.5's ompl::geometric::PRM in the same
-// run, interleaved by run index, on the same FCL checker (our CollisionChecker behind OMPL's
+// run, interleaved by run index, on the same FCL checker (our MeshChecker behind OMPL's
 // StateValidityChecker, OMPL's DiscreteMotionValidator at its default 0.01 resolution).
 //
 //   voxprm_bench_ompl_prm_baseline [--runs N] [--time-limit S] [--problems Easy,cubicles]
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/path_tools.h"
 #include "voxprm/planning/planner.h"
@@ -55,7 +55,7 @@ void setState(ob::ScopedState<ob::SE3StateSpace>& s, const Pose& x) {
   s->rotation().z = x.q.z();
 }
 
-Outcome runOmpl(const Problem& pb, CollisionChecker& checker, double limit) {
+Outcome runOmpl(const Problem& pb, const MeshChecker& checker, double limit) {
   auto space = std::make_shared<ob::SE3StateSpace>();
   ob::RealVectorBounds bounds(3);
   for (int i = 0; i < 3; ++i) {
@@ -74,12 +74,12 @@ Outcome runOmpl(const Problem& pb, CollisionChecker& checker, double limit) {
   auto prm = std::make_shared<og::PRM>(si);
   ss.setPlanner(prm);
   ss.setup();
-  checker.resetCounters();
+  const std::uint64_t before = checker.counters().state_checks;
   const Stopwatch watch;
   const ob::PlannerStatus status = ss.solve(limit);
   Outcome o;
   o.time_s = watch.seconds();
-  o.checks = checker.stateChecks();
+  o.checks = checker.counters().state_checks - before;
   o.vertices = prm->milestoneCount();
   o.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (o.solved) {
@@ -91,7 +91,7 @@ Outcome runOmpl(const Problem& pb, CollisionChecker& checker, double limit) {
   return o;
 }
 
-Outcome runOurs(const Problem& pb, CollisionChecker& checker, double limit, std::uint64_t seed,
+Outcome runOurs(const Problem& pb, const MeshChecker& checker, double limit, std::uint64_t seed,
                 unsigned threads) {
   PlannerConfig config;
   config.seed = seed;
@@ -105,12 +105,12 @@ Outcome runOurs(const Problem& pb, CollisionChecker& checker, double limit, std:
       "prm",
       PlanningContext{c, pb.start, pb.goal, [c] { return std::make_unique<UniformSampler>(*c); }},
       config);
-  checker.resetCounters();
+  const std::uint64_t before = checker.counters().state_checks;
   const Stopwatch watch;
   const PlanResult r = planner->solve(Deadline(limit));
   Outcome o;
   o.time_s = watch.seconds();
-  o.checks = checker.stateChecks();
+  o.checks = checker.counters().state_checks - before;
   o.vertices = r.stats.roadmap_vertices;
   o.solved = r.solved();
   o.states = r.path.size();
@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   for (const auto& name : problems) {
     const Problem pb = loadProblem(std::string(VOXPRM_DATA_DIR) + "/omplapp/" + name + ".cfg");
     const Se3Space space(pb.bounds);
-    CollisionChecker checker(pb.robot, pb.world, space);
+    const MeshChecker checker(pb.robot, pb.world, space);
     std::map<std::string, std::vector<Outcome>> all;
     for (int run = 0; run < runs; ++run) {
       const auto seed = static_cast<std::uint64_t>(run + 1);

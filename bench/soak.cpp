@@ -23,7 +23,7 @@
 #include <string_view>
 #include <vector>
 
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/core/timer.h"
@@ -120,18 +120,18 @@ int main(int argc, char** argv) try {
 
     const Problem pb = easy ? loadProblem(easy_cfg) : wallProblem();
     const Se3Space space(pb.bounds);
-    CollisionChecker checker(pb.robot, pb.world, space);
+    const MeshChecker mesh(pb.robot, pb.world, space);
     // A coarse voxel map (48 cells on the longest axis) keeps a plan's preparation short.
-    const SamplerContext context{checker, pb.robot, pb.world, threads, {pb.start.p, pb.goal.p},
-                                 48,      -1,       {}};
+    const SamplerContext context{mesh, pb.robot, pb.world, threads, {pb.start.p, pb.goal.p},
+                                 48,   -1,       {}};
     const PreparedSampler prepared = prepareSampler(sampler, context);
-    checker.setCertifier(prepared.certifier);
+    const BoundSampler bound(prepared, mesh);
+    const CollisionChecker& checker = bound.checker();
     PlannerConfig config;
     config.threads = threads;
     config.seed = seed;
-    auto planner =
-        makePlanner(planner_name,
-                    PlanningContext{&checker, pb.start, pb.goal, prepared.allocator, 0.0}, config);
+    auto planner = makePlanner(
+        planner_name, PlanningContext{&checker, pb.start, pb.goal, bound.allocator(), 0.0}, config);
     const PlanResult r = planner->solve(Deadline(args.time_limit_s));
     if (r.solved()) {
       ++solved;

@@ -18,7 +18,7 @@
 #include "command.h"
 #include "output_paths.h"
 #include "planner_options.h"
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/names.h"
@@ -94,46 +94,46 @@ bool fineCheck(const CollisionChecker& checker, const std::vector<Pose>& path) {
   return true;
 }
 
-Run runOurs(const Problem& pb, CollisionChecker& checker, const std::string& sampler, double limit,
+Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sampler, double limit,
             std::uint64_t seed, unsigned threads, double rotation_weight) {
   Run r;
-  checker.resetCounters();
+  const CheckCounters before = checker.counters();
   Stopwatch watch;
   const SamplerContext ctx{checker, pb.robot, pb.world, threads, {pb.start.p, pb.goal.p}};
   const PreparedSampler prepared = prepareSampler(sampler, ctx);
-  const StateSamplerAllocator& alloc = prepared.allocator;
-  checker.setCertifier(prepared.certifier);
+  const BoundSampler bound(prepared, checker);
   r.preprocess_s = watch.seconds();
   PlannerConfig pc;
   pc.threads = threads;
   pc.seed = seed;
   pc.neighbor_rotation_weight = rotation_weight;
-  auto planner =
-      makePlanner("prm", PlanningContext{&checker, pb.start, pb.goal, alloc, r.preprocess_s}, pc);
+  auto planner = makePlanner(
+      "prm",
+      PlanningContext{&bound.checker(), pb.start, pb.goal, bound.allocator(), r.preprocess_s}, pc);
   const PlanResult res = planner->solve(Deadline(limit - r.preprocess_s));
   r.time_s = watch.seconds();
   r.solved = res.solved();
-  r.collision_checks = checker.stateChecks();
-  r.fcl_calls = checker.fclCalls();
+  const CheckCounters counts = bound.checker().counters() - before;
+  r.collision_checks = counts.state_checks;
+  r.fcl_calls = counts.fcl_calls;
   r.vertices = res.stats.roadmap_vertices;
   r.edges = res.stats.roadmap_edges;
   r.path_length = res.stats.path_length;
   r.path_states = res.path.size();
-  r.certified_states = checker.certifiedStates();
-  r.certified_motions = checker.certifiedMotions();
-  r.triangle_checks = checker.triangleChecks();
-  r.skipped_states = checker.skippedStates();
+  r.certified_states = counts.certified_states;
+  r.certified_motions = counts.certified_motions;
+  r.triangle_checks = counts.triangle_checks;
+  r.skipped_states = counts.skipped_states;
   // The re-check is FCL's alone, as for OMPL's paths.
-  checker.setCertifier(nullptr);
   if (r.solved) r.fine_ok = fineCheck(checker, res.path);
   return r;
 }
 
 #ifdef VOXPRM_HAVE_OMPL
-Run runOmpl(const Problem& pb, CollisionChecker& checker, const std::string& sampler, double limit,
+Run runOmpl(const Problem& pb, const MeshChecker& checker, const std::string& sampler, double limit,
             std::uint64_t seed, unsigned threads) {
   Run r;
-  checker.resetCounters();
+  const CheckCounters before = checker.counters();
   std::shared_ptr<const VoxelGuide> guide;
   Stopwatch watch;
   if (sampler == "voxel") {
@@ -147,8 +147,9 @@ Run runOmpl(const Problem& pb, CollisionChecker& checker, const std::string& sam
       runOmplPrm(checker, pb.start, pb.goal, sampler, limit - r.preprocess_s, seed, guide);
   r.time_s = watch.seconds();
   r.solved = o.solved;
-  r.collision_checks = checker.stateChecks();
-  r.fcl_calls = checker.fclCalls();
+  const CheckCounters counts = checker.counters() - before;
+  r.collision_checks = counts.state_checks;
+  r.fcl_calls = counts.fcl_calls;
   r.vertices = o.roadmap_vertices;
   r.edges = o.roadmap_edges;
   r.path_length = o.path_length;
@@ -197,7 +198,7 @@ int runBench(const BenchOptions& o) {
   for (const auto& pb : problems) {
     const double limit =
         o.time_limit ? *o.time_limit : (pb.time_limit_s > 0 ? pb.time_limit_s : 60);
-    CollisionChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
+    const MeshChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
     for (int run = 0; run < o.runs; ++run) {
       const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(run);
       for (const auto& c : configs) {

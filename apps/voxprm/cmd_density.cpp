@@ -12,6 +12,7 @@
 
 #include "command.h"
 #include "output_paths.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/names.h"
@@ -47,7 +48,7 @@ int runDensity(const DensityOptions& o) {
   requireOutputFile("--out", o.out);
   const Problem pb = loadProblem(o.cfg);
   const Se3Space space(pb.bounds);
-  const CollisionChecker checker(pb.robot, pb.world, space);
+  const MeshChecker checker(pb.robot, pb.world, space);
   VoxelConfig vc;
   vc.cells_longest_axis = o.resolution;
   vc.free_seeds_world = {pb.start.p, pb.goal.p};
@@ -78,7 +79,7 @@ int runDensity(const DensityOptions& o) {
   for (const auto& name : o.samplers) {
     const SamplerContext ctx{checker, pb.robot, pb.world, 2, {pb.start.p, pb.goal.p}};
     const PreparedSampler prepared = prepareSampler(name, ctx);
-    auto sampler = prepared.allocator();
+    auto sampler = prepared.allocator(checker)();
     const Rng root(o.seed);
     std::vector<double> share(o.bins, 0.0);
     int valid = 0;

@@ -193,6 +193,7 @@ int runPlan(const PlanOptions& o) {
   }
   if (!o.slices.empty()) writePlanSlices(o.slices, pb, r, *planner, prepared);
   const PlanStats& s = r.stats;
+  const CheckCounters counts = checker.counters();
 
   if (o.json) {
     nlohmann::json j;
@@ -208,15 +209,15 @@ int runPlan(const PlanOptions& o) {
     j["status"] = std::string(toString(r.status));
     j["time_s"] = time_s;
     j["preprocess_s"] = preprocess_s;
-    j["collision_checks"] = checker.stateChecks();
-    j["fcl_calls"] = checker.fclCalls();
-    j["fcl_checks"] = checker.fclCalls();
+    j["collision_checks"] = counts.state_checks;
+    j["fcl_calls"] = counts.fcl_calls;
+    j["fcl_checks"] = counts.fcl_calls;
     j["medial_voxels"] = prepared.medial_voxels;
-    j["certified_states"] = checker.certifiedStates();
-    j["certified_motions"] = checker.certifiedMotions();
-    j["triangle_checks"] = checker.triangleChecks();
-    j["skipped_states"] = checker.skippedStates();
-    j["motion_checks"] = checker.motionChecks();
+    j["certified_states"] = counts.certified_states;
+    j["certified_motions"] = counts.certified_motions;
+    j["triangle_checks"] = counts.triangle_checks;
+    j["skipped_states"] = counts.skipped_states;
+    j["motion_checks"] = counts.motion_checks;
     j["roadmap_vertices"] = s.roadmap_vertices;
     j["roadmap_edges"] = s.roadmap_edges;
     j["samples"] = s.samples_drawn;
@@ -241,7 +242,7 @@ int runPlan(const PlanOptions& o) {
       std::cout << "no solution within the time limit of " << time_limit_s << " s (ran " << time_s
                 << " s)";
     std::cout << " (preprocessing " << preprocess_s << " s); roadmap " << s.roadmap_vertices
-              << " vertices, " << s.roadmap_edges << " edges; " << checker.stateChecks()
+              << " vertices, " << s.roadmap_edges << " edges; " << counts.state_checks
               << " collision checks\n";
     if (r.solved()) {
       std::cout << "path: " << s.path_states << " states, length " << s.path_length;

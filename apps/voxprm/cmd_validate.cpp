@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "command.h"
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/core/error.h"
 #include "voxprm/problem/problem.h"
@@ -55,12 +55,13 @@ int runValidate(const ValidateOptions& o) {
   const Problem pb = loadProblem(o.cfg);
   const std::vector<Pose> path = readPath(o.path);
   const Se3Space space(pb.bounds);
-  const CollisionChecker checker(pb.robot, pb.world, space);
+  const MeshChecker checker(pb.robot, pb.world, space);
   const double scale = o.resolution_scale;
 
   const PathCheck r = checkPath(checker, path, scale);
-  const std::uint64_t state_checks = checker.stateChecks(), fcl_calls = checker.fclCalls(),
-                      motion_checks = checker.motionChecks();
+  const CheckCounters counts = checker.counters();
+  const std::uint64_t state_checks = counts.state_checks, fcl_calls = counts.fcl_calls,
+                      motion_checks = counts.motion_checks;
   const std::size_t invalid_states = r.invalid_states, invalid_motions = r.invalid_motions;
   const std::optional<PathFault>& first = r.first;
   const bool valid = r.valid();

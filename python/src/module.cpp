@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
@@ -230,14 +231,14 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
     r = p->solve(Deadline(limit_s - wall.seconds()));
     time_s = wall.seconds();
     preprocess_s = setup.preprocessSeconds();
-    const CollisionChecker& c = setup.checker();
-    checks = c.stateChecks();
-    fcl = c.fclCalls();
-    motions = c.motionChecks();
-    certified_states = c.certifiedStates();
-    certified_motions = c.certifiedMotions();
-    triangle_checks = c.triangleChecks();
-    skipped_states = c.skippedStates();
+    const CheckCounters c = setup.checker().counters();
+    checks = c.state_checks;
+    fcl = c.fcl_calls;
+    motions = c.motion_checks;
+    certified_states = c.certified_states;
+    certified_motions = c.certified_motions;
+    triangle_checks = c.triangle_checks;
+    skipped_states = c.skipped_states;
     medial_voxels = setup.sampler().medial_voxels;
     map = setup.sampler().voxel_map;
   }
@@ -295,7 +296,7 @@ PyPathCheck validate(const Problem& pb, const PoseArray& path_array, double reso
   {
     py::gil_scoped_release release;
     const Se3Space space(pb.bounds);
-    const CollisionChecker checker(pb.robot, pb.world, space);
+    const MeshChecker checker(pb.robot, pb.world, space);
     r = checkPath(checker, path, resolution_scale);
     if (!path.empty()) {
       start_gap = space.distance(path.front(), pb.start);
@@ -406,14 +407,14 @@ PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uin
   out.build_stats["preprocess_s"] = out.get().preprocessSeconds();
   out.build_stats["grow_s"] = grow_s;
   // The checker's counters over preparation and growth.
-  const CollisionChecker& c = out.get().checker();
-  out.build_stats["state_checks"] = c.stateChecks();
-  out.build_stats["fcl_calls"] = c.fclCalls();
-  out.build_stats["motion_checks"] = c.motionChecks();
-  out.build_stats["certified_states"] = c.certifiedStates();
-  out.build_stats["certified_motions"] = c.certifiedMotions();
-  out.build_stats["triangle_checks"] = c.triangleChecks();
-  out.build_stats["skipped_states"] = c.skippedStates();
+  const CheckCounters c = out.get().checker().counters();
+  out.build_stats["state_checks"] = c.state_checks;
+  out.build_stats["fcl_calls"] = c.fcl_calls;
+  out.build_stats["motion_checks"] = c.motion_checks;
+  out.build_stats["certified_states"] = c.certified_states;
+  out.build_stats["certified_motions"] = c.certified_motions;
+  out.build_stats["triangle_checks"] = c.triangle_checks;
+  out.build_stats["skipped_states"] = c.skipped_states;
   return out;
 }
 

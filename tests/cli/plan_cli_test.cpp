@@ -14,6 +14,7 @@
 #include <string>
 
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
@@ -78,7 +79,7 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   EXPECT_EQ(path.front().p, pb.start.p);
   EXPECT_EQ(path.back().p, pb.goal.p);
   const Se3Space space(pb.bounds);
-  const CollisionChecker checker(pb.robot, pb.world, space);
+  const MeshChecker checker(pb.robot, pb.world, space);
   double length = 0;
   for (std::size_t i = 0; i < path.size(); ++i) {
     EXPECT_TRUE(checker.isValid(path[i])) << "state " << i;

@@ -13,6 +13,7 @@
 
 #include "cli_runner.h"
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/problem/roadmap_file.h"
@@ -60,7 +61,7 @@ void expectValidPath(const std::filesystem::path& file, const Pose& start, const
   EXPECT_EQ(path.back().p, goal.p);
   EXPECT_NEAR(std::abs(path.front().q.dot(start.q)), 1.0, 1e-12);
   EXPECT_NEAR(std::abs(path.back().q.dot(goal.q)), 1.0, 1e-12);
-  const CollisionChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
+  const MeshChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
   for (std::size_t i = 0; i < path.size(); ++i) {
     EXPECT_TRUE(checker.isValid(path[i])) << "state " << i;
     if (i > 0) {

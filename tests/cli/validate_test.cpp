@@ -13,6 +13,7 @@
 #include <string>
 
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/problem/problem.h"
 
 #include "cli_runner.h"
@@ -74,7 +75,7 @@ TEST(ValidateCli, LocatesTheFirstCollisionAlongAStraightMotion) {
 
   // The reported pose is the state at t, in contact, and every sample before it is valid.
   const Se3Space space(pb.bounds);
-  const CollisionChecker c(pb.robot, pb.world, space);
+  const MeshChecker c(pb.robot, pb.world, space);
   const Pose x = space.interpolate(pb.start, pb.goal, t);
   const auto& p = f["pose"];
   ASSERT_EQ(p.size(), 7u);

@@ -9,7 +9,9 @@
 #include <optional>
 #include <utility>
 
+#include "voxprm/collision/certified_checker.h"
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/robot_radii.h"
 #include "voxprm/geometry/sphere_tree.h"
@@ -55,10 +57,10 @@ std::shared_ptr<const ClearanceCertifier> certifierFor(const Case& c, int cells,
 struct PlainAndCertified {
   PlainAndCertified(const Case& c, int cells, bool triangles)
       : plain(c.robot, c.world, Se3Space(c.bounds)),
-        certified(c.robot, c.world, Se3Space(c.bounds)) {
-    certified.setCertifier(certifierFor(c, cells, triangles));
-  }
-  CollisionChecker plain, certified;
+        certified_base(c.robot, c.world, Se3Space(c.bounds)),
+        certified(certified_base, certifierFor(c, cells, triangles)) {}
+  MeshChecker plain, certified_base;
+  CertifiedChecker certified;
 };
 
 // FCL alone and a checker with a certifier classify random poses and check random motions
@@ -78,7 +80,7 @@ void expectSameAnswers(const Case& c, const CollisionChecker& plain, const Colli
 
 void checkCertificates(const Case& c, int cells, int trials) {
   const Se3Space space(c.bounds);
-  const CollisionChecker fcl(c.robot, c.world, space);  // no certifier: FCL only
+  const MeshChecker fcl(c.robot, c.world, space);  // no certifier: FCL only
   VoxelConfig vc;
   vc.cells_longest_axis = cells;
   const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
@@ -140,7 +142,7 @@ TEST(ClearanceCertifier, CoarseGridsStayConservative) { checkCertificates(boxes(
 TEST(ClearanceCertifier, SphereCertificatesHoldRightAtTheWalls) {
   const Case c = easy();
   const Se3Space space(c.bounds);
-  const CollisionChecker fcl(c.robot, c.world, space);
+  const MeshChecker fcl(c.robot, c.world, space);
   const auto shared_cert = certifierFor(c, 80, false);
   const ClearanceCertifier& cert = *shared_cert;
   const VoxelMap* map = &cert.map();
@@ -171,12 +173,12 @@ TEST(ClearanceCertifier, CheckerWithCertifierGivesTheSameAnswers) {
   const Case c = boxes();
   PlainAndCertified k(c, 64, false);
   const CollisionChecker& plain = k.plain;
-  CollisionChecker& certified = k.certified;
+  const CollisionChecker& certified = k.certified;
   expectSameAnswers(c, plain, certified, 2000, 4);
-  EXPECT_GT(certified.certifiedStates(), 0u);
-  EXPECT_GT(certified.certifiedMotions(), 0u);
-  EXPECT_GT(certified.skippedStates(), 0u);
-  EXPECT_LT(certified.fclCalls(), plain.fclCalls());
+  EXPECT_GT(certified.counters().certified_states, 0u);
+  EXPECT_GT(certified.counters().certified_motions, 0u);
+  EXPECT_GT(certified.counters().skipped_states, 0u);
+  EXPECT_LT(certified.counters().fcl_calls, plain.counters().fcl_calls);
 }
 
 // settle gives isValid's answer whenever it gives one, counts one state check and no FCL call;
@@ -195,10 +197,11 @@ TEST(ClearanceCertifier, SettleIsIsValidWithoutFcl) {
       const Pose x{p, rng.rotation()};
       const bool valid = plain.isValid(x);
       for (const CollisionChecker* checker : {&plain, &certified}) {
-        const std::uint64_t s0 = checker->stateChecks(), f0 = checker->fclCalls();
+        const std::uint64_t s0 = checker->counters().state_checks,
+                            f0 = checker->counters().fcl_calls;
         const std::optional<bool> v = checker->settle(x);
-        ASSERT_EQ(checker->stateChecks(), s0 + 1);
-        ASSERT_EQ(checker->fclCalls(), f0);
+        ASSERT_EQ(checker->counters().state_checks, s0 + 1);
+        ASSERT_EQ(checker->counters().fcl_calls, f0);
         if (checker == &plain) {
           ASSERT_EQ(v.has_value(), i % 10 == 0);  // only the bounds settle without a certifier
           if (v) {
@@ -245,16 +248,16 @@ TEST(ClearanceCertifier, CheckEdgeSkipsTheValidEndsCheck) {
                  rng.rotation()};
     if (!plain.isValid(a) || !plain.isValid(b)) continue;
     ++pairs;
-    const std::uint64_t f0 = plain.fclCalls();
+    const std::uint64_t f0 = plain.counters().fcl_calls;
     const bool by_motion = plain.checkMotion(a, b);
-    const std::uint64_t f1 = plain.fclCalls();
+    const std::uint64_t f1 = plain.counters().fcl_calls;
     ASSERT_EQ(plain.checkEdge(a, b), by_motion);
-    ASSERT_EQ(plain.fclCalls() - f1 + 1, f1 - f0);
-    const std::uint64_t g0 = certified.fclCalls();
+    ASSERT_EQ(plain.counters().fcl_calls - f1 + 1, f1 - f0);
+    const std::uint64_t g0 = certified.counters().fcl_calls;
     ASSERT_EQ(certified.checkMotion(a, b), by_motion);
-    const std::uint64_t g1 = certified.fclCalls();
+    const std::uint64_t g1 = certified.counters().fcl_calls;
     ASSERT_EQ(certified.checkEdge(a, b), by_motion);
-    ASSERT_LE(certified.fclCalls() - g1, g1 - g0);
+    ASSERT_LE(certified.counters().fcl_calls - g1, g1 - g0);
     valid += by_motion;
   }
   EXPECT_GT(valid, 40);
@@ -291,7 +294,7 @@ TEST(ClearanceCertifier, SkippedStatesNeverHideAContact) {
     }
     EXPECT_GT(valid, 100);
     EXPECT_GT(invalid, 100);
-    EXPECT_GT(certified.skippedStates(), certified.stateChecks() / 4);
+    EXPECT_GT(certified.counters().skipped_states, certified.counters().state_checks / 4);
   }
 }
 
@@ -325,7 +328,7 @@ Case denseWall() {
 // the verdicts' limits; then only that, and agreement where there are verdicts, is asserted.
 void checkTriangleVerdicts(const Case& c, int cells, int walks, bool expect_unknown = false) {
   const Se3Space space(c.bounds);
-  const CollisionChecker fcl(c.robot, c.world, space);
+  const MeshChecker fcl(c.robot, c.world, space);
   VoxelConfig vc;
   vc.cells_longest_axis = cells;
   const auto map = std::make_shared<const VoxelMap>(buildVoxelMap(c.world, c.bounds, vc));
@@ -422,8 +425,8 @@ TEST(TriangleVerdicts, CheckerGivesTheSameAnswersWithFewerFclCalls) {
   const CollisionChecker& plain = k.plain;
   const CollisionChecker& verdicts = k.certified;
   expectSameAnswers(c, plain, verdicts, 1500, 5);
-  EXPECT_GT(verdicts.triangleChecks(), 1000u);
-  EXPECT_LT(verdicts.fclCalls() * 10, plain.fclCalls());
+  EXPECT_GT(verdicts.counters().triangle_checks, 1000u);
+  EXPECT_LT(verdicts.counters().fcl_calls * 10, plain.counters().fcl_calls);
 }
 
 TEST(TriangleVerdicts, NoneForRobotsOfTooManyTriangles) {
@@ -524,7 +527,7 @@ TEST(ClearanceCertifier, RobotsStickingOutOfTheGridAreCertifiedSoundly) {
   Case c = boxes();
   c.robot = makeBox(Vec3(0, -0.15, -0.15), Vec3(6, 0.15, 0.15));
   const Se3Space space(c.bounds);
-  const CollisionChecker fcl(c.robot, c.world, space);
+  const MeshChecker fcl(c.robot, c.world, space);
   const auto shared_cert = certifierFor(c, 64, false);
   const ClearanceCertifier& cert = *shared_cert;
   const Aabb grid = cert.map().grid().bounds();
@@ -592,7 +595,7 @@ TEST(ClearanceCertifier, AWorldPastTheBoundsIsClippedToTheRobotsReach) {
                                        c.bounds);
   EXPECT_FALSE(bounds_only.worldInsideGrid());
   const Se3Space space(c.bounds);
-  const CollisionChecker fcl(c.robot, c.world, space);
+  const MeshChecker fcl(c.robot, c.world, space);
   Rng rng(31);
   int certified = 0, only_clipped = 0, certified_motions = 0;
   for (int i = 0; i < 3000; ++i) {

@@ -2,6 +2,7 @@
 // semantics, bounds, OMPL's motion validator (segment count, bisection order, early exit,
 // finer resolution) and concurrent use.
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 
 #include <gtest/gtest.h>
 
@@ -63,8 +64,8 @@ TEST_P(CollisionOracle, FclAgreesWithBruteForceOnRandomTriangles) {
     // The same problem seen in a rotated and shifted world frame must give the same answers.
     const Pose g{Vec3(3.0, -1.0, 2.0), rng.rotation()};
     const TriangleMesh world_g = world.transformed(g);
-    const CollisionChecker checker(robot, world, Se3Space(cube(10)));
-    const CollisionChecker checker_g(robot, world_g, Se3Space(cube(10)));
+    const MeshChecker checker(robot, world, Se3Space(cube(10)));
+    const MeshChecker checker_g(robot, world_g, Se3Space(cube(10)));
     for (int k = 0; k < p.poses; ++k) {
       const Pose x{
           Vec3(rng.uniform(-p.pose_half, p.pose_half), rng.uniform(-p.pose_half, p.pose_half),
@@ -107,7 +108,7 @@ TEST(CollisionContact, TouchingFacesAreContacts) {
   // as it does for OMPL.app (a pose resting on a wall is invalid).
   const TriangleMesh robot = makeBox(Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5));
   const TriangleMesh world = makeBox(Vec3(0.5, -2, -2), Vec3(1.5, 2, 2));
-  const CollisionChecker checker(robot, world, Se3Space(cube(10)));
+  const MeshChecker checker(robot, world, Se3Space(cube(10)));
   EXPECT_TRUE(checker.inContact(at(0, 0, 0)));
   EXPECT_FALSE(checker.inContact(at(-0.01, 0, 0)));
   EXPECT_TRUE(checker.inContact(at(0.01, 0, 0)));
@@ -127,7 +128,7 @@ TriangleMesh wallWithHole() {
 TriangleMesh boxRobot(double half) { return makeBox(Vec3::Constant(-half), Vec3::Constant(half)); }
 
 TEST(CollisionChecker, WallWithHole) {
-  const CollisionChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
+  const MeshChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
   EXPECT_EQ(c.classify(at(0, 0, 0)), Validity::kValid);
   EXPECT_TRUE(c.isValid(Pose{Vec3::Zero(), Quat(Eigen::AngleAxisd(0.7, Vec3::UnitX()))}));
   EXPECT_EQ(c.classify(at(0, 2, 0)), Validity::kInContact);
@@ -136,45 +137,44 @@ TEST(CollisionChecker, WallWithHole) {
   EXPECT_EQ(c.classify(at(-2, 2, 0)), Validity::kValid);
   EXPECT_EQ(c.classify(at(0.5, 2, 0)), Validity::kValid);
   // A square that fits the hole straight, rotated 45 degrees about x, no longer fits.
-  const CollisionChecker big(boxRobot(0.9), wallWithHole(), Se3Space(cube(5)));
+  const MeshChecker big(boxRobot(0.9), wallWithHole(), Se3Space(cube(5)));
   EXPECT_TRUE(big.isValid(at(0, 0, 0)));
   EXPECT_FALSE(big.isValid(
       Pose{Vec3::Zero(), Quat(Eigen::AngleAxisd(std::numbers::pi / 4, Vec3::UnitX()))}));
-  EXPECT_EQ(c.stateChecks(), 7u);
-  EXPECT_EQ(c.fclCalls(), 7u);
+  EXPECT_EQ(c.counters().state_checks, 7u);
+  EXPECT_EQ(c.counters().fcl_calls, 7u);
 }
 
 TEST(CollisionChecker, SurfaceSemanticsRobotInsideClosedObstacleIsValid) {
   // OMPL.app checks surfaces only: wholly inside a closed box is not a contact.
-  const CollisionChecker c(boxRobot(0.1), makeBox(Vec3::Constant(-1), Vec3::Constant(1)),
-                           Se3Space(cube(5)));
+  const MeshChecker c(boxRobot(0.1), makeBox(Vec3::Constant(-1), Vec3::Constant(1)),
+                      Se3Space(cube(5)));
   EXPECT_EQ(c.classify(at(0, 0, 0)), Validity::kValid);
   EXPECT_EQ(c.classify(at(1, 0, 0)), Validity::kInContact);
   EXPECT_EQ(c.classify(at(2, 0, 0)), Validity::kValid);
 }
 
 TEST(CollisionChecker, OutOfBoundsIsCheckedBeforeFcl) {
-  CollisionChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
+  MeshChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
   EXPECT_EQ(c.classify(at(5.5, 0, 0)), Validity::kOutOfBounds);
   EXPECT_EQ(c.classify(at(0, 0, -5.01)), Validity::kOutOfBounds);
   EXPECT_FALSE(c.isValid(at(-6, 2, 0)));  // in the wall's plane but outside the volume
   Pose not_unit = at(2, 0, 0);
   not_unit.q.coeffs() << 0, 0, 0, 1.1;
   EXPECT_EQ(c.classify(not_unit), Validity::kOutOfBounds);
-  EXPECT_EQ(c.fclCalls(), 0u);
-  EXPECT_EQ(c.stateChecks(), 4u);
+  EXPECT_EQ(c.counters().fcl_calls, 0u);
+  EXPECT_EQ(c.counters().state_checks, 4u);
   // On the bounds is inside (OMPL's satisfiesBounds is inclusive).
   EXPECT_EQ(c.classify(at(5, 5, 5)), Validity::kValid);
-  c.resetCounters();
-  EXPECT_EQ(c.stateChecks(), 0u);
+  EXPECT_EQ(c.counters().fcl_calls, 1u);
 }
 
 TEST(CollisionChecker, MotionThroughWallIsInvalidThroughHoleValid) {
-  const CollisionChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
+  const MeshChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
   EXPECT_FALSE(c.checkMotion(at(-2, 2, 0), at(2, 2, 0)));
   EXPECT_TRUE(c.checkMotion(at(-2, 0, 0), at(2, 0, 0)));
   EXPECT_TRUE(c.checkMotion(at(-2, 2, 0), at(-2, 2, 3)));
-  EXPECT_EQ(c.motionChecks(), 3u);
+  EXPECT_EQ(c.counters().motion_checks, 3u);
 
   // In order along the motion, the first invalid state is the first sample whose box reaches the
   // wall face at x = -0.1, i.e. whose centre passes x = -0.4.
@@ -196,7 +196,7 @@ TEST(CollisionChecker, MotionThroughWallIsInvalidThroughHoleValid) {
 }
 
 TEST(CollisionChecker, SegmentCountFollowsOmplAndScales) {
-  const CollisionChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
+  const MeshChecker c(boxRobot(0.3), wallWithHole(), Se3Space(cube(5)));
   const double lvs = 0.01 * std::sqrt(300.0);  // 0.01 of the bounds' diagonal
   ASSERT_NEAR(c.space().translationSegment(), lvs, 1e-12);
   const Pose a = at(-2, 2, 0), b = at(2, 2, 0);
@@ -234,7 +234,7 @@ TEST(CollisionChecker, FinerResolutionCatchesWhatTheDefaultSkips) {
   const double step = 2.0 / n;
   ASSERT_GT(step / 2, 0.02 + 0.005);
   const double x0 = space.interpolate(a, b, (n / 2 + 0.5) / n).p.x();
-  const CollisionChecker c(boxRobot(0.02), thinWall(x0), space);
+  const MeshChecker c(boxRobot(0.02), thinWall(x0), space);
   ASSERT_FALSE(c.isValid(at(x0, 2, 0)));   // the wall is there
   EXPECT_TRUE(c.checkMotion(a, b));        // but the default resolution steps over it
   EXPECT_FALSE(c.checkMotion(a, b, 0.1));  // 10x finer lands on it
@@ -255,31 +255,31 @@ TEST(CollisionChecker, MotionChecksFollowOmplBisectionOrder) {
   ASSERT_EQ(space.validSegmentCount(a, b), 12u);
   for (unsigned k = 1; k <= 11; ++k) {
     const double xk = space.interpolate(a, b, k / 12.0).p.x();
-    CollisionChecker c(boxRobot(0.02), thinWall(xk), space);
+    MeshChecker c(boxRobot(0.02), thinWall(xk), space);
     EXPECT_FALSE(c.checkMotion(a, b));
     const auto pos = std::find(order.begin(), order.end(), k) - order.begin();
     // b, then the interior states up to and including k.
-    EXPECT_EQ(c.stateChecks(), static_cast<std::uint64_t>(pos) + 2) << "wall at sample " << k;
-    c.resetCounters();
+    const std::uint64_t checks = c.counters().state_checks;
+    EXPECT_EQ(checks, static_cast<std::uint64_t>(pos) + 2) << "wall at sample " << k;
     const MotionFault f = c.firstInvalid(a, b);
     EXPECT_EQ(f.index, k);
-    EXPECT_EQ(c.stateChecks(), k);
+    EXPECT_EQ(c.counters().state_checks - checks, k);
   }
   // A free motion checks b and all 11 interior states; an invalid b stops at once.
-  const CollisionChecker free_c(boxRobot(0.02), thinWall(4.5), space);
+  const MeshChecker free_c(boxRobot(0.02), thinWall(4.5), space);
   EXPECT_TRUE(free_c.checkMotion(a, b));
-  EXPECT_EQ(free_c.stateChecks(), 12u);
-  const CollisionChecker end_c(boxRobot(0.02), thinWall(d / 2), space);
+  EXPECT_EQ(free_c.counters().state_checks, 12u);
+  const MeshChecker end_c(boxRobot(0.02), thinWall(d / 2), space);
   EXPECT_FALSE(end_c.checkMotion(a, b));
-  EXPECT_EQ(end_c.stateChecks(), 1u);
-  EXPECT_EQ(end_c.motionChecks(), 1u);
+  EXPECT_EQ(end_c.counters().state_checks, 1u);
+  EXPECT_EQ(end_c.counters().motion_checks, 1u);
 }
 
 TEST(CollisionChecker, ConcurrentCallsAgreeWithSingleThreaded) {
   Rng rng(7);
   TriangleMesh world = wallWithHole();
   world.append(randomTriangles(rng, 300, 4.5, 0.4));
-  CollisionChecker c(boxRobot(0.3), world, Se3Space(cube(5)));
+  MeshChecker c(boxRobot(0.3), world, Se3Space(cube(5)));
   std::vector<Pose> poses(1500);
   for (auto& x : poses) x = Pose{rng.inBox(cube(5.2)), rng.rotation()};
   std::vector<Validity> expected(poses.size());
@@ -294,7 +294,7 @@ TEST(CollisionChecker, ConcurrentCallsAgreeWithSingleThreaded) {
   ASSERT_GT(std::count(expected_motion.begin(), expected_motion.end(), 1), 5);
 
   constexpr unsigned kThreads = 4;
-  c.resetCounters();
+  const CheckCounters before = c.counters();
   std::vector<std::vector<Validity>> got(kThreads, std::vector<Validity>(poses.size()));
   std::vector<std::vector<char>> got_motion(kThreads, std::vector<char>(poses.size() - 1));
   // Every thread checks every pose, each starting at a different offset.
@@ -312,7 +312,13 @@ TEST(CollisionChecker, ConcurrentCallsAgreeWithSingleThreaded) {
     EXPECT_EQ(got[t], expected) << "thread " << t;
     EXPECT_EQ(got_motion[t], expected_motion) << "thread " << t;
   }
-  EXPECT_EQ(c.motionChecks(), kThreads * (poses.size() - 1));
+  // Each thread repeated the single-threaded pass, whose counts are `before` (the checker was
+  // new): the atomic counters lost nothing.
+  const CheckCounters counted = c.counters() - before;
+  EXPECT_EQ(counted.motion_checks, kThreads * (poses.size() - 1));
+  CheckCounters::forEachField([&](const char* name, std::uint64_t CheckCounters::*f) {
+    EXPECT_EQ(counted.*f, kThreads * (before.*f)) << name;
+  });
 }
 
 }  // namespace

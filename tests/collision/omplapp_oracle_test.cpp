@@ -7,6 +7,7 @@
 
 #include "triangle_oracle.h"
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/problem/problem.h"
 
@@ -19,7 +20,7 @@ TEST_P(RealMeshOracle, FclAgreesWithBruteForce) {
   const Problem pb =
       loadProblem(std::filesystem::path(VOXPRM_DATA_DIR) / "omplapp" / (GetParam() + ".cfg"));
   const Se3Space space(pb.bounds);
-  const CollisionChecker checker(pb.robot, pb.world, space);
+  const MeshChecker checker(pb.robot, pb.world, space);
   const test::CulledWorld world(pb.world);
   // Cases whose answer flips under a nudge of 1e-6 of the bounds' diagonal are near-touching.
   const double eps = 1e-6 * pb.bounds.extent().norm();

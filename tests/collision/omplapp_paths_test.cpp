@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/problem/problem.h"
 
 namespace voxprm {
@@ -54,24 +55,24 @@ TEST_P(StoredPath, IsValidInOmplAppFrameAndFailsInWrongFrames) {
   const std::vector<Pose> path = readPath(kData / (name + ".path"));
   ASSERT_GE(path.size(), 2u);
   const Se3Space space(pb.bounds);
-  const CollisionChecker c(pb.robot, pb.world, space);
+  const MeshChecker c(pb.robot, pb.world, space);
   EXPECT_EQ(c.classify(pb.start), Validity::kValid);
   EXPECT_EQ(c.classify(pb.goal), Validity::kValid);
   const PathReport ok = checkPath(c, path);
   EXPECT_EQ(ok.invalid_states, 0u);
   EXPECT_EQ(ok.invalid_motions, 0u);
-  EXPECT_EQ(c.motionChecks(), path.size() - 1);
+  EXPECT_EQ(c.counters().motion_checks, path.size() - 1);
   // Every motion was checked in full: more state checks than states.
-  EXPECT_GT(c.stateChecks(), 2 * path.size());
+  EXPECT_GT(c.counters().state_checks, 2 * path.size());
   // These solutions also survive the planner's 10x finer re-check.
   const PathReport fine = checkPath(c, path, 0.1);
   EXPECT_EQ(fine.invalid_motions, 0u);
 
   // Test of the test: the wrong frames make the same path collide.
-  const CollisionChecker uncentred(pb.robot.translated(pb.robot_reference), pb.world, space);
+  const MeshChecker uncentred(pb.robot.translated(pb.robot_reference), pb.world, space);
   const PathReport bad_centre = checkPath(uncentred, path);
   EXPECT_GT(bad_centre.invalid_states + bad_centre.invalid_motions, 0u) << "robot not re-centred";
-  const CollisionChecker no_z_up(pb.robot, withoutZUp(pb.world), space);
+  const MeshChecker no_z_up(pb.robot, withoutZUp(pb.world), space);
   const PathReport bad_z_up = checkPath(no_z_up, path);
   if (GetParam().fails_without_z_up) {
     EXPECT_GT(bad_z_up.invalid_states, path.size() / 5) << "world without the Z-up rotation";

@@ -1,6 +1,7 @@
 // checkPath / isPathValid on a synthetic wall: counts, and the first invalid state along the
 // path against a brute-force scan of every motion's states in order.
 #include "voxprm/collision/path_check.h"
+#include "voxprm/collision/mesh_checker.h"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +21,7 @@ class PathCheckTest : public testing::Test {
       : checker_(makeBox(Vec3::Constant(-0.3), Vec3::Constant(0.3)),
                  makeBox(Vec3(-0.1, -4, -4), Vec3(0.1, 4, 4)),
                  Se3Space(Aabb{Vec3::Constant(-5), Vec3::Constant(5)})) {}
-  CollisionChecker checker_;
+  MeshChecker checker_;
 };
 
 TEST_F(PathCheckTest, ValidPath) {
@@ -105,8 +106,8 @@ TEST(PathCheck, FinerScaleCatchesAThinWallBetweenSamples) {
   const unsigned n = space.validSegmentCount(a, b);
   // Half-way between two samples of the default resolution (a step is 2/n > 0.05).
   const double x0 = space.interpolate(a, b, (n / 2 + 0.5) / n).p.x();
-  const CollisionChecker c(makeBox(Vec3::Constant(-0.02), Vec3::Constant(0.02)),
-                           makeBox(Vec3(x0 - 0.005, -4, -4), Vec3(x0 + 0.005, 4, 4)), space);
+  const MeshChecker c(makeBox(Vec3::Constant(-0.02), Vec3::Constant(0.02)),
+                      makeBox(Vec3(x0 - 0.005, -4, -4), Vec3(x0 + 0.005, 4, 4)), space);
   const std::vector<Pose> path = {at(-1, 0, 3), a, b};
   EXPECT_TRUE(isPathValid(c, path));
   EXPECT_TRUE(checkPath(c, path).valid());

@@ -1,5 +1,6 @@
 // The OMPL plug-in: voxprm's voxel sampler inside OMPL 1.5 (ValidStateSampler + allocator).
 #include "voxprm/ompl/ompl_adapter.h"
+#include "voxprm/collision/mesh_checker.h"
 
 #include <gtest/gtest.h>
 
@@ -43,7 +44,7 @@ TEST(OmplAdapter, PoseConversionRoundTrips) {
 TEST(OmplAdapter, VoxelSamplerGivesValidStatesThroughOmplsChecker) {
   NarrowPassage w;
   const Se3Space space(w.bounds);
-  const CollisionChecker checker(w.robot, w.world, space);
+  const MeshChecker checker(w.robot, w.world, space);
   auto ospace = makeOmplSe3Space(w.bounds);
   auto si = std::make_shared<ob::SpaceInformation>(ospace);
   si->setStateValidityChecker([&](const ob::State* s) { return checker.isValid(poseFromOmpl(s)); });
@@ -77,7 +78,7 @@ TEST(OmplAdapter, VoxelSamplerGivesValidStatesThroughOmplsChecker) {
 TEST(OmplAdapter, OmplsPrmWithTheVoxelSamplerSolvesANarrowPassage) {
   NarrowPassage w;
   const Se3Space space(w.bounds);
-  const CollisionChecker checker(w.robot, w.world, space);
+  const MeshChecker checker(w.robot, w.world, space);
   VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
   cfg.cells_longest_axis = 64;
   cfg.free_seeds_world = {w.start.p, w.goal.p};
@@ -103,7 +104,7 @@ TEST(OmplAdapter, OmplsPrmWithTheVoxelSamplerSolvesANarrowPassage) {
 
 TEST(OmplAdapter, UnknownOmplSamplerListsTheValidOnes) {
   NarrowPassage w;
-  const CollisionChecker checker(w.robot, w.world, Se3Space(w.bounds));
+  const MeshChecker checker(w.robot, w.world, Se3Space(w.bounds));
   try {
     (void)runOmplPrm(checker, w.start, w.goal, "magic", 1.0, 1);
     FAIL();

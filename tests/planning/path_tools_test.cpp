@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "synthetic_problems.h"
+#include "voxprm/collision/certified_checker.h"
 #include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/geometry/robot_radii.h"
 #include "voxprm/voxel/voxel_map.h"
@@ -59,15 +60,19 @@ TEST(PathTools, InvalidSegmentsAgreesWithCheckMotionOnRandomPaths) {
   for (bool certify : {false, true}) {
     const auto p = testing::wallWithHole(3.0, 0.4);
     const Aabb box = testing::cube(0, 10);
+    std::unique_ptr<const CertifiedChecker> certified;
     if (certify) {
       VoxelConfig vc;
       vc.cells_longest_axis = 48;
-      p.checker->setCertifier(std::make_shared<const ClearanceCertifier>(
-          std::make_shared<const VoxelMap>(buildVoxelMap(p.world, box, vc)),
-          robotRadii(p.robot).circumscribed, p.world.bounds()));
+      certified = std::make_unique<const CertifiedChecker>(
+          *p.checker, std::make_shared<const ClearanceCertifier>(
+                          std::make_shared<const VoxelMap>(buildVoxelMap(p.world, box, vc)),
+                          robotRadii(p.robot).circumscribed, p.world.bounds()));
     }
+    const CollisionChecker& checker =
+        certified ? static_cast<const CollisionChecker&>(*certified) : *p.checker;
     Rng rng(21);
-    std::uint64_t certified = 0;  // motions checkMotion certified whole
+    std::uint64_t certified_motions = 0;  // motions checkMotion certified whole
     for (int trial = 0; trial < 40; ++trial) {
       std::vector<Pose> path;
       const int n = 2 + static_cast<int>(rng.below(6));
@@ -79,26 +84,26 @@ TEST(PathTools, InvalidSegmentsAgreesWithCheckMotionOnRandomPaths) {
                  Vec3(rng.uniform01() - 0.5, rng.uniform01() - 0.5, rng.uniform01() - 0.5))
                     .cwiseMax(box.min)
                     .cwiseMin(box.max);
-        if (p.checker->isValid(x)) path.push_back(x);
+        if (checker.isValid(x)) path.push_back(x);
       }
       for (double scale : {1.0, 0.1}) {
         std::vector<std::size_t> expected;
-        p.checker->resetCounters();
+        const std::uint64_t certified0 = checker.counters().certified_motions;
         for (std::size_t i = 0; i + 1 < path.size(); ++i)
-          if (!p.checker->checkMotion(path[i], path[i + 1], scale)) expected.push_back(i);
-        certified += p.checker->certifiedMotions();
+          if (!checker.checkMotion(path[i], path[i + 1], scale)) expected.push_back(i);
+        certified_motions += checker.counters().certified_motions - certified0;
         std::uint64_t checks = 0;
         for (unsigned threads : {1u, 2u, 3u}) {
-          p.checker->resetCounters();
-          EXPECT_EQ(invalidSegments(*p.checker, path, scale, threads), expected)
+          const std::uint64_t checks0 = checker.counters().state_checks;
+          EXPECT_EQ(invalidSegments(checker, path, scale, threads), expected)
               << "trial " << trial << " scale " << scale << " threads " << threads;
-          if (threads == 1) checks = p.checker->stateChecks();
-          EXPECT_EQ(p.checker->stateChecks(), checks) << "threads " << threads;
+          if (threads == 1) checks = checker.counters().state_checks - checks0;
+          EXPECT_EQ(checker.counters().state_checks - checks0, checks) << "threads " << threads;
         }
       }
     }
     if (certify) {
-      EXPECT_GT(certified, 0u);
+      EXPECT_GT(certified_motions, 0u);
     }
   }
 }

@@ -4,6 +4,7 @@
 // seed gives the same path.
 #include <gtest/gtest.h>
 
+#include "../support/fake_checker.h"
 #include "synthetic_problems.h"
 #include "voxprm/core/error.h"
 #include "voxprm/planning/path_tools.h"
@@ -84,6 +85,34 @@ TEST_P(PlannerContract, StopsAtOnceWhenTheTimeIsUp) {
   EXPECT_EQ(r.stats.motion_checks, 0u);
   // Still usable afterwards.
   expectValidSolution(planner->solve(Deadline(kGenerous)), p);
+}
+
+// The planner knows its checker only through the CollisionChecker interface: on a fake ball
+// checker among boxes (no meshes at all) it plans as well, and every state of the returned
+// path, at 10x the motion resolution, is free by the fake's closed-form test.
+TEST_P(PlannerContract, PlansOnAnyChecker) {
+  const Se3Space space(testing::cube(0, 10), Se3Weights{}, 0.01);
+  const testing::FakeBallChecker fake(
+      0.5, {Aabb{Vec3(4.8, 0, 0), Vec3(5.2, 10, 4)}, Aabb{Vec3(4.8, 0, 6), Vec3(5.2, 10, 10)}},
+      space);
+  const Pose start = testing::at(2, 5, 1), goal = testing::at(8, 5, 1);
+  ASSERT_FALSE(fake.checkMotion(start, goal));  // the wall is in the way
+  const CollisionChecker* checker = &fake;
+  PlanningContext ctx{checker, start, goal,
+                      [checker] { return std::make_unique<UniformSampler>(*checker); }};
+  const PlanResult r = makePlanner(GetParam(), std::move(ctx))->solve(Deadline(kGenerous));
+  ASSERT_TRUE(r.solved());
+  EXPECT_EQ(r.path.front().p, start.p);
+  EXPECT_EQ(r.path.back().p, goal.p);
+  int states = 0;
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+    const unsigned n = segmentCount(space, r.path[i], r.path[i + 1], 0.1);
+    for (unsigned k = 0; k <= n; ++k, ++states)
+      ASSERT_TRUE(
+          fake.validByHand(space.interpolate(r.path[i], r.path[i + 1], static_cast<double>(k) / n)))
+          << "segment " << i << " state " << k;
+  }
+  EXPECT_GT(states, 50);
 }
 
 TEST_P(PlannerContract, SolvesTheBoxWithASlot) {

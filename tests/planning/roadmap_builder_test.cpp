@@ -9,6 +9,7 @@
 #include <set>
 
 #include "synthetic_problems.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/geometry/robot_radii.h"
 #include "voxprm/planning/roadmap_builder.h"
 #include "voxprm/sampling/uniform_sampler.h"
@@ -45,12 +46,12 @@ TEST(RoadmapBuilder, PerComponentKeepsTheConnectivityOfAllNearestWithFewerChecks
     RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), per);
     std::uint64_t checks_all = 0, checks_per = 0;
     for (int round = 0; round < 8; ++round) {
-      std::uint64_t m0 = p.checker->motionChecks();
+      std::uint64_t m0 = p.checker->counters().motion_checks;
       grow(a, 2);
-      checks_all += p.checker->motionChecks() - m0;
-      m0 = p.checker->motionChecks();
+      checks_all += p.checker->counters().motion_checks - m0;
+      m0 = p.checker->counters().motion_checks;
       grow(b, 2);
-      checks_per += p.checker->motionChecks() - m0;
+      checks_per += p.checker->counters().motion_checks - m0;
       ASSERT_EQ(a.roadmap().vertexCount(), b.roadmap().vertexCount());
       // Same samples; same components after every pair of batches.
       EXPECT_EQ(a.roadmap().componentLabels(), b.roadmap().componentLabels())

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/geometry/mesh.h"
 
 namespace voxprm::testing {
@@ -11,7 +12,7 @@ struct SyntheticProblem {
   TriangleMesh robot;
   TriangleMesh world;
   std::unique_ptr<Se3Space> space;
-  std::unique_ptr<CollisionChecker> checker;
+  std::unique_ptr<MeshChecker> checker;
   Pose start;
   Pose goal;
 };
@@ -24,7 +25,7 @@ inline SyntheticProblem finish(TriangleMesh robot, TriangleMesh world, const Aab
   p.robot = std::move(robot);
   p.world = std::move(world);
   p.space = std::make_unique<Se3Space>(bounds, Se3Weights{}, fraction);
-  p.checker = std::make_unique<CollisionChecker>(p.robot, p.world, *p.space);
+  p.checker = std::make_unique<MeshChecker>(p.robot, p.world, *p.space);
   p.start = start;
   p.goal = goal;
   return p;

@@ -6,6 +6,8 @@
 #include <functional>
 
 #include "../support/input_error.h"
+#include "voxprm/collision/certified_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
@@ -31,11 +33,19 @@ Problem wallProblem() {
   return pb;
 }
 
-TEST(PlanningSetup, VoxelSamplerInstallsItsCertificateAndSolvesEasy) {
+TEST(PlanningSetup, VoxelSamplerCertifiesThePlannersCheckerAndSolvesEasy) {
   const Problem pb = loadProblem(kEasy);
   PlanningSetup setup(pb, {.sampler = "voxel", .threads = 2, .resolution = 32, .relaxation = 4});
   ASSERT_NE(setup.sampler().certifier, nullptr);
-  EXPECT_EQ(setup.checker().certifier(), setup.sampler().certifier.get());
+  // The planner's checker is a CertifiedChecker with the sampler's certificate over the FCL
+  // checker of set-up, which has none.
+  const auto* certified = dynamic_cast<const CertifiedChecker*>(&setup.checker());
+  ASSERT_NE(certified, nullptr);
+  EXPECT_EQ(&certified->certifier(), setup.sampler().certifier.get());
+  EXPECT_EQ(&certified->base(), &setup.meshChecker());
+  // Its counters include the start and goal checks made on the FCL checker.
+  EXPECT_EQ(setup.meshChecker().counters().state_checks, 2u);
+  EXPECT_EQ(setup.checker().counters(), setup.meshChecker().counters());
   const VoxelMap& map = setup.sampler().certifier->map();
   EXPECT_EQ(map.grid().dims().maxCoeff(), 32);  // cells along the bounds' longest axis
   EXPECT_EQ(map.relaxation(), 4);
@@ -54,7 +64,7 @@ TEST(PlanningSetup, VoxelSamplerInstallsItsCertificateAndSolvesEasy) {
   EXPECT_EQ(r.path.front().p, pb.start.p);
   EXPECT_EQ(r.path.back().p, pb.goal.p);
   // FCL alone, at OMPL's resolution: the certificate did not let an invalid path through.
-  const CollisionChecker plain(pb.robot, pb.world, Se3Space(pb.bounds));
+  const MeshChecker plain(pb.robot, pb.world, Se3Space(pb.bounds));
   EXPECT_TRUE(isPathValid(plain, r.path));
 }
 
@@ -62,9 +72,9 @@ TEST(PlanningSetup, UniformSamplerHasNoVoxelMap) {
   const Problem pb = wallProblem();
   PlanningSetup setup(pb, {.sampler = "uniform"});
   EXPECT_EQ(setup.sampler().certifier, nullptr);
-  EXPECT_EQ(setup.checker().certifier(), nullptr);
+  EXPECT_EQ(&setup.checker(), &setup.meshChecker());  // nothing to certify with
   EXPECT_EQ(setup.sampler().medial_voxels, 0u);
-  EXPECT_TRUE(setup.sampler().allocator != nullptr);
+  EXPECT_TRUE(setup.planningContext().sampler != nullptr);
 }
 
 TEST(PlanningSetup, ExactMessages) {

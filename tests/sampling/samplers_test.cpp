@@ -10,6 +10,8 @@
 #include <optional>
 
 #include "../support/input_error.h"
+#include "voxprm/collision/certified_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/sampling/baseline_samplers.h"
 #include "voxprm/sampling/sampler_registry.h"
@@ -42,9 +44,9 @@ struct TwoRooms {
   TriangleMesh robot = makeBox(Vec3::Constant(-0.15), Vec3::Constant(0.15));
   TriangleMesh world;
   Se3Space space{Aabb{Vec3::Zero(), Vec3(10, 4, 4)}};
-  std::unique_ptr<CollisionChecker> checker;
+  std::unique_ptr<MeshChecker> checker;
   TwoRooms() : world(twoRooms(kSlot0, kSlot1)) {
-    checker = std::make_unique<CollisionChecker>(robot, world, space);
+    checker = std::make_unique<MeshChecker>(robot, world, space);
   }
   // In the slot proper (a robot wholly inside the solid wall is valid under OMPL.app's surface
   // semantics, so "inside the wall's x range" is not enough).
@@ -62,7 +64,7 @@ class EverySampler : public ::testing::TestWithParam<std::string> {};
 TEST_P(EverySampler, ReturnsValidPosesDeterministically) {
   TwoRooms w;
   const PreparedSampler prepared = prepareSampler(GetParam(), w.context());
-  auto a = prepared.allocator(), b = prepared.allocator();
+  auto a = prepared.allocator(*w.checker)(), b = prepared.allocator(*w.checker)();
   EXPECT_EQ(a->name(), GetParam());
   int found = 0;
   for (int i = 0; i < 60; ++i) {
@@ -104,7 +106,7 @@ TEST(SamplerRegistry, UnknownNameListsTheValidOnes) {
 double slotShare(const std::string& name, int n) {
   TwoRooms w;
   const PreparedSampler prepared = prepareSampler(name, w.context());
-  auto sampler = prepared.allocator();
+  auto sampler = prepared.allocator(*w.checker)();
   Rng rng(7);
   int in_slot = 0, total = 0;
   for (int i = 0; i < n; ++i) {
@@ -141,7 +143,7 @@ TEST(VoxelSampler, NearBridgeTestsNeedFewerChecksThanUniformOnes) {
   TriangleMesh world = makeBox({5, 5, 9.15}, {15, 15, 9.35});
   world.append(makeBox({5, 5, 10.65}, {15, 15, 10.85}));
   const Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(20)}};
-  const CollisionChecker checker(robot, world, space);
+  const MeshChecker checker(robot, world, space);
   const SamplerContext ctx{checker, robot, world, 1, {Vec3(1, 1, 1)}, 64, -1};
   // The second pose a robot radius away (bridge_sigma=1), as wide as the gap.
   const std::string all_bridge = "voxel:uniform=0,gaussian=0,bridge=1,bridge_sigma=1";
@@ -150,7 +152,7 @@ TEST(VoxelSampler, NearBridgeTestsNeedFewerChecksThanUniformOnes) {
     double between_share;
   };
   auto run = [&](const std::string& name) {
-    auto s = prepareSampler(name, ctx).allocator();
+    auto s = prepareSampler(name, ctx).allocator(ctx.checker)();
     int between = 0;
     for (int i = 0; i < 200; ++i) {
       Rng rng(900 + i);
@@ -180,7 +182,7 @@ TEST(VoxelSampler, AlignedRotationsFitARodThroughTheSlot) {
   // time, and far more often than uniform ones at the same places.
   TwoRooms w;
   const TriangleMesh rod = makeBox(Vec3(-0.05, -0.05, -0.6), Vec3(0.05, 0.05, 0.6));
-  const CollisionChecker checker(rod, w.world, w.space);
+  const MeshChecker checker(rod, w.world, w.space);
   VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
   cfg.cells_longest_axis = 64;
   cfg.aligned_fraction = 1.0;
@@ -207,7 +209,7 @@ TEST(VoxelSampler, AlignedRotationsFitARodThroughTheSlot) {
   // candidate is centred by the rod's centroid, so it still fits (placing the reference point
   // at the voxel would put the rod into the slot's wall).
   const TriangleMesh offset = rod.translated(Vec3(0.3, 0, 0));
-  const CollisionChecker offset_checker(offset, w.world, w.space);
+  const MeshChecker offset_checker(offset, w.world, w.space);
   const auto offset_guide = VoxelGuide::build(w.world, offset, w.space.bounds(), cfg);
   int offset_valid = 0, offset_tries = 0;
   for (int i = 0; i < 8000 && offset_tries < 1000; ++i) {
@@ -239,7 +241,7 @@ TEST(VoxelSampler, PassageCandidatesCoverTheEntryAndExitOfATube) {
   const TriangleMesh world = twoRooms(kLo, kHi);
   const Se3Space space(Aabb{Vec3::Zero(), Vec3(10, 4, 4)});
   const TriangleMesh rod = makeBox(Vec3(-0.15, -0.15, -0.6), Vec3(0.15, 0.15, 0.6));
-  const CollisionChecker checker(rod, world, space);
+  const MeshChecker checker(rod, world, space);
   VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
   cfg.cells_longest_axis = 64;
   cfg.aligned_fraction = 1.0;
@@ -292,7 +294,7 @@ TEST(VoxelSampler, AnEmptyPassagePoolLeavesTheDrawsAsWithoutIt) {
   const TriangleMesh world = makeBox(Vec3::Constant(4), Vec3::Constant(6));
   const TriangleMesh robot = makeBox(Vec3::Constant(-0.1), Vec3::Constant(0.1));
   const Se3Space space(Aabb{Vec3::Zero(), Vec3::Constant(10)});
-  const CollisionChecker checker(robot, world, space);
+  const MeshChecker checker(robot, world, space);
   VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
   cfg.passage_fraction = 0.0;
   const auto without = VoxelGuide::build(world, robot, space.bounds(), cfg);
@@ -323,9 +325,8 @@ TEST(VoxelSampler, TheLazyBridgeTestAcceptsWhatTheBridgeTestAccepts) {
   context.options = "triangles=0";
   const PreparedSampler prepared = prepareSampler("voxel", context);
   ASSERT_NE(prepared.certifier, nullptr);
-  CollisionChecker eager(w.robot, w.world, w.space), lazy(w.robot, w.world, w.space);
-  eager.setCertifier(prepared.certifier);
-  lazy.setCertifier(prepared.certifier);
+  const MeshChecker eager_fcl(w.robot, w.world, w.space), lazy_fcl(w.robot, w.world, w.space);
+  const CertifiedChecker eager(eager_fcl, prepared.certifier), lazy(lazy_fcl, prepared.certifier);
   const auto valid = [&](const Pose& x) { return eager.isValid(x); };
   const auto settle = [&](const Pose& x) { return lazy.settle(x); };
   const auto by_fcl = [&](const Pose& x) { return !lazy.inContact(x); };
@@ -349,10 +350,10 @@ TEST(VoxelSampler, TheLazyBridgeTestAcceptsWhatTheBridgeTestAccepts) {
     ASSERT_EQ(oa.q.coeffs(), ob.q.coeffs()) << i;
   }
   EXPECT_GT(accepted, 20);
-  EXPECT_LT(lazy.fclCalls(), eager.fclCalls());
+  EXPECT_LT(lazy.counters().fcl_calls, eager.counters().fcl_calls);
   std::printf("bridge tests: %d accepted, FCL calls eager %llu, lazy %llu\n", accepted,
-              static_cast<unsigned long long>(eager.fclCalls()),
-              static_cast<unsigned long long>(lazy.fclCalls()));
+              static_cast<unsigned long long>(eager.counters().fcl_calls),
+              static_cast<unsigned long long>(lazy.counters().fcl_calls));
 }
 
 // Through the sampler (VoxelSampler::settle and accept), all-bridge draws count each pose they
@@ -363,23 +364,24 @@ TEST(VoxelSampler, BridgeDrawsCountEachPoseAskedAboutOnce) {
   SamplerContext context = w.context();
   context.options = "uniform=0,gaussian=0,bridge=1,triangles=0";
   const PreparedSampler prepared = prepareSampler("voxel", context);
-  w.checker->setCertifier(prepared.certifier);
-  auto sampler = prepared.allocator();
-  const std::uint64_t checks0 = w.checker->stateChecks();
+  const BoundSampler bound(prepared, *w.checker);
+  const CollisionChecker& checker = bound.checker();
+  auto sampler = bound.allocator()();
+  const std::uint64_t checks0 = checker.counters().state_checks;
   int found = 0;
   for (int i = 0; i < 300; ++i) {
     Rng rng(500 + i);
     Pose x;
     if (!sampler->sample(rng, x)) continue;
     ++found;
-    ASSERT_TRUE(w.checker->isValid(x));
+    ASSERT_TRUE(checker.isValid(x));
   }
   const SamplerStats& st = sampler->stats();
   EXPECT_GT(found, 20);
   EXPECT_EQ(st.successes, static_cast<std::uint64_t>(found));
-  EXPECT_EQ(st.validity_checks + found, w.checker->stateChecks() - checks0);  // + the isValid
+  EXPECT_EQ(st.validity_checks + found, checker.counters().state_checks - checks0);  // + isValid
   EXPECT_GE(st.attempts, st.validity_checks);
-  EXPECT_GT(w.checker->certifiedStates(), 0u);
+  EXPECT_GT(checker.counters().certified_states, 0u);
 }
 
 TEST(VoxelSampler, MedialModeDrawsOnlyNearMedialVoxels) {
@@ -451,7 +453,7 @@ TEST(VoxelSampler, WithoutTriangleVerdictsTheCertifierMapHoldsTheReachableWorld)
   const TriangleMesh rod = makeBox(Vec3(-6, -0.05, -0.05), Vec3(6, 0.05, 0.05));
   TriangleMesh world = w.world;
   world.append(makeBox(Vec3(-6, -6, -5.5), Vec3(16, 10, -5)));
-  const CollisionChecker checker(rod, world, w.space);
+  const MeshChecker checker(rod, world, w.space);
   const SamplerContext ctx{checker, rod, world, 1, {}, 64, -1};
   const PreparedSampler big = prepareSampler("voxel:triangles=0", ctx);
   EXPECT_EQ(&big.certifier->map(), big.voxel_map.get());
@@ -496,14 +498,14 @@ struct BlockInCube {
   TriangleMesh robot = makeBox(Vec3::Constant(-0.5), Vec3::Constant(0.5));
   TriangleMesh world = makeBox(Vec3::Constant(30), Vec3::Constant(70));
   Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(100)}};
-  CollisionChecker checker{robot, world, space};
+  MeshChecker checker{robot, world, space};
   SamplerContext ctx{checker, robot, world, 1, {Vec3(10, 10, 10)}, 32, -1};
 
   using Draws = std::vector<std::optional<Pose>>;
   /// kCalls sample calls of sampler `name`, one seed each, after beginBatch(drawn) when given.
   static constexpr int kCalls = 600;
   [[nodiscard]] Draws draws(const std::string& name, std::optional<std::uint64_t> drawn) const {
-    auto s = prepareSampler(name, ctx).allocator();
+    auto s = prepareSampler(name, ctx).allocator(ctx.checker)();
     if (drawn) s->beginBatch(*drawn);
     Draws out;
     for (int i = 0; i < kCalls; ++i) {
@@ -537,7 +539,7 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   const SamplerContext& ctx = w.ctx;
   auto meanClearance = [&](const std::string& name, int at_least = 200, int calls = 300) {
     const PreparedSampler prepared = prepareSampler(name, ctx);
-    auto s = prepared.allocator();
+    auto s = prepared.allocator(ctx.checker)();
     double sum = 0;
     int n = 0;
     for (int i = 0; i < calls; ++i) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/sampling/sampler_registry.h"
 
@@ -14,11 +15,11 @@ struct World {
   // wholly inside the slab is valid under surface semantics, so the slab is thin in y instead).
   TriangleMesh world;
   Se3Space space{Aabb{Vec3::Zero(), Vec3::Constant(10)}};
-  std::unique_ptr<CollisionChecker> checker;
+  std::unique_ptr<MeshChecker> checker;
   World() {
     for (int i = 0; i < 10; ++i)
       world.append(makeBox(Vec3(0, i + 0.45, 0), Vec3(8, i + 0.55, 10)));  // every metre in y
-    checker = std::make_unique<CollisionChecker>(robot, world, space);
+    checker = std::make_unique<MeshChecker>(robot, world, space);
   }
 };
 
@@ -62,13 +63,13 @@ TEST(UniformSampler, GivesUpAfterItsAttemptBudget) {
   TriangleMesh world = makeBox(Vec3::Constant(-100), Vec3::Constant(100));
   // Bounds so small that the robot always straddles the big box's -x face: nothing is valid.
   const Se3Space space(Aabb{Vec3(-100.1, -1, -1), Vec3(-99.9, 1, 1)});
-  CollisionChecker checker(robot, world, space);
+  MeshChecker checker(robot, world, space);
   UniformSampler sampler(checker, 7);
   Rng rng(3);
   Pose x;
   EXPECT_FALSE(sampler.sample(rng, x));
   EXPECT_EQ(sampler.stats().attempts, 7u);
-  EXPECT_EQ(checker.stateChecks(), 7u);
+  EXPECT_EQ(checker.counters().state_checks, 7u);
 }
 
 TEST(UniformSampler, DrawsUniformlyInTheBounds) {
@@ -76,7 +77,7 @@ TEST(UniformSampler, DrawsUniformlyInTheBounds) {
   TriangleMesh robot = makeBox(Vec3::Constant(-0.1), Vec3::Constant(0.1));
   TriangleMesh world = makeBox(Vec3::Constant(50), Vec3::Constant(51));
   const Se3Space space(Aabb{Vec3(-2, 0, 1), Vec3(2, 1, 5)});
-  CollisionChecker checker(robot, world, space);
+  MeshChecker checker(robot, world, space);
   UniformSampler sampler(checker);
   Rng rng(8);
   Vec3 sum = Vec3::Zero();

@@ -249,7 +249,7 @@ PoseVerdict ClearanceCertifier::trianglesDecide(const Pose& x) const {
   // A non-finite position (in bounds by OMPL's test, which NaN passes) is FCL's.
   if (!x.p.allFinite()) return PoseVerdict::kUnknown;
   const ContactTriangles& tri = *triangles_;
-  // The transform as CollisionChecker::inContact builds it, and the relative transform FCL's
+  // The transform as MeshChecker::inContact builds it, and the relative transform FCL's
   // mesh traversal (orientedMeshCollide) derives from it for its triangle tests.
   fcl::Transform3d tf1 = fcl::Transform3d::Identity();
   tf1.linear() = x.q.toRotationMatrix();

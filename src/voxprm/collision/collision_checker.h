@@ -1,18 +1,27 @@
 #pragma once
-// Rigid-body collision checking with FCL 0.7, with OMPL.app's semantics: robot and world are
-// BVHModel<OBBRSS> triangle soups; a pose is valid when it satisfies the space's bounds and
-// fcl::collide finds no contact (surfaces only: a robot wholly inside a closed obstacle is
-// valid). Thread-safe: isValid may be called from several threads at once.
+// The collision-checking plug points, split as OMPL splits them: a state-validity checker
+// (OMPL's StateValidityChecker) and a motion validator (OMPL's MotionValidator), and the
+// CollisionChecker a planner is handed, which is both over one state space.
+//
+// Implementations (each in its own file):
+//  - MeshChecker (mesh_checker.h): FCL on the robot's and the world's triangle meshes, with
+//    OMPL.app's semantics. The checker of set-up: start and goal checks, sampler preparation.
+//  - CertifiedChecker (certified_checker.h): a decorator over another checker that answers
+//    what the voxel distance field proves (ClearanceCertifier) without asking it, with the same
+//    answers. Built once a sampler's map exists and handed to the planner.
+//  - tests/collision: a small fake checker over boxes, for tests of the contract itself.
+// DiscreteChecker below holds the motion algorithm they share (OMPL's DiscreteMotionValidator).
+//
+// Thread safety: every const member function of these interfaces may be called from several
+// threads at once; counters are atomic. Nothing is installed into a live checker: a checker's
+// behaviour is fixed at construction.
+#include <array>
 #include <atomic>
 #include <cstdint>
-#include <memory>
 #include <optional>
-#include <vector>
 
 #include "voxprm/collision/check_counters.h"
-#include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/core/se3.h"
-#include "voxprm/geometry/mesh.h"
 
 namespace voxprm {
 
@@ -32,130 +41,157 @@ struct MotionFault {
   Validity reason{Validity::kValid};
 };
 
-class CollisionChecker {
- public:
-  /// @param robot robot mesh in its frame (reference point at the origin)
-  /// @param world environment mesh, world frame
-  /// @param space the state space (bounds and motion resolution)
-  CollisionChecker(const TriangleMesh& robot, const TriangleMesh& world, const Se3Space& space);
-  ~CollisionChecker();
-  CollisionChecker(const CollisionChecker&) = delete;
-  CollisionChecker& operator=(const CollisionChecker&) = delete;
+/// The motion's segment count at `segment_scale`: space.validSegmentCount(a, b) at scale 1,
+/// else max over components of ceil(d_i / (segment_scale * lvs_i)), at least 1.
+/// @pre segment_scale > 0 and finite, and the count below 1e9 (else InternalError)
+[[nodiscard]] unsigned segmentCount(const Se3Space& space, const Pose& a, const Pose& b,
+                                    double segment_scale = 1.0);
 
-  /// In bounds and not in contact. Counts one state check, and one FCL call when in bounds
-  /// (out-of-bounds poses never reach FCL).
-  [[nodiscard]] bool isValid(const Pose& x) const;
-  /// Like isValid, with the reason.
-  [[nodiscard]] Validity classify(const Pose& x) const;
-  /// The FCL contact test alone (no bounds check). Counts one FCL check.
-  [[nodiscard]] bool inContact(const Pose& x) const;
-  /// isValid's answer when the bounds or the certifier settle it without FCL; nullopt when only
-  /// FCL can tell (then !inContact(x) is isValid's answer). Counts one state check either way,
-  /// so that a caller which settles some poses cheaply and tests the rest with inContact counts
-  /// what isValid would.
-  [[nodiscard]] std::optional<bool> settle(const Pose& x) const;
+/// Whether a pose is valid: in the space's bounds and not in contact.
+class StateValidityChecker {
+ public:
+  virtual ~StateValidityChecker() = default;
+
+  /// The state space (bounds, metric, motion resolution).
+  [[nodiscard]] virtual const Se3Space& space() const = 0;
+  /// In bounds and not in contact, with the reason when not. Counts one state check.
+  [[nodiscard]] virtual Validity classify(const Pose& x) const = 0;
+  [[nodiscard]] bool isValid(const Pose& x) const { return classify(x) == Validity::kValid; }
+  /// classify's answer (as "valid") when it can be had without the exact contact test (the
+  /// bounds, a certificate); nullopt when only inContact can tell. Counts one state check
+  /// either way, so that a caller which settles some poses cheaply and tests the rest with
+  /// inContact counts what isValid would.
+  [[nodiscard]] virtual std::optional<bool> settle(const Pose& x) const = 0;
+  /// The exact contact test alone (no bounds check). Counts one FCL call (or its equivalent).
+  [[nodiscard]] virtual bool inContact(const Pose& x) const = 0;
+  /// Distance between the posed robot and the world (0 or less in contact), as OMPL.app's
+  /// FCLStateValidityChecker::clearance. Counts one FCL call.
+  [[nodiscard]] virtual double clearance(const Pose& x) const = 0;
+  /// surfaceRmsRadius of the robot (geometry/robot_radii.h): how far its surface moves in
+  /// root mean square per radian turned, over sqrt(2/3). 0 when the checker has no robot mesh.
+  [[nodiscard]] virtual double robotRmsRadius() const = 0;
+  /// Everything counted so far, summed over threads (a decorator's include its base's).
+  [[nodiscard]] virtual CheckCounters counters() const = 0;
+};
+
+/// Whether a straight motion (OMPL's interpolation) is valid at the space's resolution.
+class MotionValidator {
+ public:
+  virtual ~MotionValidator() = default;
 
   /// OMPL's DiscreteMotionValidator::checkMotion: `a` is assumed valid; `b` is checked first,
-  /// then the interior states at i/n (n = space.validSegmentCount(a, b)) in bisection order,
-  /// stopping at the first invalid one. `segment_scale` < 1 checks finer (0.1 = 10x finer; see
-  /// segmentCount). With a certifier, a state the distance field certifies also proves its
-  /// neighbours along the motion free as far as its margin carries (ClearanceCertifier::
-  /// decide with a rate); those are skipped, and so is the stretch from `a` that a's own margin
-  /// covers. The answer is still "all n states valid". Counts one motion check plus the state
-  /// checks it makes, and the states it skipped (skippedStates).
+  /// then the interior states at i/n (n = segmentCount) in bisection order, stopping at the
+  /// first invalid one. `segment_scale` < 1 checks finer (0.1 = 10x finer). The answer is
+  /// "all n states valid". Counts one motion check plus the state checks it makes.
   /// @pre segment_scale > 0 and finite (else InternalError)
-  [[nodiscard]] bool checkMotion(const Pose& a, const Pose& b, double segment_scale = 1.0) const;
+  [[nodiscard]] virtual bool checkMotion(const Pose& a, const Pose& b,
+                                         double segment_scale = 1.0) const = 0;
   /// checkMotion between two poses both known valid (roadmap vertices): `b` is not checked
-  /// again (OMPL's validator checks it, at an FCL call when it is near a wall), only its
-  /// certified reach is taken. Same answer as checkMotion whenever b is valid.
-  [[nodiscard]] bool checkEdge(const Pose& a, const Pose& b) const;
-  /// Whether the certifier proves the motion a -> b free whole without FCL (b in bounds, every
-  /// reference point of the segment clear; `a` assumed valid as by checkMotion). Counts
-  /// nothing; false without a certifier.
-  [[nodiscard]] bool motionCertified(const Pose& a, const Pose& b) const {
-    return certifier_ && space_.satisfiesBounds(b) && certifier_->certifiesMotion(a.p, b.p);
-  }
-  /// Like checkMotion, but returns the largest valid fraction t in [0,1] before the first
-  /// invalid state in order along the segment (1 when the motion is valid), scanning in order.
+  /// again (OMPL's validator checks it, at an FCL call when it is near a wall). Same answer
+  /// as checkMotion whenever b is valid.
+  [[nodiscard]] virtual bool checkEdge(const Pose& a, const Pose& b) const = 0;
+  /// Whether the motion a -> b is proven free whole without checking its states (b in bounds;
+  /// `a` assumed valid). Counts nothing; false for a checker without such proofs.
+  [[nodiscard]] virtual bool motionCertified(const Pose& a, const Pose& b) const = 0;
+  /// Scans the states i/n (i = 1..n) in order along the motion and reports the first invalid
+  /// one with its reason. `a` is not checked. Counts one motion check and one state check per
+  /// state visited.
+  [[nodiscard]] virtual MotionFault firstInvalid(const Pose& a, const Pose& b,
+                                                 double segment_scale = 1.0) const = 0;
+  /// The largest valid fraction t in [0, 1] before the first invalid state in order along the
+  /// motion (1 when the motion is valid), by firstInvalid.
   [[nodiscard]] double firstInvalidFraction(const Pose& a, const Pose& b,
-                                            double segment_scale = 1.0) const;
-  /// Scans the states i/n (i = 1..n, n = segmentCount(a, b, segment_scale)) in order along the
-  /// motion and reports the first invalid one with its reason. `a` is not checked. Counts one
-  /// motion check and one state check per state visited.
-  [[nodiscard]] MotionFault firstInvalid(const Pose& a, const Pose& b,
-                                         double segment_scale = 1.0) const;
-  /// The motion's segment count: space().validSegmentCount(a, b) at scale 1, else
-  /// max over components of ceil(d_i / (segment_scale * lvs_i)), at least 1.
-  /// @pre segment_scale > 0 and finite
+                                            double segment_scale = 1.0) const {
+    const MotionFault f = firstInvalid(a, b, segment_scale);
+    return f.valid ? 1.0 : static_cast<double>(f.index - 1) / f.segments;
+  }
+};
+
+/// What a planner, a sampler and a path check are handed: states and motions over one space.
+class CollisionChecker : public StateValidityChecker, public MotionValidator {
+ public:
+  /// segmentCount(space(), a, b, segment_scale).
   [[nodiscard]] unsigned segmentCount(const Pose& a, const Pose& b,
-                                      double segment_scale = 1.0) const;
-
-  [[nodiscard]] const Se3Space& space() const { return space_; }
-  /// Pose checks (isValid/classify/settle, including those inside motion checks), FCL calls and
-  /// motion checks (checkMotion/firstInvalid) so far, summed over threads.
-  [[nodiscard]] std::uint64_t stateChecks() const { return state_checks_.load(); }
-  [[nodiscard]] std::uint64_t fclCalls() const { return fcl_calls_.load(); }
-  [[nodiscard]] std::uint64_t motionChecks() const { return motion_checks_.load(); }
-  /// States found valid by the certifier without FCL, and motions certified whole.
-  [[nodiscard]] std::uint64_t certifiedStates() const { return certified_states_.load(); }
-  [[nodiscard]] std::uint64_t certifiedMotions() const { return certified_motions_.load(); }
-  /// States the certifier's triangle verdicts settled without an FCL call (free or in contact;
-  /// see ClearanceCertifier::decide).
-  [[nodiscard]] std::uint64_t triangleChecks() const { return triangle_checks_.load(); }
-  /// Interior states of motions that checkMotion did not check because a certified neighbour's
-  /// margin covers them.
-  [[nodiscard]] std::uint64_t skippedStates() const { return skipped_states_.load(); }
-  /// Every counter at once (each read atomically; checks running meanwhile may land in some
-  /// fields and not yet in others).
-  [[nodiscard]] CheckCounters counters() const {
-    return {state_checks_.load(),     fcl_calls_.load(),         motion_checks_.load(),
-            certified_states_.load(), certified_motions_.load(), triangle_checks_.load(),
-            skipped_states_.load()};
+                                      double segment_scale = 1.0) const {
+    return voxprm::segmentCount(space(), a, b, segment_scale);
   }
-  /// Sets the counters to 0 (not meant to race with checks in other threads).
-  void resetCounters();
+};
 
-  /// Distance between the posed robot and the world (FCL distance; 0 or less in contact), as
-  /// OMPL.app's FCLStateValidityChecker::clearance. Counts one FCL call.
-  [[nodiscard]] double clearance(const Pose& x) const;
+/// The counts a checker keeps, in CheckCounters' field order.
+enum class Count : unsigned {
+  kStateChecks,
+  kFclCalls,
+  kMotionChecks,
+  kCertifiedStates,
+  kCertifiedMotions,
+  kTriangleChecks,
+  kSkippedStates,
+};
 
-  /// Lets isValid and checkMotion skip FCL where the voxel distance field proves a pose or a
-  /// whole motion collision-free, or its triangle verdicts settle a pose near a wall (see
-  /// clearance_certifier.h). Answers do not change: a certified pose is one FCL would accept,
-  /// and a triangle verdict is FCL's. Set before planning; not thread-safe against checks.
-  void setCertifier(std::shared_ptr<const ClearanceCertifier> certifier) {
-    certifier_ = std::move(certifier);
+/// A checker's counters as atomics (relaxed increments; snapshot() reads each field once).
+class AtomicCheckCounters {
+ public:
+  void add(Count c, std::uint64_t n = 1) {
+    counts_[static_cast<unsigned>(c)].fetch_add(n, std::memory_order_relaxed);
   }
-  [[nodiscard]] const ClearanceCertifier* certifier() const { return certifier_.get(); }
-  /// surfaceRmsRadius of the robot mesh (geometry/robot_radii.h): how far its surface moves in
-  /// root mean square per radian turned, over sqrt(2/3).
-  [[nodiscard]] double robotRmsRadius() const { return robot_rms_radius_; }
+  [[nodiscard]] CheckCounters snapshot() const {
+    auto get = [&](Count c) { return counts_[static_cast<unsigned>(c)].load(); };
+    return {get(Count::kStateChecks),      get(Count::kFclCalls),
+            get(Count::kMotionChecks),     get(Count::kCertifiedStates),
+            get(Count::kCertifiedMotions), get(Count::kTriangleChecks),
+            get(Count::kSkippedStates)};
+  }
 
  private:
+  std::array<std::atomic<std::uint64_t>, 7> counts_{};
+};
+
+/// The motion algorithm every checker here shares, over two hooks: a cheap verdict (bounds and
+/// proofs, verdictAt) and the exact contact test (contactAt).
+///
+/// Motions: OMPL 1.5's DiscreteMotionValidator::checkMotion. The end state is checked first;
+/// then the n-1 interior states i/n, n = max over components of ceil(d_i / lvs_i), are visited
+/// breadth-first over the bisection tree of [1, n-1] (mid = (first + last) / 2, then the left
+/// and the right halves), stopping at the first invalid one. The answer equals "all n states
+/// valid" (every index in [1, n-1] is visited exactly once); the order only decides how soon a
+/// collision is found, and it is kept because check counts are compared with OMPL's. A state
+/// whose verdict carries a proof along the motion (a reach, see verdictAt) also proves free the
+/// states within it, and those are skipped, not checked: the answer is still "all n states
+/// valid", with fewer checks (CheckCounters::skipped_states counts them). So is the stretch
+/// from `a` that a's own proof covers.
+class DiscreteChecker : public CollisionChecker {
+ public:
+  [[nodiscard]] Validity classify(const Pose& x) const final;
+  [[nodiscard]] std::optional<bool> settle(const Pose& x) const final;
+  [[nodiscard]] bool checkMotion(const Pose& a, const Pose& b,
+                                 double segment_scale = 1.0) const final;
+  [[nodiscard]] bool checkEdge(const Pose& a, const Pose& b) const final;
+  [[nodiscard]] MotionFault firstInvalid(const Pose& a, const Pose& b,
+                                         double segment_scale = 1.0) const final;
+
+ protected:
   /// A motion's rate per unit fraction: metres moved and radians turned (rotation angle).
   struct Rate {
     double speed, turn;
   };
-  /// classify(), and for a state on a motion at `rate` (null: a lone pose) the reach of its
-  /// proof as ClearanceCertifier::decide gives it (0 unless certified).
+  /// The verdict without the exact test: kOutOfBounds outside the bounds, a settled answer,
+  /// or nullopt when contactAt must decide. For a state on a motion at `rate` (null: a lone
+  /// pose), `reach` is set to the fraction of the motion on each side that the verdict's proof
+  /// also covers (0 without a proof). Counts what it settles (not the state check).
+  [[nodiscard]] virtual std::optional<Validity> verdictAt(const Pose& x, const Rate* rate,
+                                                          double& reach) const = 0;
+  /// The exact contact test (counts its own call).
+  [[nodiscard]] virtual bool contactAt(const Pose& x) const = 0;
+  /// The reach of a pose known valid on a motion at `rate` (0 without a proof).
+  [[nodiscard]] virtual double validReach(const Pose& x, const Rate& rate) const = 0;
+  /// Whether this checker's verdicts carry reaches at all (else the motion skips asking).
+  [[nodiscard]] virtual bool hasProofs() const = 0;
+
+  mutable AtomicCheckCounters counts_;
+
+ private:
   Validity classifyAt(const Pose& x, const Rate* rate, double& reach) const;
-  /// classifyAt without the state count and the FCL call: nullopt when FCL must decide.
-  std::optional<Validity> settleAt(const Pose& x, const Rate* rate, double& reach) const;
-  /// The interior states a reach covers on each side of its state, of a motion of n segments.
-  static unsigned stepsWithin(double reach, unsigned n);
   bool motion(const Pose& a, const Pose& b, double segment_scale, bool b_valid) const;
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-  std::shared_ptr<const ClearanceCertifier> certifier_;
-  mutable std::atomic<std::uint64_t> certified_states_{0};
-  mutable std::atomic<std::uint64_t> certified_motions_{0};
-  mutable std::atomic<std::uint64_t> triangle_checks_{0};
-  mutable std::atomic<std::uint64_t> skipped_states_{0};
-  Se3Space space_;
-  double robot_rms_radius_{0.0};
-  mutable std::atomic<std::uint64_t> state_checks_{0};
-  mutable std::atomic<std::uint64_t> fcl_calls_{0};
-  mutable std::atomic<std::uint64_t> motion_checks_{0};
 };
 
 }  // namespace voxprm

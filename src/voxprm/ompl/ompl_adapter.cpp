@@ -185,7 +185,7 @@ OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start, const Pos
                    std::shared_ptr<const VoxelGuide> guide) {
   seedOmplOnce(seed);
   const auto allocator = omplAllocator(sampler, guide, seed);
-  const std::uint64_t checks0 = checker.stateChecks();
+  const std::uint64_t checks0 = checker.counters().state_checks;
   Stopwatch watch;
 
   auto space = makeOmplSe3Space(checker.space().bounds());
@@ -209,7 +209,7 @@ OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start, const Pos
   OmplRun run;
   run.time_s = watch.seconds() + (sampler == "voxel" && guide ? guide->buildSeconds() : 0.0);
   run.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
-  run.collision_checks = checker.stateChecks() - checks0;
+  run.collision_checks = checker.counters().state_checks - checks0;
   run.roadmap_vertices = prm->milestoneCount();
   run.roadmap_edges = prm->edgeCount();
   if (run.solved) {

@@ -54,17 +54,17 @@ void Prm::connectStartGoal() {
 PlanResult Prm::solve(const Deadline& deadline) {
   Stopwatch watch;
   const CollisionChecker& checker = builder_.checker();
-  const std::uint64_t checks0 = checker.stateChecks(), fcl0 = checker.fclCalls(),
-                      motions0 = checker.motionChecks();
+  const CheckCounters counts0 = checker.counters();
   PlanResult result;
   result.stats.preprocess_s = context_.preprocess_s;
   const SamplerStats sampler0 = builder_.samplerTotals();
   auto finish = [&](PlanStatus status) {
     result.status = status;
     PlanStats& s = result.stats;
-    s.state_checks = checker.stateChecks() - checks0;
-    s.fcl_calls = checker.fclCalls() - fcl0;
-    s.motion_checks = checker.motionChecks() - motions0;
+    const CheckCounters counts = checker.counters() - counts0;
+    s.state_checks = counts.state_checks;
+    s.fcl_calls = counts.fcl_calls;
+    s.motion_checks = counts.motion_checks;
     const SamplerStats sampler1 = builder_.samplerTotals();
     s.sampler.calls = sampler1.calls - sampler0.calls;
     s.sampler.successes = sampler1.successes - sampler0.successes;

@@ -45,11 +45,10 @@ PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options
   if (options.threads == 0) throw InputError("threads: must be at least 1, got 0");
   requireVoxelSettings(options.resolution, options.relaxation);
   const Stopwatch watch;
-  checker_ =
-      std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
-  requireValidStartGoal(problem, *checker_);
+  mesh_ = std::make_unique<MeshChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
+  requireValidStartGoal(problem, *mesh_);
   // Start and goal are free: they seed the voxel samplers' solid fill.
-  const SamplerContext context{*checker_,
+  const SamplerContext context{*mesh_,
                                problem.robot,
                                problem.world,
                                options.threads,
@@ -58,12 +57,12 @@ PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options
                                options.relaxation};
   prepared_ = prepareSampler(options.sampler, context);
   // A voxel sampler's certificate answers some checks without FCL (same answers).
-  checker_->setCertifier(prepared_.certifier);
+  bound_.emplace(prepared_, *mesh_);
   preprocess_s_ = watch.seconds();
 }
 
 PlanningContext PlanningSetup::planningContext() const {
-  return PlanningContext{checker_.get(), problem_.start, problem_.goal, prepared_.allocator,
+  return PlanningContext{&bound_->checker(), problem_.start, problem_.goal, bound_->allocator(),
                          preprocess_s_};
 }
 

@@ -1,11 +1,13 @@
 #pragma once
-// A problem wired for planning: its state space, the FCL checker with the voxel samplers'
-// clearance certificate installed, and the prepared sampler. One place for what `voxprm plan`
-// and the Python module do between loading a problem and making a planner.
+// A problem wired for planning: its state space, the FCL checker of set-up, the prepared
+// sampler, and the checker the planner gets (the FCL checker, wrapped in a CertifiedChecker
+// when the sampler's voxel map certifies). One place for what `voxprm plan` and the Python
+// module do between loading a problem and making a planner.
 #include <memory>
+#include <optional>
 #include <string>
 
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/se3.h"
 #include "voxprm/planning/planner.h"
 #include "voxprm/problem/problem.h"
@@ -38,8 +40,8 @@ void requireValidStartGoal(const Problem& problem, const CollisionChecker& check
 /// the sampler refers to the checker.
 class PlanningSetup {
  public:
-  /// Builds the checker, checks start and goal (so that a bad cfg fails before the voxel map is
-  /// built), prepares the sampler and installs its certificate on the checker.
+  /// Builds the FCL checker, checks start and goal with it (so that a bad cfg fails before the
+  /// voxel map is built), prepares the sampler and binds it to the planner's checker.
   /// @param problem must outlive the setup (the samplers refer to its meshes)
   /// @throws InputError "threads: must be at least 1, got 0", "resolution: must be in 2..2048,
   ///         got <n>", "relaxation: must be in 0..26, got <n>", the sampler registry's "unknown
@@ -51,8 +53,11 @@ class PlanningSetup {
   PlanningSetup& operator=(const PlanningSetup&) = delete;
 
   [[nodiscard]] const Problem& problem() const { return problem_; }
-  [[nodiscard]] CollisionChecker& checker() { return *checker_; }
-  [[nodiscard]] const CollisionChecker& checker() const { return *checker_; }
+  /// The planner's checker: meshChecker(), certified by the sampler's map when it has one. Its
+  /// counters include the set-up's checks.
+  [[nodiscard]] const CollisionChecker& checker() const { return bound_->checker(); }
+  /// The FCL checker alone (start and goal checks; re-checks that must be FCL's).
+  [[nodiscard]] const MeshChecker& meshChecker() const { return *mesh_; }
   [[nodiscard]] const PreparedSampler& sampler() const { return prepared_; }
   /// Wall time (s) of the checker's construction, the start/goal check and the sampler's
   /// preparation.
@@ -62,8 +67,9 @@ class PlanningSetup {
 
  private:
   const Problem& problem_;
-  std::unique_ptr<CollisionChecker> checker_;
+  std::unique_ptr<MeshChecker> mesh_;
   PreparedSampler prepared_;
+  std::optional<BoundSampler> bound_;
   double preprocess_s_{0.0};
 };
 

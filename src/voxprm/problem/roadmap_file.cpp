@@ -487,10 +487,9 @@ ProblemRoadmap::ProblemRoadmap(const Problem& problem, const RoadmapOptions& opt
   const Stopwatch watch;
   if (options_.threads == 0) throw InputError("threads: must be at least 1, got 0");
   (void)prmVariant(options_.planner);  // fail before the voxel map is built
-  checker_ =
-      std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
-  requireValidStartGoal(problem, *checker_);
-  signature_ = problemSignature(problem, *checker_);
+  mesh_ = std::make_unique<MeshChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
+  requireValidStartGoal(problem, *mesh_);
+  signature_ = problemSignature(problem, *mesh_);
   prepare(nullptr);
   preprocess_s_ = watch.seconds();
 }
@@ -501,9 +500,8 @@ ProblemRoadmap::ProblemRoadmap(const Problem& problem, RoadmapFile contents,
   const Stopwatch watch;
   if (threads == 0) throw InputError("threads: must be at least 1, got 0");
   options_.threads = threads;
-  checker_ =
-      std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
-  signature_ = problemSignature(problem, *checker_);
+  mesh_ = std::make_unique<MeshChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
+  signature_ = problemSignature(problem, *mesh_);
   requireSameProblem(file, contents.signature, signature_);
   std::shared_ptr<const VoxelMap> prebuilt;
   const std::string corrupt = file.string() + ": corrupt roadmap file (";
@@ -534,11 +532,11 @@ void ProblemRoadmap::prepare(const std::shared_ptr<const VoxelMap>& prebuilt) {
   requireVoxelSettings(o.resolution, o.relaxation);
   const PrmVariant variant = prmVariant(o.planner);
   SamplerContext context{
-      *checker_,    problem_.robot, problem_.world, o.threads, {problem_.start.p, problem_.goal.p},
+      *mesh_,       problem_.robot, problem_.world, o.threads, {problem_.start.p, problem_.goal.p},
       o.resolution, o.relaxation};
   context.prebuilt_map = prebuilt;
   prepared_ = prepareSampler(o.sampler, context);
-  checker_->setCertifier(prepared_.certifier);
+  bound_.emplace(prepared_, *mesh_);
   PlannerConfig config;
   config.threads = o.threads;
   config.seed = o.seed;
@@ -549,7 +547,8 @@ void ProblemRoadmap::prepare(const std::shared_ptr<const VoxelMap>& prebuilt) {
   config.revalidate_scale = o.revalidate_scale;
   config.neighbor_rotation_weight = o.neighbor_rotation_weight;
   config.progress = o.progress;
-  planner_ = std::make_unique<RoadmapPlanner>(variant, *checker_, prepared_.allocator, config);
+  planner_ =
+      std::make_unique<RoadmapPlanner>(variant, bound_->checker(), bound_->allocator(), config);
 }
 
 RoadmapFile ProblemRoadmap::contents() const {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "voxprm/collision/collision_checker.h"
+#include "voxprm/collision/mesh_checker.h"
 #include "voxprm/planning/roadmap_planner.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
@@ -113,7 +113,7 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& cont
 void requireSameProblem(const std::filesystem::path& file, const ProblemSignature& stored,
                         const ProblemSignature& problem);
 
-/// A problem's multi-query roadmap: the checker (with the voxel certificate installed), the
+/// A problem's multi-query roadmap: the FCL checker, the planner's (certified) checker, the
 /// prepared sampler and the RoadmapPlanner. Not copyable or movable (the planner refers to the
 /// checker). The problem must outlive it.
 class ProblemRoadmap {
@@ -144,7 +144,9 @@ class ProblemRoadmap {
 
   [[nodiscard]] RoadmapPlanner& planner() { return *planner_; }
   [[nodiscard]] const RoadmapPlanner& planner() const { return *planner_; }
-  [[nodiscard]] const CollisionChecker& checker() const { return *checker_; }
+  /// The planner's checker (certified by the sampler's map when it has one); its counters
+  /// include the set-up's checks.
+  [[nodiscard]] const CollisionChecker& checker() const { return bound_->checker(); }
   [[nodiscard]] const Problem& problem() const { return problem_; }
   [[nodiscard]] const RoadmapOptions& options() const { return options_; }
   [[nodiscard]] const ProblemSignature& signature() const { return signature_; }
@@ -158,8 +160,9 @@ class ProblemRoadmap {
 
   const Problem& problem_;
   RoadmapOptions options_;
-  std::unique_ptr<CollisionChecker> checker_;
+  std::unique_ptr<MeshChecker> mesh_;
   PreparedSampler prepared_;
+  std::optional<BoundSampler> bound_;
   ProblemSignature signature_;
   std::unique_ptr<RoadmapPlanner> planner_;
   double preprocess_s_{0.0};

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "voxprm/collision/certified_checker.h"
 #include "voxprm/core/error.h"
 #include "voxprm/geometry/sphere_tree.h"
 #include "voxprm/sampling/baseline_samplers.h"
@@ -150,10 +151,10 @@ std::shared_ptr<const VoxelMap> certifierMap(const VoxelGuide& guide, const Samp
 
 template <class Sampler>
 SamplerFactory simple() {
-  return [](const SamplerContext& ctx) {
-    const CollisionChecker* checker = &ctx.checker;
-    return PreparedSampler{[checker] { return std::make_unique<Sampler>(*checker); }, nullptr, 0,
-                           0};
+  return [](const SamplerContext&) {
+    return PreparedSampler{
+        [](const CollisionChecker& checker) { return std::make_unique<Sampler>(checker); }, nullptr,
+        0, 0};
   };
 }
 
@@ -168,11 +169,10 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
     const Aabb& bounds = ctx.checker.space().bounds();
     std::shared_ptr<const VoxelGuide> guide =
         VoxelGuide::build(ctx.world, ctx.robot, bounds, cfg, ctx.prebuilt_map);
-    const CollisionChecker* checker = &ctx.checker;
     const std::string name = voxelModeName(mode);
     PreparedSampler out;
-    out.allocator = [checker, guide, name] {
-      return std::make_unique<VoxelSampler>(*checker, guide, name);
+    out.make = [guide, name](const CollisionChecker& checker) {
+      return std::make_unique<VoxelSampler>(checker, guide, name);
     };
     // Only the tuned sampler certifies: the report's samplers are reproduced as they were.
     if (mode == VoxelSamplerMode::kVoxel && guide->map().metric() == Metric::euclidean) {
@@ -224,8 +224,20 @@ std::vector<std::string> samplerNames() {
   return names;
 }
 
+StateSamplerAllocator PreparedSampler::allocator(const CollisionChecker& checker) const {
+  VOXPRM_DEMAND(make != nullptr, "allocator of a sampler that was not prepared");
+  return [make = make, c = &checker] { return make(*c); };
+}
+
+BoundSampler::BoundSampler(const PreparedSampler& prepared, const CollisionChecker& base)
+    : certified_(prepared.certifier
+                     ? std::make_unique<const CertifiedChecker>(base, prepared.certifier)
+                     : nullptr),
+      checker_(certified_ ? certified_.get() : &base),
+      allocator_(prepared.allocator(*checker_)) {}
+
 StateSamplerAllocator makeSamplerAllocator(std::string_view name, const SamplerContext& context) {
-  return prepareSampler(name, context).allocator;
+  return prepareSampler(name, context).allocator(context.checker);
 }
 
 PreparedSampler prepareSampler(std::string_view full_name, const SamplerContext& context) {

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "voxprm/collision/clearance_certifier.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/geometry/mesh.h"
 #include "voxprm/sampling/state_sampler.h"
@@ -18,6 +19,8 @@ namespace voxprm {
 /// field here, once, before the planner starts; that time is the run's preprocessing time).
 /// All references must outlive every sampler made from the returned allocator.
 struct SamplerContext {
+  /// The set-up checker (bounds, robot): preparation reads its space. Samplers check with the
+  /// checker they are bound to (PreparedSampler::allocator), not necessarily this one.
   const CollisionChecker& checker;
   const TriangleMesh& robot;  ///< robot frame, reference point at the origin
   const TriangleMesh& world;  ///< world frame
@@ -40,11 +43,16 @@ struct SamplerContext {
   std::shared_ptr<const VoxelMap> prebuilt_map{};
 };
 
-/// A sampler ready for planning: the per-thread allocator and what its preparation produced.
+/// Makes a sampler that checks its candidates with `checker` (which must outlive it). Must be
+/// callable concurrently.
+using SamplerMaker = std::function<std::unique_ptr<StateSampler>(const CollisionChecker& checker)>;
+
+/// A sampler ready for planning: what its preparation produced, and how to make one sampler per
+/// planner thread once the planner's checker is known (BoundSampler).
 struct PreparedSampler {
-  StateSamplerAllocator allocator;
+  SamplerMaker make;
   /// For the voxel samplers: certifies states and motions collision-free from the distance
-  /// field; the caller installs it on its checker (CollisionChecker::setCertifier).
+  /// field (BoundSampler wraps the set-up checker in a CertifiedChecker with it).
   std::shared_ptr<const ClearanceCertifier> certifier;
   /// Medial voxels of the voxel map (0 for samplers without one).
   std::size_t medial_voxels{0};
@@ -52,6 +60,27 @@ struct PreparedSampler {
   std::size_t candidate_voxels{0};
   /// The voxel samplers' map (null for the others), e.g. to save it with a roadmap.
   std::shared_ptr<const VoxelMap> voxel_map{};
+
+  /// Samplers that check with `checker` (which must outlive them).
+  [[nodiscard]] StateSamplerAllocator allocator(const CollisionChecker& checker) const;
+};
+
+/// A prepared sampler bound to the checker a planner gets: `base` itself, or a CertifiedChecker
+/// over `base` when the sampler's preparation made a certifier, and the allocator of samplers
+/// that check with it. `base` and `prepared` must outlive the binding; movable.
+class BoundSampler {
+ public:
+  BoundSampler(const PreparedSampler& prepared, const CollisionChecker& base);
+
+  /// The checker to hand the planner (and to read the run's counters from).
+  [[nodiscard]] const CollisionChecker& checker() const { return *checker_; }
+  /// Samplers that check with checker().
+  [[nodiscard]] const StateSamplerAllocator& allocator() const { return allocator_; }
+
+ private:
+  std::unique_ptr<const CollisionChecker> certified_;
+  const CollisionChecker* checker_;
+  StateSamplerAllocator allocator_;
 };
 
 /// Prepares shared data (if any) and returns the sampler.
@@ -71,7 +100,7 @@ struct SamplerInfo {
 /// ("voxel:uniform=0.3,band=4"; see SamplerContext::options).
 /// @throws InputError "unknown sampler '<name>' (valid: uniform, ...)", or naming a bad setting.
 [[nodiscard]] PreparedSampler prepareSampler(std::string_view name, const SamplerContext& context);
-/// prepareSampler(name, context).allocator.
+/// prepareSampler(name, context).allocator(context.checker).
 [[nodiscard]] StateSamplerAllocator makeSamplerAllocator(std::string_view name,
                                                          const SamplerContext& context);
 
