@@ -15,8 +15,8 @@
 // When the world lies inside the grid, a point p outside it is at least |p - q| from the world,
 // q the nearest point of the grid's box, and D(p) >= D(q) - |p - q| (1-Lipschitz), so
 // L(p) = max(|p - q|, L(q) - |p - q|): a robot that sticks out of the grid can still be
-// certified. On alpha-1.5 (seeds 3-10) that made 2.3-4.7x fewer FCL calls but only 1-10 % less
-// time: the calls saved were the cheap ones, with the robot clear of the world.
+// certified (the FCL calls it saves are cheap ones, the robot clear of the world:
+// docs/benchmarks.md, "Certifier reach and valid edge ends").
 // Every point of the robot is within its circumscribed radius R of the reference point, so a
 // pose whose reference point has L(p) > R is collision-free whatever its orientation.
 // A straight motion from a to b (length l) keeps min D >= (D(a) + D(b) - l) / 2 >= (L(a) + L(b)
@@ -52,12 +52,10 @@
 // kPairBudget pairs need their bounds compared (robot triangles whose sphere meets the near
 // triangles' box, times their count), or more than kTriangleBudget pairs are left after the
 // bounds; so are robots of more than kMaxRobotTriangles triangles.
-// Cost: one lookup per state by R, at most kSphereBudget by the tree (0.56-0.71 us a pose on
-// average on Easy, cubicles and Twistycool, measured); a triangle verdict 3-5 us on those
-// problems against 4-10 us for an FCL call on a free pose and 14-18 us in contact (20,000 poses
-// near walls, throw-away probe, docs/benchmarks.md "Triangle verdicts"; that was before the
-// plane culls, which took 55-73 % of the FCL calls left and 19-40 % of the time off those
-// problems' runs); O(2^depth) lookups per motion in the worst case (usually 1-3).
+// Cost: one lookup per state by R, at most kSphereBudget by the tree; a triangle verdict at most
+// kTriangleBudget triangle tests after the bounds of at most kPairBudget pairs, below an FCL call
+// on the problems it serves (docs/benchmarks.md, "Robot sphere trees" and "Triangle verdicts");
+// O(2^depth) lookups per motion in the worst case (usually 1-3).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -114,7 +112,7 @@ enum class PoseVerdict {
 class ClearanceCertifier {
  public:
   /// Distance-field lookups one pose may spend in the robot's sphere tree before it is left to
-  /// FCL: at the 0.05-0.08 us measured for R's one-lookup test, 13-20 us, about an FCL call.
+  /// FCL: about the cost of one FCL call (docs/benchmarks.md, "Robot sphere trees").
   static constexpr int kSphereBudget = 256;
   /// Triangle verdicts' limits (see the file comment); beyond them a pose goes to FCL.
   static constexpr int kMaxRobotTriangles = 1024;

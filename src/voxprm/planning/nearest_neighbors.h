@@ -28,10 +28,10 @@ struct Neighbor {
 /// that bound (prune only when the bound exceeds the current k-th distance) is exact; it is
 /// sub-linear while the rotation term (at most w_r pi/2) is small against the spread of
 /// positions. Under the PRM's robot-aware rotation weight (146 on alpha-1.5, whose positions
-/// spread over 470 m) it prunes less: the search took 6 % of an alpha-1.5 run's CPU time, and
-/// the acos of its rotation terms another 6 %, against 1.3 % and 0.5 % at weight 1 (perf), so a
-/// leaf computes a pose's rotation term (an acos) only when
-/// its translation term does not already exceed the k-th distance. The bound is also exact in
+/// spread over 470 m) it prunes less, and the acos of the rotation terms becomes a cost of its
+/// own, so a leaf computes a pose's rotation term (an acos) only when its translation term does
+/// not already exceed the k-th distance (exact: fl(t + r) >= t for r >= 0; the cost:
+/// docs/benchmarks.md, "Neighbours by a robot-aware metric"). The bound is also exact in
 /// floating point: the per-axis gap to the box never exceeds the per-axis difference to a point
 /// inside it.
 ///

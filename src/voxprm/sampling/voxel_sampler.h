@@ -37,18 +37,18 @@
 // a bridge test's first pose is at a free voxel near the walls: a uniform pose is often free,
 // with the robot clear of the world, and a bridge needs it in collision. The three poses go to
 // the certifier before any goes to FCL (lazyBridgeFrom): the same acceptance rule with fewer
-// FCL calls (alpha-1.5, 12,000 samples: 2.93 s to grow the roadmap -> 2.17 s), though other
-// draws (the second pose is drawn even when the first is free). Each attempt of a sample
-// call picks its kind; once a bridge test is picked, the call's remaining attempts are all
-// bridge tests, so at least that share of the calls are.
+// FCL calls, though other draws (the second pose is drawn even when the first is free;
+// docs/benchmarks.md, "Lazy bridge tests"). Each attempt of a sample call picks its kind; once
+// a bridge test is picked, the call's remaining attempts are all bridge tests, so at least that
+// share of the calls are.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
 //                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
 //                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
 //                  candidates swept through passages and a quarter of the others aligned, 80
 //                  cells along the longest axis, bridge share 0 growing to 0.5 between 3000
 //                  and 6000 samples, each bridge test's first pose at a voxel within the
-//                  robot's circumscribed radius (+ the voxel error) of the walls; chosen by the
-//                  measurements in docs/benchmarks.md)
+//                  robot's circumscribed radius (+ the voxel error) of the walls; how each was
+//                  chosen: docs/benchmarks.md, "Choosing the voxel sampler's defaults")
 #include <memory>
 #include <optional>
 #include <string>
