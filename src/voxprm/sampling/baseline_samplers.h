@@ -58,8 +58,8 @@ bool lazyBridgeFrom(const Pose& a, const Aabb& bounds, double stddev, Rng& rng, 
   const Pose m = bridgeMidpoint(a, b);
   const std::optional<bool> sm = settle(m);
   if (sm == false) return false;
-  // FCL on the midpoint first: it rejects the most per call (alpha-1.5, 12,000 samples, same
-  // roadmaps: 2.49 s to grow with a, b, m; 2.17 s with m, a, b or m, b, a; 2.36 s with a, m, b).
+  // FCL on the midpoint first: it rejects the most per call (the orders compared:
+  // docs/benchmarks.md, "Lazy bridge tests").
   if (!sm && !by_fcl(m)) return false;
   if (!sa && by_fcl(a)) return false;
   if (!sb && by_fcl(b)) return false;

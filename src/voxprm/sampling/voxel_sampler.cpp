@@ -42,37 +42,34 @@ VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
     c.uniform_fraction = 0.0;
     c.refine_attempts = 0;
   } else {
-    // Chosen from the sweep recorded in docs/benchmarks.md ("Choosing the voxel sampler's
-    // defaults"): the best geometric mean of time to solve over Easy, cubicles and Twistycool;
-    // then half of the uniform share given to Gaussian pairs (the head-to-head: faster on
-    // Twistycool and Apartment, alike elsewhere).
+    // Chosen by a sweep (docs/benchmarks.md, "Choosing the voxel sampler's defaults"): the best
+    // geometric mean of time to solve over Easy, cubicles and Twistycool; half of the uniform
+    // share given to Gaussian pairs (faster on Twistycool and Apartment, alike elsewhere).
     c.relaxation = 4;
     c.band_width_voxels = 8.0;
     c.uniform_fraction = 0.25;
     c.gaussian_fraction = 0.25;
     c.clearance_alpha = 0.5;
     c.refine_attempts = 4;
-    // A quarter of the voxel candidates passage-aligned: docs/benchmarks.md "Passage-aligned
-    // rotations" (0.5 then: Apartment 2/3 -> 5/5 solved, Easy 2.4x faster) and "Robot sphere
-    // trees" (0.25 once checks got cheaper: Twistycool 0.50 -> 0.18 s, Easy, cubicles, Apartment
-    // and alpha-1.5 alike, bugtrap 0.60 -> 0.81 s).
+    // A quarter of the voxel candidates passage-aligned (docs/benchmarks.md, "Passage-aligned
+    // rotations"): aligned rotations pay on Apartment and Easy; above a quarter Twistycool pays
+    // for them, the others alike.
     c.aligned_fraction = 0.25;
-    // Half the voxel candidates swept through passages: docs/benchmarks.md "Swept passage
-    // candidates" (10 seeds: bugtrap 0/10 -> 10/10 in 10 s, median 0.77-1.0 s; alpha-1.5 3/10;
-    // Easy, cubicles, Apartment alike or faster; Twistycool 0.35 -> 0.43-0.50 s).
+    // Half the voxel candidates swept through passages (docs/benchmarks.md, "Swept passage
+    // candidates"): bugtrap is solved only with them and faster with more; Twistycool pays,
+    // the others alike.
     c.passage_fraction = 0.5;
-    // 80 cells, not 128: docs/benchmarks.md "Grid resolution of the voxel sampler" (10 seeds:
-    // Easy 0.158 -> 0.058 s, Twistycool 0.41 -> 0.27 s, cubicles 0.23 -> 0.29 s; preprocessing
-    // 3-4x cheaper).
+    // 80 cells, not 128 (docs/benchmarks.md, "Grid resolution of the voxel sampler"): the best
+    // geometric mean of time to solve over Easy, Twistycool, cubicles and Apartment, and less
+    // preprocessing.
     c.cells_longest_axis = 80;
-    // Bridge tests late in a run: docs/benchmarks.md "Late bridge tests" (alpha-1.5, 10 s:
-    // 5/10 solved without, 8/10 and 16/20 with; bugtrap 10/10 and 20/20 as without; Easy,
-    // Twistycool and cubicles solve before 3000 samples).
+    // Bridge tests late in a run (docs/benchmarks.md, "Late bridge tests"): alpha-1.5 needs
+    // them, and problems the cheap draws solve (Easy, Twistycool, cubicles) finish before 3000
+    // samples, so they never pay for them.
     c.late_bridge_fraction = 0.5;
     c.late_after = 3000;
-    // Their first pose near the walls: docs/benchmarks.md "Near bridge tests" (alpha-1.5, 10 s:
-    // seeds 1-10 8/10, 3.74 s -> 10/10, 1.64 s; seeds 101-120 14/20, 8.64 s -> 18/20, 2.12 s;
-    // bugtrap seeds 101-120 20/20 -> 18/20 at the same median, seeds 1-10 10/10, 0.94 -> 2.07 s).
+    // Their first pose near the walls (docs/benchmarks.md, "Near bridge tests"): more of
+    // alpha-1.5's seeds solved, faster, at some cost to bugtrap's longer runs.
     c.bridge_near_radii = 1.0;
   }
   return c;
@@ -195,7 +192,8 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
                               : guide->gaussian_stddev_;
   // Only when a bridge or late bridge share is set: the list can be large (8 bytes a near
   // voxel). The OMPL adapter and the density command, which draw at a run's start, build it
-  // without using it; on Easy that costs nothing measurable (docs/benchmarks.md).
+  // without using it; on Easy that costs nothing measurable (docs/benchmarks.md, "Near bridge
+  // tests").
   const bool bridges = config.bridge_fraction > 0 || config.late_bridge_fraction.value_or(0.0) > 0;
   if (config.bridge_near_radii > 0 && bridges) {
     VoxelQuery nq;
