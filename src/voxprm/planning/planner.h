@@ -111,8 +111,9 @@ struct PlannerConfig {
   ConnectionStrategy connection{ConnectionStrategy::kPerComponent};
   /// PRM/PRM*: one roadmap-expansion batch (random bounce walks from poorly connected
   /// vertices, as OMPL's PRM::expandRoadmap) after every `expand_every` sample batches;
-  /// 0 = never (the default: at 2, about OMPL's share, it made cubicles 5x slower and solved
-  /// no run more on the bundled problems; docs/benchmarks.md).
+  /// 0 = never (the default: at about OMPL's share it cost time and solved no run more on the
+  /// bundled problems; docs/benchmarks.md, "Roadmap expansion (OMPL's expandRoadmap), measured
+  /// and left off").
   unsigned expand_every{0};
   std::size_t batch_size{32};       ///< samples drawn per batch (the unit of determinism)
   unsigned shortcut_attempts{100};  ///< random shortcut tries per candidate path

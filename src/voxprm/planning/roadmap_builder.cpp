@@ -7,9 +7,9 @@
 // ICRA 2000 (LazyPRM). Neighbours are nearest in the space's metric with the rotation weighted
 // by the robot's size (PlannerConfig::neighbor_rotation_weight: a rotation counts as far as it
 // moves the robot's surface), not OMPL's weight 1, under which a robot tens of metres across
-// gets neighbours by position alone and its edges to them turn through the walls (seeds 1-10,
-// median time to solve: alpha-1.5 1.85 -> 0.92 s, bugtrap 1.74 -> 0.44 s; docs/benchmarks.md
-// "Neighbours by a robot-aware metric"). Connection: a new vertex tries its k nearest
+// gets neighbours by position alone and its edges to them turn through the walls
+// (docs/benchmarks.md, "Neighbours by a robot-aware metric").
+// Connection: a new vertex tries its k nearest
 // neighbours, either all of them whatever their component (OMPL 1.5's PRM; PRM* and LazyPRM
 // always), or, by default for PRM, per component: the nearest candidate of each component first,
 // the next one of that component only when the motion to the previous failed (the original PRM's
@@ -221,8 +221,9 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   };
   std::vector<Candidate> candidates;
   // Each new vertex's neighbours are a pure function of the roadmap before the batch and its
-  // batch mates, so they are found in parallel (under the robot-aware weight the search is
-  // about a tenth of alpha-1.5's CPU time) and listed in sample order.
+  // batch mates, so they are found in parallel (under the robot-aware weight the search is a
+  // share of the run worth the threads: docs/benchmarks.md, "Neighbours by a robot-aware
+  // metric") and listed in sample order.
   std::vector<std::vector<Neighbor>> nears(fresh.size());
   parallelChunks(fresh.size(), threads, 4, [&](std::size_t b, std::size_t e, unsigned) {
     for (std::size_t j = b; j < e; ++j) {

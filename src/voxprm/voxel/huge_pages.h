@@ -2,10 +2,9 @@
 // An allocator for the voxel layer's big per-voxel buffers. Blocks of 256 KiB and more are mapped
 // directly as whole 2 MiB-aligned blocks, advised as transparent huge pages on Linux, so that the
 // distance passes that stride through the grid (one row per megabyte) do not miss the TLB on every
-// row and the first touch faults once per 2 MiB instead of once per 4 KiB. On the 2-core VM a 4 KiB
-// fault costs about 10 us: a 1.5 MiB buffer (Easy's distance field) took 3.7-4.4 ms to fault in
-// page by page and 0.07-0.28 ms as one huge page, and Easy's preprocessing median fell from 20-25
-// to 10-12 ms when the threshold went from 2 MiB to 256 KiB (docs/benchmarks.md, session 6).
+// row and the first touch faults once per 2 MiB instead of once per 4 KiB. Page faults are
+// expensive on a virtual machine, and the threshold of 256 KiB (not 2 MiB) takes in buffers as
+// small as a coarse grid's distance field (docs/benchmarks.md, "Huge pages from 256 KiB").
 // Memory comes zero-filled (fresh pages; small blocks are cleared) and elements are
 // default-initialized, so resize() of a trivial type yields zeros without a second pass.
 #include <cstddef>
