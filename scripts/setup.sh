@@ -8,7 +8,7 @@ build=${1:-$here/build}
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libfcl-dev libccd-dev libassimp-dev libnanoflann-dev libcli11-dev
+  libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcli11-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libpng-dev libstb-dev python3 python3-numpy python3-scipy chromium

@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One gtest executable per layer: tests/<layer>/*_test.cpp -> voxprm_<layer>_test.
-# Tests read data only from this repository's data/ (VOXPRM_DATA_DIR) and tests/data/.
+# Tests read data only from this repository's data/ (VOXPRM_DATA_DIR).
 foreach(layer IN LISTS VOXPRM_LAYERS ITEMS cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(NOT sources)
@@ -16,7 +16,6 @@ foreach(layer IN LISTS VOXPRM_LAYERS ITEMS cli)
   endforeach()
   target_compile_definitions(${target} PRIVATE
     VOXPRM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-    VOXPRM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     VOXPRM_CLI_PATH="$<TARGET_FILE:voxprm>")
   if(layer STREQUAL "cli")
     add_dependencies(${target} voxprm)  # CLI tests run the binary: keep it current
