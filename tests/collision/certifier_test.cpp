@@ -12,6 +12,7 @@
 #include "voxprm/collision/certified_checker.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/collision/mesh_checker.h"
+#include "voxprm/voxel/voxel_map.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/robot_radii.h"
 #include "voxprm/geometry/sphere_tree.h"
@@ -145,7 +146,7 @@ TEST(ClearanceCertifier, SphereCertificatesHoldRightAtTheWalls) {
   const MeshChecker fcl(c.robot, c.world, space);
   const auto shared_cert = certifierFor(c, 80, false);
   const ClearanceCertifier& cert = *shared_cert;
-  const VoxelMap* map = &cert.map();
+  const VoxelField* map = &cert.map();
   Rng rng(23);
   int certified = 0, near_misses = 0;
   for (int i = 0; i < 300; ++i) {

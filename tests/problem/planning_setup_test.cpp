@@ -46,7 +46,7 @@ TEST(PlanningSetup, VoxelSamplerCertifiesThePlannersCheckerAndSolvesEasy) {
   // Its counters include the start and goal checks made on the FCL checker.
   EXPECT_EQ(setup.meshChecker().counters().state_checks, 2u);
   EXPECT_EQ(setup.checker().counters(), setup.meshChecker().counters());
-  const VoxelMap& map = setup.sampler().certifier->map();
+  const VoxelField& map = setup.sampler().certifier->map();
   EXPECT_EQ(map.grid().dims().maxCoeff(), 32);  // cells along the bounds' longest axis
   EXPECT_EQ(map.relaxation(), 4);
   EXPECT_EQ(setup.sampler().medial_voxels, map.medialVoxels().size());

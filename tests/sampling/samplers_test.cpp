@@ -248,13 +248,13 @@ TEST(VoxelSampler, PassageCandidatesCoverTheEntryAndExitOfATube) {
   cfg.passage_fraction = 1.0;
   cfg.free_seeds_world = {Vec3(2, 2, 2), Vec3(8, 2, 2)};
   const auto guide = VoxelGuide::build(world, rod, space.bounds(), cfg);
-  const VoxelMap& map = guide->map();
+  const VoxelField& map = guide->map();
   const double narrow = 0.15 + 10.0 / 64;  // the rod's half width plus a voxel
   ASSERT_FALSE(guide->passageVoxels().empty());
   int in_tube = 0;
   for (std::size_t id : guide->passageVoxels()) {
     EXPECT_TRUE(map.medial(id)) << id;
-    EXPECT_LT(map.distance()[id], narrow) << id;
+    EXPECT_LT(map.voxelDistance(id), narrow) << id;
     EXPECT_TRUE(std::binary_search(guide->candidates().begin(), guide->candidates().end(), id));
     const Vec3 c = map.grid().centre(id);
     in_tube += c.x() > 4 && c.x() < 6 && c.y() > kLo && c.y() < kHi && c.z() > kLo && c.z() < kHi;

@@ -94,7 +94,7 @@ std::shared_ptr<const ContactTriangles> makeContactTriangles(const TriangleMesh&
   return out;
 }
 
-ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
+ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelField> map, double robot_radius_m,
                                        const Aabb& world_bounds, SphereTree spheres,
                                        std::shared_ptr<const ContactTriangles> triangles,
                                        const Aabb& pose_bounds)
@@ -132,7 +132,7 @@ Aabb ClearanceCertifier::reachableWorld(const Aabb& world_bounds, const Aabb& po
 
 double ClearanceCertifier::boundInGrid(const Vec3& p, const Vec3i& ijk, std::size_t id) const {
   if (map_->occupied(id)) return -1.0;
-  const double f = map_->distance()[id];
+  const double f = map_->voxelDistance(id);
   const Vec3 c = map_->grid().centre(ijk);
   double bound = f - half_diagonal_ - (p - c).norm();
   if (!world_inside_grid_) {

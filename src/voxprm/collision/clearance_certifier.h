@@ -65,7 +65,7 @@
 #include "voxprm/core/types.h"
 #include "voxprm/geometry/mesh.h"
 #include "voxprm/geometry/sphere_tree.h"
-#include "voxprm/voxel/voxel_map.h"
+#include "voxprm/voxel/voxel_field.h"
 #include "voxprm/voxel/voxelize.h"
 
 namespace voxprm {
@@ -131,7 +131,7 @@ class ClearanceCertifier {
   /// @param pose_bounds optional: the box the robot's reference point stays in (the space's
   /// bounds). Given, the grid need only hold the world's part within R of it (see the file
   /// comment), and poses outside it are never certified. Empty: poses anywhere.
-  ClearanceCertifier(std::shared_ptr<const VoxelMap> map, double robot_radius_m,
+  ClearanceCertifier(std::shared_ptr<const VoxelField> map, double robot_radius_m,
                      const Aabb& world_bounds, SphereTree spheres = {},
                      std::shared_ptr<const ContactTriangles> triangles = nullptr,
                      const Aabb& pose_bounds = {});
@@ -175,8 +175,8 @@ class ClearanceCertifier {
   [[nodiscard]] bool certifiesMotion(const Vec3& a_world, const Vec3& b_world) const;
 
   [[nodiscard]] double robotRadius() const { return robot_radius_; }
-  [[nodiscard]] const VoxelMap& map() const { return *map_; }
-  [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }
+  [[nodiscard]] const VoxelField& map() const { return *map_; }
+  [[nodiscard]] std::shared_ptr<const VoxelField> sharedMap() const { return map_; }
 
  private:
   /// With `reach`, also the smallest margin / (speed + turn |centre|) over the clear cut.
@@ -190,7 +190,7 @@ class ClearanceCertifier {
   double boundInGrid(const Vec3& p, const Vec3i& ijk, std::size_t id) const;
   /// False when the grid holds only the world's reachable part and p is outside pose_bounds.
   [[nodiscard]] bool posable(const Vec3& p) const { return !clipped_ || pose_bounds_.contains(p); }
-  std::shared_ptr<const VoxelMap> map_;
+  std::shared_ptr<const VoxelField> map_;
   double robot_radius_;
   double half_diagonal_;
   bool world_inside_grid_;

@@ -115,10 +115,11 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
 // sampler's map serves.
 constexpr double kMaxCertifierGrowth = 4.0;
 
-std::shared_ptr<const VoxelMap> certifierMap(const VoxelGuide& guide, const SamplerContext& ctx,
-                                             const VoxelSamplerConfig& cfg, bool triangles) {
-  std::shared_ptr<const VoxelMap> own = guide.sharedMap();
-  if (triangles) return own;
+std::shared_ptr<const VoxelField> certifierMap(const VoxelGuide& guide, const SamplerContext& ctx,
+                                               const VoxelSamplerConfig& cfg, bool triangles) {
+  std::shared_ptr<const VoxelField> own = guide.sharedMap();
+  const std::shared_ptr<const VoxelMap> dense = guide.denseMap();
+  if (triangles || !dense) return own;  // a map kept elsewhere: no second map beside it
   const Aabb grid_box = own->grid().bounds();
   const Aabb reachable = ClearanceCertifier::reachableWorld(
       ctx.world.bounds(), ctx.checker.space().bounds(), guide.radii().circumscribed);
@@ -145,7 +146,7 @@ std::shared_ptr<const VoxelMap> certifierMap(const VoxelGuide& guide, const Samp
     return own;  // an axis too long for exact float distances: the sampler's map serves
   }
   // Both maps stay resident.
-  if (voxelMapBytes(*grid, vc) + own->stats().buffer_bytes > cfg.memory_limit_bytes) return own;
+  if (voxelMapBytes(*grid, vc) + dense->stats().buffer_bytes > cfg.memory_limit_bytes) return own;
   return std::make_shared<const VoxelMap>(buildVoxelMap(ctx.world, box, vc));
 }
 
@@ -189,7 +190,7 @@ SamplerFactory voxel(VoxelSamplerMode mode) {
     }
     out.medial_voxels = guide->medialVoxels();
     out.candidate_voxels = guide->candidates().size();
-    out.voxel_map = guide->sharedMap();
+    out.voxel_map = guide->denseMap();
     return out;
   };
 }

@@ -129,9 +129,6 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
                                                     std::shared_ptr<const VoxelMap> prebuilt) {
   config.validate();
   Stopwatch watch;
-  auto guide = std::shared_ptr<VoxelGuide>(new VoxelGuide());
-  guide->config_ = config;
-  guide->gaussian_stddev_ = kGaussianStdDevFraction * Se3Space(bounds).maxExtent();
   VoxelConfig vc;
   vc.cells_longest_axis = config.cells_longest_axis;
   vc.relaxation = config.relaxation;
@@ -151,14 +148,42 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
       refuse("relaxation " + std::to_string(prebuilt->relaxation()) +
              " != " + std::to_string(vc.relaxation));
     if (vc.medial_distance && prebuilt->medialDistance().empty()) refuse("no medial distance");
-    guide->map_ = std::move(prebuilt);
-  } else {
-    guide->map_ = std::make_shared<const VoxelMap>(buildVoxelMap(world, bounds, vc));
   }
+  std::shared_ptr<const VoxelMap> dense =
+      prebuilt ? std::move(prebuilt)
+               : std::make_shared<const VoxelMap>(buildVoxelMap(world, bounds, vc));
+  auto guide = prepare(dense, robot, bounds, config);
+  guide->dense_ = std::move(dense);
+  guide->build_s_ = watch.seconds();
+  return guide;
+}
+
+std::shared_ptr<const VoxelGuide> VoxelGuide::fromField(std::shared_ptr<const VoxelField> field,
+                                                        const TriangleMesh& robot,
+                                                        const Aabb& bounds,
+                                                        const VoxelSamplerConfig& config) {
+  config.validate();
+  VOXPRM_DEMAND(field != nullptr, "a voxel guide needs a voxel map");
+  if (config.mode != VoxelSamplerMode::kMedial && !field->hasMedialDistance())
+    throw InputError("voxel map without a medial distance field for sampler mode '" +
+                     voxelModeName(config.mode) + "'");
+  const Stopwatch watch;
+  auto guide = prepare(std::move(field), robot, bounds, config);
+  guide->build_s_ = watch.seconds();
+  return guide;
+}
+
+std::shared_ptr<VoxelGuide> VoxelGuide::prepare(std::shared_ptr<const VoxelField> field,
+                                                const TriangleMesh& robot, const Aabb& bounds,
+                                                const VoxelSamplerConfig& config) {
+  auto guide = std::shared_ptr<VoxelGuide>(new VoxelGuide());
+  guide->config_ = config;
+  guide->gaussian_stddev_ = kGaussianStdDevFraction * Se3Space(bounds).maxExtent();
+  guide->map_ = std::move(field);
   guide->radii_ = robotRadii(robot);
   guide->axes_ = principalAxes(robot);
 
-  const VoxelMap& map = *guide->map_;
+  const VoxelField& map = *guide->map_;
   VoxelQuery q;
   q.free_only = true;
   if (config.mode == VoxelSamplerMode::kMedial)
@@ -166,15 +191,15 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
   else
     q.max_medial_distance_m = config.band_width_voxels * map.voxelSize();
   // The selection, the candidates and their prefix sums: 24 bytes a free voxel at most.
-  requireMemory(map.stats().free_voxels * (2 * sizeof(std::size_t) + sizeof(double)),
+  requireMemory(map.freeVoxelCount() * (2 * sizeof(std::size_t) + sizeof(double)),
                 config.memory_limit_bytes, "voxel candidate lists",
-                "up to " + std::to_string(map.stats().free_voxels) + " free voxels");
+                "up to " + std::to_string(map.freeVoxelCount()) + " free voxels");
   std::vector<std::size_t> selected = map.select(q);
   guide->candidates_.reserve(selected.size());
   guide->prefix_.reserve(selected.size());
   double total = 0;
   for (std::size_t id : selected) {
-    const double w = guide->weight(map.distance()[id]);
+    const double w = guide->weight(map.voxelDistance(id));
     if (w <= 0) continue;
     total += w;
     guide->candidates_.push_back(id);
@@ -185,7 +210,7 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
     // half-extent (a rod's radius, a plate's half width) plus the voxel error.
     const double narrow = 0.5 * guide->axes_.extents[1] + map.voxelSize();
     for (std::size_t id : guide->candidates_)
-      if (map.medial(id) && map.distance()[id] < narrow) guide->passage_.push_back(id);
+      if (map.medial(id) && map.voxelDistance(id) < narrow) guide->passage_.push_back(id);
   }
   guide->bridge_stddev_ = config.bridge_sigma_radii > 0
                               ? config.bridge_sigma_radii * guide->radii_.circumscribed
@@ -197,14 +222,13 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
   const bool bridges = config.bridge_fraction > 0 || config.late_bridge_fraction.value_or(0.0) > 0;
   if (config.bridge_near_radii > 0 && bridges) {
     VoxelQuery nq;
-    requireMemory(map.stats().free_voxels * sizeof(std::size_t), config.memory_limit_bytes,
+    requireMemory(map.freeVoxelCount() * sizeof(std::size_t), config.memory_limit_bytes,
                   "bridge near voxel list",
-                  "up to " + std::to_string(map.stats().free_voxels) + " free voxels");
+                  "up to " + std::to_string(map.freeVoxelCount()) + " free voxels");
     nq.max_clearance_m = config.bridge_near_radii * guide->radii_.circumscribed +
                          0.5 * std::sqrt(3.0) * map.voxelSize();
     guide->near_ = map.select(nq);
   }
-  guide->build_s_ = watch.seconds();
   return guide;
 }
 
@@ -275,7 +299,7 @@ Pose VoxelGuide::passageCandidate(Rng& rng, const Aabb& bounds) const {
 
 Quat VoxelGuide::alignedRotation(std::size_t id, Rng& rng) const {
   const double h = map_->voxelSize();
-  const double d = map_->distance()[id];
+  const double d = map_->voxelDistance(id);
   const int spacing = std::isfinite(d) ? std::clamp(static_cast<int>(std::lround(d / h)), 1, 4) : 4;
   const PassageFrame f = map_->passageFrame(id, spacing);
   if (!f.valid || !(f.strength[0] > 0)) return rng.rotation();
@@ -319,7 +343,7 @@ bool VoxelGuide::surelyInContact(const Vec3& p) const {
   const auto id = map_->grid().linearAt(p);
   if (!id) return false;
   // D(p) <= f(c) + h sqrt(3)/2 + |p - c| (see clearance_certifier.h for the lower bound).
-  const double upper = map_->distance()[*id] + 0.5 * std::sqrt(3.0) * map_->voxelSize() +
+  const double upper = map_->voxelDistance(*id) + 0.5 * std::sqrt(3.0) * map_->voxelSize() +
                        (p - map_->grid().centre(*id)).norm();
   return upper < radii_.inscribed;
 }

@@ -141,13 +141,23 @@ class VoxelGuide {
                                                  const VoxelSamplerConfig& config,
                                                  std::shared_ptr<const VoxelMap> prebuilt = {});
 
-  [[nodiscard]] const VoxelMap& map() const { return *map_; }
-  [[nodiscard]] std::shared_ptr<const VoxelMap> sharedMap() const { return map_; }
+  /// The guide over a voxel map that something else keeps (a rolling window, a sparse map):
+  /// the candidates and lists as build() makes them from its own map.
+  /// @throws InputError for an invalid config, a map without the medial distance a band mode
+  ///         needs, or candidate lists over the memory limit.
+  static std::shared_ptr<const VoxelGuide> fromField(std::shared_ptr<const VoxelField> field,
+                                                     const TriangleMesh& robot, const Aabb& bounds,
+                                                     const VoxelSamplerConfig& config);
+
+  [[nodiscard]] const VoxelField& map() const { return *map_; }
+  [[nodiscard]] std::shared_ptr<const VoxelField> sharedMap() const { return map_; }
+  /// The dense map build() made or was given (null for a guide fromField), e.g. to save it.
+  [[nodiscard]] std::shared_ptr<const VoxelMap> denseMap() const { return dense_; }
   [[nodiscard]] const RobotRadii& radii() const { return radii_; }
   [[nodiscard]] const VoxelSamplerConfig& config() const { return config_; }
   /// Candidate voxels (linear indices, ascending) and the prefix sums of their weights.
   [[nodiscard]] const std::vector<std::size_t>& candidates() const { return candidates_; }
-  [[nodiscard]] std::size_t medialVoxels() const { return map_->stats().medial_voxels; }
+  [[nodiscard]] std::size_t medialVoxels() const { return map_->medialVoxelCount(); }
   /// Seconds spent building (voxel map + candidates).
   [[nodiscard]] double buildSeconds() const { return build_s_; }
   /// A candidate voxel drawn by weight. @pre !candidates().empty()
@@ -262,7 +272,12 @@ class VoxelGuide {
   /// A bridge test's first pose: at a near voxel (bridge_near_radii), placed by dither, or
   /// without near voxels uniform in `bounds` (as bridgeTest); the rotation uniform.
   [[nodiscard]] Pose bridgeStart(const Aabb& bounds, Rng& rng) const;
-  std::shared_ptr<const VoxelMap> map_;
+  /// Everything but the map: candidates, lists and the robot's radii and axes.
+  static std::shared_ptr<VoxelGuide> prepare(std::shared_ptr<const VoxelField> field,
+                                             const TriangleMesh& robot, const Aabb& bounds,
+                                             const VoxelSamplerConfig& config);
+  std::shared_ptr<const VoxelField> map_;
+  std::shared_ptr<const VoxelMap> dense_;
   RobotRadii radii_;
   PrincipalAxes axes_;
   VoxelSamplerConfig config_;

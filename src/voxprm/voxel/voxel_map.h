@@ -14,6 +14,7 @@
 #include "voxprm/voxel/distance.h"
 #include "voxprm/voxel/grid.h"
 #include "voxprm/voxel/huge_pages.h"
+#include "voxprm/voxel/voxel_field.h"
 
 namespace voxprm {
 
@@ -74,48 +75,19 @@ struct VoxelMapStats {
   std::uint64_t flags_bytes{0}, distance_bytes{0}, nearest_bytes{0}, medial_distance_bytes{0};
 };
 
-/// Selection criteria of VoxelMap::select; all given criteria must hold.
-struct VoxelQuery {
-  bool free_only{true};  ///< skip occupied voxels
-  bool medial_only{false};
-  /// Closed clearance range (metres).
-  double min_clearance_m{-std::numeric_limits<double>::infinity()};
-  double max_clearance_m{std::numeric_limits<double>::infinity()};
-  /// Only voxels within this distance (metres) of the medial voxels. @pre the map was built
-  /// with medial_distance when finite.
-  double max_medial_distance_m{std::numeric_limits<double>::infinity()};
-  /// Only voxels whose centre lies in this closed world box.
-  std::optional<Aabb> box_world;
-};
-
-/// The local shape of free space about a voxel, from the distance field (see passageFrame).
-struct PassageFrame {
-  /// Columns: unit eigenvectors of the structure tensor, strongest first. Across a slot between
-  /// two walls the first is the walls' normal; along a tube the third is the tube's axis.
-  Eigen::Matrix3d axes{Eigen::Matrix3d::Identity()};
-  /// The tensor's eigenvalues, descending, in [0, 1] for an exact field (|gradient| <= 1). A
-  /// slot gives about (1, 0, 0), a tube (1/2, 1/2, 0); from the walls of a one-voxel passage
-  /// (see passageFrame) smaller values of the same pattern: about (0.22, 0, 0) and
-  /// (1/12, 1/12, 0). Compare strengths with each other, not across frames.
-  Vec3 strength{Vec3::Zero()};
-  /// False for an occupied voxel, and when neither a gradient could be taken nor the
-  /// 26-neighbourhood has some (not all) voxels occupied.
-  bool valid{false};
-};
-
-/// A dense voxel map of a world. Buffers are indexed by the grid's linear index
-/// (i + nx (j + ny k)); see GridGeometry for voxel boxes and centres.
+/// A dense voxel map of a world: the VoxelField of one grid, one buffer per field. Buffers are
+/// indexed by the grid's linear index (i + nx (j + ny k)); see GridGeometry for voxel boxes and
+/// centres.
 ///
 /// Distance: the Euclidean (or chessboard) distance in metres from each voxel's centre to the
 /// centre of the nearest occupied voxel; occupied voxels have 0. The true clearance of a
 /// voxel's centre to the obstacle surface lies within half a voxel diagonal of it. With no
 /// occupied voxel every distance is +inf.
-class VoxelMap {
+class VoxelMap final : public VoxelField {
  public:
-  [[nodiscard]] const GridGeometry& grid() const { return grid_; }
-  [[nodiscard]] double voxelSize() const { return grid_.voxelSize(); }
-  [[nodiscard]] Metric metric() const { return metric_; }
-  [[nodiscard]] int relaxation() const { return relaxation_; }
+  [[nodiscard]] const GridGeometry& grid() const override { return grid_; }
+  [[nodiscard]] Metric metric() const override { return metric_; }
+  [[nodiscard]] int relaxation() const override { return relaxation_; }
   [[nodiscard]] const VoxelMapStats& stats() const { return stats_; }
 
   /// One byte per voxel: kVoxelOccupied, kVoxelMedial bits.
@@ -129,34 +101,19 @@ class VoxelMap {
   /// nearest_obstacle.
   [[nodiscard]] std::span<const std::uint32_t> nearestObstacle() const { return nearest_; }
 
-  [[nodiscard]] bool occupied(std::size_t id) const { return flags_[id] & kVoxelOccupied; }
-  [[nodiscard]] bool medial(std::size_t id) const { return flags_[id] & kVoxelMedial; }
-
-  /// Distance (metres) of the voxel containing p_world; 0 outside the grid (outside counts as
-  /// obstacle).
-  [[nodiscard]] double clearanceAt(const Vec3& p_world) const;
-  /// Distance from the medial voxels of the voxel containing p_world; +inf outside the grid.
-  /// @pre built with medial_distance.
-  [[nodiscard]] double medialDistanceAt(const Vec3& p_world) const;
-  /// Occupancy of the voxel containing p_world; true outside the grid.
-  [[nodiscard]] bool occupiedAt(const Vec3& p_world) const;
-
-  /// The structure tensor of the distance field about free voxel `id`: the mean of g g^T over
-  /// the free voxels of a 3x3x3 stencil of spacing `spacing` voxels around it, g the distance
-  /// gradient by central differences (voxel units, so |g| <= 1), skipping voxels whose
-  /// differences leave the grid. Where that tensor is weak (trace < 0.05: inside a passage one
-  /// voxel wide every difference meets walls on both sides) the frame comes instead from the
-  /// occupied voxels of the 26-neighbourhood: the anisotropic part of the mean of u u^T over
-  /// their unit directions u, shifted so that its weakest eigenvalue is 0. O(27 x 6) reads and a
-  /// 3x3 eigen-decomposition.
-  /// @pre id < voxel count, spacing >= 1
-  [[nodiscard]] PassageFrame passageFrame(std::size_t id, int spacing) const;
+  [[nodiscard]] bool occupied(std::size_t id) const override { return flags_[id] & kVoxelOccupied; }
+  [[nodiscard]] bool medial(std::size_t id) const override { return flags_[id] & kVoxelMedial; }
+  [[nodiscard]] double voxelDistance(std::size_t id) const override { return distance_m_[id]; }
+  [[nodiscard]] bool hasMedialDistance() const override { return !medial_distance_m_.empty(); }
+  [[nodiscard]] double voxelMedialDistance(std::size_t id) const override {
+    return medial_distance_m_[id];
+  }
+  [[nodiscard]] std::size_t freeVoxelCount() const override { return stats_.free_voxels; }
+  [[nodiscard]] std::size_t medialVoxelCount() const override { return stats_.medial_voxels; }
 
   /// Linear indices (ascending) of the voxels meeting every criterion. O(voxels), or
   /// O(voxels in the box) with box_world.
-  [[nodiscard]] std::vector<std::size_t> select(const VoxelQuery& query) const;
-  /// Linear indices (ascending) of the medial voxels.
-  [[nodiscard]] std::vector<std::size_t> medialVoxels() const;
+  [[nodiscard]] std::vector<std::size_t> select(const VoxelQuery& query) const override;
 
   /// A map from fields saved earlier (a roadmap file): flags (kVoxelOccupied, kVoxelMedial),
   /// distance and, optionally, the medial distance (empty span: none). The stats' counts and
