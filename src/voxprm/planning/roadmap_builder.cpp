@@ -207,25 +207,15 @@ bool RoadmapBuilder::addBatch(const Deadline& deadline, PlanStats& stats) {
   return true;
 }
 
-bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
-                                  PlanStats& stats, DrawnBatch* next) {
-  const unsigned threads = config_.threads;
-  std::atomic<bool> aborted{false};
-  Stopwatch connecting;
+std::vector<RoadmapBuilder::Candidate> RoadmapBuilder::candidateEdges(
+    const std::vector<Pose>& fresh) const {
   const auto base = static_cast<std::uint32_t>(roadmap_.vertexCount());
-  auto poseOf = [&](std::uint32_t v) -> const Pose& {
-    return v >= base ? fresh[v - base] : roadmap_.pose(v);
-  };
-  struct Candidate {
-    std::uint32_t from, to;  // neighbour, new vertex
-  };
-  std::vector<Candidate> candidates;
   // Each new vertex's neighbours are a pure function of the roadmap before the batch and its
   // batch mates, so they are found in parallel (under the robot-aware weight the search is a
   // share of the run worth the threads: docs/benchmarks.md, "Neighbours by a robot-aware
   // metric") and listed in sample order.
   std::vector<std::vector<Neighbor>> nears(fresh.size());
-  parallelChunks(fresh.size(), threads, 4, [&](std::size_t b, std::size_t e, unsigned) {
+  parallelChunks(fresh.size(), config_.threads, 4, [&](std::size_t b, std::size_t e, unsigned) {
     for (std::size_t j = b; j < e; ++j) {
       const std::size_t k = neighborCount(base + j);
       std::vector<Neighbor>& near = nears[j];
@@ -237,10 +227,15 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
       if (near.size() > k) near.resize(k);
     }
   });
+  std::vector<Candidate> candidates;
   for (std::size_t j = 0; j < fresh.size(); ++j)
     for (const auto& n : nears[j])
       candidates.push_back({n.index, static_cast<std::uint32_t>(base + j)});
+  return candidates;
+}
 
+std::vector<std::vector<std::size_t>> RoadmapBuilder::edgeGroups(
+    const std::vector<Candidate>& candidates, std::uint32_t base) {
   // Groups of candidates checked one after another: per component, the candidates of one new
   // vertex that lie in one component of the roadmap as it was before the batch (a batch mate is
   // a component of its own), nearest first; otherwise every candidate alone. A group's next
@@ -267,6 +262,44 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
     }
     i = end;
   }
+  return groups;
+}
+
+void RoadmapBuilder::commitBatch(const std::vector<Pose>& fresh,
+                                 const std::vector<Candidate>& candidates,
+                                 const std::vector<std::vector<std::size_t>>& groups,
+                                 const std::vector<char>& valid) {
+  for (const auto& x : fresh) addVertex(x);
+  const EdgeState state =
+      variant_ == PrmVariant::kLazyPrm ? EdgeState::kUnchecked : EdgeState::kValid;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (valid[i]) roadmap_.addEdge(candidates[i].from, candidates[i].to, state);
+  if (variant_ == PrmVariant::kLazyPrm) return;
+  // The checked candidates: each group's run up to its first valid one.
+  for (const auto& group : groups)
+    for (const std::size_t g : group) {
+      const Candidate& c = candidates[g];
+      ++attempts_[c.from];
+      ++attempts_[c.to];
+      if (valid[g]) {
+        ++successes_[c.from];
+        ++successes_[c.to];
+        break;
+      }
+    }
+}
+
+bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
+                                  PlanStats& stats, DrawnBatch* next) {
+  const unsigned threads = config_.threads;
+  std::atomic<bool> aborted{false};
+  Stopwatch connecting;
+  const auto base = static_cast<std::uint32_t>(roadmap_.vertexCount());
+  auto poseOf = [&](std::uint32_t v) -> const Pose& {
+    return v >= base ? fresh[v - base] : roadmap_.pose(v);
+  };
+  const std::vector<Candidate> candidates = candidateEdges(fresh);
+  const std::vector<std::vector<std::size_t>> groups = edgeGroups(candidates, base);
 
   std::vector<char> valid(candidates.size(), variant_ == PrmVariant::kLazyPrm ? 1 : 0);
   // LazyPRM checks no edge here; the others check each group in order in one thread (a group's
@@ -318,32 +351,9 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
     next->sampler -= sampler0;
     next->complete = !aborted && !next_aborted;
   }
-  if (aborted) {
-    stats.connect_s += connecting.seconds() - sampling_share;
-    return false;
-  }
-
-  for (const auto& x : fresh) addVertex(x);
-  const EdgeState state =
-      variant_ == PrmVariant::kLazyPrm ? EdgeState::kUnchecked : EdgeState::kValid;
-  for (std::size_t i = 0; i < candidates.size(); ++i)
-    if (valid[i]) roadmap_.addEdge(candidates[i].from, candidates[i].to, state);
-  if (variant_ != PrmVariant::kLazyPrm) {
-    // The checked candidates: each group's run up to its first valid one.
-    for (const auto& group : groups)
-      for (const std::size_t g : group) {
-        const Candidate& c = candidates[g];
-        ++attempts_[c.from];
-        ++attempts_[c.to];
-        if (valid[g]) {
-          ++successes_[c.from];
-          ++successes_[c.to];
-          break;
-        }
-      }
-  }
+  if (!aborted) commitBatch(fresh, candidates, groups, valid);
   stats.connect_s += connecting.seconds() - sampling_share;
-  return true;
+  return !aborted;
 }
 
 bool RoadmapBuilder::grow(const Deadline& deadline, PlanStats& stats) {

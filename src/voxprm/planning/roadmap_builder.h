@@ -110,6 +110,22 @@ class RoadmapBuilder {
   /// all were (a deadline during them alone still adds `fresh`).
   [[nodiscard]] bool connectFresh(const std::vector<Pose>& fresh, const Deadline& deadline,
                                   PlanStats& stats, DrawnBatch* next = nullptr);
+  /// A possible edge: from a neighbour to a new vertex (the batch's vertices are numbered from
+  /// the roadmap's vertex count on, in sample order).
+  struct Candidate {
+    std::uint32_t from, to;
+  };
+  /// Each new vertex's k nearest among the roadmap and its batch mates before it, in sample
+  /// order and nearest first (found in parallel: a pure function of the roadmap and the batch).
+  [[nodiscard]] std::vector<Candidate> candidateEdges(const std::vector<Pose>& fresh) const;
+  /// The candidates (indices) in groups checked one after another; see connectFresh.
+  [[nodiscard]] std::vector<std::vector<std::size_t>> edgeGroups(
+      const std::vector<Candidate>& candidates, std::uint32_t base);
+  /// Adds `fresh` and the valid candidates' edges, and counts the attempts: each group's run of
+  /// checked candidates up to its first valid one.
+  void commitBatch(const std::vector<Pose>& fresh, const std::vector<Candidate>& candidates,
+                   const std::vector<std::vector<std::size_t>>& groups,
+                   const std::vector<char>& valid);
 
   PrmVariant variant_;
   const CollisionChecker& checker_;
