@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "voxprm/core/error.h"
+#include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
 namespace {
@@ -99,6 +100,8 @@ ClearanceCertifier::ClearanceCertifier(std::shared_ptr<const VoxelField> map, do
                                        std::shared_ptr<const ContactTriangles> triangles,
                                        const Aabb& pose_bounds)
     : map_(std::move(map)),
+      dense_(dynamic_cast<const VoxelMap*>(map_.get())),
+      grid_(map_->grid()),
       robot_radius_(robot_radius_m),
       half_diagonal_(0.5 * std::sqrt(3.0) * map_->voxelSize()),
       grid_box_(map_->grid().bounds()),
@@ -131,9 +134,12 @@ Aabb ClearanceCertifier::reachableWorld(const Aabb& world_bounds, const Aabb& po
 }
 
 double ClearanceCertifier::boundInGrid(const Vec3& p, const Vec3i& ijk, std::size_t id) const {
-  if (map_->occupied(id)) return -1.0;
-  const double f = map_->voxelDistance(id);
-  const Vec3 c = map_->grid().centre(ijk);
+  // The dense map's reads called directly (VoxelMap is final): this is the certificate's inner
+  // loop. Any other VoxelField is read through the interface, with the same values.
+  const bool occupied = dense_ != nullptr ? dense_->occupied(id) : map_->occupied(id);
+  if (occupied) return -1.0;
+  const double f = dense_ != nullptr ? dense_->voxelDistance(id) : map_->voxelDistance(id);
+  const Vec3 c = grid_.centre(ijk);
   double bound = f - half_diagonal_ - (p - c).norm();
   if (!world_inside_grid_) {
     const double to_face = std::min((p - grid_box_.min).minCoeff(), (grid_box_.max - p).minCoeff());
@@ -145,15 +151,15 @@ double ClearanceCertifier::boundInGrid(const Vec3& p, const Vec3i& ijk, std::siz
 double ClearanceCertifier::clearanceLowerBound(const Vec3& p) const {
   Vec3i ijk = Vec3i::Zero();
   std::size_t id = 0;
-  if (map_->grid().locate(p, ijk, id)) return boundInGrid(p, ijk, id);
+  if (grid_.locate(p, ijk, id)) return boundInGrid(p, ijk, id);
   // Outside the grid: nothing known unless the grid holds the world; then from the nearest
   // point q of the grid's box (see the file comment).
   if (!world_inside_grid_ || !p.allFinite()) return -1.0;
   const Vec3 q = p.cwiseMax(grid_box_.min).cwiseMin(grid_box_.max);
   const double out = (p - q).norm();
   // q is on the box; should rounding put it past the last voxel, that voxel is q's.
-  ijk = map_->grid().voxelContaining(q).cwiseMax(0).cwiseMin(map_->grid().dims() - Vec3i::Ones());
-  id = map_->grid().linear(ijk);
+  ijk = grid_.voxelContaining(q).cwiseMax(0).cwiseMin(grid_.dims() - Vec3i::Ones());
+  id = grid_.linear(ijk);
   return std::max(out, boundInGrid(q, ijk, id) - out);
 }
 

@@ -70,6 +70,8 @@
 
 namespace voxprm {
 
+class VoxelMap;
+
 /// The robot's and the world's triangles as the collision checker's FCL models hold them (one
 /// soup each, corners in mesh order), with bounding spheres (robot, in its frame), boxes and
 /// planes (world), and the world's triangles binned on a coarse grid of their own.
@@ -191,6 +193,8 @@ class ClearanceCertifier {
   /// False when the grid holds only the world's reachable part and p is outside pose_bounds.
   [[nodiscard]] bool posable(const Vec3& p) const { return !clipped_ || pose_bounds_.contains(p); }
   std::shared_ptr<const VoxelField> map_;
+  const VoxelMap* dense_;  ///< map_ when it is the dense VoxelMap (read directly), else null
+  GridGeometry grid_;      ///< map_'s grid, which does not change while the certificate lives
   double robot_radius_;
   double half_diagonal_;
   bool world_inside_grid_;

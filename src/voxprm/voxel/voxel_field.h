@@ -99,7 +99,7 @@ class VoxelField {
   /// their unit directions u, shifted so that its weakest eigenvalue is 0. O(27 x 6) reads and a
   /// 3x3 eigen-decomposition.
   /// @pre id < voxel count, spacing >= 1
-  [[nodiscard]] PassageFrame passageFrame(std::size_t id, int spacing) const;
+  [[nodiscard]] virtual PassageFrame passageFrame(std::size_t id, int spacing) const;
 };
 
 }  // namespace voxprm

@@ -11,6 +11,7 @@
 #include "voxprm/core/parallel.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/voxel/medial.h"
+#include "voxprm/voxel/passage_frame_impl.h"
 #include "voxprm/voxel/voxelize.h"
 
 namespace voxprm {
@@ -144,6 +145,10 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
   }
   st.total_s = total.seconds();
   return map;
+}
+
+PassageFrame VoxelMap::passageFrame(std::size_t id, int spacing) const {
+  return passageFrameOf(*this, grid_, id, spacing);
 }
 
 std::vector<std::size_t> VoxelMap::select(const VoxelQuery& q) const {

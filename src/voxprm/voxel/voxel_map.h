@@ -110,6 +110,8 @@ class VoxelMap final : public VoxelField {
   }
   [[nodiscard]] std::size_t freeVoxelCount() const override { return stats_.free_voxels; }
   [[nodiscard]] std::size_t medialVoxelCount() const override { return stats_.medial_voxels; }
+  /// VoxelField::passageFrame's method with the reads called directly.
+  [[nodiscard]] PassageFrame passageFrame(std::size_t id, int spacing) const override;
 
   /// Linear indices (ascending) of the voxels meeting every criterion. O(voxels), or
   /// O(voxels in the box) with box_world.
