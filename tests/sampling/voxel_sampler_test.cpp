@@ -1,0 +1,155 @@
+// The voxel samplers' settings: each mode's defaults, field by field, and the voxel maps the
+// modes build with them.
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <sstream>
+#include <string>
+
+#include "voxprm/sampling/sampler_registry.h"
+#include "voxprm/sampling/voxel_sampler.h"
+
+namespace voxprm {
+namespace {
+
+// The shortest text that reads back as the same double.
+std::string num(double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
+// Every setting of a config, one "field=value" line each, in declaration order.
+std::string describe(const VoxelSamplerConfig& c) {
+  std::ostringstream s;
+  s << "mode=" << voxelModeName(c.mode) << "\n"
+    << "cells_longest_axis=" << c.cells_longest_axis << "\n"
+    << "relaxation=" << c.relaxation << "\n"
+    << "border_as_obstacle=" << c.border_as_obstacle << "\n"
+    << "band_width_voxels=" << num(c.band_width_voxels) << "\n"
+    << "clearance_alpha=" << num(c.clearance_alpha) << "\n"
+    << "robot_aware=" << c.robot_aware << "\n"
+    << "uniform_fraction=" << num(c.uniform_fraction) << "\n"
+    << "gaussian_fraction=" << num(c.gaussian_fraction) << "\n"
+    << "bridge_fraction=" << num(c.bridge_fraction) << "\n"
+    << "late_bridge_fraction="
+    << (c.late_bridge_fraction ? num(*c.late_bridge_fraction) : std::string("unset")) << "\n"
+    << "late_after=" << c.late_after << "\n"
+    << "bridge_sigma_radii=" << num(c.bridge_sigma_radii) << "\n"
+    << "bridge_near_radii=" << num(c.bridge_near_radii) << "\n"
+    << "dither_sigma_voxels=" << num(c.dither_sigma_voxels) << "\n"
+    << "refine_attempts=" << c.refine_attempts << "\n"
+    << "refine_rotation_rad=" << num(c.refine_rotation_rad) << "\n"
+    << "aligned_fraction=" << num(c.aligned_fraction) << "\n"
+    << "aligned_jitter_rad=" << num(c.aligned_jitter_rad) << "\n"
+    << "passage_fraction=" << num(c.passage_fraction) << "\n"
+    << "triangle_verdicts=" << c.triangle_verdicts << "\n"
+    << "attempts=" << c.attempts << "\n"
+    << "threads=" << c.threads << "\n"
+    << "memory_limit_bytes=" << c.memory_limit_bytes << "\n"
+    << "free_seeds_world=" << c.free_seeds_world.size() << "\n";
+  return s.str();
+}
+
+// The report's sampler, as medial and as medial-band: medial voxels (or the band) thinned by
+// clearance, nothing else.
+std::string reportDefaults(const std::string& mode) {
+  return "mode=" + mode +
+         "\n"
+         "cells_longest_axis=128\n"
+         "relaxation=2\n"
+         "border_as_obstacle=0\n"
+         "band_width_voxels=3\n"
+         "clearance_alpha=1\n"
+         "robot_aware=0\n"
+         "uniform_fraction=0\n"
+         "gaussian_fraction=0\n"
+         "bridge_fraction=0\n"
+         "late_bridge_fraction=unset\n"
+         "late_after=3000\n"
+         "bridge_sigma_radii=0\n"
+         "bridge_near_radii=0\n"
+         "dither_sigma_voxels=0\n"
+         "refine_attempts=0\n"
+         "refine_rotation_rad=0.3\n"
+         "aligned_fraction=0\n"
+         "aligned_jitter_rad=0.2\n"
+         "passage_fraction=0\n"
+         "triangle_verdicts=1\n"
+         "attempts=100\n"
+         "threads=1\n"
+         "memory_limit_bytes=8589934592\n"
+         "free_seeds_world=0\n";
+}
+
+const std::string kVoxelDefaults =
+    "mode=voxel\n"
+    "cells_longest_axis=80\n"
+    "relaxation=4\n"
+    "border_as_obstacle=0\n"
+    "band_width_voxels=8\n"
+    "clearance_alpha=0.5\n"
+    "robot_aware=1\n"
+    "uniform_fraction=0.25\n"
+    "gaussian_fraction=0.25\n"
+    "bridge_fraction=0\n"
+    "late_bridge_fraction=0.5\n"
+    "late_after=3000\n"
+    "bridge_sigma_radii=0\n"
+    "bridge_near_radii=1\n"
+    "dither_sigma_voxels=0\n"
+    "refine_attempts=4\n"
+    "refine_rotation_rad=0.3\n"
+    "aligned_fraction=0.25\n"
+    "aligned_jitter_rad=0.2\n"
+    "passage_fraction=0.5\n"
+    "triangle_verdicts=1\n"
+    "attempts=100\n"
+    "threads=1\n"
+    "memory_limit_bytes=8589934592\n"
+    "free_seeds_world=0\n";
+
+TEST(VoxelSamplerConfig, EachModesDefaults) {
+  EXPECT_EQ(describe(VoxelSamplerConfig::forMode(VoxelSamplerMode::kMedial)),
+            reportDefaults("medial"));
+  EXPECT_EQ(describe(VoxelSamplerConfig::forMode(VoxelSamplerMode::kMedialBand)),
+            reportDefaults("medial-band"));
+  EXPECT_EQ(describe(VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel)), kVoxelDefaults);
+}
+
+// What each mode builds with its defaults (no resolution, relaxation or settings given): a
+// 10 x 4 x 4 space split by a wall with a slot: the grid, relaxation, metric, solid fill, medial
+// distance and the candidate voxels, which the band, the thinning and the robot-aware weight
+// decide.
+TEST(VoxelSamplerConfig, EachModesMapAndCandidates) {
+  const TriangleMesh robot = makeBox(Vec3::Constant(-0.15), Vec3::Constant(0.15));
+  TriangleMesh world = makeBox(Vec3(4, 0, 0), Vec3(6, 1.7, 4));
+  world.append(makeBox(Vec3(4, 2.3, 0), Vec3(6, 4, 4)));
+  const Se3Space space(Aabb{Vec3::Zero(), Vec3(10, 4, 4)});
+  const CollisionChecker checker(robot, world, space);
+  const SamplerContext ctx{checker, robot, world, 1, {Vec3(2, 2, 2), Vec3(8, 2, 2)}};
+  struct Expected {
+    std::string name, dims;
+    int relaxation;
+    bool medial_distance, certifier;
+    std::size_t medial, candidates;
+  };
+  for (const Expected& e : {Expected{"medial", "128 x 52 x 52", 2, false, false, 104, 104},
+                            Expected{"medial-band", "128 x 52 x 52", 2, true, false, 104, 1872},
+                            Expected{"voxel", "80 x 32 x 32", 4, true, true, 48, 6226}}) {
+    const PreparedSampler p = prepareSampler(e.name, ctx);
+    ASSERT_NE(p.voxel_map, nullptr) << e.name;
+    EXPECT_EQ(p.voxel_map->grid().dimsString(), e.dims) << e.name;
+    EXPECT_EQ(p.voxel_map->relaxation(), e.relaxation) << e.name;
+    EXPECT_EQ(p.voxel_map->metric(), Metric::euclidean) << e.name;
+    EXPECT_EQ(!p.voxel_map->medialDistance().empty(), e.medial_distance) << e.name;
+    EXPECT_GT(p.voxel_map->stats().filled_voxels, 0u) << e.name;
+    EXPECT_EQ(p.voxel_map->nearestObstacle().empty(), true) << e.name;
+    EXPECT_EQ(p.certifier != nullptr, e.certifier) << e.name;
+    EXPECT_EQ(p.medial_voxels, e.medial) << e.name;
+    EXPECT_EQ(p.candidate_voxels, e.candidates) << e.name;
+  }
+}
+
+}  // namespace
+}  // namespace voxprm
