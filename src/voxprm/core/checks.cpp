@@ -20,7 +20,14 @@ template <class... Parts>
 }  // namespace
 
 void requireInRange(std::string_view name, std::int64_t v, IntRange range) {
-  if (v < range.lo || v > range.hi) refuse(name, "in ", range.lo, "..", range.hi, ", got ", v);
+  if (!range.contains(v)) refuse(name, "in ", range.lo, "..", range.hi, ", got ", v);
+}
+
+void requireWholeInRange(std::string_view name, double v, IntRange range) {
+  // Compared as doubles: no value is converted, so none can overflow.
+  if (!(v >= static_cast<double>(range.lo) && v <= static_cast<double>(range.hi)) ||
+      v != std::floor(v))
+    refuse(name, "in ", range.lo, "..", range.hi, ", got ", v);
 }
 
 void requireAtLeast(std::string_view name, std::int64_t v, std::int64_t lo) {
@@ -37,6 +44,10 @@ void requireNonNegative(std::string_view name, double v) {
 
 void requireInInterval(std::string_view name, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi)) refuse(name, "in [", lo, ", ", hi, "], got ", v);
+}
+
+void requireInHalfOpenInterval(std::string_view name, double v, double lo, double hi) {
+  if (!(v > lo && v <= hi)) refuse(name, "in (", lo, ", ", hi, "], got ", v);
 }
 
 }  // namespace voxprm
