@@ -33,49 +33,33 @@ std::string voxelModeName(VoxelSamplerMode mode) {
   return "voxel";
 }
 
-VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
+namespace {
+
+/// The report's sampler (medial, medial-band): the medial voxels or their band on the report's
+/// grid, thinned by clearance, nothing else: no robot-aware weight, mixture, refinement, aligned
+/// or swept candidates, or bridge tests. Where it differs from the tuned defaults.
+VoxelSamplerConfig reportSampler(VoxelSamplerMode mode) {
   VoxelSamplerConfig c;
   c.mode = mode;
-  if (mode == VoxelSamplerMode::kMedial || mode == VoxelSamplerMode::kMedialBand) {
-    // The report's sampler: medial voxels (or the band), thinned by clearance, nothing else.
-    c.robot_aware = false;
-    c.uniform_fraction = 0.0;
-    c.refine_attempts = 0;
-  } else {
-    // Chosen from the sweep recorded in docs/benchmarks.md ("Choosing the voxel sampler's
-    // defaults"): the best geometric mean of time to solve over Easy, cubicles and Twistycool;
-    // then half of the uniform share given to Gaussian pairs (the head-to-head: faster on
-    // Twistycool and Apartment, alike elsewhere).
-    c.relaxation = 4;
-    c.band_width_voxels = 8.0;
-    c.uniform_fraction = 0.25;
-    c.gaussian_fraction = 0.25;
-    c.clearance_alpha = 0.5;
-    c.refine_attempts = 4;
-    // A quarter of the voxel candidates passage-aligned: docs/benchmarks.md "Passage-aligned
-    // rotations" (0.5 then: Apartment 2/3 -> 5/5 solved, Easy 2.4x faster) and "Robot sphere
-    // trees" (0.25 once checks got cheaper: Twistycool 0.50 -> 0.18 s, Easy, cubicles, Apartment
-    // and alpha-1.5 alike, bugtrap 0.60 -> 0.81 s).
-    c.aligned_fraction = 0.25;
-    // Half the voxel candidates swept through passages: docs/benchmarks.md "Swept passage
-    // candidates" (10 seeds: bugtrap 0/10 -> 10/10 in 10 s, median 0.77-1.0 s; alpha-1.5 3/10;
-    // Easy, cubicles, Apartment alike or faster; Twistycool 0.35 -> 0.43-0.50 s).
-    c.passage_fraction = 0.5;
-    // 80 cells, not 128: docs/benchmarks.md "Grid resolution of the voxel sampler" (10 seeds:
-    // Easy 0.158 -> 0.058 s, Twistycool 0.41 -> 0.27 s, cubicles 0.23 -> 0.29 s; preprocessing
-    // 3-4x cheaper).
-    c.cells_longest_axis = 80;
-    // Bridge tests late in a run: docs/benchmarks.md "Late bridge tests" (alpha-1.5, 10 s:
-    // 5/10 solved without, 8/10 and 16/20 with; bugtrap 10/10 and 20/20 as without; Easy,
-    // Twistycool and cubicles solve before 3000 samples).
-    c.late_bridge_fraction = 0.5;
-    c.late_after = 3000;
-    // Their first pose near the walls: docs/benchmarks.md "Near bridge tests" (alpha-1.5, 10 s:
-    // seeds 1-10 8/10, 3.74 s -> 10/10, 1.64 s; seeds 101-120 14/20, 8.64 s -> 18/20, 2.12 s;
-    // bugtrap seeds 101-120 20/20 -> 18/20 at the same median, seeds 1-10 10/10, 0.94 -> 2.07 s).
-    c.bridge_near_radii = 1.0;
-  }
+  c.cells_longest_axis = 128;
+  c.relaxation = 2;
+  c.band_width_voxels = 3.0;
+  c.clearance_alpha = 1.0;
+  c.robot_aware = false;
+  c.uniform_fraction = 0.0;
+  c.gaussian_fraction = 0.0;
+  c.late_bridge_fraction.reset();
+  c.bridge_near_radii = 0.0;
+  c.refine_attempts = 0;
+  c.aligned_fraction = 0.0;
+  c.passage_fraction = 0.0;
   return c;
+}
+
+}  // namespace
+
+VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
+  return mode == VoxelSamplerMode::kVoxel ? VoxelSamplerConfig{} : reportSampler(mode);
 }
 
 void VoxelSamplerConfig::validate() const {
@@ -135,14 +119,9 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
   auto guide = std::shared_ptr<VoxelGuide>(new VoxelGuide());
   guide->config_ = config;
   guide->gaussian_stddev_ = kGaussianStdDevFraction * Se3Space(bounds).maxExtent();
-  VoxelConfig vc;
-  vc.cells_longest_axis = config.cells_longest_axis;
-  vc.relaxation = config.relaxation;
-  vc.border_as_obstacle = config.border_as_obstacle;
-  vc.medial_distance = config.mode != VoxelSamplerMode::kMedial;
-  vc.threads = config.threads;
-  vc.memory_limit_bytes = config.memory_limit_bytes;
-  vc.free_seeds_world = config.free_seeds_world;
+  // The band modes select by the medial distance.
+  VoxelConfig vc = config;
+  vc.medial_distance = vc.medial_distance || config.mode != VoxelSamplerMode::kMedial;
   if (prebuilt != nullptr) {
     auto refuse = [](const std::string& what) {
       throw InputError("prebuilt voxel map does not fit the sampler settings (" + what + ")");

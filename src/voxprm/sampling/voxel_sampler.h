@@ -42,13 +42,9 @@
 // call picks its kind; once a bridge test is picked, the call's remaining attempts are all
 // bridge tests, so at least that share of the calls are.
 //   voxel        - the tuned default: band + robot-aware weighting + mixture + refinement +
-//                  aligned rotations (relaxation 4, band 8 voxels, uniform share 0.25,
-//                  Gaussian share 0.25, alpha 0.5, 4 refinements, half of the voxel
-//                  candidates swept through passages and a quarter of the others aligned, 80
-//                  cells along the longest axis, bridge share 0 growing to 0.5 between 3000
-//                  and 6000 samples, each bridge test's first pose at a voxel within the
-//                  robot's circumscribed radius (+ the voxel error) of the walls; chosen by the
-//                  measurements in docs/benchmarks.md)
+//                  aligned rotations + swept passage candidates + late bridge tests near the
+//                  walls (the values: VoxelSamplerConfig's defaults, each with the measurement
+//                  in docs/benchmarks.md that chose it)
 #include <memory>
 #include <optional>
 #include <string>
@@ -64,16 +60,28 @@ namespace voxprm {
 
 enum class VoxelSamplerMode { kMedial, kMedialBand, kVoxel };
 
-struct VoxelSamplerConfig {
+/// The voxel samplers' settings. The defaults are the tuned `voxel` sampler's; forMode gives the
+/// report's (medial, medial-band). The voxel map's settings are the VoxelConfig it extends, as
+/// buildVoxelMap takes them (VoxelGuide::build builds the band modes' medial distance whatever
+/// medial_distance says); threads and memory_limit_bytes also serve the candidate lists and the
+/// certifier's preparation.
+struct VoxelSamplerConfig : VoxelConfig {
+  /// The tuned sampler's map: 80 cells along the longest axis, not 128 (docs/benchmarks.md
+  /// "Grid resolution of the voxel sampler", 10 seeds: Easy 0.158 -> 0.058 s, Twistycool 0.41 ->
+  /// 0.27 s, cubicles 0.23 -> 0.29 s; preprocessing 3-4x cheaper), relaxation 4 (from the
+  /// sweep that chose the band and the mixture, below), one preparation thread.
+  VoxelSamplerConfig() : VoxelConfig{.cells_longest_axis = 80, .relaxation = 4, .threads = 1} {}
+
   VoxelSamplerMode mode{VoxelSamplerMode::kVoxel};
-  int cells_longest_axis{128};  ///< grid resolution along the bounds' longest axis
-  int relaxation{2};            ///< medial relaxation factor k (0..26)
-  bool border_as_obstacle{false};
-  double band_width_voxels{3.0};  ///< band modes: max distance from the medial axis, in voxels
-  double clearance_alpha{1.0};    ///< thinning exponent of weight(d)
-  bool robot_aware{true};         ///< weight 0 where every orientation collides
-  double uniform_fraction{0.1};   ///< mixture: share of plain uniform candidates
-  double gaussian_fraction{0.0};  ///< mixture: share of Gaussian pairs (uniform + this <= 1)
+  // The band, thinning and mixture: chosen from the sweep recorded in docs/benchmarks.md
+  // ("Choosing the voxel sampler's defaults"): the best geometric mean of time to solve over
+  // Easy, cubicles and Twistycool; then half of the uniform share given to Gaussian pairs (the
+  // head-to-head: faster on Twistycool and Apartment, alike elsewhere). The refinements too.
+  double band_width_voxels{8.0};   ///< band modes: max distance from the medial axis, in voxels
+  double clearance_alpha{0.5};     ///< thinning exponent of weight(d)
+  bool robot_aware{true};          ///< weight 0 where every orientation collides
+  double uniform_fraction{0.25};   ///< mixture: share of plain uniform candidates
+  double gaussian_fraction{0.25};  ///< mixture: share of Gaussian pairs (uniform + this <= 1)
   /// mixture: share of bridge tests (Hsu et al. 2003: two invalid poses a Gaussian step apart,
   /// their midpoint kept when valid); uniform + gaussian + this <= 1
   double bridge_fraction{0.0};
@@ -82,8 +90,10 @@ struct VoxelSamplerConfig {
   /// (uniform, Gaussian, voxel candidates) keep their ratios in the rest; unset,
   /// bridge_fraction throughout. Bridge tests find the narrow passages of rotation puzzles but
   /// cost about a hundred checks per sample, so a run pays for them only once the cheap draws
-  /// have failed for a while. In [0, 1].
-  std::optional<double> late_bridge_fraction{};
+  /// have failed for a while. In [0, 1]. 0.5 from 3000 samples: docs/benchmarks.md "Late bridge
+  /// tests" (alpha-1.5, 10 s: 5/10 solved without, 8/10 and 16/20 with; bugtrap 10/10 and 20/20
+  /// as without; Easy, Twistycool and cubicles solve before 3000 samples).
+  std::optional<double> late_bridge_fraction{0.5};
   std::uint64_t late_after{3000};
   /// Standard deviation of a bridge test's second pose, in robot circumscribed radii R; 0:
   /// OMPL's (0.1 x the space's maximum extent). As in gaussianPose, it sets the rotation step too
@@ -96,31 +106,35 @@ struct VoxelSamplerConfig {
   /// as a voxel candidate's (dither). Without such voxels (or without a bridge share, when the
   /// list is not built) the first pose is uniform in the bounds. With border_as_obstacle the
   /// grid's border counts as a wall here too, though the collision checker has none there.
-  double bridge_near_radii{0.0};
+  /// 1: docs/benchmarks.md "Near bridge tests" (alpha-1.5, 10 s: seeds 1-10 8/10, 3.74 s ->
+  /// 10/10, 1.64 s; seeds 101-120 14/20, 8.64 s -> 18/20, 2.12 s; bugtrap seeds 101-120 20/20 ->
+  /// 18/20 at the same median, seeds 1-10 10/10, 0.94 -> 2.07 s).
+  double bridge_near_radii{1.0};
   double dither_sigma_voxels{0.0};  ///< 0: uniform within the voxel; > 0: Gaussian sigma
-  unsigned refine_attempts{0};      ///< perturbations of a colliding candidate
+  unsigned refine_attempts{4};      ///< perturbations of a colliding candidate
   double refine_rotation_rad{0.3};
   /// Share of voxel candidates whose rotation is passage-aligned instead of uniform (see
-  /// VoxelGuide::alignedRotation).
-  double aligned_fraction{0.0};
+  /// VoxelGuide::alignedRotation). A quarter: docs/benchmarks.md "Passage-aligned rotations"
+  /// (0.5 then: Apartment 2/3 -> 5/5 solved, Easy 2.4x faster) and "Robot sphere trees" (0.25
+  /// once checks got cheaper: Twistycool 0.50 -> 0.18 s, Easy, cubicles, Apartment and alpha-1.5
+  /// alike, bugtrap 0.60 -> 0.81 s).
+  double aligned_fraction{0.25};
   /// Largest Gaussian tilt (per component) of an aligned rotation; each draw scales it by u^2.
   double aligned_jitter_rad{0.2};
   /// Share of voxel candidates drawn from the passage voxels instead (see
   /// VoxelGuide::passageCandidate): medial voxels narrower than the robot's middle half-extent
   /// plus a voxel, each picked with the same probability (the clearance weights would give a
-  /// thin gap with many voxels nearly all the draws).
-  double passage_fraction{0.0};
+  /// thin gap with many voxels nearly all the draws). Half: docs/benchmarks.md "Swept passage
+  /// candidates" (10 seeds: bugtrap 0/10 -> 10/10 in 10 s, median 0.77-1.0 s; alpha-1.5 3/10;
+  /// Easy, cubicles, Apartment alike or faster; Twistycool 0.35 -> 0.43-0.50 s).
+  double passage_fraction{0.5};
   /// The tuned sampler's certifier also settles poses near walls by triangle tests
   /// (ClearanceCertifier::decide) instead of FCL calls.
   bool triangle_verdicts{true};
   unsigned attempts{kDefaultSampleAttempts};
-  unsigned threads{1};
-  std::uint64_t memory_limit_bytes{kDefaultMemoryLimitBytes};
-  /// World points known to be free (start and goal): seeds of the solid fill, so that a world
-  /// whose walls enclose the whole grid is not filled solid.
-  std::vector<Vec3> free_seeds_world;
 
-  /// The defaults of each mode (the report's sampler has no mixture, no band, no refinement).
+  /// The defaults of each mode: the tuned sampler's above, or the report's (medial voxels or
+  /// their band on a 128-cell grid at relaxation 2, thinned by clearance, nothing else).
   [[nodiscard]] static VoxelSamplerConfig forMode(VoxelSamplerMode mode);
   /// @throws InputError naming the field and value.
   void validate() const;

@@ -29,7 +29,7 @@ struct VoxelConfig {
   /// Fill closed shells (see fillSolid).
   bool fill_solid{true};
   /// Extra outside seeds for the solid fill (world points in free space).
-  std::vector<Vec3> free_seeds_world;
+  std::vector<Vec3> free_seeds_world{};
   /// Mark the grid's faces as obstacles (the report's stage two).
   bool border_as_obstacle{false};
   /// Keep the index of each voxel's nearest occupied voxel (+4 B per voxel).
