@@ -465,7 +465,7 @@ TEST(VoxelSamplerConfig, RejectsBadValues) {
     c.validate();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "voxel sampler: relaxation = 27 must be in 0..26");
+    EXPECT_STREQ(e.what(), "voxel sampler setting 'relaxation': must be in 0..26, got 27");
   }
   c = {};
   c.uniform_fraction = 1.5;
@@ -473,7 +473,7 @@ TEST(VoxelSamplerConfig, RejectsBadValues) {
   c = {};
   c.passage_fraction = 1.5;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: passage fraction = 1.5 must be in [0, 1]");
+            "voxel sampler setting 'passage': must be in [0, 1], got 1.5");
 }
 
 TEST(GaussianPose, StaysInBoundsAndNearForSmallDeviation) {
@@ -571,7 +571,7 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   c.uniform_fraction = 0.7;
   c.gaussian_fraction = 0.5;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: gaussian fraction = 0.5 must be in [0, 1 - uniform fraction]");
+            "voxel sampler setting 'gaussian': must be in [0, 0.3], got 0.5");
   // Shares that sum to 1 in decimal pass, though not in binary.
   c.uniform_fraction = 0.3;
   c.gaussian_fraction = 0.3;
@@ -581,8 +581,7 @@ TEST(VoxelSampler, GaussianShareSamplesNearObstacles) {
   c.gaussian_fraction = 0.2;
   c.bridge_fraction = 0.2;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: bridge fraction = 0.2 must be in [0, 1 - uniform fraction - "
-            "gaussian fraction]");
+            "voxel sampler setting 'bridge': must be in [0, 0.1], got 0.2");
 }
 
 TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
@@ -631,19 +630,19 @@ TEST(VoxelSampler, TheLateBridgeShareFollowsTheSamplesDrawn) {
   EXPECT_NO_THROW(c.validate());
   c.late_bridge_fraction = 1.5;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: late bridge fraction = 1.5 must be in [0, 1]");
+            "voxel sampler setting 'late_bridge': must be in [0, 1], got 1.5");
   c.late_bridge_fraction = 0.25;
   c.late_after = 0;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: late after = 0 must be positive");
+            "voxel sampler setting 'late_after': must be in 1..1073741824, got 0");
   c.late_after = 10;
   c.bridge_sigma_radii = -1;
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: bridge sigma = -1 must be a finite number >= 0");
+            "voxel sampler setting 'bridge_sigma': must be a finite number >= 0, got -1");
   c.bridge_sigma_radii = 0;
   c.bridge_near_radii = std::numeric_limits<double>::infinity();
   EXPECT_EQ(testing::messageOf([&] { c.validate(); }),
-            "voxel sampler: bridge near = inf must be a finite number >= 0");
+            "voxel sampler setting 'bridge_near': must be a finite number >= 0, got inf");
 }
 
 // The late bridge share takes its room from every other kind in proportion (b7059a2; taking it

@@ -1,11 +1,13 @@
 // The voxel samplers' settings: each mode's defaults, field by field, and the voxel maps the
-// modes build with them.
+// modes build with them; the settings table, the messages of bad settings and the help text.
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <set>
 #include <sstream>
 #include <string>
 
+#include "../support/input_error.h"
 #include "voxprm/sampling/sampler_registry.h"
 #include "voxprm/sampling/voxel_sampler.h"
 
@@ -149,6 +151,85 @@ TEST(VoxelSamplerConfig, EachModesMapAndCandidates) {
     EXPECT_EQ(p.medial_voxels, e.medial) << e.name;
     EXPECT_EQ(p.candidate_voxels, e.candidates) << e.name;
   }
+}
+
+// Every key once, every field once, and each setting reads back what it sets.
+TEST(VoxelSamplerSettings, OneKeyPerFieldAndEachSetsItsField) {
+  std::set<std::string> keys;
+  std::vector<VoxelSamplerSetting::Field> fields;
+  using Kind = VoxelSamplerSetting::Kind;
+  for (const VoxelSamplerSetting& s : voxelSamplerSettings()) {
+    EXPECT_TRUE(keys.insert(std::string(s.key)).second) << s.key;
+    EXPECT_EQ(std::count(fields.begin(), fields.end(), s.field), 0) << s.key;
+    fields.push_back(s.field);
+    VoxelSamplerConfig c;
+    // A value none of the defaults has: a flag flipped.
+    const double v = s.kind == Kind::kWhole  ? static_cast<double>(s.range.lo + 1)
+                     : s.kind == Kind::kFlag ? (s.get(c) == 0.0 ? 1.0 : 0.0)
+                                             : 0.125;
+    ASSERT_NE(s.get(c), v) << s.key;
+    s.set(c, v);
+    EXPECT_EQ(s.get(c), v) << s.key;
+  }
+  EXPECT_EQ(keys.size(), 18u);
+}
+
+// A sampler name's settings: parsed by the table, refused with the shared messages.
+TEST(VoxelSamplerSettings, ExactMessages) {
+  const TriangleMesh robot = makeBox(Vec3::Constant(-0.15), Vec3::Constant(0.15));
+  const TriangleMesh world = makeBox(Vec3(4, 0, 0), Vec3(6, 1.7, 4));
+  const CollisionChecker checker(robot, world, Se3Space(Aabb{Vec3::Zero(), Vec3(10, 4, 4)}));
+  const SamplerContext ctx{checker, robot, world, 1, {Vec3(2, 2, 2)}, 16};
+  const auto message = [&](const std::string& name) {
+    return testing::messageOf([&] { (void)prepareSampler(name, ctx); });
+  };
+  EXPECT_EQ(message("voxel:colour=1"),
+            "unknown voxel sampler setting 'colour' (valid: resolution, relaxation, band, alpha, "
+            "uniform, gaussian, refine, dither, aligned, bridge, late_bridge, late_after, "
+            "bridge_sigma, bridge_near, passage, robot_aware, border, triangles)");
+  EXPECT_EQ(message("voxel:band"), "voxel sampler setting 'band' is not key=value");
+  EXPECT_EQ(message("voxel:band=wide"),
+            "voxel sampler setting 'band' has a non-numeric value 'wide'");
+  EXPECT_EQ(message("medial:relaxation=30"),
+            "voxel sampler setting 'relaxation': must be in 0..26, got 30");
+  EXPECT_EQ(message("voxel:relaxation=2.5"),
+            "voxel sampler setting 'relaxation': must be in 0..26, got 2.5");
+  EXPECT_EQ(message("voxel:resolution=1e12"),
+            "voxel sampler setting 'resolution': must be in 2..2048, got 1e+12");
+  EXPECT_EQ(message("voxel:refine=-5"),
+            "voxel sampler setting 'refine': must be in 0..1000, got -5");
+  EXPECT_EQ(message("medial-band:band=-1"),
+            "voxel sampler setting 'band': must be a finite number >= 0, got -1");
+  EXPECT_EQ(message("voxel:late_bridge=1.5"),
+            "voxel sampler setting 'late_bridge': must be in [0, 1], got 1.5");
+  EXPECT_EQ(message("voxel:uniform=0.75,gaussian=0.5"),
+            "voxel sampler setting 'gaussian': must be in [0, 0.25], got 0.5");
+  EXPECT_EQ(message("voxel:uniform=0.5,bridge=0.75"),
+            "voxel sampler setting 'bridge': must be in [0, 0.25], got 0.75");
+  // A uniform share alone shrinks the Gaussian share to fit; any number is a flag.
+  EXPECT_EQ(message("voxel:uniform=1,robot_aware=2"), "<no InputError>");
+}
+
+// One line of help per setting, with each mode's default.
+TEST(VoxelSamplerSettings, HelpHasALinePerSettingWithTheModesDefaults) {
+  const std::string help = voxelSamplerSettingsHelp();
+  std::istringstream lines(help);
+  std::vector<std::string> got;
+  for (std::string line; std::getline(lines, line);) got.push_back(line);
+  ASSERT_EQ(got.size(), voxelSamplerSettings().size());
+  for (std::size_t i = 0; i < got.size(); ++i)
+    EXPECT_EQ(got[i].rfind("  " + std::string(voxelSamplerSettings()[i].key) + " ", 0), 0u)
+        << got[i];
+  EXPECT_EQ(got[0],
+            "  resolution    2..2048          grid cells along the bounds' longest axis (default "
+            "voxel 80, medial and medial-band 128)");
+  EXPECT_EQ(got[10],
+            "  late_bridge   share in [0, 1]  bridge share from 2 late_after samples on; unset "
+            "when uniform, gaussian or bridge is given without it (default voxel 0.5, medial "
+            "and medial-band unset)");
+  EXPECT_EQ(got[11],
+            "  late_after    1..1073741824    samples drawn before the bridge share moves towards "
+            "late_bridge (default 3000)");
 }
 
 }  // namespace

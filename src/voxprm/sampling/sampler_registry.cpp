@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <sstream>
+#include <utility>
 
 #include "voxprm/core/error.h"
 #include "voxprm/geometry/sphere_tree.h"
@@ -24,16 +26,19 @@ double optionNumber(const std::string& key, const std::string& value) {
   return v;
 }
 
-// An integer setting: a whole number in [lo, hi], else the message names key and value.
-int optionInteger(const std::string& key, const std::string& value, double v, int lo, int hi) {
-  if (v != std::floor(v) || v < lo || v > hi)
-    throw InputError("voxel sampler setting '" + key + "' must be a whole number in " +
-                     std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + value + "'");
-  return static_cast<int>(v);
+const VoxelSamplerSetting& settingNamed(const std::string& key) {
+  const auto settings = voxelSamplerSettings();
+  const auto it = std::find_if(settings.begin(), settings.end(),
+                               [&](const VoxelSamplerSetting& s) { return s.key == key; });
+  if (it != settings.end()) return *it;
+  std::vector<std::string> keys;
+  for (const VoxelSamplerSetting& s : settings) keys.emplace_back(s.key);
+  requireKnown("voxel sampler setting", key, keys);
+  VOXPRM_DEMAND(false, "requireKnown accepted an unknown voxel sampler setting");
 }
 
 void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
-  bool gaussian_given = false, share_given = false, late_bridge_given = false;
+  std::vector<VoxelSamplerSetting::Field> given;
   std::size_t start = 0;
   while (start < options.size()) {
     std::size_t end = options.find(',', start);
@@ -44,60 +49,24 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
     if (eq == std::string::npos)
       throw InputError("voxel sampler setting '" + item + "' is not key=value");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    const VoxelSamplerSetting& setting = settingNamed(key);
     const double v = optionNumber(key, value);
-    if (key == "resolution")
-      cfg.cells_longest_axis = optionInteger(key, value, v, 2, 2048);
-    else if (key == "relaxation")
-      cfg.relaxation = optionInteger(key, value, v, 0, 26);
-    else if (key == "band")
-      cfg.band_width_voxels = v;
-    else if (key == "alpha")
-      cfg.clearance_alpha = v;
-    else if (key == "uniform") {
-      cfg.uniform_fraction = v;
-      share_given = true;
-    } else if (key == "gaussian") {
-      cfg.gaussian_fraction = v;
-      gaussian_given = share_given = true;
-    } else if (key == "refine")
-      cfg.refine_attempts = static_cast<unsigned>(optionInteger(key, value, v, 0, 1000));
-    else if (key == "dither")
-      cfg.dither_sigma_voxels = v;
-    else if (key == "aligned")
-      cfg.aligned_fraction = v;
-    else if (key == "bridge") {
-      cfg.bridge_fraction = v;
-      share_given = true;
-    } else if (key == "late_bridge") {
-      cfg.late_bridge_fraction = v;
-      late_bridge_given = true;
-    } else if (key == "late_after")
-      cfg.late_after = static_cast<std::uint64_t>(optionInteger(key, value, v, 1, 1 << 30));
-    else if (key == "bridge_sigma")
-      cfg.bridge_sigma_radii = v;
-    else if (key == "bridge_near")
-      cfg.bridge_near_radii = v;
-    else if (key == "passage")
-      cfg.passage_fraction = v;
-    else if (key == "robot_aware")
-      cfg.robot_aware = v != 0;
-    else if (key == "border")
-      cfg.border_as_obstacle = v != 0;
-    else if (key == "triangles")
-      cfg.triangle_verdicts = v != 0;
-    else
-      throw InputError(
-          "unknown voxel sampler setting '" + key +
-          "' (valid: resolution, relaxation, band, alpha, uniform, gaussian, refine, "
-          "dither, aligned, bridge, late_bridge, late_after, bridge_sigma, bridge_near, passage, "
-          "robot_aware, border, triangles)");
+    setting.check(v);
+    setting.set(cfg, v);
+    given.push_back(setting.field);
   }
+  const auto was_given = [&](const VoxelSamplerSetting::Field& f) {
+    return std::find(given.begin(), given.end(), f) != given.end();
+  };
+  using C = VoxelSamplerConfig;
   // A uniform share set alone takes the Gaussian share's room first ("voxel:uniform=1" is all
   // uniform), so that only explicit shares can over-fill the mixture.
-  if (!gaussian_given && cfg.uniform_fraction >= 0 && cfg.uniform_fraction <= 1)
+  if (!was_given(&C::gaussian_fraction))
     cfg.gaussian_fraction = std::min(cfg.gaussian_fraction, 1.0 - cfg.uniform_fraction);
   // Mixture shares given without a late bridge share hold for the whole run.
-  if (share_given && !late_bridge_given) cfg.late_bridge_fraction.reset();
+  const bool share_given = was_given(&C::uniform_fraction) || was_given(&C::gaussian_fraction) ||
+                           was_given(&C::bridge_fraction);
+  if (share_given && !was_given(&C::late_bridge_fraction)) cfg.late_bridge_fraction.reset();
   cfg.validate();
 }
 
@@ -216,6 +185,47 @@ const std::vector<SamplerInfo>& samplerRegistry() {
        voxel(VoxelSamplerMode::kVoxel)},
   };
   return registry;
+}
+
+std::string voxelSamplerSettingsHelp() {
+  const auto settings = voxelSamplerSettings();
+  std::size_t key_width = 0, values_width = 0;
+  for (const VoxelSamplerSetting& s : settings) {
+    key_width = std::max(key_width, s.key.size());
+    values_width = std::max(values_width, s.values().size());
+  }
+  const VoxelSamplerMode modes[] = {VoxelSamplerMode::kVoxel, VoxelSamplerMode::kMedial,
+                                    VoxelSamplerMode::kMedialBand};
+  std::ostringstream out;
+  for (const VoxelSamplerSetting& s : settings) {
+    out << "  " << s.key << std::string(key_width - s.key.size() + 2, ' ') << s.values()
+        << std::string(values_width - s.values().size() + 2, ' ') << s.help << " (default";
+    // Each mode's default, modes with the same one together: "voxel 80, medial and medial-band
+    // 128", or one value for all.
+    std::vector<std::pair<std::string, std::string>> by_value;  // value, modes
+    for (const VoxelSamplerMode mode : modes) {
+      const std::optional<double> v = s.get(VoxelSamplerConfig::forMode(mode));
+      std::ostringstream text;
+      if (v)
+        text << *v;
+      else
+        text << "unset";
+      const auto it = std::find_if(by_value.begin(), by_value.end(),
+                                   [&](const auto& e) { return e.first == text.str(); });
+      if (it == by_value.end())
+        by_value.emplace_back(text.str(), voxelModeName(mode));
+      else
+        it->second += " and " + voxelModeName(mode);
+    }
+    if (by_value.size() == 1) {
+      out << " " << by_value.front().first;
+    } else {
+      for (std::size_t i = 0; i < by_value.size(); ++i)
+        out << (i == 0 ? " " : ", ") << by_value[i].second << " " << by_value[i].first;
+    }
+    out << ")\n";
+  }
+  return out.str();
 }
 
 std::vector<std::string> samplerNames() {

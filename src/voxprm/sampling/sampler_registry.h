@@ -28,12 +28,9 @@ struct SamplerContext {
   /// relaxation factor (-1 = the mode's default).
   int resolution{0};
   int relaxation{-1};
-  /// Voxel samplers: "key=value" settings from a name such as "voxel:uniform=0.3,band=4"
-  /// (keys: resolution, relaxation, band, alpha, uniform, gaussian, refine, dither, aligned,
-  /// bridge, late_bridge, late_after, bridge_sigma, bridge_near, passage, robot_aware, border,
-  /// triangles). A uniform share
-  /// given without a Gaussian share lowers the Gaussian share to fit. Mixture shares (uniform,
-  /// gaussian, bridge) given without late_bridge hold for the whole run.
+  /// Voxel samplers: "key=value" settings from a name such as "voxel:uniform=0.3,band=4", applied
+  /// over the mode's defaults and resolution/relaxation above; the keys, their ranges and rules
+  /// are voxelSamplerSettings() (voxel_sampler.h), in words voxelSamplerSettingsHelp().
   std::string options{};
   /// Voxel samplers: a voxel map built earlier for this world, bounds and settings (a roadmap
   /// file's), used instead of voxelizing; null builds one. Ignored by the other samplers.
@@ -67,6 +64,10 @@ struct SamplerInfo {
 [[nodiscard]] const std::vector<SamplerInfo>& samplerRegistry();
 /// The names, in registry order.
 [[nodiscard]] std::vector<std::string> samplerNames();
+/// The voxel samplers' settings for --help, one line each ending in '\n':
+/// "  <key>  <values>  <what it sets> (default <value>)", the default per mode where the modes
+/// differ ("(default voxel 80, medial and medial-band 128)"). From voxelSamplerSettings().
+[[nodiscard]] std::string voxelSamplerSettingsHelp();
 /// Runs the named factory. A voxel sampler's name may carry settings after a colon
 /// ("voxel:uniform=0.3,band=4"; see SamplerContext::options).
 /// @throws InputError "unknown sampler '<name>' (valid: uniform, ...)", or naming a bad setting.

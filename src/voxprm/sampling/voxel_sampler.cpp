@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
+#include <type_traits>
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/memory.h"
@@ -56,50 +56,138 @@ VoxelSamplerConfig reportSampler(VoxelSamplerMode mode) {
   return c;
 }
 
+using Kind = VoxelSamplerSetting::Kind;
+using C = VoxelSamplerConfig;
+// late_after up to 2^30 samples, far beyond any run.
+constexpr IntRange kLateAfterRange{1, 1 << 30};
+constexpr IntRange kRefineRange{0, 1000};
+
+// The table: every key, once.
+const VoxelSamplerSetting kSettings[] = {
+    {"resolution", &C::cells_longest_axis, Kind::kWhole,
+     "grid cells along the bounds' longest axis", kResolutionRange},
+    {"relaxation", &C::relaxation, Kind::kWhole, "medial relaxation factor k", kRelaxationRange},
+    {"band", &C::band_width_voxels, Kind::kNonNegative,
+     "band modes: largest distance from the medial axis, in voxels"},
+    {"alpha", &C::clearance_alpha, Kind::kNonNegative, "thinning exponent of the clearance weight"},
+    {"uniform", &C::uniform_fraction, Kind::kShare,
+     "share of uniform poses; alone, it shrinks the Gaussian share to fit"},
+    {"gaussian", &C::gaussian_fraction, Kind::kShare,
+     "share of Gaussian pairs (Boor et al. 1999), at most 1 - uniform"},
+    {"refine", &C::refine_attempts, Kind::kWhole, "perturbations tried on a colliding candidate",
+     kRefineRange},
+    {"dither", &C::dither_sigma_voxels, Kind::kNonNegative,
+     "a candidate's offset in its voxel: 0 uniform, else a Gaussian sigma in voxels"},
+    {"aligned", &C::aligned_fraction, Kind::kShare,
+     "share of voxel candidates turned the passage's way"},
+    {"bridge", &C::bridge_fraction, Kind::kShare,
+     "share of bridge tests (Hsu et al. 2003), at most 1 - uniform - gaussian"},
+    {"late_bridge", &C::late_bridge_fraction, Kind::kShare,
+     "bridge share from 2 late_after samples on; unset when uniform, gaussian or bridge is given "
+     "without it"},
+    {"late_after", &C::late_after, Kind::kWhole,
+     "samples drawn before the bridge share moves towards late_bridge", kLateAfterRange},
+    {"bridge_sigma", &C::bridge_sigma_radii, Kind::kNonNegative,
+     "a bridge test's step in robot radii (0: OMPL's)"},
+    {"bridge_near", &C::bridge_near_radii, Kind::kNonNegative,
+     "a bridge test's first pose within this many robot radii of walls (0: anywhere)"},
+    {"passage", &C::passage_fraction, Kind::kShare,
+     "share of voxel candidates swept through narrow passages"},
+    {"robot_aware", &C::robot_aware, Kind::kFlag, "no candidates where every rotation collides"},
+    {"border", &C::border_as_obstacle, Kind::kFlag, "the grid's faces count as walls"},
+    {"triangles", &C::triangle_verdicts, Kind::kFlag,
+     "the certifier settles poses near walls by triangle tests"},
+};
+
+// A little slack for shares that sum to 1 in decimal but not in binary (0.3 + 0.3 + 0.4).
+constexpr double kShareSlack = 1e-12;
+
+const VoxelSamplerSetting& settingOf(const VoxelSamplerSetting::Field& field) {
+  for (const VoxelSamplerSetting& s : kSettings)
+    if (s.field == field) return s;
+  VOXPRM_DEMAND(false, "a voxel sampler field without a setting");
+}
+
 }  // namespace
+
+std::span<const VoxelSamplerSetting> voxelSamplerSettings() { return kSettings; }
+
+std::string VoxelSamplerSetting::name() const {
+  return "voxel sampler setting '" + std::string(key) + "'";
+}
+
+std::string VoxelSamplerSetting::values() const {
+  switch (kind) {
+    case Kind::kWhole:
+      return std::to_string(range.lo) + ".." + std::to_string(range.hi);
+    case Kind::kNonNegative:
+      return "number >= 0";
+    case Kind::kShare:
+      return "share in [0, 1]";
+    case Kind::kFlag:
+      return "0 or 1";
+  }
+  return {};
+}
+
+void VoxelSamplerSetting::check(double v) const {
+  switch (kind) {
+    case Kind::kWhole:
+      requireWholeInRange(name(), v, range);
+      return;
+    case Kind::kNonNegative:
+      requireNonNegative(name(), v);
+      return;
+    case Kind::kShare:
+      requireInInterval(name(), v, 0.0, 1.0);
+      return;
+    case Kind::kFlag:
+      return;
+  }
+}
+
+void VoxelSamplerSetting::set(VoxelSamplerConfig& config, double v) const {
+  std::visit(
+      [&](auto member) {
+        using T = std::remove_reference_t<decltype(config.*member)>;
+        if constexpr (std::is_same_v<T, bool>)
+          config.*member = v != 0;
+        else if constexpr (std::is_same_v<T, std::optional<double>>)
+          config.*member = v;
+        else
+          config.*member = static_cast<T>(v);
+      },
+      field);
+}
+
+std::optional<double> VoxelSamplerSetting::get(const VoxelSamplerConfig& config) const {
+  return std::visit(
+      [&](auto member) -> std::optional<double> {
+        const auto& value = config.*member;
+        if constexpr (std::is_same_v<std::remove_cvref_t<decltype(value)>, std::optional<double>>)
+          return value;
+        else
+          return static_cast<double>(value);
+      },
+      field);
+}
 
 VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
   return mode == VoxelSamplerMode::kVoxel ? VoxelSamplerConfig{} : reportSampler(mode);
 }
 
 void VoxelSamplerConfig::validate() const {
-  auto bad = [](const std::string& field, double v, const std::string& why) {
-    std::ostringstream m;
-    m << "voxel sampler: " << field << " = " << v << " " << why;
-    throw InputError(m.str());
-  };
-  if (cells_longest_axis < 2) bad("resolution", cells_longest_axis, "must be at least 2");
-  if (relaxation < 0 || relaxation > 26) bad("relaxation", relaxation, "must be in 0..26");
-  if (!(band_width_voxels >= 0) || !std::isfinite(band_width_voxels))
-    bad("band width", band_width_voxels, "must be a finite number >= 0");
-  if (!(clearance_alpha >= 0) || !std::isfinite(clearance_alpha))
-    bad("clearance alpha", clearance_alpha, "must be a finite number >= 0");
-  if (!(uniform_fraction >= 0 && uniform_fraction <= 1))
-    bad("uniform fraction", uniform_fraction, "must be in [0, 1]");
-  // A little slack for shares that sum to 1 in decimal but not in binary (0.3 + 0.3 + 0.4).
-  constexpr double kSlack = 1e-12;
-  if (!(gaussian_fraction >= 0 && gaussian_fraction <= 1 - uniform_fraction + kSlack))
-    bad("gaussian fraction", gaussian_fraction, "must be in [0, 1 - uniform fraction]");
-  if (!(bridge_fraction >= 0 &&
-        bridge_fraction <= 1 - uniform_fraction - gaussian_fraction + kSlack))
-    bad("bridge fraction", bridge_fraction,
-        "must be in [0, 1 - uniform fraction - gaussian fraction]");
-  if (late_bridge_fraction && !(*late_bridge_fraction >= 0 && *late_bridge_fraction <= 1))
-    bad("late bridge fraction", *late_bridge_fraction, "must be in [0, 1]");
-  if (late_after == 0) bad("late after", 0, "must be positive");
-  if (!(bridge_sigma_radii >= 0) || !std::isfinite(bridge_sigma_radii))
-    bad("bridge sigma", bridge_sigma_radii, "must be a finite number >= 0");
-  if (!(bridge_near_radii >= 0) || !std::isfinite(bridge_near_radii))
-    bad("bridge near", bridge_near_radii, "must be a finite number >= 0");
-  if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
-    bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
-  if (!(aligned_fraction >= 0 && aligned_fraction <= 1))
-    bad("aligned fraction", aligned_fraction, "must be in [0, 1]");
-  if (!(aligned_jitter_rad >= 0) || !std::isfinite(aligned_jitter_rad))
-    bad("aligned jitter", aligned_jitter_rad, "must be a finite number >= 0");
-  if (!(passage_fraction >= 0 && passage_fraction <= 1))
-    bad("passage fraction", passage_fraction, "must be in [0, 1]");
-  if (attempts == 0) bad("attempts", attempts, "must be positive");
+  for (const VoxelSamplerSetting& s : kSettings)
+    if (const std::optional<double> v = s.get(*this)) s.check(*v);
+  // The mixture's shares together.
+  requireInInterval(settingOf(&C::gaussian_fraction).name(), gaussian_fraction, 0.0,
+                    1.0 - uniform_fraction + kShareSlack);
+  requireInInterval(settingOf(&C::bridge_fraction).name(), bridge_fraction, 0.0,
+                    1.0 - uniform_fraction - gaussian_fraction + kShareSlack);
+  // What no setting sets.
+  requireNonNegative("voxel sampler aligned_jitter_rad", aligned_jitter_rad);
+  requireAtLeast("voxel sampler attempts", attempts, 1);
+  VoxelConfig::validate();
 }
 
 double VoxelGuide::weight(double d) const {

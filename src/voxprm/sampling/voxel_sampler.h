@@ -47,10 +47,14 @@
 //                  in docs/benchmarks.md that chose it)
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include "voxprm/collision/clearance_certifier.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/geometry/robot_radii.h"
 #include "voxprm/sampling/baseline_samplers.h"
 #include "voxprm/sampling/state_sampler.h"
@@ -64,7 +68,8 @@ enum class VoxelSamplerMode { kMedial, kMedialBand, kVoxel };
 /// report's (medial, medial-band). The voxel map's settings are the VoxelConfig it extends, as
 /// buildVoxelMap takes them (VoxelGuide::build builds the band modes' medial distance whatever
 /// medial_distance says); threads and memory_limit_bytes also serve the candidate lists and the
-/// certifier's preparation.
+/// certifier's preparation. The "key=value" settings a sampler name carries are
+/// voxelSamplerSettings().
 struct VoxelSamplerConfig : VoxelConfig {
   /// The tuned sampler's map: 80 cells along the longest axis, not 128 (docs/benchmarks.md
   /// "Grid resolution of the voxel sampler", 10 seeds: Easy 0.158 -> 0.058 s, Twistycool 0.41 ->
@@ -136,9 +141,48 @@ struct VoxelSamplerConfig : VoxelConfig {
   /// The defaults of each mode: the tuned sampler's above, or the report's (medial voxels or
   /// their band on a 128-cell grid at relaxation 2, thinned by clearance, nothing else).
   [[nodiscard]] static VoxelSamplerConfig forMode(VoxelSamplerMode mode);
-  /// @throws InputError naming the field and value.
+  /// Checks every setting of voxelSamplerSettings() by its range, the mixture's shares together,
+  /// the rest, and the voxel map's settings (VoxelConfig::validate).
+  /// @throws InputError in the shared form (core/checks.h) naming the setting: "voxel sampler
+  ///         setting 'band': must be a finite number >= 0, got -1".
   void validate() const;
 };
+
+/// One "key=value" setting of the voxel samplers (a sampler name's "voxel:band=4"): its key, the
+/// field it sets, the values it takes and a line of help. The one list of keys: parsing, the
+/// unknown-key message, the range checks and --help all walk voxelSamplerSettings().
+struct VoxelSamplerSetting {
+  enum class Kind {
+    kWhole,        ///< a whole number in `range`
+    kNonNegative,  ///< a finite number >= 0
+    kShare,        ///< a share in [0, 1]
+    kFlag,         ///< 0 for off, any other number for on
+  };
+  using Field =
+      std::variant<int VoxelSamplerConfig::*, unsigned VoxelSamplerConfig::*,
+                   std::uint64_t VoxelSamplerConfig::*, double VoxelSamplerConfig::*,
+                   std::optional<double> VoxelSamplerConfig::*, bool VoxelSamplerConfig::*>;
+
+  std::string_view key;
+  Field field;
+  Kind kind;
+  std::string_view help;
+  IntRange range{0, 0};  ///< kWhole only
+
+  /// "voxel sampler setting '<key>'": what its messages call it.
+  [[nodiscard]] std::string name() const;
+  /// The values it takes, in words: "2..2048", "number >= 0", "share in [0, 1]", "0 or 1".
+  [[nodiscard]] std::string values() const;
+  /// @throws InputError in the shared form (core/checks.h) unless `v` is one of its values.
+  void check(double v) const;
+  /// Sets the field. @pre check(v) passed
+  void set(VoxelSamplerConfig& config, double v) const;
+  /// The field's value, nullopt for an unset optional.
+  [[nodiscard]] std::optional<double> get(const VoxelSamplerConfig& config) const;
+};
+
+/// Every voxel sampler setting, in the order messages and --help list them.
+[[nodiscard]] std::span<const VoxelSamplerSetting> voxelSamplerSettings();
 
 /// The shared, read-only preprocessing of a problem for the voxel samplers.
 class VoxelGuide {
