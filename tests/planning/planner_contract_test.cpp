@@ -4,6 +4,7 @@
 // seed gives the same path.
 #include <gtest/gtest.h>
 
+#include "../support/input_error.h"
 #include "synthetic_problems.h"
 #include "voxprm/core/error.h"
 #include "voxprm/planning/path_tools.h"
@@ -190,7 +191,7 @@ TEST(PlannerFactory, NamesAndErrors) {
     (void)plannerFor("prm", p, zero);
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "planner threads must be at least 1, got 0");
+    EXPECT_STREQ(e.what(), "planner threads: must be at least 1, got 0");
   }
   PlannerConfig negative;
   negative.neighbor_rotation_weight = -0.5;
@@ -199,8 +200,16 @@ TEST(PlannerFactory, NamesAndErrors) {
     FAIL() << "no exception";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
-                 "planner neighbour rotation weight must be finite and at least 0, got -0.5");
+                 "planner neighbour rotation weight: must be a finite number >= 0, got -0.5");
   }
+  PlannerConfig no_batch;
+  no_batch.batch_size = 0;
+  EXPECT_EQ(testing::messageOf([&] { (void)plannerFor("prm", p, no_batch); }),
+            "planner batch size: must be at least 1, got 0");
+  PlannerConfig coarse;
+  coarse.revalidate_scale = 1.5;
+  EXPECT_EQ(testing::messageOf([&] { (void)plannerFor("prm", p, coarse); }),
+            "planner re-validation scale: must be in (0, 1], got 1.5");
 }
 
 }  // namespace

@@ -275,7 +275,7 @@ TEST(RoadmapPlanner, BadConfigAndPlannerNames) {
         try {
           RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), bad);
         } catch (const InputError& e) {
-          EXPECT_STREQ(e.what(), "planner threads must be at least 1, got 0");
+          EXPECT_STREQ(e.what(), "planner threads: must be at least 1, got 0");
           throw;
         }
       },
@@ -289,7 +289,7 @@ TEST(RoadmapPlanner, BadConfigAndPlannerNames) {
     ADD_FAILURE() << "no throw";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
-                 "planner neighbour rotation weight must be finite and at least 0, got nan");
+                 "planner neighbour rotation weight: must be a finite number >= 0, got nan");
   }
   EXPECT_EQ(prmVariant("lazyprm"), PrmVariant::kLazyPrm);
   EXPECT_EQ(prmVariantName(PrmVariant::kPrmStar), "prmstar");

@@ -182,13 +182,13 @@ TEST(VoxelMap, ConfigErrors) {
   };
   VoxelConfig c;
   c.relaxation = 27;
-  EXPECT_EQ(message(c), "voxel config: relaxation 27 is outside 0..26");
+  EXPECT_EQ(message(c), "voxel config relaxation: must be in 0..26, got 27");
   c = {};
   c.cells_longest_axis = 0;
-  EXPECT_EQ(message(c), "voxel config: cells_longest_axis 0 is not a positive integer");
+  EXPECT_EQ(message(c), "voxel config cells_longest_axis: must be at least 1, got 0");
   c = {};
   c.voxel_size_m = -1;
-  EXPECT_EQ(message(c), "voxel config: voxel_size_m -1 is not a positive number");
+  EXPECT_EQ(message(c), "voxel config voxel_size_m: must be a finite number >= 0, got -1");
 }
 
 TEST(VoxelMap, ThreadCountDoesNotChangeTheResult) {

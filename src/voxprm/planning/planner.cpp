@@ -1,8 +1,8 @@
 #include "voxprm/planning/planner.h"
 
-#include <sstream>
 #include "voxprm/core/names.h"
 
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/planning/prm.h"
 
@@ -25,17 +25,11 @@ std::string_view toString(PlanStatus status) {
 std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar"}; }
 
 void validatePlannerConfig(const PlannerConfig& config) {
-  if (config.threads == 0) throw InputError("planner threads must be at least 1, got 0");
-  if (config.batch_size == 0) throw InputError("planner batch size must be at least 1, got 0");
-  if (!validNeighborRotationWeight(config.neighbor_rotation_weight)) {
-    std::ostringstream m;
-    m << "planner neighbour rotation weight must be finite and at least 0, got "
-      << config.neighbor_rotation_weight;
-    throw InputError(m.str());
-  }
-  if (!(config.revalidate_scale > 0.0 && config.revalidate_scale <= 1.0))
-    throw InputError("planner re-validation scale must be in (0, 1], got " +
-                     std::to_string(config.revalidate_scale));
+  requireAtLeast("planner threads", config.threads, 1);
+  requireAtLeast("planner batch size", config.batch_size, 1);
+  // validNeighborRotationWeight's rule, with the shared message.
+  requireNonNegative("planner neighbour rotation weight", config.neighbor_rotation_weight);
+  requireInHalfOpenInterval("planner re-validation scale", config.revalidate_scale, 0.0, 1.0);
 }
 
 std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,

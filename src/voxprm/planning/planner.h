@@ -128,7 +128,8 @@ struct PlannerConfig {
 }
 
 /// @throws InputError for threads == 0, batch_size == 0, a neighbour rotation weight below 0 or
-///         not finite, or revalidate_scale outside (0, 1] (one line naming the setting).
+///         not finite, or revalidate_scale outside (0, 1]: one line in the shared form of
+///         core/checks.h naming the setting ("planner threads: must be at least 1, got 0").
 void validatePlannerConfig(const PlannerConfig& config);
 
 /// "prm", "lazyprm", "prmstar".

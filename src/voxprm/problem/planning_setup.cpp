@@ -3,6 +3,7 @@
 #include <sstream>
 #include <utility>
 
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/timer.h"
 
@@ -14,10 +15,8 @@ constexpr double kDefaultTimeLimitS = 60.0;
 }  // namespace
 
 void requireVoxelSettings(int resolution, int relaxation) {
-  if (resolution != 0 && (resolution < 2 || resolution > 2048))
-    throw InputError("resolution: must be in 2..2048, got " + std::to_string(resolution));
-  if (relaxation != -1 && (relaxation < 0 || relaxation > 26))
-    throw InputError("relaxation: must be in 0..26, got " + std::to_string(relaxation));
+  if (resolution != 0) requireInRange("resolution", resolution, kResolutionRange);
+  if (relaxation != -1) requireInRange("relaxation", relaxation, kRelaxationRange);
 }
 
 void requireValidStartGoal(const Problem& problem, const CollisionChecker& checker) {
@@ -42,7 +41,7 @@ void requireValidStartGoal(const Problem& problem, const CollisionChecker& check
 
 PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options)
     : problem_(problem) {
-  if (options.threads == 0) throw InputError("threads: must be at least 1, got 0");
+  requireAtLeast("threads", options.threads, 1);
   requireVoxelSettings(options.resolution, options.relaxation);
   const Stopwatch watch;
   checker_ =

@@ -34,6 +34,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/timer.h"
@@ -485,7 +486,7 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
 ProblemRoadmap::ProblemRoadmap(const Problem& problem, const RoadmapOptions& options)
     : problem_(problem), options_(options) {
   const Stopwatch watch;
-  if (options_.threads == 0) throw InputError("threads: must be at least 1, got 0");
+  requireAtLeast("threads", options_.threads, 1);
   (void)prmVariant(options_.planner);  // fail before the voxel map is built
   checker_ =
       std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
@@ -499,7 +500,7 @@ ProblemRoadmap::ProblemRoadmap(const Problem& problem, RoadmapFile contents,
                                const std::filesystem::path& file, unsigned threads)
     : problem_(problem), options_(contents.options) {
   const Stopwatch watch;
-  if (threads == 0) throw InputError("threads: must be at least 1, got 0");
+  requireAtLeast("threads", threads, 1);
   options_.threads = threads;
   checker_ =
       std::make_unique<CollisionChecker>(problem.robot, problem.world, Se3Space(problem.bounds));

@@ -12,6 +12,7 @@
 #include <limits>
 #include <vector>
 
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/parallel.h"
 #include "voxprm/voxel/grid.h"
@@ -24,7 +25,7 @@ std::size_t markMedial(std::span<const float> distance, const Vec3i& dims, int r
   const std::size_t n =
       static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
   VOXPRM_DEMAND(distance.size() == n && flags.size() == n, "one distance and flag per voxel");
-  VOXPRM_DEMAND(relaxation >= 0 && relaxation <= 26, "relaxation must be in 0..26");
+  VOXPRM_DEMAND(kRelaxationRange.contains(relaxation), "relaxation must be in 0..26");
   const std::ptrdiff_t sy = nx, sz = static_cast<std::ptrdiff_t>(nx) * ny;
   // Face neighbours first: they are the likeliest to be uphill, so the early exit comes sooner.
   struct Off {

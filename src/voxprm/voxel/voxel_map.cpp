@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 #include <Eigen/Eigenvalues>
 
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/parallel.h"
 #include "voxprm/core/timer.h"
@@ -16,17 +16,9 @@
 namespace voxprm {
 
 void VoxelConfig::validate() const {
-  if (!std::isfinite(voxel_size_m) || voxel_size_m < 0.0) {
-    std::ostringstream s;
-    s << "voxel config: voxel_size_m " << voxel_size_m << " is not a positive number";
-    throw InputError(s.str());
-  }
-  if (voxel_size_m == 0.0 && cells_longest_axis < 1)
-    throw InputError("voxel config: cells_longest_axis " + std::to_string(cells_longest_axis) +
-                     " is not a positive integer");
-  if (relaxation < 0 || relaxation > 26)
-    throw InputError("voxel config: relaxation " + std::to_string(relaxation) +
-                     " is outside 0..26");
+  requireNonNegative("voxel config voxel_size_m", voxel_size_m);
+  if (voxel_size_m == 0.0) requireAtLeast("voxel config cells_longest_axis", cells_longest_axis, 1);
+  requireInRange("voxel config relaxation", relaxation, kRelaxationRange);
 }
 
 std::uint64_t VoxelConfig::bytesPerVoxel() const {

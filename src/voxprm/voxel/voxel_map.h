@@ -45,8 +45,9 @@ struct VoxelConfig {
   /// The map is refused (InputError) when its buffers would need more than this.
   std::uint64_t memory_limit_bytes{kDefaultMemoryLimitBytes};
 
-  /// @throws InputError naming the field and value: voxel_size_m negative or not finite,
-  ///         cells_longest_axis < 1, relaxation outside 0..26.
+  /// @throws InputError in the shared form (core/checks.h) naming the field, e.g. "voxel config
+  ///         relaxation: must be in 0..26, got 27": voxel_size_m negative or not finite,
+  ///         cells_longest_axis < 1 (when voxel_size_m is 0), relaxation outside 0..26.
   void validate() const;
   /// Build stages counted by `progress`.
   [[nodiscard]] int stageCount() const { return medial_distance ? 5 : 4; }
