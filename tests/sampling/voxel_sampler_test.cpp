@@ -21,35 +21,29 @@ std::string num(double v) {
   return std::string(buf, end);
 }
 
-// Every setting of a config, one "field=value" line each, in declaration order.
+// Every setting of a config as "field=value", in declaration order, a line for each group: the
+// map, the weights, the mixture and the bridge tests, the candidates, the rest.
 std::string describe(const VoxelSamplerConfig& c) {
   std::ostringstream s;
-  s << "mode=" << voxelModeName(c.mode) << "\n"
-    << "cells_longest_axis=" << c.cells_longest_axis << "\n"
-    << "relaxation=" << c.relaxation << "\n"
-    << "border_as_obstacle=" << c.border_as_obstacle << "\n"
-    << "band_width_voxels=" << num(c.band_width_voxels) << "\n"
-    << "clearance_alpha=" << num(c.clearance_alpha) << "\n"
-    << "robot_aware=" << c.robot_aware << "\n"
-    << "uniform_fraction=" << num(c.uniform_fraction) << "\n"
-    << "gaussian_fraction=" << num(c.gaussian_fraction) << "\n"
-    << "bridge_fraction=" << num(c.bridge_fraction) << "\n"
-    << "late_bridge_fraction="
-    << (c.late_bridge_fraction ? num(*c.late_bridge_fraction) : std::string("unset")) << "\n"
-    << "late_after=" << c.late_after << "\n"
-    << "bridge_sigma_radii=" << num(c.bridge_sigma_radii) << "\n"
-    << "bridge_near_radii=" << num(c.bridge_near_radii) << "\n"
-    << "dither_sigma_voxels=" << num(c.dither_sigma_voxels) << "\n"
-    << "refine_attempts=" << c.refine_attempts << "\n"
-    << "refine_rotation_rad=" << num(c.refine_rotation_rad) << "\n"
-    << "aligned_fraction=" << num(c.aligned_fraction) << "\n"
-    << "aligned_jitter_rad=" << num(c.aligned_jitter_rad) << "\n"
-    << "passage_fraction=" << num(c.passage_fraction) << "\n"
-    << "triangle_verdicts=" << c.triangle_verdicts << "\n"
-    << "attempts=" << c.attempts << "\n"
-    << "threads=" << c.threads << "\n"
-    << "memory_limit_bytes=" << c.memory_limit_bytes << "\n"
-    << "free_seeds_world=" << c.free_seeds_world.size() << "\n";
+  s << "mode=" << voxelModeName(c.mode) << " cells_longest_axis=" << c.cells_longest_axis
+    << " relaxation=" << c.relaxation << " border_as_obstacle=" << c.border_as_obstacle << "\n";
+  s << "band_width_voxels=" << num(c.band_width_voxels)
+    << " clearance_alpha=" << num(c.clearance_alpha) << " robot_aware=" << c.robot_aware << "\n";
+  s << "uniform_fraction=" << num(c.uniform_fraction)
+    << " gaussian_fraction=" << num(c.gaussian_fraction)
+    << " bridge_fraction=" << num(c.bridge_fraction) << " late_bridge_fraction="
+    << (c.late_bridge_fraction ? num(*c.late_bridge_fraction) : std::string("unset"))
+    << " late_after=" << c.late_after << " bridge_sigma_radii=" << num(c.bridge_sigma_radii)
+    << " bridge_near_radii=" << num(c.bridge_near_radii) << "\n";
+  s << "dither_sigma_voxels=" << num(c.dither_sigma_voxels)
+    << " refine_attempts=" << c.refine_attempts
+    << " refine_rotation_rad=" << num(c.refine_rotation_rad)
+    << " aligned_fraction=" << num(c.aligned_fraction)
+    << " aligned_jitter_rad=" << num(c.aligned_jitter_rad)
+    << " passage_fraction=" << num(c.passage_fraction) << "\n";
+  s << "triangle_verdicts=" << c.triangle_verdicts << " attempts=" << c.attempts
+    << " threads=" << c.threads << " memory_limit_bytes=" << c.memory_limit_bytes
+    << " free_seeds_world=" << c.free_seeds_world.size() << "\n";
   return s.str();
 }
 
@@ -57,58 +51,24 @@ std::string describe(const VoxelSamplerConfig& c) {
 // clearance, nothing else.
 std::string reportDefaults(const std::string& mode) {
   return "mode=" + mode +
-         "\n"
-         "cells_longest_axis=128\n"
-         "relaxation=2\n"
-         "border_as_obstacle=0\n"
-         "band_width_voxels=3\n"
-         "clearance_alpha=1\n"
-         "robot_aware=0\n"
-         "uniform_fraction=0\n"
-         "gaussian_fraction=0\n"
-         "bridge_fraction=0\n"
-         "late_bridge_fraction=unset\n"
-         "late_after=3000\n"
-         "bridge_sigma_radii=0\n"
-         "bridge_near_radii=0\n"
-         "dither_sigma_voxels=0\n"
-         "refine_attempts=0\n"
-         "refine_rotation_rad=0.3\n"
-         "aligned_fraction=0\n"
-         "aligned_jitter_rad=0.2\n"
-         "passage_fraction=0\n"
-         "triangle_verdicts=1\n"
-         "attempts=100\n"
-         "threads=1\n"
-         "memory_limit_bytes=8589934592\n"
+         " cells_longest_axis=128 relaxation=2 border_as_obstacle=0\n"
+         "band_width_voxels=3 clearance_alpha=1 robot_aware=0\n"
+         "uniform_fraction=0 gaussian_fraction=0 bridge_fraction=0 late_bridge_fraction=unset "
+         "late_after=3000 bridge_sigma_radii=0 bridge_near_radii=0\n"
+         "dither_sigma_voxels=0 refine_attempts=0 refine_rotation_rad=0.3 aligned_fraction=0 "
+         "aligned_jitter_rad=0.2 passage_fraction=0\n"
+         "triangle_verdicts=1 attempts=100 threads=1 memory_limit_bytes=8589934592 "
          "free_seeds_world=0\n";
 }
 
 const std::string kVoxelDefaults =
-    "mode=voxel\n"
-    "cells_longest_axis=80\n"
-    "relaxation=4\n"
-    "border_as_obstacle=0\n"
-    "band_width_voxels=8\n"
-    "clearance_alpha=0.5\n"
-    "robot_aware=1\n"
-    "uniform_fraction=0.25\n"
-    "gaussian_fraction=0.25\n"
-    "bridge_fraction=0\n"
-    "late_bridge_fraction=0.5\n"
-    "late_after=3000\n"
-    "bridge_sigma_radii=0\n"
-    "bridge_near_radii=1\n"
-    "dither_sigma_voxels=0\n"
-    "refine_attempts=4\n"
-    "refine_rotation_rad=0.3\n"
-    "aligned_fraction=0.25\n"
-    "aligned_jitter_rad=0.2\n"
-    "passage_fraction=0.5\n"
-    "triangle_verdicts=1\n"
-    "attempts=100\n"
-    "threads=1\n"
-    "memory_limit_bytes=8589934592\n"
+    "mode=voxel cells_longest_axis=80 relaxation=4 border_as_obstacle=0\n"
+    "band_width_voxels=8 clearance_alpha=0.5 robot_aware=1\n"
+    "uniform_fraction=0.25 gaussian_fraction=0.25 bridge_fraction=0 late_bridge_fraction=0.5 "
+    "late_after=3000 bridge_sigma_radii=0 bridge_near_radii=1\n"
+    "dither_sigma_voxels=0 refine_attempts=4 refine_rotation_rad=0.3 aligned_fraction=0.25 "
+    "aligned_jitter_rad=0.2 passage_fraction=0.5\n"
+    "triangle_verdicts=1 attempts=100 threads=1 memory_limit_bytes=8589934592 "
     "free_seeds_world=0\n";
 
 TEST(VoxelSamplerConfig, EachModesDefaults) {
