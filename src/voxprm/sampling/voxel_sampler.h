@@ -78,10 +78,10 @@ struct VoxelSamplerConfig : VoxelConfig {
   VoxelSamplerConfig() : VoxelConfig{.cells_longest_axis = 80, .relaxation = 4, .threads = 1} {}
 
   VoxelSamplerMode mode{VoxelSamplerMode::kVoxel};
-  // The band, thinning and mixture: chosen from the sweep recorded in docs/benchmarks.md
-  // ("Choosing the voxel sampler's defaults"): the best geometric mean of time to solve over
-  // Easy, cubicles and Twistycool; then half of the uniform share given to Gaussian pairs (the
-  // head-to-head: faster on Twistycool and Apartment, alike elsewhere). The refinements too.
+  // The band, thinning, mixture and refinements: chosen from the sweep recorded in
+  // docs/benchmarks.md ("Choosing the voxel sampler's defaults"): the best geometric mean of
+  // time to solve over Easy, cubicles and Twistycool; then half of the uniform share given to
+  // Gaussian pairs (the head-to-head: faster on Twistycool and Apartment, alike elsewhere).
   double band_width_voxels{8.0};   ///< band modes: max distance from the medial axis, in voxels
   double clearance_alpha{0.5};     ///< thinning exponent of weight(d)
   bool robot_aware{true};          ///< weight 0 where every orientation collides
@@ -139,7 +139,7 @@ struct VoxelSamplerConfig : VoxelConfig {
   unsigned attempts{kDefaultSampleAttempts};
 
   /// The defaults of each mode: the tuned sampler's above, or the report's (medial voxels or
-  /// their band on a 128-cell grid at relaxation 2, thinned by clearance, nothing else).
+  /// their band, thinned by clearance, nothing else; reportSampler in voxel_sampler.cpp).
   [[nodiscard]] static VoxelSamplerConfig forMode(VoxelSamplerMode mode);
   /// Checks every setting of voxelSamplerSettings() by its range, the mixture's shares together,
   /// the rest, and the voxel map's settings (VoxelConfig::validate).
