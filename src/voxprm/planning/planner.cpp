@@ -1,9 +1,8 @@
 #include "voxprm/planning/planner.h"
 
-#include "voxprm/core/names.h"
-
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/names.h"
 #include "voxprm/planning/prm.h"
 
 namespace voxprm {
