@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
+#include <type_traits>
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/memory.h"
@@ -33,86 +33,161 @@ std::string voxelModeName(VoxelSamplerMode mode) {
   return "voxel";
 }
 
-VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
+namespace {
+
+/// The report's sampler (medial, medial-band): the medial voxels or their band on the report's
+/// grid, thinned by clearance, nothing else: no robot-aware weight, mixture, refinement, aligned
+/// or swept candidates, or bridge tests. Where it differs from the tuned defaults.
+VoxelSamplerConfig reportSampler(VoxelSamplerMode mode) {
   VoxelSamplerConfig c;
   c.mode = mode;
-  if (mode == VoxelSamplerMode::kMedial || mode == VoxelSamplerMode::kMedialBand) {
-    // The report's sampler: medial voxels (or the band), thinned by clearance, nothing else.
-    c.robot_aware = false;
-    c.uniform_fraction = 0.0;
-    c.refine_attempts = 0;
-  } else {
-    // Chosen by a sweep (docs/benchmarks.md, "Choosing the voxel sampler's defaults"): the best
-    // geometric mean of time to solve over Easy, cubicles and Twistycool; half of the uniform
-    // share given to Gaussian pairs (faster on Twistycool and Apartment, alike elsewhere).
-    c.relaxation = 4;
-    c.band_width_voxels = 8.0;
-    c.uniform_fraction = 0.25;
-    c.gaussian_fraction = 0.25;
-    c.clearance_alpha = 0.5;
-    c.refine_attempts = 4;
-    // A quarter of the voxel candidates passage-aligned (docs/benchmarks.md, "Passage-aligned
-    // rotations"): aligned rotations pay on Apartment and Easy; above a quarter Twistycool pays
-    // for them, the others alike.
-    c.aligned_fraction = 0.25;
-    // Half the voxel candidates swept through passages (docs/benchmarks.md, "Swept passage
-    // candidates"): bugtrap is solved only with them and faster with more; Twistycool pays,
-    // the others alike.
-    c.passage_fraction = 0.5;
-    // 80 cells, not 128 (docs/benchmarks.md, "Grid resolution of the voxel sampler"): the best
-    // geometric mean of time to solve over Easy, Twistycool, cubicles and Apartment, and less
-    // preprocessing.
-    c.cells_longest_axis = 80;
-    // Bridge tests late in a run (docs/benchmarks.md, "Late bridge tests"): alpha-1.5 needs
-    // them, and problems the cheap draws solve (Easy, Twistycool, cubicles) finish before 3000
-    // samples, so they never pay for them.
-    c.late_bridge_fraction = 0.5;
-    c.late_after = 3000;
-    // Their first pose near the walls (docs/benchmarks.md, "Near bridge tests"): more of
-    // alpha-1.5's seeds solved, faster, at some cost to bugtrap's longer runs.
-    c.bridge_near_radii = 1.0;
-  }
+  c.cells_longest_axis = 128;
+  c.relaxation = 2;
+  c.band_width_voxels = 3.0;
+  c.clearance_alpha = 1.0;
+  c.robot_aware = false;
+  c.uniform_fraction = 0.0;
+  c.gaussian_fraction = 0.0;
+  c.late_bridge_fraction.reset();
+  c.bridge_near_radii = 0.0;
+  c.refine_attempts = 0;
+  c.aligned_fraction = 0.0;
+  c.passage_fraction = 0.0;
   return c;
 }
 
+using Kind = VoxelSamplerSetting::Kind;
+using C = VoxelSamplerConfig;
+// late_after up to 2^30 samples, far beyond any run.
+constexpr IntRange kLateAfterRange{1, 1 << 30};
+constexpr IntRange kRefineRange{0, 1000};
+
+// The table: every key, once.
+const VoxelSamplerSetting kSettings[] = {
+    {"resolution", &C::cells_longest_axis, Kind::kWhole,
+     "grid cells along the bounds' longest axis", kResolutionRange},
+    {"relaxation", &C::relaxation, Kind::kWhole, "medial relaxation factor k", kRelaxationRange},
+    {"band", &C::band_width_voxels, Kind::kNonNegative,
+     "band modes: largest distance from the medial axis, in voxels"},
+    {"alpha", &C::clearance_alpha, Kind::kNonNegative, "thinning exponent of the clearance weight"},
+    {"uniform", &C::uniform_fraction, Kind::kShare,
+     "share of uniform poses; alone, it shrinks the Gaussian share to fit"},
+    {"gaussian", &C::gaussian_fraction, Kind::kShare,
+     "share of Gaussian pairs (Boor et al. 1999), at most 1 - uniform"},
+    {"refine", &C::refine_attempts, Kind::kWhole, "perturbations tried on a colliding candidate",
+     kRefineRange},
+    {"dither", &C::dither_sigma_voxels, Kind::kNonNegative,
+     "a candidate's offset in its voxel: 0 uniform, else a Gaussian sigma in voxels"},
+    {"aligned", &C::aligned_fraction, Kind::kShare,
+     "share of voxel candidates turned the passage's way"},
+    {"bridge", &C::bridge_fraction, Kind::kShare,
+     "share of bridge tests (Hsu et al. 2003), at most 1 - uniform - gaussian"},
+    {"late_bridge", &C::late_bridge_fraction, Kind::kShare,
+     "bridge share from 2 late_after samples on; unset when uniform, gaussian or bridge is given "
+     "without it"},
+    {"late_after", &C::late_after, Kind::kWhole,
+     "samples drawn before the bridge share moves towards late_bridge", kLateAfterRange},
+    {"bridge_sigma", &C::bridge_sigma_radii, Kind::kNonNegative,
+     "a bridge test's step in robot radii (0: OMPL's)"},
+    {"bridge_near", &C::bridge_near_radii, Kind::kNonNegative,
+     "a bridge test's first pose within this many robot radii of walls (0: anywhere)"},
+    {"passage", &C::passage_fraction, Kind::kShare,
+     "share of voxel candidates swept through narrow passages"},
+    {"robot_aware", &C::robot_aware, Kind::kFlag, "no candidates where every rotation collides"},
+    {"border", &C::border_as_obstacle, Kind::kFlag, "the grid's faces count as walls"},
+    {"triangles", &C::triangle_verdicts, Kind::kFlag,
+     "the certifier settles poses near walls by triangle tests"},
+};
+
+// A little slack for shares that sum to 1 in decimal but not in binary (0.3 + 0.3 + 0.4).
+constexpr double kShareSlack = 1e-12;
+
+const VoxelSamplerSetting& settingOf(const VoxelSamplerSetting::Field& field) {
+  for (const VoxelSamplerSetting& s : kSettings)
+    if (s.field == field) return s;
+  VOXPRM_DEMAND(false, "a voxel sampler field without a setting");
+}
+
+}  // namespace
+
+std::span<const VoxelSamplerSetting> voxelSamplerSettings() { return kSettings; }
+
+std::string VoxelSamplerSetting::name() const {
+  return "voxel sampler setting '" + std::string(key) + "'";
+}
+
+std::string VoxelSamplerSetting::values() const {
+  switch (kind) {
+    case Kind::kWhole:
+      return std::to_string(range.lo) + ".." + std::to_string(range.hi);
+    case Kind::kNonNegative:
+      return "number >= 0";
+    case Kind::kShare:
+      return "share in [0, 1]";
+    case Kind::kFlag:
+      return "0 or 1";
+  }
+  return {};
+}
+
+void VoxelSamplerSetting::check(double v) const {
+  switch (kind) {
+    case Kind::kWhole:
+      requireWholeInRange(name(), v, range);
+      return;
+    case Kind::kNonNegative:
+      requireNonNegative(name(), v);
+      return;
+    case Kind::kShare:
+      requireInInterval(name(), v, 0.0, 1.0);
+      return;
+    case Kind::kFlag:
+      return;
+  }
+}
+
+void VoxelSamplerSetting::set(VoxelSamplerConfig& config, double v) const {
+  std::visit(
+      [&](auto member) {
+        using T = std::remove_reference_t<decltype(config.*member)>;
+        if constexpr (std::is_same_v<T, bool>)
+          config.*member = v != 0;
+        else if constexpr (std::is_same_v<T, std::optional<double>>)
+          config.*member = v;
+        else
+          config.*member = static_cast<T>(v);
+      },
+      field);
+}
+
+std::optional<double> VoxelSamplerSetting::get(const VoxelSamplerConfig& config) const {
+  return std::visit(
+      [&](auto member) -> std::optional<double> {
+        const auto& value = config.*member;
+        if constexpr (std::is_same_v<std::remove_cvref_t<decltype(value)>, std::optional<double>>)
+          return value;
+        else
+          return static_cast<double>(value);
+      },
+      field);
+}
+
+VoxelSamplerConfig VoxelSamplerConfig::forMode(VoxelSamplerMode mode) {
+  return mode == VoxelSamplerMode::kVoxel ? VoxelSamplerConfig{} : reportSampler(mode);
+}
+
 void VoxelSamplerConfig::validate() const {
-  auto bad = [](const std::string& field, double v, const std::string& why) {
-    std::ostringstream m;
-    m << "voxel sampler: " << field << " = " << v << " " << why;
-    throw InputError(m.str());
-  };
-  if (cells_longest_axis < 2) bad("resolution", cells_longest_axis, "must be at least 2");
-  if (relaxation < 0 || relaxation > 26) bad("relaxation", relaxation, "must be in 0..26");
-  if (!(band_width_voxels >= 0) || !std::isfinite(band_width_voxels))
-    bad("band width", band_width_voxels, "must be a finite number >= 0");
-  if (!(clearance_alpha >= 0) || !std::isfinite(clearance_alpha))
-    bad("clearance alpha", clearance_alpha, "must be a finite number >= 0");
-  if (!(uniform_fraction >= 0 && uniform_fraction <= 1))
-    bad("uniform fraction", uniform_fraction, "must be in [0, 1]");
-  // A little slack for shares that sum to 1 in decimal but not in binary (0.3 + 0.3 + 0.4).
-  constexpr double kSlack = 1e-12;
-  if (!(gaussian_fraction >= 0 && gaussian_fraction <= 1 - uniform_fraction + kSlack))
-    bad("gaussian fraction", gaussian_fraction, "must be in [0, 1 - uniform fraction]");
-  if (!(bridge_fraction >= 0 &&
-        bridge_fraction <= 1 - uniform_fraction - gaussian_fraction + kSlack))
-    bad("bridge fraction", bridge_fraction,
-        "must be in [0, 1 - uniform fraction - gaussian fraction]");
-  if (late_bridge_fraction && !(*late_bridge_fraction >= 0 && *late_bridge_fraction <= 1))
-    bad("late bridge fraction", *late_bridge_fraction, "must be in [0, 1]");
-  if (late_after == 0) bad("late after", 0, "must be positive");
-  if (!(bridge_sigma_radii >= 0) || !std::isfinite(bridge_sigma_radii))
-    bad("bridge sigma", bridge_sigma_radii, "must be a finite number >= 0");
-  if (!(bridge_near_radii >= 0) || !std::isfinite(bridge_near_radii))
-    bad("bridge near", bridge_near_radii, "must be a finite number >= 0");
-  if (!(dither_sigma_voxels >= 0) || !std::isfinite(dither_sigma_voxels))
-    bad("dither sigma", dither_sigma_voxels, "must be a finite number >= 0");
-  if (!(aligned_fraction >= 0 && aligned_fraction <= 1))
-    bad("aligned fraction", aligned_fraction, "must be in [0, 1]");
-  if (!(aligned_jitter_rad >= 0) || !std::isfinite(aligned_jitter_rad))
-    bad("aligned jitter", aligned_jitter_rad, "must be a finite number >= 0");
-  if (!(passage_fraction >= 0 && passage_fraction <= 1))
-    bad("passage fraction", passage_fraction, "must be in [0, 1]");
-  if (attempts == 0) bad("attempts", attempts, "must be positive");
+  for (const VoxelSamplerSetting& s : kSettings)
+    if (const std::optional<double> v = s.get(*this)) s.check(*v);
+  // The mixture's shares together.
+  requireInInterval(settingOf(&C::gaussian_fraction).name(), gaussian_fraction, 0.0,
+                    1.0 - uniform_fraction + kShareSlack);
+  requireInInterval(settingOf(&C::bridge_fraction).name(), bridge_fraction, 0.0,
+                    1.0 - uniform_fraction - gaussian_fraction + kShareSlack);
+  // What no setting sets.
+  requireNonNegative("voxel sampler aligned_jitter_rad", aligned_jitter_rad);
+  requireAtLeast("voxel sampler attempts", attempts, 1);
+  VoxelConfig::validate();
 }
 
 double VoxelGuide::weight(double d) const {
@@ -129,14 +204,9 @@ std::shared_ptr<const VoxelGuide> VoxelGuide::build(const TriangleMesh& world,
                                                     std::shared_ptr<const VoxelMap> prebuilt) {
   config.validate();
   Stopwatch watch;
-  VoxelConfig vc;
-  vc.cells_longest_axis = config.cells_longest_axis;
-  vc.relaxation = config.relaxation;
-  vc.border_as_obstacle = config.border_as_obstacle;
-  vc.medial_distance = config.mode != VoxelSamplerMode::kMedial;
-  vc.threads = config.threads;
-  vc.memory_limit_bytes = config.memory_limit_bytes;
-  vc.free_seeds_world = config.free_seeds_world;
+  // The band modes select by the medial distance.
+  VoxelConfig vc = config;
+  vc.medial_distance = vc.medial_distance || config.mode != VoxelSamplerMode::kMedial;
   if (prebuilt != nullptr) {
     auto refuse = [](const std::string& what) {
       throw InputError("prebuilt voxel map does not fit the sampler settings (" + what + ")");
