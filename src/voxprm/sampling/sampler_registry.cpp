@@ -78,10 +78,10 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
 // world's reachable part sticks out of the sampler's grid, the certifier gets a map of its own
 // over both, at the same voxel size, surfaces only (FCL tests surfaces, so no solid fill). Only
 // for robots without triangle verdicts: with them, the poses near a face are settled without FCL
-// anyway, and the second map costs about what the first did (7-10 ms on Easy, against a 20 ms
-// solve). On Apartment (seeds 1-5) 1.5-1.9x fewer FCL calls, 4-10 % less time (measured). Kept
-// to at most kMaxCertifierGrowth times the sampler's voxels and within the memory limit; else the
-// sampler's map serves.
+// anyway, and the second map costs about what the first did (figures: docs/benchmarks.md,
+// "Certifier reach and valid edge ends"). Kept to at most kMaxCertifierGrowth times the
+// sampler's voxels and within the memory limit; else the sampler's map serves. A map kept
+// elsewhere (VoxelGuide::fromField) gets no second map.
 constexpr double kMaxCertifierGrowth = 4.0;
 
 std::shared_ptr<const VoxelField> certifierMap(const VoxelGuide& guide, const SamplerContext& ctx,
