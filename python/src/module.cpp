@@ -336,9 +336,9 @@ void requireTimeLimit(const std::optional<double>& t) {
 
 py::dict planStats(const PlanStats& s) {
   py::dict d;
-  d["state_checks"] = s.state_checks;
-  d["fcl_calls"] = s.fcl_calls;
-  d["motion_checks"] = s.motion_checks;
+  d["state_checks"] = s.checks.state_checks;
+  d["fcl_calls"] = s.checks.fcl_calls;
+  d["motion_checks"] = s.checks.motion_checks;
   d["roadmap_vertices"] = s.roadmap_vertices;
   d["roadmap_edges"] = s.roadmap_edges;
   d["batches"] = s.batches;

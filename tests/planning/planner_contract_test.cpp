@@ -36,7 +36,7 @@ void expectValidSolution(const PlanResult& r, const SyntheticProblem& p) {
   EXPECT_EQ(r.stats.path_states, r.path.size());
   EXPECT_DOUBLE_EQ(r.stats.path_length, pathLength(p.checker->space(), r.path));
   EXPECT_GE(r.stats.roadmap_vertices, 2u);
-  EXPECT_GT(r.stats.state_checks, 0u);
+  EXPECT_GT(r.stats.checks.state_checks, 0u);
 }
 
 bool samePath(const std::vector<Pose>& a, const std::vector<Pose>& b) {
@@ -81,7 +81,7 @@ TEST_P(PlannerContract, StopsAtOnceWhenTheTimeIsUp) {
   EXPECT_TRUE(r.path.empty());
   EXPECT_EQ(r.stats.batches, 0u);
   EXPECT_EQ(r.stats.samples_drawn, 0u);
-  EXPECT_EQ(r.stats.motion_checks, 0u);
+  EXPECT_EQ(r.stats.checks.motion_checks, 0u);
   // Still usable afterwards.
   expectValidSolution(planner->solve(Deadline(kGenerous)), p);
 }
@@ -170,8 +170,8 @@ TEST(LazyPrm, ChecksOnlyTheEdgesOfCandidatePaths) {
   expectValidSolution(prm, p);
   expectValidSolution(lazy, p);
   // PRM: at least one check per edge kept (rejected candidates add more).
-  EXPECT_GE(prm.stats.motion_checks, prm.stats.roadmap_edges);
-  EXPECT_LT(lazy.stats.motion_checks * 4, lazy.stats.roadmap_edges);
+  EXPECT_GE(prm.stats.checks.motion_checks, prm.stats.roadmap_edges);
+  EXPECT_LT(lazy.stats.checks.motion_checks * 4, lazy.stats.roadmap_edges);
   EXPECT_GE(lazy.stats.queries, 1u);
 }
 

@@ -2,12 +2,15 @@
 // The planner plug point (OMPL's Planner: solve under a time limit, clear) and the result every
 // planner reports. Normal outcomes (time out, invalid start or goal) are statuses.
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
+#include "voxprm/collision/check_counters.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/progress.h"
 #include "voxprm/core/timer.h"
@@ -22,9 +25,8 @@ enum class PlanStatus { kSolved, kTimeout, kInvalidStart, kInvalidGoal };
 
 /// What one solve() call did. Counters are deltas over the call.
 struct PlanStats {
-  std::uint64_t state_checks{0};    ///< CollisionChecker::stateChecks (pose validity queries)
-  std::uint64_t fcl_calls{0};       ///< CollisionChecker::fclCalls
-  std::uint64_t motion_checks{0};   ///< CollisionChecker::motionChecks
+  /// The checker's counters over the call (CheckCounters::forEachField names them).
+  CheckCounters checks;
   std::size_t roadmap_vertices{0};  ///< at the end of the call (start and goal included)
   std::size_t roadmap_edges{0};
   std::size_t batches{0};           ///< whole sample batches added in this call
@@ -44,6 +46,34 @@ struct PlanStats {
   double solve_s{0.0};      ///< wall time of the whole call
   double path_length{0.0};  ///< sum of Se3Space distances along the path (0 when unsolved)
   std::size_t path_states{0};
+
+  /// Applies `f(name, value)` to every field but `checks`, in a fixed order: the one table that
+  /// output writers (JSON, CSV, Python) iterate together with CheckCounters::forEachField, so
+  /// that each quantity has one name everywhere. `value` is a (const) reference to the field;
+  /// times end in "_s" and are in seconds.
+  template <class Stats, class F>
+  requires std::same_as<std::remove_const_t<Stats>, PlanStats>
+  static constexpr void forEachField(Stats& s, F&& f) {
+    f("roadmap_vertices", s.roadmap_vertices);
+    f("roadmap_edges", s.roadmap_edges);
+    f("batches", s.batches);
+    f("expansions", s.expansions);
+    f("samples", s.samples_drawn);
+    f("samples_failed", s.samples_failed);
+    f("sampler_calls", s.sampler.calls);
+    f("sampler_successes", s.sampler.successes);
+    f("sampler_attempts", s.sampler.attempts);
+    f("sampler_validity_checks", s.sampler.validity_checks);
+    f("queries", s.queries);
+    f("rejected_paths", s.rejected_paths);
+    f("preprocess_s", s.preprocess_s);
+    f("sampling_s", s.sampling_s);
+    f("connect_s", s.connect_s);
+    f("query_s", s.query_s);
+    f("solve_s", s.solve_s);
+    f("path_length", s.path_length);
+    f("path_states", s.path_states);
+  }
 };
 
 struct PlanResult {

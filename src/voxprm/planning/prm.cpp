@@ -54,22 +54,16 @@ void Prm::connectStartGoal() {
 PlanResult Prm::solve(const Deadline& deadline) {
   Stopwatch watch;
   const CollisionChecker& checker = builder_.checker();
-  const std::uint64_t checks0 = checker.stateChecks(), fcl0 = checker.fclCalls(),
-                      motions0 = checker.motionChecks();
+  const CheckCounters checks0 = checker.counters();
   PlanResult result;
   result.stats.preprocess_s = context_.preprocess_s;
   const SamplerStats sampler0 = builder_.samplerTotals();
   auto finish = [&](PlanStatus status) {
     result.status = status;
     PlanStats& s = result.stats;
-    s.state_checks = checker.stateChecks() - checks0;
-    s.fcl_calls = checker.fclCalls() - fcl0;
-    s.motion_checks = checker.motionChecks() - motions0;
-    const SamplerStats sampler1 = builder_.samplerTotals();
-    s.sampler.calls = sampler1.calls - sampler0.calls;
-    s.sampler.successes = sampler1.successes - sampler0.successes;
-    s.sampler.attempts = sampler1.attempts - sampler0.attempts;
-    s.sampler.validity_checks = sampler1.validity_checks - sampler0.validity_checks;
+    s.checks = checker.counters() - checks0;
+    s.sampler = builder_.samplerTotals();
+    s.sampler -= sampler0;
     s.roadmap_vertices = builder_.roadmap().vertexCount();
     s.roadmap_edges = builder_.roadmap().edgeCount();
     s.path_states = result.path.size();
