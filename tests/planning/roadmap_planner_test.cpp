@@ -251,6 +251,35 @@ TEST(RoadmapPlanner, DisconnectedWithoutGrowAndGrowsWhenAsked) {
             QueryStatus::kDisconnected);
 }
 
+TEST(RoadmapPlanner, GrowthAndQueriesReportTheirOwnChecksRoadmapAndPath) {
+  const auto p = testing::wallWithHole();
+  RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), {});
+  const CheckCounters c0 = p.checker->counters();
+  PlanStats grown;
+  planner.growTo(64, Deadline(kGenerous), grown);
+  const CheckCounters c1 = p.checker->counters();
+  EXPECT_EQ(grown.checks, c1 - c0);
+  EXPECT_GT(grown.checks.motion_checks, 0u);
+  EXPECT_EQ(grown.sampler.calls, grown.samples_drawn);
+  EXPECT_EQ(grown.roadmap_vertices, planner.roadmap().vertexCount());
+  EXPECT_EQ(grown.roadmap_edges, planner.roadmap().edgeCount());
+  // A second call adds its share.
+  planner.growTo(96, Deadline(kGenerous), grown);
+  EXPECT_EQ(grown.checks, p.checker->counters() - c0);
+  EXPECT_EQ(grown.batches, 3u);
+
+  const QueryResult r = planner.query(p.start, p.goal, Deadline(kGenerous), true);
+  const PlanStats& q = r.stats.search;
+  EXPECT_EQ(q.checks, p.checker->counters() - c0 - grown.checks);
+  EXPECT_GE(q.checks.state_checks, 2u);  // start and goal at least
+  // The roadmap as the query leaves it: start and goal removed again.
+  EXPECT_EQ(q.roadmap_vertices, planner.roadmap().vertexCount());
+  EXPECT_EQ(q.roadmap_edges, planner.roadmap().edgeCount());
+  EXPECT_EQ(q.path_states, r.path.size());
+  EXPECT_EQ(q.path_length, r.stats.path_length);
+  EXPECT_GE(q.queries, r.solved() ? 1u : 0u);
+}
+
 TEST(RoadmapPlanner, InvalidStartOrGoalAndExpiredDeadline) {
   const auto p = testing::wallWithHole();
   RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), {});

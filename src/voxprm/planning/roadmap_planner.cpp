@@ -77,6 +77,32 @@ const PlannerConfig& validated(const PlannerConfig& config) {
   validatePlannerConfig(config);
   return config;
 }
+
+/// The checker's and samplers' counters and the clock at a call's start; addTo adds the call's
+/// share to its PlanStats at the end, with the roadmap's size then.
+class CallCounters {
+ public:
+  explicit CallCounters(const RoadmapBuilder& builder)
+      : builder_(builder),
+        checks0_(builder.checker().counters()),
+        sampler0_(builder.samplerTotals()) {}
+
+  void addTo(PlanStats& stats) const {
+    stats.checks += builder_.checker().counters() - checks0_;
+    SamplerStats sampler = builder_.samplerTotals();
+    sampler -= sampler0_;
+    stats.sampler += sampler;
+    stats.roadmap_vertices = builder_.roadmap().vertexCount();
+    stats.roadmap_edges = builder_.roadmap().edgeCount();
+    stats.solve_s += watch_.seconds();
+  }
+
+ private:
+  const RoadmapBuilder& builder_;
+  CheckCounters checks0_;
+  SamplerStats sampler0_;
+  Stopwatch watch_;
+};
 }  // namespace
 
 RoadmapPlanner::RoadmapPlanner(PrmVariant variant, const CollisionChecker& checker,
@@ -85,18 +111,18 @@ RoadmapPlanner::RoadmapPlanner(PrmVariant variant, const CollisionChecker& check
 
 std::size_t RoadmapPlanner::growTo(std::uint64_t target_samples, const Deadline& deadline,
                                    PlanStats& stats) {
+  const CallCounters call(builder_);
   std::size_t added = 0;
   while (builder_.samplesDrawn() < target_samples && builder_.addBatch(deadline, stats)) ++added;
-  stats.roadmap_vertices = roadmap().vertexCount();
-  stats.roadmap_edges = roadmap().edgeCount();
+  call.addTo(stats);
   return added;
 }
 
 std::size_t RoadmapPlanner::growFor(const Deadline& deadline, PlanStats& stats) {
+  const CallCounters call(builder_);
   std::size_t added = 0;
   while (!deadline.expired() && builder_.addBatch(deadline, stats)) ++added;
-  stats.roadmap_vertices = roadmap().vertexCount();
-  stats.roadmap_edges = roadmap().edgeCount();
+  call.addTo(stats);
   return added;
 }
 
@@ -137,12 +163,16 @@ std::pair<std::size_t, std::size_t> RoadmapPlanner::connect(const Pose& start, c
 QueryResult RoadmapPlanner::query(const Pose& start, const Pose& goal, const Deadline& deadline,
                                   bool grow) {
   const Stopwatch total;
+  const CallCounters call(builder_);
   QueryResult result;
   QueryStats& st = result.stats;
   auto finish = [&](QueryStatus status) {
     result.status = status;
     if (status != QueryStatus::kSolved) result.path.clear();
     st.path_length = pathLength(builder_.checker().space(), result.path);
+    call.addTo(st.search);
+    st.search.path_length = st.path_length;
+    st.search.path_states = result.path.size();
     st.total_s = total.seconds();
     return std::move(result);
   };

@@ -36,7 +36,8 @@ struct QueryStats {
   std::size_t connection_checks{0};  ///< motion checks made to connect start and goal
   std::size_t batches_added{0};      ///< batches grown by this query (grow only)
   double path_length{0.0};           ///< Se3Space length of the path (0 when unsolved)
-  /// findPath's counters (A* searches, rejected candidates, ...).
+  /// The query's planner counters: checks, A* searches, rejected candidates, batches grown,
+  /// the roadmap after the query (start and goal removed again), the path.
   PlanStats search;
 };
 
@@ -72,10 +73,11 @@ class RoadmapPlanner {
   RoadmapPlanner(PrmVariant variant, const CollisionChecker& checker,
                  const StateSamplerAllocator& sampler, const PlannerConfig& config);
 
-  /// Adds whole batches until samplesDrawn() >= target_samples or the deadline passes.
+  /// Adds whole batches until samplesDrawn() >= target_samples or the deadline passes. Adds the
+  /// call's counters to `stats` (checks, samplers, solve_s) and sets its roadmap size.
   /// @return the batches added
   std::size_t growTo(std::uint64_t target_samples, const Deadline& deadline, PlanStats& stats);
-  /// Adds whole batches until the deadline passes. @return the batches added
+  /// Adds whole batches until the deadline passes; `stats` as growTo. @return the batches added
   std::size_t growFor(const Deadline& deadline, PlanStats& stats);
 
   /// Answers one query: checks start and goal, connects each to its k nearest roadmap
