@@ -1,6 +1,6 @@
-// PlanStats' field table (planner.h): every field is listed once, under a name no other field
-// and no CheckCounters field has, so the writers that iterate the two tables (JSON, CSV, Python)
-// give each quantity one name.
+// The statistics tables (PlanStats in planner.h, QueryStats in roadmap_planner.h): every field
+// is listed once, under a name no other field and no CheckCounters field has, so the writers
+// that iterate the tables (JSON, CSV, Python) give each quantity one name.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "voxprm/planning/planner.h"
+#include "voxprm/planning/roadmap_planner.h"
 
 namespace voxprm {
 namespace {
@@ -47,6 +48,30 @@ TEST(PlanStats, TheTableReadsAndWritesTheFields) {
   PlanStats::forEachField(
       c, [&](const char*, const auto& value) { sum += static_cast<double>(value); });
   EXPECT_EQ(sum, (v - 1) * v / 2);
+}
+
+TEST(QueryStats, TheTableListsItsFieldsThenItsSearchsUnderNamesOfTheirOwn) {
+  QueryStats q;
+  q.connect_s = 1.0;
+  q.search.connect_s = 2.0;  // the search's: not listed, the query's connect_s is
+  q.search.batches = 3;
+  std::set<std::string> names;
+  std::set<const void*> fields;
+  QueryStats::forEachField(q, [&](const char* name, auto& value) {
+    EXPECT_TRUE(names.insert(name).second) << name << " twice";
+    fields.insert(&value);
+  });
+  CheckCounters::forEachField([&](const char* name, auto) {
+    EXPECT_TRUE(names.insert(name).second) << name << " is a CheckCounters name too";
+  });
+  EXPECT_TRUE(fields.count(&q.connect_s) && !fields.count(&q.search.connect_s));
+  EXPECT_TRUE(fields.count(&q.path_length) && !fields.count(&q.search.path_length));
+  EXPECT_TRUE(fields.count(&q.total_s) && !fields.count(&q.search.solve_s));
+  EXPECT_TRUE(fields.count(&q.search.batches) && fields.count(&q.search.roadmap_vertices));
+  // Ten of its own, PlanStats' but three.
+  std::size_t plan_fields = 0;
+  PlanStats::forEachField(q.search, [&](const char*, auto&) { ++plan_fields; });
+  EXPECT_EQ(fields.size(), 10 + plan_fields - 3);
 }
 
 }  // namespace

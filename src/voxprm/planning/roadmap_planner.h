@@ -2,10 +2,12 @@
 // A multi-query roadmap (Kavraki et al. 1996's learning phase once, query phase many times):
 // grown without a start or goal, then asked for paths between any two poses. See
 // roadmap_planner.cpp for the query algorithm and why a query leaves the roadmap as it was.
+#include <concepts>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "voxprm/planning/roadmap_builder.h"
@@ -39,6 +41,28 @@ struct QueryStats {
   /// The query's planner counters: checks, A* searches, rejected candidates, batches grown,
   /// the roadmap after the query (start and goal removed again), the path.
   PlanStats search;
+
+  /// Applies `f(name, value)` to every field, then to the fields of `search` that this struct
+  /// does not report itself (PlanStats::forEachField but connect_s, path_length and solve_s:
+  /// the query's connect_s, path_length and total_s): the one table that output writers
+  /// iterate, with CheckCounters::forEachField for search.checks.
+  template <class Stats, class F>
+  requires std::same_as<std::remove_const_t<Stats>, QueryStats>
+  static constexpr void forEachField(Stats& s, F&& f) {
+    f("validate_s", s.validate_s);
+    f("connect_s", s.connect_s);
+    f("search_s", s.search_s);
+    f("grow_s", s.grow_s);
+    f("total_s", s.total_s);
+    f("start_edges", s.start_edges);
+    f("goal_edges", s.goal_edges);
+    f("connection_checks", s.connection_checks);
+    f("batches_added", s.batches_added);
+    f("path_length", s.path_length);
+    PlanStats::forEachField(s.search, [&](std::string_view name, auto& value) {
+      if (name != "connect_s" && name != "path_length" && name != "solve_s") f(name.data(), value);
+    });
+  }
 };
 
 struct QueryResult {
