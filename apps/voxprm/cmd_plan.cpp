@@ -12,7 +12,9 @@
 #include "command.h"
 #include "output_paths.h"
 #include "planner_options.h"
+#include "stats_json.h"
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/names.h"
@@ -129,18 +131,29 @@ void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const 
   }
 }
 
-int runPlan(const PlanOptions& o) {
-  // Options first, so bad usage fails before any mesh is loaded.
-  if (o.time_limit_s && !(*o.time_limit_s > 0.0 && std::isfinite(*o.time_limit_s))) {
-    std::ostringstream m;
-    m << "--time-limit: must be a positive number of seconds, got " << *o.time_limit_s;
-    throw InputError(m.str());
-  }
-  if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
-  if (o.resolution != 0 && (o.resolution < 2 || o.resolution > 2048))
-    throw InputError("--resolution: must be in 2..2048, got " + std::to_string(o.resolution));
-  if (o.relaxation != -1 && (o.relaxation < 0 || o.relaxation > 26))
-    throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
+/// What a plan run did.
+struct PlanReport {
+  std::string problem{};  // the problem's name
+  std::string cfg{}, planner{}, sampler{};
+  std::uint64_t seed{0};
+  unsigned threads{0};
+  double neighbor_rotation_weight{0.0};  // as the planner used it (0 given: the robot's)
+  double time_limit_s{0.0};
+  PlanStatus status{PlanStatus::kTimeout};
+  double time_s{0.0};  // everything after loading the problem, files but the scenes included
+  std::size_t medial_voxels{0};
+  /// The checker's counts over the whole run: the set-up's start and goal checks and the solve.
+  CheckCounters checks{};
+  PlanStats stats{};  // the solve's (its preprocess_s: the set-up's)
+  std::string out{};  // the path file written; empty when none was
+  [[nodiscard]] bool solved() const { return status == PlanStatus::kSolved; }
+};
+
+void checkOptions(const PlanOptions& o) {
+  if (o.time_limit_s) requirePositiveSeconds("--time-limit", *o.time_limit_s);
+  requireAtLeast("--threads", o.threads, 1);
+  if (o.resolution != 0) requireInRange("--resolution", o.resolution, kResolutionRange);
+  if (o.relaxation != -1) requireInRange("--relaxation", o.relaxation, kRelaxationRange);
   requireKnown("planner", o.planner, plannerNames());
   // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
   requireKnown("sampler", o.sampler.substr(0, o.sampler.find(':')), samplerNames());
@@ -154,9 +167,19 @@ int runPlan(const PlanOptions& o) {
   if (!o.html.empty() && !htmlViewerAvailable())
     throw InputError(
         "--html: voxprm was built without the web viewer (npm not found at build time)");
+}
 
+/// Solves the problem and writes the path, the scenes and the slices that `o` asks for.
+PlanReport computePlan(const PlanOptions& o) {
+  checkOptions(o);  // before any mesh is loaded
   const Problem pb = loadProblem(o.cfg);
-  const double time_limit_s = o.time_limit_s.value_or(defaultTimeLimitSeconds(pb));
+  PlanReport r{.problem = pb.name,
+               .cfg = o.cfg,
+               .planner = o.planner,
+               .sampler = o.sampler,
+               .seed = o.seed,
+               .threads = o.threads,
+               .time_limit_s = o.time_limit_s.value_or(defaultTimeLimitSeconds(pb))};
 
   const Stopwatch wall;  // everything after the problem is loaded
   // The checker (start and goal checked), the sampler, and its certificate on the checker.
@@ -166,7 +189,7 @@ int runPlan(const PlanOptions& o) {
                            .relaxation = o.relaxation});
   const CollisionChecker& checker = setup.checker();
   const PreparedSampler& prepared = setup.sampler();
-  const double preprocess_s = setup.preprocessSeconds();
+  r.medial_voxels = prepared.medial_voxels;
 
   PlannerConfig config;
   config.threads = o.threads;
@@ -175,83 +198,84 @@ int runPlan(const PlanOptions& o) {
       o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   config.expand_every = o.expand_every;
   config.neighbor_rotation_weight = o.rotation_weight;
+  r.neighbor_rotation_weight = RoadmapBuilder::neighborRotationWeight(checker, config);
   Progress progress("roadmap samples", 0, !quiet() && !o.json);
   config.progress = &progress;
   auto planner = makePlanner(o.planner, setup.planningContext(), config);
-  const PlanResult r = planner->solve(Deadline(time_limit_s - wall.seconds()));
+  const PlanResult result = planner->solve(Deadline(r.time_limit_s - wall.seconds()));
   progress.finish();
   // Start and goal were checked above, so the status is solved or timeout.
-  VOXPRM_DEMAND(r.status == PlanStatus::kSolved || r.status == PlanStatus::kTimeout,
+  VOXPRM_DEMAND(result.status == PlanStatus::kSolved || result.status == PlanStatus::kTimeout,
                 "planner reported an invalid end after the CLI checked both");
-  if (r.solved() && !o.out.empty()) writePath(o.out, r.path);
-  const double time_s = wall.seconds();
+  r.status = result.status;
+  r.checks = checker.counters();
+  r.stats = result.stats;
+  if (result.solved() && !o.out.empty()) {
+    writePath(o.out, result.path);
+    r.out = o.out;
+  }
+  r.time_s = wall.seconds();
   if (!o.html.empty() || !o.glb.empty() || !o.ply.empty()) {
-    const Scene scene = planScene(pb, r, *planner, prepared);
+    const Scene scene = planScene(pb, result, *planner, prepared);
     if (!o.html.empty()) writeHtmlViewer(o.html, scene);
     if (!o.glb.empty()) writeGlb(o.glb, scene);
     if (!o.ply.empty()) writePly(o.ply, scene);
   }
-  if (!o.slices.empty()) writePlanSlices(o.slices, pb, r, *planner, prepared);
-  const PlanStats& s = r.stats;
+  if (!o.slices.empty()) writePlanSlices(o.slices, pb, result, *planner, prepared);
+  return r;
+}
 
-  if (o.json) {
-    nlohmann::json j;
-    j["problem"] = pb.name;
-    j["cfg"] = o.cfg;
-    j["planner"] = o.planner;
-    j["sampler"] = o.sampler;
-    j["seed"] = o.seed;
-    j["threads"] = o.threads;
-    j["neighbor_rotation_weight"] = RoadmapBuilder::neighborRotationWeight(checker, config);
-    j["time_limit_s"] = time_limit_s;
-    j["solved"] = r.solved();
-    j["status"] = std::string(toString(r.status));
-    j["time_s"] = time_s;
-    j["preprocess_s"] = preprocess_s;
-    j["collision_checks"] = checker.stateChecks();
-    j["fcl_calls"] = checker.fclCalls();
-    j["fcl_checks"] = checker.fclCalls();
-    j["medial_voxels"] = prepared.medial_voxels;
-    j["certified_states"] = checker.certifiedStates();
-    j["certified_motions"] = checker.certifiedMotions();
-    j["triangle_checks"] = checker.triangleChecks();
-    j["skipped_states"] = checker.skippedStates();
-    j["motion_checks"] = checker.motionChecks();
-    j["roadmap_vertices"] = s.roadmap_vertices;
-    j["roadmap_edges"] = s.roadmap_edges;
-    j["samples"] = s.samples_drawn;
-    j["batches"] = s.batches;
-    j["expansions"] = s.expansions;
-    j["sampling_s"] = s.sampling_s;
-    j["connect_s"] = s.connect_s;
-    j["query_s"] = s.query_s;
-    j["queries"] = s.queries;
-    j["rejected_paths"] = s.rejected_paths;
-    j["path_length"] = s.path_length;
-    j["path_states"] = s.path_states;
-    j["out"] = r.solved() && !o.out.empty() ? nlohmann::json(o.out) : nlohmann::json(nullptr);
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << std::fixed << std::setprecision(3);
-    std::cout << pb.name << ": " << o.planner << " with the " << o.sampler << " sampler, seed "
-              << o.seed << ", " << o.threads << " thread(s)\n";
-    if (r.solved())
-      std::cout << "solved in " << time_s << " s";
+void printJson(const PlanReport& r) {
+  nlohmann::json j;
+  j["problem"] = r.problem;
+  j["cfg"] = r.cfg;
+  j["planner"] = r.planner;
+  j["sampler"] = r.sampler;
+  j["seed"] = r.seed;
+  j["threads"] = r.threads;
+  j["neighbor_rotation_weight"] = r.neighbor_rotation_weight;
+  j["time_limit_s"] = r.time_limit_s;
+  j["solved"] = r.solved();
+  j["status"] = std::string(toString(r.status));
+  j["time_s"] = r.time_s;
+  j["medial_voxels"] = r.medial_voxels;
+  putFields(j, r.checks);
+  putFields(j, r.stats);
+  putAlias(j, "collision_checks", "state_checks");
+  putAlias(j, "fcl_checks", "fcl_calls");
+  j["out"] = r.out.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.out);
+  std::cout << j.dump() << "\n";
+}
+
+void printText(const PlanReport& r) {
+  const PlanStats& s = r.stats;
+  std::cout << std::fixed << std::setprecision(3);
+  std::cout << r.problem << ": " << r.planner << " with the " << r.sampler << " sampler, seed "
+            << r.seed << ", " << r.threads << " thread(s)\n";
+  if (r.solved())
+    std::cout << "solved in " << r.time_s << " s";
+  else
+    std::cout << "no solution within the time limit of " << r.time_limit_s << " s (ran " << r.time_s
+              << " s)";
+  std::cout << " (preprocessing " << s.preprocess_s << " s); roadmap " << s.roadmap_vertices
+            << " vertices, " << s.roadmap_edges << " edges; " << r.checks.state_checks
+            << " collision checks\n";
+  if (r.solved()) {
+    std::cout << "path: " << s.path_states << " states, length " << s.path_length;
+    if (!r.out.empty())
+      std::cout << ", written to " << r.out;
     else
-      std::cout << "no solution within the time limit of " << time_limit_s << " s (ran " << time_s
-                << " s)";
-    std::cout << " (preprocessing " << preprocess_s << " s); roadmap " << s.roadmap_vertices
-              << " vertices, " << s.roadmap_edges << " edges; " << checker.stateChecks()
-              << " collision checks\n";
-    if (r.solved()) {
-      std::cout << "path: " << s.path_states << " states, length " << s.path_length;
-      if (!o.out.empty())
-        std::cout << ", written to " << o.out;
-      else
-        std::cout << " (not written: no --out)";
-      std::cout << "\n";
-    }
+      std::cout << " (not written: no --out)";
+    std::cout << "\n";
   }
+}
+
+int runPlan(const PlanOptions& o) {
+  const PlanReport r = computePlan(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
   return r.solved() ? kExitSolved : kExitNoSolution;
 }
 

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "command.h"
+#include "stats_json.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/stats.h"
@@ -97,13 +99,26 @@ std::vector<Query> readQueries(const std::string& file) {
   return out;
 }
 
-int runQuery(const QueryOptions& o) {
-  if (!(o.time_limit_s > 0.0 && std::isfinite(o.time_limit_s))) {
-    std::ostringstream m;
-    m << "--time-limit: must be a positive number of seconds, got " << o.time_limit_s;
-    throw InputError(m.str());
-  }
-  if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
+/// What query did.
+struct QueryReport {
+  std::string roadmap{}, cfg{};
+  std::string problem{};  // the problem's name
+  double load_s{0.0}, save_s{0.0};
+  std::size_t roadmap_vertices{0}, roadmap_edges{0};  // after the queries
+  bool grew{false};                                   // and was saved again
+  struct Answer {
+    int line{0};  // in the --queries file (0 for --start/--goal)
+    QueryResult result{};
+    std::string out{};  // the path file written; empty when none was
+  };
+  std::vector<Answer> answers{};
+  std::size_t solved{0};
+  double median_ms{0.0}, p90_ms{0.0};
+};
+
+std::vector<Query> queriesOf(const QueryOptions& o) {
+  requirePositiveSeconds("--time-limit", o.time_limit_s);
+  requireAtLeast("--threads", o.threads, 1);
   const bool single = !o.start.empty() || !o.goal.empty();
   if (single && !o.queries.empty())
     throw InputError("--queries: give either --start and --goal or --queries, not both");
@@ -111,118 +126,129 @@ int runQuery(const QueryOptions& o) {
     throw InputError("no query: give --start and --goal (7 numbers each) or --queries FILE");
   if (single && (o.start.size() != 7 || o.goal.size() != 7))
     throw InputError("--start and --goal: both are needed, 7 numbers each (x y z qx qy qz qw)");
+  if (!single) return readQueries(o.queries);
+  return {{poseFrom(o.start.data(), "--start"), poseFrom(o.goal.data(), "--goal"), 0}};
+}
 
-  std::vector<Query> queries;
-  if (single)
-    queries.push_back({poseFrom(o.start.data(), "--start"), poseFrom(o.goal.data(), "--goal"), 0});
-  else
-    queries = readQueries(o.queries);
+/// Answers the queries, writes their paths and, when the roadmap grew, the roadmap file.
+QueryReport computeQuery(const QueryOptions& o) {
+  const std::vector<Query> queries = queriesOf(o);
+  const bool single = o.queries.empty();
 
   const Stopwatch loading;
   RoadmapFile contents = readRoadmapFile(o.file);
-  const std::string cfg = !o.cfg.empty() ? o.cfg : contents.cfg_path;
-  if (cfg.empty())
+  QueryReport report{.roadmap = o.file, .cfg = !o.cfg.empty() ? o.cfg : contents.cfg_path};
+  if (report.cfg.empty())
     throw InputError(o.file + ": no problem cfg stored in the roadmap file; give --cfg");
-  const Problem pb = loadProblem(cfg);
+  const Problem pb = loadProblem(report.cfg);
+  report.problem = pb.name;
   ProblemRoadmap roadmap(pb, std::move(contents), o.file, o.threads);
-  const double load_s = loading.seconds();
+  report.load_s = loading.seconds();
   RoadmapPlanner& planner = roadmap.planner();
   const std::uint64_t samples_before = planner.samplesDrawn();
 
   if (!o.out.empty() && !single) std::filesystem::create_directories(o.out);
-  std::vector<QueryResult> results;
-  std::vector<std::string> outs;
   for (std::size_t i = 0; i < queries.size(); ++i) {
-    QueryResult r =
-        planner.query(queries[i].start, queries[i].goal, Deadline(o.time_limit_s), o.grow);
+    QueryReport::Answer a{.line = queries[i].line,
+                          .result = planner.query(queries[i].start, queries[i].goal,
+                                                  Deadline(o.time_limit_s), o.grow)};
+    const QueryResult& r = a.result;
     if (single && (r.status == QueryStatus::kInvalidStart || r.status == QueryStatus::kInvalidGoal))
       throw InputError((r.status == QueryStatus::kInvalidStart ? "--start: " : "--goal: ") +
                        r.message);
-    std::string out;
     if (r.solved() && !o.out.empty()) {
-      out = single ? o.out
-                   : (std::filesystem::path(o.out) / ("query_" + std::to_string(i + 1) + ".path"))
-                         .string();
-      writePath(out, r.path);
+      a.out = single ? o.out
+                     : (std::filesystem::path(o.out) / ("query_" + std::to_string(i + 1) + ".path"))
+                           .string();
+      writePath(a.out, r.path);
     }
-    outs.push_back(out);
-    results.push_back(std::move(r));
+    report.answers.push_back(std::move(a));
   }
-  const bool grew = planner.samplesDrawn() != samples_before;
-  double save_s = 0.0;
-  if (grew) {
+  report.grew = planner.samplesDrawn() != samples_before;
+  if (report.grew) {
     const Stopwatch saving;
     roadmap.save(o.file);
-    save_s = saving.seconds();
+    report.save_s = saving.seconds();
   }
+  report.roadmap_vertices = planner.roadmap().vertexCount();
+  report.roadmap_edges = planner.roadmap().edgeCount();
 
-  std::size_t solved = 0;
   std::vector<double> times_ms;
-  for (const auto& r : results) {
-    solved += r.solved() ? 1 : 0;
-    times_ms.push_back(1e3 * r.stats.total_s);
+  for (const auto& a : report.answers) {
+    report.solved += a.result.solved() ? 1 : 0;
+    times_ms.push_back(1e3 * a.result.stats.total_s);
   }
-  const double median_ms = quantile(times_ms, 0.5), p90_ms = quantile(times_ms, 0.9);
+  report.median_ms = quantile(times_ms, 0.5);
+  report.p90_ms = quantile(times_ms, 0.9);
+  return report;
+}
 
-  if (o.json) {
-    nlohmann::json j;
-    j["roadmap"] = o.file;
-    j["cfg"] = cfg;
-    j["problem"] = pb.name;
-    j["load_s"] = load_s;
-    j["vertices"] = planner.roadmap().vertexCount();
-    j["edges"] = planner.roadmap().edgeCount();
-    j["grew"] = grew;
-    j["save_s"] = save_s;
-    j["solved"] = solved;
-    j["unsolved"] = results.size() - solved;
-    j["median_ms"] = median_ms;
-    j["p90_ms"] = p90_ms;
-    nlohmann::json list = nlohmann::json::array();
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const QueryResult& r = results[i];
-      nlohmann::json q;
-      q["index"] = i + 1;
-      if (queries[i].line > 0) q["line"] = queries[i].line;
-      q["status"] = std::string(toString(r.status));
-      if (!r.message.empty()) q["message"] = r.message;
-      q["time_s"] = r.stats.total_s;
-      q["connect_s"] = r.stats.connect_s;
-      q["search_s"] = r.stats.search_s;
-      q["grow_s"] = r.stats.grow_s;
-      q["batches_added"] = r.stats.batches_added;
-      q["path_states"] = r.path.size();
-      q["path_length"] = r.stats.path_length;
-      q["out"] = outs[i].empty() ? nlohmann::json(nullptr) : nlohmann::json(outs[i]);
-      list.push_back(q);
-    }
-    j["queries"] = list;
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << std::fixed << std::setprecision(3);
-    std::cout << o.file << ": " << planner.roadmap().vertexCount() << " vertices, "
-              << planner.roadmap().edgeCount() << " edges (" << pb.name << ", loaded in " << load_s
-              << " s)\n";
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const QueryResult& r = results[i];
-      std::cout << "query " << i + 1;
-      if (queries[i].line > 0) std::cout << " (line " << queries[i].line << ")";
-      std::cout << ": " << toString(r.status);
-      if (!r.message.empty()) std::cout << " (" << r.message << ")";
-      std::cout << " in " << 1e3 * r.stats.total_s << " ms";
-      if (r.solved())
-        std::cout << ", path " << r.path.size() << " states, length " << r.stats.path_length;
-      if (r.stats.batches_added > 0) std::cout << ", grew " << r.stats.batches_added << " batches";
-      if (!outs[i].empty()) std::cout << ", written to " << outs[i];
-      std::cout << "\n";
-    }
-    std::cout << solved << " of " << results.size() << " solved; median " << median_ms
-              << " ms, p90 " << p90_ms << " ms\n";
-    if (grew)
-      std::cout << "roadmap grew to " << planner.roadmap().vertexCount() << " vertices; saved to "
-                << o.file << "\n";
+void printJson(const QueryReport& report) {
+  nlohmann::json j;
+  j["roadmap"] = report.roadmap;
+  j["cfg"] = report.cfg;
+  j["problem"] = report.problem;
+  j["load_s"] = report.load_s;
+  j["roadmap_vertices"] = report.roadmap_vertices;
+  j["roadmap_edges"] = report.roadmap_edges;
+  putAlias(j, "vertices", "roadmap_vertices");
+  putAlias(j, "edges", "roadmap_edges");
+  j["grew"] = report.grew;
+  j["save_s"] = report.save_s;
+  j["solved"] = report.solved;
+  j["unsolved"] = report.answers.size() - report.solved;
+  j["median_ms"] = report.median_ms;
+  j["p90_ms"] = report.p90_ms;
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < report.answers.size(); ++i) {
+    const QueryReport::Answer& a = report.answers[i];
+    nlohmann::json q;
+    q["index"] = i + 1;
+    if (a.line > 0) q["line"] = a.line;
+    q["status"] = std::string(toString(a.result.status));
+    if (!a.result.message.empty()) q["message"] = a.result.message;
+    putFields(q, a.result.stats);
+    putAlias(q, "time_s", "total_s");
+    q["out"] = a.out.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.out);
+    list.push_back(q);
   }
-  return solved == results.size() ? kExitSolved : kExitNoSolution;
+  j["queries"] = list;
+  std::cout << j.dump() << "\n";
+}
+
+void printText(const QueryReport& report) {
+  std::cout << std::fixed << std::setprecision(3);
+  std::cout << report.roadmap << ": " << report.roadmap_vertices << " vertices, "
+            << report.roadmap_edges << " edges (" << report.problem << ", loaded in "
+            << report.load_s << " s)\n";
+  for (std::size_t i = 0; i < report.answers.size(); ++i) {
+    const QueryReport::Answer& a = report.answers[i];
+    const QueryResult& r = a.result;
+    std::cout << "query " << i + 1;
+    if (a.line > 0) std::cout << " (line " << a.line << ")";
+    std::cout << ": " << toString(r.status);
+    if (!r.message.empty()) std::cout << " (" << r.message << ")";
+    std::cout << " in " << 1e3 * r.stats.total_s << " ms";
+    if (r.solved())
+      std::cout << ", path " << r.path.size() << " states, length " << r.stats.path_length;
+    if (r.stats.batches_added > 0) std::cout << ", grew " << r.stats.batches_added << " batches";
+    if (!a.out.empty()) std::cout << ", written to " << a.out;
+    std::cout << "\n";
+  }
+  std::cout << report.solved << " of " << report.answers.size() << " solved; median "
+            << report.median_ms << " ms, p90 " << report.p90_ms << " ms\n";
+  if (report.grew)
+    std::cout << "roadmap grew to " << report.roadmap_vertices << " vertices; saved to "
+              << report.roadmap << "\n";
+}
+
+int runQuery(const QueryOptions& o) {
+  const QueryReport r = computeQuery(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
+  return r.solved == r.answers.size() ? kExitSolved : kExitNoSolution;
 }
 
 const Registrar reg(

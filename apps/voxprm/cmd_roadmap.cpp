@@ -1,5 +1,7 @@
 // voxprm roadmap build: grows a multi-query roadmap for an OMPL.app problem (no start or goal)
 // and saves it with the voxel map it was built on (.vxr); voxprm roadmap info: what a file holds.
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -12,6 +14,8 @@
 
 #include "command.h"
 #include "planner_options.h"
+#include "stats_json.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
 #include "voxprm/core/progress.h"
@@ -40,26 +44,43 @@ std::string megabytes(std::uintmax_t bytes) {
   return s.str();
 }
 
-int runBuild(BuildOptions& o) {
-  if (o.time_limit_s && !(*o.time_limit_s > 0.0 && std::isfinite(*o.time_limit_s))) {
-    std::ostringstream m;
-    m << "--time-limit: must be a positive number of seconds, got " << *o.time_limit_s;
-    throw InputError(m.str());
-  }
-  if (o.samples && *o.samples == 0) throw InputError("--samples: must be at least 1, got 0");
-  if (o.roadmap.threads == 0) throw InputError("--threads: must be at least 1, got 0");
-  if (o.roadmap.resolution != 0 && (o.roadmap.resolution < 2 || o.roadmap.resolution > 2048))
-    throw InputError("--resolution: must be in 2..2048, got " +
-                     std::to_string(o.roadmap.resolution));
-  if (o.roadmap.relaxation != -1 && (o.roadmap.relaxation < 0 || o.roadmap.relaxation > 26))
-    throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.roadmap.relaxation));
+/// What roadmap build did.
+struct BuildReport {
+  std::string problem{};  // the problem's name
+  std::string cfg{}, out{}, planner{}, sampler{}, connect{};
+  std::uint64_t seed{0};
+  unsigned threads{0};
+  std::size_t components{0};
+  /// The checker's counts over preparation (start and goal checks, the sampler) and growth.
+  CheckCounters checks{};
+  PlanStats stats{};  // the growth's (its preprocess_s: the preparation's wall time)
+  double grow_s{0.0}, save_s{0.0}, time_s{0.0};
+  std::uintmax_t file_bytes{0};
+  bool voxel_map{false};  // the file holds the sampler's voxel map
+};
+
+void checkOptions(const BuildOptions& o) {
+  if (o.time_limit_s) requirePositiveSeconds("--time-limit", *o.time_limit_s);
+  if (o.samples)
+    requireAtLeast("--samples",
+                   static_cast<std::int64_t>(std::min<std::uint64_t>(*o.samples, INT64_MAX)), 1);
+  requireAtLeast("--threads", o.roadmap.threads, 1);
+  if (o.roadmap.resolution != 0)
+    requireInRange("--resolution", o.roadmap.resolution, kResolutionRange);
+  if (o.roadmap.relaxation != -1)
+    requireInRange("--relaxation", o.roadmap.relaxation, kRelaxationRange);
   requireKnown("planner", o.roadmap.planner, plannerNames());
   requireKnown("--connect strategy", o.connect, {"all", "component"});
   requireRotationWeight(o.roadmap.neighbor_rotation_weight);
-  o.roadmap.connection =
-      o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   requireKnown("sampler", o.roadmap.sampler.substr(0, o.roadmap.sampler.find(':')), samplerNames());
+}
 
+/// Grows the roadmap and writes its file.
+BuildReport computeBuild(const BuildOptions& o) {
+  checkOptions(o);
+  RoadmapOptions options = o.roadmap;
+  options.connection =
+      o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   const Problem pb = loadProblem(o.cfg);
   const Stopwatch wall;
   // --time-limit alone grows for that long; --samples (default 1000) stops at that many samples
@@ -67,96 +88,157 @@ int runBuild(BuildOptions& o) {
   const bool by_time = o.time_limit_s && !o.samples;
   const std::uint64_t target = o.samples.value_or(kDefaultSamples);
   Progress progress("roadmap samples", by_time ? 0 : target, !quiet() && !o.json);
-  o.roadmap.progress = &progress;
-  ProblemRoadmap roadmap(pb, o.roadmap);
+  options.progress = &progress;
+  ProblemRoadmap roadmap(pb, options);
+  BuildReport r{.problem = pb.name,
+                .cfg = o.cfg,
+                .out = o.out,
+                .planner = options.planner,
+                .sampler = options.sampler,
+                .connect = o.connect,
+                .seed = options.seed,
+                .threads = options.threads};
   const double preprocess_s = wall.seconds();
   const Deadline deadline(o.time_limit_s ? *o.time_limit_s - preprocess_s : 1e9);
-  PlanStats stats;
   if (by_time)
-    roadmap.planner().growFor(deadline, stats);
+    roadmap.planner().growFor(deadline, r.stats);
   else
-    roadmap.planner().growTo(target, deadline, stats);
+    roadmap.planner().growTo(target, deadline, r.stats);
   progress.finish();
-  const double grow_s = wall.seconds() - preprocess_s;
+  r.grow_s = wall.seconds() - preprocess_s;
+  r.stats.preprocess_s = preprocess_s;
+  r.checks = roadmap.checker().counters();
+  r.components = roadmap.planner().componentCount();
+  r.voxel_map = roadmap.sampler().voxel_map != nullptr;
   const Stopwatch saving;
   roadmap.save(o.out);
-  const double save_s = saving.seconds();
-  const RoadmapPlanner& planner = roadmap.planner();
-  const std::size_t components = planner.componentCount();
-  const std::uintmax_t bytes = std::filesystem::file_size(o.out);
+  r.save_s = saving.seconds();
+  r.file_bytes = std::filesystem::file_size(o.out);
+  r.time_s = wall.seconds();
+  return r;
+}
 
-  if (o.json) {
-    nlohmann::json j;
-    j["problem"] = pb.name;
-    j["cfg"] = o.cfg;
-    j["out"] = o.out;
-    j["planner"] = o.roadmap.planner;
-    j["sampler"] = o.roadmap.sampler;
-    j["seed"] = o.roadmap.seed;
-    j["connect"] = o.connect;
-    j["threads"] = o.roadmap.threads;
-    j["samples"] = planner.samplesDrawn();
-    j["vertices"] = planner.roadmap().vertexCount();
-    j["edges"] = planner.roadmap().edgeCount();
-    j["components"] = components;
-    j["preprocess_s"] = preprocess_s;
-    j["grow_s"] = grow_s;
-    j["save_s"] = save_s;
-    j["time_s"] = wall.seconds();
-    j["file_bytes"] = bytes;
-    j["voxel_map"] = roadmap.sampler().voxel_map != nullptr;
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << std::fixed << std::setprecision(3);
-    std::cout << pb.name << ": " << o.roadmap.planner << " roadmap with the " << o.roadmap.sampler
-              << " sampler, seed " << o.roadmap.seed << ", " << o.roadmap.threads << " thread(s)\n";
-    std::cout << planner.roadmap().vertexCount() << " vertices, " << planner.roadmap().edgeCount()
-              << " edges, " << components << " components from " << planner.samplesDrawn()
-              << " samples in " << grow_s << " s (preprocessing " << preprocess_s << " s)\n";
-    std::cout << "written to " << o.out << " (" << megabytes(bytes)
-              << (roadmap.sampler().voxel_map ? ", voxel map included" : "") << ") in " << save_s
-              << " s\n";
-  }
+void printJson(const BuildReport& r) {
+  nlohmann::json j;
+  j["problem"] = r.problem;
+  j["cfg"] = r.cfg;
+  j["out"] = r.out;
+  j["planner"] = r.planner;
+  j["sampler"] = r.sampler;
+  j["seed"] = r.seed;
+  j["connect"] = r.connect;
+  j["threads"] = r.threads;
+  j["components"] = r.components;
+  putFields(j, r.checks);
+  putFields(j, r.stats);
+  putAlias(j, "vertices", "roadmap_vertices");
+  putAlias(j, "edges", "roadmap_edges");
+  j["grow_s"] = r.grow_s;
+  j["save_s"] = r.save_s;
+  j["time_s"] = r.time_s;
+  j["file_bytes"] = r.file_bytes;
+  j["voxel_map"] = r.voxel_map;
+  std::cout << j.dump() << "\n";
+}
+
+void printText(const BuildReport& r) {
+  std::cout << std::fixed << std::setprecision(3);
+  std::cout << r.problem << ": " << r.planner << " roadmap with the " << r.sampler
+            << " sampler, seed " << r.seed << ", " << r.threads << " thread(s)\n";
+  std::cout << r.stats.roadmap_vertices << " vertices, " << r.stats.roadmap_edges << " edges, "
+            << r.components << " components from " << r.stats.samples_drawn << " samples in "
+            << r.grow_s << " s (preprocessing " << r.stats.preprocess_s << " s)\n";
+  std::cout << "written to " << r.out << " (" << megabytes(r.file_bytes)
+            << (r.voxel_map ? ", voxel map included" : "") << ") in " << r.save_s << " s\n";
+}
+
+int runBuild(const BuildOptions& o) {
+  const BuildReport r = computeBuild(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
   return kExitSolved;
 }
 
-int runInfo(const std::string& file, bool json) {
+/// What a roadmap file holds (its header: no poses, edges or voxels).
+struct InfoReport {
+  std::string file{};
+  std::string cfg{}, planner{}, sampler{};
+  std::uint64_t seed{0};
+  double neighbor_rotation_weight{0.0};
+  std::uint64_t samples{0}, queries{0};
+  std::size_t roadmap_vertices{0}, roadmap_edges{0};
+  ProblemSignature signature{};
+  std::optional<Vec3i> voxel_dims{};  // the stored voxel map's, when there is one
+  double voxel_size_m{0.0};
+};
+
+InfoReport computeInfo(const std::string& file) {
   const RoadmapFile c = readRoadmapFile(file);
-  const ProblemSignature& s = c.signature;
-  auto hex = [](std::uint64_t h) {
-    std::ostringstream o;
-    o << "0x" << std::hex << std::setw(16) << std::setfill('0') << h;
-    return o.str();
-  };
-  if (json) {
-    nlohmann::json j;
-    j["file"] = file;
-    j["version"] = kRoadmapFileVersion;
-    j["cfg"] = c.cfg_path;
-    j["planner"] = c.options.planner;
-    j["sampler"] = c.options.sampler;
-    j["seed"] = c.options.seed;
-    j["neighbor_rotation_weight"] = c.options.neighbor_rotation_weight;
-    j["samples"] = c.samples_drawn;
-    j["queries"] = c.queries_run;
-    j["vertices"] = c.poses.size();
-    j["edges"] = c.edges.size();
-    j["world_hash"] = hex(s.world_hash);
-    j["robot_hash"] = hex(s.robot_hash);
-    j["voxel_map"] = c.voxel_map.has_value();
-    std::cout << j.dump() << "\n";
-    return kExitSolved;
+  InfoReport r{.file = file,
+               .cfg = c.cfg_path,
+               .planner = c.options.planner,
+               .sampler = c.options.sampler,
+               .seed = c.options.seed,
+               .neighbor_rotation_weight = c.options.neighbor_rotation_weight,
+               .samples = c.samples_drawn,
+               .queries = c.queries_run,
+               .roadmap_vertices = c.poses.size(),
+               .roadmap_edges = c.edges.size(),
+               .signature = c.signature};
+  if (c.voxel_map) {
+    r.voxel_dims = c.voxel_map->dims;
+    r.voxel_size_m = c.voxel_map->voxel_size_m;
   }
-  std::cout << file << ": voxprm roadmap, version " << kRoadmapFileVersion << "\n"
-            << "problem: " << (c.cfg_path.empty() ? "(built in code)" : c.cfg_path) << ", world "
-            << hex(s.world_hash) << ", robot " << hex(s.robot_hash) << "\n"
-            << c.options.planner << " with the " << c.options.sampler << " sampler, seed "
-            << c.options.seed << ": " << c.poses.size() << " vertices, " << c.edges.size()
-            << " edges from " << c.samples_drawn << " samples, " << c.queries_run
-            << " queries answered\n";
-  if (c.voxel_map)
-    std::cout << "voxel map " << c.voxel_map->dims.x() << " x " << c.voxel_map->dims.y() << " x "
-              << c.voxel_map->dims.z() << " at " << c.voxel_map->voxel_size_m << " m\n";
+  return r;
+}
+
+std::string hex(std::uint64_t h) {
+  std::ostringstream o;
+  o << "0x" << std::hex << std::setw(16) << std::setfill('0') << h;
+  return o.str();
+}
+
+void printJson(const InfoReport& r) {
+  nlohmann::json j;
+  j["file"] = r.file;
+  j["version"] = kRoadmapFileVersion;
+  j["cfg"] = r.cfg;
+  j["planner"] = r.planner;
+  j["sampler"] = r.sampler;
+  j["seed"] = r.seed;
+  j["neighbor_rotation_weight"] = r.neighbor_rotation_weight;
+  j["samples"] = r.samples;
+  j["queries"] = r.queries;
+  j["roadmap_vertices"] = r.roadmap_vertices;
+  j["roadmap_edges"] = r.roadmap_edges;
+  putAlias(j, "vertices", "roadmap_vertices");
+  putAlias(j, "edges", "roadmap_edges");
+  j["world_hash"] = hex(r.signature.world_hash);
+  j["robot_hash"] = hex(r.signature.robot_hash);
+  j["voxel_map"] = r.voxel_dims.has_value();
+  std::cout << j.dump() << "\n";
+}
+
+void printText(const InfoReport& r) {
+  std::cout << r.file << ": voxprm roadmap, version " << kRoadmapFileVersion << "\n"
+            << "problem: " << (r.cfg.empty() ? "(built in code)" : r.cfg) << ", world "
+            << hex(r.signature.world_hash) << ", robot " << hex(r.signature.robot_hash) << "\n"
+            << r.planner << " with the " << r.sampler << " sampler, seed " << r.seed << ": "
+            << r.roadmap_vertices << " vertices, " << r.roadmap_edges << " edges from " << r.samples
+            << " samples, " << r.queries << " queries answered\n";
+  if (r.voxel_dims)
+    std::cout << "voxel map " << r.voxel_dims->x() << " x " << r.voxel_dims->y() << " x "
+              << r.voxel_dims->z() << " at " << r.voxel_size_m << " m\n";
+}
+
+int runInfo(const std::string& file, bool json) {
+  const InfoReport r = computeInfo(file);
+  if (json)
+    printJson(r);
+  else
+    printText(r);
   return kExitSolved;
 }
 

@@ -31,11 +31,14 @@ struct PlanOutput {
   nlohmann::json report;
 };
 
-// The report without what legitimately differs between runs: times, the thread count, file names.
+// The report without what legitimately differs between runs: times (keys ending in _s), the
+// thread count, file names.
 nlohmann::json counters(nlohmann::json j) {
-  for (const char* k :
-       {"time_s", "preprocess_s", "sampling_s", "connect_s", "query_s", "threads", "out"})
-    j.erase(k);
+  for (auto it = j.begin(); it != j.end();) {
+    const std::string& k = it.key();
+    const bool time = k.size() > 2 && k.compare(k.size() - 2, 2, "_s") == 0;
+    it = time || k == "threads" || k == "out" ? j.erase(it) : std::next(it);
+  }
   return j;
 }
 

@@ -45,10 +45,15 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"problem", "planner", "sampler", "seed", "threads", "solved", "time_s",
-                          "preprocess_s", "collision_checks", "roadmap_vertices", "roadmap_edges",
+                          "preprocess_s", "state_checks", "roadmap_vertices", "roadmap_edges",
                           "path_length", "path_states", "certified_states", "certified_motions",
-                          "fcl_checks", "medial_voxels", "triangle_checks", "skipped_states"})
+                          "fcl_calls", "medial_voxels", "triangle_checks", "skipped_states"})
     EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"motion_checks", "samples", "sampler_calls", "solve_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  // The old names, for one release (README.md, "Changes").
+  EXPECT_EQ(j["collision_checks"], j["state_checks"]);
+  EXPECT_EQ(j["fcl_checks"], j["fcl_calls"]);
   EXPECT_EQ(j["problem"], "Easy");
   EXPECT_EQ(j["planner"], "prm");
   EXPECT_EQ(j["sampler"], "voxel");  // the default
@@ -58,16 +63,20 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   EXPECT_GT(j["certified_states"].get<std::int64_t>(), 0);
   EXPECT_GT(j["triangle_checks"].get<std::int64_t>(), 0);
   EXPECT_GT(j["skipped_states"].get<std::int64_t>(), 0);  // not state checks: not counted there
-  EXPECT_GE(j["collision_checks"].get<std::int64_t>(),
-            j["fcl_checks"].get<std::int64_t>() + j["certified_states"].get<std::int64_t>() +
-                j["triangle_checks"].get<std::int64_t>());
+  EXPECT_GE(j["state_checks"].get<std::int64_t>(), j["fcl_calls"].get<std::int64_t>() +
+                                                       j["certified_states"].get<std::int64_t>() +
+                                                       j["triangle_checks"].get<std::int64_t>());
   EXPECT_EQ(j["seed"], 3);
   EXPECT_EQ(j["threads"], 2);
   EXPECT_EQ(j["solved"], true);
   EXPECT_EQ(j["time_limit_s"], 60.0);
   EXPECT_GT(j["time_s"].get<double>(), 0.0);
   EXPECT_LE(j["preprocess_s"].get<double>(), j["time_s"].get<double>());
-  EXPECT_GT(j["collision_checks"].get<int>(), 0);
+  EXPECT_GT(j["state_checks"].get<int>(), 0);
+  // The whole run's checks: the solve's sampler checks are among them.
+  EXPECT_GE(j["state_checks"].get<std::int64_t>(),
+            j["sampler_validity_checks"].get<std::int64_t>());
+  EXPECT_EQ(j["samples"], j["sampler_calls"]);
   EXPECT_GE(j["roadmap_vertices"].get<int>(), 2);
   EXPECT_GE(j["roadmap_edges"].get<int>(), 1);
 

@@ -83,8 +83,14 @@ TEST(RoadmapCli, BuildReportsTheRoadmapAndTheSameSeedWritesTheSameFile) {
   EXPECT_EQ(j["samples"], 320);
   EXPECT_EQ(j["voxel_map"], true);
   const RoadmapFile c = readRoadmapFile(a);
-  EXPECT_EQ(j["vertices"].get<std::size_t>(), c.poses.size());
-  EXPECT_EQ(j["edges"].get<std::size_t>(), c.edges.size());
+  EXPECT_EQ(j["roadmap_vertices"].get<std::size_t>(), c.poses.size());
+  EXPECT_EQ(j["roadmap_edges"].get<std::size_t>(), c.edges.size());
+  EXPECT_EQ(j["vertices"], j["roadmap_vertices"]);  // the old names, for one release
+  EXPECT_EQ(j["edges"], j["roadmap_edges"]);
+  EXPECT_EQ(j["batches"], 10);
+  EXPECT_GT(j["motion_checks"].get<std::uint64_t>(), 0u);
+  EXPECT_GE(j["state_checks"].get<std::uint64_t>(),
+            j["sampler_validity_checks"].get<std::uint64_t>());
   EXPECT_EQ(c.cfg_path, std::filesystem::absolute(kData / "Easy.cfg").lexically_normal().string());
   EXPECT_EQ(j["file_bytes"].get<std::uintmax_t>(), std::filesystem::file_size(a));
   EXPECT_NE(rb.out.find("Easy: prm roadmap with the voxel sampler, seed 5, 1 thread(s)\n"),
@@ -96,7 +102,9 @@ TEST(RoadmapCli, BuildReportsTheRoadmapAndTheSameSeedWritesTheSameFile) {
   const CliRun info = runVoxprm("roadmap info " + quoted(a) + " --json");
   ASSERT_EQ(info.status, 0) << info.err;
   const auto ji = nlohmann::json::parse(info.out);
-  EXPECT_EQ(ji["vertices"].get<std::size_t>(), c.poses.size());
+  EXPECT_EQ(ji["roadmap_vertices"].get<std::size_t>(), c.poses.size());
+  EXPECT_EQ(ji["roadmap_edges"].get<std::size_t>(), c.edges.size());
+  EXPECT_EQ(ji["vertices"], ji["roadmap_vertices"]);
   EXPECT_EQ(ji["samples"], 320);
 }
 
@@ -112,7 +120,13 @@ TEST(RoadmapCli, QueryTheCfgsStartAndGoalWritesAValidPath) {
   ASSERT_EQ(j["queries"].size(), 1u);
   EXPECT_EQ(j["queries"][0]["status"], "solved");
   EXPECT_EQ(j["solved"], 1);
-  EXPECT_EQ(j["queries"][0]["path_states"].get<std::size_t>(), readPath(out).size());
+  const auto& q = j["queries"][0];
+  EXPECT_EQ(q["path_states"].get<std::size_t>(), readPath(out).size());
+  EXPECT_EQ(q["time_s"], q["total_s"]);  // the old name, for one release
+  // The query's own checks: start and goal, their connections, the path's re-validation.
+  EXPECT_GE(q["state_checks"].get<std::uint64_t>(), 2u);
+  EXPECT_GE(q["motion_checks"].get<std::uint64_t>(), q["connection_checks"].get<std::uint64_t>());
+  EXPECT_EQ(q["roadmap_vertices"], j["roadmap_vertices"]);
   expectValidPath(out, pb.start, pb.goal);
 }
 
@@ -159,7 +173,8 @@ TEST(RoadmapCli, GrowSavesTheGrownRoadmap) {
   EXPECT_EQ(j["grew"], true);
   const RoadmapFile grown = readRoadmapFile(f);
   EXPECT_EQ(grown.samples_drawn, 32u * (1 + j["queries"][0]["batches_added"].get<std::uint64_t>()));
-  EXPECT_EQ(grown.poses.size(), j["vertices"].get<std::size_t>());
+  EXPECT_EQ(grown.poses.size(), j["roadmap_vertices"].get<std::size_t>());
+  EXPECT_EQ(grown.edges.size(), j["roadmap_edges"].get<std::size_t>());
 }
 
 TEST(RoadmapCli, AnotherProblemOrADamagedFileIsRefused) {
