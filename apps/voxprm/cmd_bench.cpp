@@ -6,6 +6,7 @@
 // re-checked at 10x finer resolution. Writes CSV (one row per run), a Markdown summary and a
 // PNG plot of time to solve.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -14,11 +15,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "command.h"
 #include "output_paths.h"
 #include "planner_options.h"
 #include "voxprm/collision/collision_checker.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/names.h"
@@ -48,6 +51,7 @@ struct BenchOptions {
   std::vector<std::string> ompl{"uniform", "gaussian", "obstacle", "bridge", "voxel"};
   bool no_ompl{false};
   std::string out_dir{"bench-out"};
+  bool json{false};
 };
 
 // A CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a quote or a
@@ -75,15 +79,16 @@ struct Run {
   std::uint64_t seed{0};
   bool solved{false};
   double time_s{0};
-  double preprocess_s{0};
-  std::uint64_t collision_checks{0};
-  std::uint64_t fcl_calls{0};
-  std::uint64_t certified_states{0}, certified_motions{0}, triangle_checks{0}, skipped_states{0};
-  std::size_t vertices{0}, edges{0};
-  double path_length{0};
-  std::size_t path_states{0};
+  /// The checker's counts over the run (the sampler's preparation and the solve).
+  CheckCounters checks;
+  /// voxprm's planner's; an OMPL run fills the kOmplFields.
+  PlanStats stats;
   bool fine_ok{true};  // solved path passes the 10x finer re-check (true when unsolved)
 };
+
+/// The PlanStats fields an OMPL run measures; its other PlanStats columns are left empty.
+constexpr std::array<std::string_view, 5> kOmplFields = {
+    "preprocess_s", "roadmap_vertices", "roadmap_edges", "path_length", "path_states"};
 
 bool fineCheck(const CollisionChecker& checker, const std::vector<Pose>& path) {
   if (path.empty()) return false;
@@ -98,31 +103,24 @@ Run runOurs(const Problem& pb, CollisionChecker& checker, const std::string& sam
             std::uint64_t seed, unsigned threads, double rotation_weight) {
   Run r;
   checker.resetCounters();
+  const CheckCounters checks0 = checker.counters();
   Stopwatch watch;
   const SamplerContext ctx{checker, pb.robot, pb.world, threads, {pb.start.p, pb.goal.p}};
   const PreparedSampler prepared = prepareSampler(sampler, ctx);
   const StateSamplerAllocator& alloc = prepared.allocator;
   checker.setCertifier(prepared.certifier);
-  r.preprocess_s = watch.seconds();
+  const double preprocess_s = watch.seconds();
   PlannerConfig pc;
   pc.threads = threads;
   pc.seed = seed;
   pc.neighbor_rotation_weight = rotation_weight;
   auto planner =
-      makePlanner("prm", PlanningContext{&checker, pb.start, pb.goal, alloc, r.preprocess_s}, pc);
-  const PlanResult res = planner->solve(Deadline(limit - r.preprocess_s));
+      makePlanner("prm", PlanningContext{&checker, pb.start, pb.goal, alloc, preprocess_s}, pc);
+  const PlanResult res = planner->solve(Deadline(limit - preprocess_s));
   r.time_s = watch.seconds();
   r.solved = res.solved();
-  r.collision_checks = checker.stateChecks();
-  r.fcl_calls = checker.fclCalls();
-  r.vertices = res.stats.roadmap_vertices;
-  r.edges = res.stats.roadmap_edges;
-  r.path_length = res.stats.path_length;
-  r.path_states = res.path.size();
-  r.certified_states = checker.certifiedStates();
-  r.certified_motions = checker.certifiedMotions();
-  r.triangle_checks = checker.triangleChecks();
-  r.skipped_states = checker.skippedStates();
+  r.checks = checker.counters() - checks0;
+  r.stats = res.stats;
   // The re-check is FCL's alone, as for OMPL's paths.
   checker.setCertifier(nullptr);
   if (r.solved) r.fine_ok = fineCheck(checker, res.path);
@@ -134,6 +132,7 @@ Run runOmpl(const Problem& pb, CollisionChecker& checker, const std::string& sam
             std::uint64_t seed, unsigned threads) {
   Run r;
   checker.resetCounters();
+  const CheckCounters checks0 = checker.counters();
   std::shared_ptr<const VoxelGuide> guide;
   Stopwatch watch;
   if (sampler == "voxel") {
@@ -142,17 +141,16 @@ Run runOmpl(const Problem& pb, CollisionChecker& checker, const std::string& sam
     vc.free_seeds_world = {pb.start.p, pb.goal.p};
     guide = VoxelGuide::build(pb.world, pb.robot, checker.space().bounds(), vc);
   }
-  r.preprocess_s = watch.seconds();
+  r.stats.preprocess_s = watch.seconds();
   const OmplRun o =
-      runOmplPrm(checker, pb.start, pb.goal, sampler, limit - r.preprocess_s, seed, guide);
+      runOmplPrm(checker, pb.start, pb.goal, sampler, limit - r.stats.preprocess_s, seed, guide);
   r.time_s = watch.seconds();
   r.solved = o.solved;
-  r.collision_checks = checker.stateChecks();
-  r.fcl_calls = checker.fclCalls();
-  r.vertices = o.roadmap_vertices;
-  r.edges = o.roadmap_edges;
-  r.path_length = o.path_length;
-  r.path_states = o.path.size();
+  r.checks = checker.counters() - checks0;
+  r.stats.roadmap_vertices = o.roadmap_vertices;
+  r.stats.roadmap_edges = o.roadmap_edges;
+  r.stats.path_length = o.path_length;
+  r.stats.path_states = o.path.size();
   if (r.solved) r.fine_ok = fineCheck(checker, o.path);
   return r;
 }
@@ -165,12 +163,97 @@ std::string fmt(double v, int prec = 3) {
   return s.str();
 }
 
-int runBench(const BenchOptions& o) {
-  if (o.runs < 1) throw InputError("--runs: must be at least 1, got " + std::to_string(o.runs));
-  if (o.threads == 0) throw InputError("--threads: must be at least 1, got 0");
+/// runs.csv: one row per run; the counters' columns come from the tables (CheckCounters',
+/// PlanStats'), then collision_checks, state_checks' old name, for one release.
+std::string runsCsv(const std::vector<Run>& runs) {
+  std::ostringstream csv;
+  csv << std::setprecision(6) << "problem,planner,sampler,run,seed,solved,time_s";
+  CheckCounters::forEachField([&](const char* name, auto) { csv << ',' << name; });
+  const PlanStats names;
+  PlanStats::forEachField(names, [&](const char* name, const auto&) { csv << ',' << name; });
+  csv << ",fine_recheck_ok,collision_checks\n";
+  for (const auto& r : runs) {
+    const bool ours = r.config.planner == "voxprm-prm";
+    csv << csvField(r.problem) << ',' << csvField(r.config.planner) << ','
+        << csvField(r.config.sampler) << ',' << r.run << ',' << r.seed << ',' << r.solved << ','
+        << r.time_s;
+    CheckCounters::forEachField([&](const char*, auto m) { csv << ',' << r.checks.*m; });
+    PlanStats::forEachField(r.stats, [&](std::string_view name, const auto& v) {
+      csv << ',';
+      if (ours || std::find(kOmplFields.begin(), kOmplFields.end(), name) != kOmplFields.end())
+        csv << v;
+    });
+    csv << ',' << (r.solved ? (r.fine_ok ? "1" : "0") : "") << ',' << r.checks.state_checks << '\n';
+  }
+  return csv.str();
+}
+
+/// One configuration's runs on one problem. Unsolved runs count at the time limit in the time
+/// quantiles (so a median below the limit means at least half the runs solved).
+struct SummaryRow {
+  std::string problem{};
+  Config config{};
+  int runs{0}, solved{0}, fine_failures{0};
+  std::vector<double> times_s{};  // every run's
+  double time_q1_s{0}, time_median_s{0}, time_q3_s{0};
+  double state_checks_median{0}, fcl_calls_median{0}, roadmap_vertices_median{0};
+  double path_length_median{0};  // over the solved runs (NaN when none solved)
+};
+
+/// What bench did: the runs, their summary and the files written.
+struct BenchReport {
+  std::vector<Run> runs{};
+  std::vector<SummaryRow> summary{};
+  std::string out_dir{};
+};
+
+SummaryRow summarize(const std::vector<Run>& runs, const std::string& problem, const Config& c) {
+  SummaryRow row{.problem = problem, .config = c};
+  std::vector<double> checks, fcl, verts, len;
+  for (const auto& r : runs) {
+    if (r.problem != problem || r.config.planner != c.planner || r.config.sampler != c.sampler)
+      continue;
+    ++row.runs;
+    row.times_s.push_back(r.time_s);
+    checks.push_back(static_cast<double>(r.checks.state_checks));
+    fcl.push_back(static_cast<double>(r.checks.fcl_calls));
+    verts.push_back(static_cast<double>(r.stats.roadmap_vertices));
+    if (r.solved) {
+      ++row.solved;
+      len.push_back(r.stats.path_length);
+      if (!r.fine_ok) ++row.fine_failures;
+    }
+  }
+  row.time_q1_s = quantile(row.times_s, 0.25);
+  row.time_median_s = quantile(row.times_s, 0.5);
+  row.time_q3_s = quantile(row.times_s, 0.75);
+  row.state_checks_median = quantile(checks, 0.5);
+  row.fcl_calls_median = quantile(fcl, 0.5);
+  row.roadmap_vertices_median = quantile(verts, 0.5);
+  row.path_length_median = quantile(len, 0.5);
+  return row;
+}
+
+/// summary.md: a row per (problem, planner, sampler).
+std::string summaryMarkdown(const std::vector<SummaryRow>& rows) {
+  std::ostringstream md;
+  md << "| problem | planner | sampler | solved | time median [q1, q3] (s) | collision checks | "
+        "FCL calls | roadmap vertices | path length | fine re-check failures |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const SummaryRow& r : rows)
+    md << "| " << r.problem << " | " << r.config.planner << " | " << r.config.sampler << " | "
+       << r.solved << "/" << r.runs << " | " << fmt(r.time_median_s) << " [" << fmt(r.time_q1_s)
+       << ", " << fmt(r.time_q3_s) << "] | " << fmt(r.state_checks_median, 6) << " | "
+       << fmt(r.fcl_calls_median, 6) << " | " << fmt(r.roadmap_vertices_median, 6) << " | "
+       << fmt(r.path_length_median, 4) << " | " << r.fine_failures << " |\n";
+  return md.str();
+}
+
+std::vector<Config> configsOf(const BenchOptions& o) {
+  requireAtLeast("--runs", o.runs, 1);
+  requireAtLeast("--threads", o.threads, 1);
   requireRotationWeight(o.rotation_weight);
-  if (o.time_limit && (!(*o.time_limit > 0) || !std::isfinite(*o.time_limit)))
-    throw InputError("--time-limit: must be positive, got " + fmt(*o.time_limit));
+  if (o.time_limit) requirePositiveSeconds("--time-limit", *o.time_limit);
   requireOutputFolder("--out-dir", o.out_dir);
   for (const auto& s : o.ours)
     requireKnown("sampler", s.substr(0, s.find(':')), samplerNames(), "--ours: ");
@@ -186,14 +269,19 @@ int runBench(const BenchOptions& o) {
         "voxprm was built without OMPL: install libompl-dev and rebuild, or pass --no-ompl");
 #endif
   for (const auto& s : o.ours) configs.push_back({"voxprm-prm", s});
+  return configs;
+}
 
+/// Runs every configuration on every problem and writes runs.csv, summary.md and the plot.
+BenchReport computeBench(const BenchOptions& o) {
+  const std::vector<Config> configs = configsOf(o);
   std::vector<Problem> problems;
   for (const auto& c : o.cfgs) problems.push_back(loadProblem(c));
   std::filesystem::create_directories(o.out_dir);
 
-  std::vector<Run> runs;
+  BenchReport report{.out_dir = o.out_dir};
   const std::size_t total = problems.size() * static_cast<std::size_t>(o.runs) * configs.size();
-  Progress progress("benchmark runs", total, !quiet());
+  Progress progress("benchmark runs", total, !quiet() && !o.json);
   for (const auto& pb : problems) {
     const double limit =
         o.time_limit ? *o.time_limit : (pb.time_limit_s > 0 ? pb.time_limit_s : 60);
@@ -212,65 +300,69 @@ int runBench(const BenchOptions& o) {
         r.config = c;
         r.run = run;
         r.seed = seed;
-        runs.push_back(r);
+        report.runs.push_back(r);
         progress.add();
       }
     }
   }
   progress.finish();
+  const std::filesystem::path dir(o.out_dir);
+  writeFileAtomic(dir / "runs.csv", runsCsv(report.runs));
 
-  // CSV, one row per run.
-  std::ostringstream csv;
-  csv << "problem,planner,sampler,run,seed,solved,time_s,preprocess_s,collision_checks,fcl_calls,"
-         "certified_states,certified_motions,triangle_checks,skipped_states,roadmap_vertices,"
-         "roadmap_edges,path_length,path_states,fine_recheck_ok\n";
-  for (const auto& r : runs)
-    csv << csvField(r.problem) << ',' << csvField(r.config.planner) << ','
-        << csvField(r.config.sampler) << ',' << r.run << ',' << r.seed << ',' << r.solved << ','
-        << std::setprecision(6) << r.time_s << ',' << r.preprocess_s << ',' << r.collision_checks
-        << ',' << r.fcl_calls << ',' << r.certified_states << ',' << r.certified_motions << ','
-        << r.triangle_checks << ',' << r.skipped_states << ',' << r.vertices << ',' << r.edges
-        << ',' << r.path_length << ',' << r.path_states << ','
-        << (r.solved ? (r.fine_ok ? "1" : "0") : "") << '\n';
-  writeFileAtomic(std::filesystem::path(o.out_dir) / "runs.csv", csv.str());
-
-  // Summary per (problem, planner, sampler). Unsolved runs count at the time limit in the
-  // time quantiles (so a median below the limit means at least half the runs solved).
-  std::ostringstream md;
-  md << "| problem | planner | sampler | solved | time median [q1, q3] (s) | collision checks | "
-        "FCL calls | roadmap vertices | path length | fine re-check failures |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<BoxPlotGroup> plot;
-  for (const auto& pb : problems) {
+  for (const auto& pb : problems)
     for (const auto& c : configs) {
-      std::vector<double> t, checks, fcl, verts, len;
-      int solved = 0, fine_fail = 0, n = 0;
-      for (const auto& r : runs) {
-        if (r.problem != pb.name || r.config.planner != c.planner || r.config.sampler != c.sampler)
-          continue;
-        ++n;
-        t.push_back(r.time_s);
-        checks.push_back(static_cast<double>(r.collision_checks));
-        fcl.push_back(static_cast<double>(r.fcl_calls));
-        verts.push_back(static_cast<double>(r.vertices));
-        if (r.solved) {
-          ++solved;
-          len.push_back(r.path_length);
-          if (!r.fine_ok) ++fine_fail;
-        }
-      }
-      md << "| " << pb.name << " | " << c.planner << " | " << c.sampler << " | " << solved << "/"
-         << n << " | " << fmt(quantile(t, 0.5)) << " [" << fmt(quantile(t, 0.25)) << ", "
-         << fmt(quantile(t, 0.75)) << "] | " << fmt(quantile(checks, 0.5), 6) << " | "
-         << fmt(quantile(fcl, 0.5), 6) << " | " << fmt(quantile(verts, 0.5), 6) << " | "
-         << fmt(quantile(len, 0.5), 4) << " | " << fine_fail << " |\n";
-      plot.push_back({pb.name, c.planner + " " + c.sampler, t});
+      report.summary.push_back(summarize(report.runs, pb.name, c));
+      plot.push_back({pb.name, c.planner + " " + c.sampler, report.summary.back().times_s});
     }
-  }
-  writeFileAtomic(std::filesystem::path(o.out_dir) / "summary.md", md.str());
-  writeBoxPlotPng(std::filesystem::path(o.out_dir) / "time_to_solve.png", plot,
+  writeFileAtomic(dir / "summary.md", summaryMarkdown(report.summary));
+  writeBoxPlotPng(dir / "time_to_solve.png", plot,
                   "time to solve (s, log scale; unsolved runs at the time limit)");
-  std::cout << md.str() << "\nwrote " << o.out_dir << "/runs.csv, summary.md, time_to_solve.png\n";
+  return report;
+}
+
+// NaN (no solved run) as null.
+nlohmann::json number(double v) {
+  return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+}
+
+void printJson(const BenchReport& r) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const SummaryRow& s : r.summary)
+    rows.push_back({{"problem", s.problem},
+                    {"planner", s.config.planner},
+                    {"sampler", s.config.sampler},
+                    {"runs", s.runs},
+                    {"solved", s.solved},
+                    {"time_q1_s", s.time_q1_s},
+                    {"time_median_s", s.time_median_s},
+                    {"time_q3_s", s.time_q3_s},
+                    {"state_checks_median", number(s.state_checks_median)},
+                    {"fcl_calls_median", number(s.fcl_calls_median)},
+                    {"roadmap_vertices_median", number(s.roadmap_vertices_median)},
+                    {"path_length_median", number(s.path_length_median)},
+                    {"fine_recheck_failures", s.fine_failures}});
+  const std::filesystem::path dir(r.out_dir);
+  nlohmann::json j{{"out_dir", r.out_dir},
+                   {"files",
+                    {(dir / "runs.csv").string(), (dir / "summary.md").string(),
+                     (dir / "time_to_solve.png").string()}},
+                   {"runs", r.runs.size()},
+                   {"summary", rows}};
+  std::cout << j.dump() << "\n";
+}
+
+void printText(const BenchReport& r) {
+  std::cout << summaryMarkdown(r.summary) << "\nwrote " << r.out_dir
+            << "/runs.csv, summary.md, time_to_solve.png\n";
+}
+
+int runBench(const BenchOptions& o) {
+  const BenchReport r = computeBench(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
   return kExitSolved;
 }
 
@@ -293,6 +385,7 @@ const Registrar reg(
       sub.add_flag("--no-ompl", o->no_ompl, "Run only voxprm's planner");
       sub.add_option("--out-dir", o->out_dir, "Where to write runs.csv, summary.md, the plot")
           ->capture_default_str();
+      sub.add_flag("--json", o->json, "print the summary as one JSON object");
       return [o] { return runBench(*o); };
     });
 

@@ -83,6 +83,8 @@ TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAPlot) {
     EXPECT_EQ(row.at("solved"), "1") << row.at("sampler");
     EXPECT_EQ(row.at("fine_recheck_ok"), "1") << row.at("sampler");
     EXPECT_GT(std::stoul(row.at("roadmap_vertices")), 1u);
+    EXPECT_GT(std::stoul(row.at("motion_checks")), 0u);
+    EXPECT_EQ(row.at("collision_checks"), row.at("state_checks"));  // the old name, one release
     seeds[row.at("sampler")].push_back(row.at("seed"));
   }
   // Both configurations, seeds 5 and 6 each; the mixture's commas stayed inside its field.
@@ -106,8 +108,9 @@ TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAPlot) {
   const auto again = runsOf(dir2);
   ASSERT_EQ(again.size(), runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i)
-    for (const char* key : {"sampler", "seed", "collision_checks", "roadmap_vertices",
-                            "roadmap_edges", "path_length", "path_states"})
+    for (const char* key :
+         {"sampler", "seed", "state_checks", "fcl_calls", "motion_checks", "roadmap_vertices",
+          "roadmap_edges", "samples", "path_length", "path_states"})
       EXPECT_EQ(again[i].at(key), runs[i].at(key)) << key << " in row " << i;
 }
 
