@@ -8,10 +8,12 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "command.h"
 #include "output_paths.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/names.h"
@@ -32,19 +34,36 @@ struct DensityOptions {
   int resolution{128};
   std::uint64_t seed{1};
   std::string out{"density.png"};
+  bool json{false};
 };
 
-int runDensity(const DensityOptions& o) {
-  if (o.samples < 1)
-    throw InputError("--samples: must be at least 1, got " + std::to_string(o.samples));
-  if (o.bins < 2 || o.bins > 1000)
-    throw InputError("--bins: must be in 2..1000, got " + std::to_string(o.bins));
-  if (o.resolution < 2 || o.resolution > 2048)
-    throw InputError("--resolution: must be in 2..2048, got " + std::to_string(o.resolution));
+/// Where each sampler put its samples.
+struct DensityReport {
+  std::string problem{};  // the problem's name
+  std::string out{};      // the plot written
+  double max_clearance_m{0.0};
+  std::vector<double> bin_centres_m{};  // clearance at each bin's middle
+  struct Sampler {
+    std::string name{};
+    int valid_samples{0};           // of those drawn, the ones in a free voxel
+    std::vector<double> density{};  // per bin, relative to uniform in the free voxels
+  };
+  std::vector<Sampler> samplers{};
+};
+
+void checkOptions(const DensityOptions& o) {
+  requireAtLeast("--samples", o.samples, 1);
+  requireInRange("--bins", o.bins, {2, 1000});
+  requireInRange("--resolution", o.resolution, kResolutionRange);
   // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
   for (const auto& name : o.samplers)
     requireKnown("sampler", name.substr(0, name.find(':')), samplerNames(), "--samplers: ");
   requireOutputFile("--out", o.out);
+}
+
+/// Draws every sampler's samples, bins them by clearance and writes the plot.
+DensityReport computeDensity(const DensityOptions& o) {
+  checkOptions(o);
   const Problem pb = loadProblem(o.cfg);
   const Se3Space space(pb.bounds);
   const CollisionChecker checker(pb.robot, pb.world, space);
@@ -67,14 +86,9 @@ int runDensity(const DensityOptions& o) {
     }
   for (double& f : free_share) f /= static_cast<double>(free_count);
 
+  DensityReport r{.problem = pb.name, .out = o.out, .max_clearance_m = cmax};
+  for (int b = 0; b < o.bins; ++b) r.bin_centres_m.push_back((b + 0.5) * cmax / o.bins);
   std::vector<LineSeries> series;
-  std::ostringstream table;
-  table << "| sampler | valid samples |";
-  for (int b = 0; b < o.bins; b += std::max(1, o.bins / 6))
-    table << " c=" << std::setprecision(3) << (b + 0.5) * cmax / o.bins << " |";
-  table << "\n|---|---|";
-  for (int b = 0; b < o.bins; b += std::max(1, o.bins / 6)) table << "---|";
-  table << "\n";
   for (const auto& name : o.samplers) {
     const SamplerContext ctx{checker, pb.robot, pb.world, 2, {pb.start.p, pb.goal.p}};
     const PreparedSampler prepared = prepareSampler(name, ctx);
@@ -91,21 +105,57 @@ int runDensity(const DensityOptions& o) {
       share[bin(map.distance()[*id])] += 1;
       ++valid;
     }
-    LineSeries s{name, {}, {}};
-    table << "| " << name << " | " << valid << " |";
-    for (int b = 0; b < o.bins; ++b) {
-      const double density = valid > 0 && free_share[b] > 0 ? share[b] / valid / free_share[b] : 0;
-      s.x.push_back((b + 0.5) * cmax / o.bins);
-      s.y.push_back(density);
-      if (b % std::max(1, o.bins / 6) == 0) table << " " << std::setprecision(3) << density << " |";
-    }
-    table << "\n";
-    series.push_back(std::move(s));
+    DensityReport::Sampler s{.name = name, .valid_samples = valid};
+    for (int b = 0; b < o.bins; ++b)
+      s.density.push_back(valid > 0 && free_share[b] > 0 ? share[b] / valid / free_share[b] : 0);
+    series.push_back({name, r.bin_centres_m, s.density});
+    r.samplers.push_back(std::move(s));
   }
   writeFileAtomic(o.out, renderLinePlotPng(series, pb.name + ": sample density vs clearance",
                                            "clearance of the sample's voxel (m)",
                                            "density relative to uniform"));
-  std::cout << table.str() << "wrote " << o.out << "\n";
+  return r;
+}
+
+void printJson(const DensityReport& r) {
+  nlohmann::json samplers = nlohmann::json::array();
+  for (const auto& s : r.samplers)
+    samplers.push_back(
+        {{"name", s.name}, {"valid_samples", s.valid_samples}, {"density", s.density}});
+  const nlohmann::json j{{"problem", r.problem},
+                         {"out", r.out},
+                         {"max_clearance_m", r.max_clearance_m},
+                         {"bin_centres_m", r.bin_centres_m},
+                         {"samplers", samplers}};
+  std::cout << j.dump() << "\n";
+}
+
+/// A Markdown table: every sampler's density at about six of the bins.
+void printText(const DensityReport& r) {
+  const int bins = static_cast<int>(r.bin_centres_m.size());
+  const int step = std::max(1, bins / 6);
+  std::ostringstream table;
+  table << "| sampler | valid samples |";
+  for (int b = 0; b < bins; b += step)
+    table << " c=" << std::setprecision(3) << r.bin_centres_m[b] << " |";
+  table << "\n|---|---|";
+  for (int b = 0; b < bins; b += step) table << "---|";
+  table << "\n";
+  for (const auto& s : r.samplers) {
+    table << "| " << s.name << " | " << s.valid_samples << " |";
+    for (int b = 0; b < bins; b += step)
+      table << " " << std::setprecision(3) << s.density[b] << " |";
+    table << "\n";
+  }
+  std::cout << table.str() << "wrote " << r.out << "\n";
+}
+
+int runDensity(const DensityOptions& o) {
+  const DensityReport r = computeDensity(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
   return kExitSolved;
 }
 
@@ -121,6 +171,7 @@ const Registrar reg(
           ->capture_default_str();
       sub.add_option("--seed", o->seed, "random seed")->capture_default_str();
       sub.add_option("--out", o->out, "PNG file")->capture_default_str();
+      sub.add_flag("--json", o->json, "print one JSON object");
       return [o] { return runDensity(*o); };
     });
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.h"
+#include "stats_json.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/core/error.h"
@@ -46,7 +47,19 @@ std::string poseText(const Pose& x) {
   return s.str();
 }
 
-int runValidate(const ValidateOptions& o) {
+/// What validate found.
+struct ValidateReport {
+  std::string problem{};  // the problem's name
+  std::string cfg{}, path{};
+  double resolution_scale{1.0};
+  double translation_segment{0.0}, rotation_segment{0.0};  // at that scale (rotation in rad)
+  PathCheck check{};
+  CheckCounters checks{};  // the checker's over the check
+  double start_distance{0.0}, goal_distance{0.0};
+};
+
+/// Checks every state and every motion of the path.
+ValidateReport computeValidate(const ValidateOptions& o) {
   if (!(o.resolution_scale > 0 && o.resolution_scale <= 1e6)) {
     std::ostringstream m;
     m << "--resolution-scale: must be in (0, 1e6], got " << o.resolution_scale;
@@ -57,65 +70,80 @@ int runValidate(const ValidateOptions& o) {
   const Se3Space space(pb.bounds);
   const CollisionChecker checker(pb.robot, pb.world, space);
   const double scale = o.resolution_scale;
+  const CheckCounters checks0 = checker.counters();
+  ValidateReport r{.problem = pb.name,
+                   .cfg = o.cfg,
+                   .path = o.path,
+                   .resolution_scale = scale,
+                   .translation_segment = space.translationSegment() * scale,
+                   .rotation_segment = space.rotationSegment() * scale,
+                   .check = checkPath(checker, path, scale)};
+  r.checks = checker.counters() - checks0;
+  r.start_distance = space.distance(path.front(), pb.start);
+  r.goal_distance = space.distance(path.back(), pb.goal);
+  return r;
+}
 
-  const PathCheck r = checkPath(checker, path, scale);
-  const std::uint64_t state_checks = checker.stateChecks(), fcl_calls = checker.fclCalls(),
-                      motion_checks = checker.motionChecks();
-  const std::size_t invalid_states = r.invalid_states, invalid_motions = r.invalid_motions;
-  const std::optional<PathFault>& first = r.first;
-  const bool valid = r.valid();
-
-  if (o.json) {
-    nlohmann::json j;
-    j["problem"] = pb.name;
-    j["cfg"] = o.cfg;
-    j["path"] = o.path;
-    j["resolution_scale"] = scale;
-    j["translation_segment"] = space.translationSegment() * scale;
-    j["rotation_segment"] = space.rotationSegment() * scale;
-    j["states"] = path.size();
-    j["invalid_states"] = invalid_states;
-    j["motions"] = r.motions;
-    j["invalid_motions"] = invalid_motions;
-    j["motion_checks"] = motion_checks;
-    j["state_checks"] = state_checks;
-    j["fcl_calls"] = fcl_calls;
-    j["start_distance"] = space.distance(path.front(), pb.start);
-    j["goal_distance"] = space.distance(path.back(), pb.goal);
-    j["valid"] = valid;
-    if (first) {
-      const Pose& x = first->pose;
-      j["first_collision"] = {
-          {"segment", first->segment},
-          {"t", first->t},
-          {"state", first->state ? nlohmann::json(*first->state) : nlohmann::json(nullptr)},
-          {"reason", reasonName(first->reason)},
-          {"pose", {x.p.x(), x.p.y(), x.p.z(), x.q.x(), x.q.y(), x.q.z(), x.q.w()}}};
-    } else {
-      j["first_collision"] = nullptr;
-    }
-    std::cout << j.dump() << "\n";
+void printJson(const ValidateReport& r) {
+  nlohmann::json j;
+  j["problem"] = r.problem;
+  j["cfg"] = r.cfg;
+  j["path"] = r.path;
+  j["resolution_scale"] = r.resolution_scale;
+  j["translation_segment"] = r.translation_segment;
+  j["rotation_segment"] = r.rotation_segment;
+  j["states"] = r.check.states;
+  j["invalid_states"] = r.check.invalid_states;
+  j["motions"] = r.check.motions;
+  j["invalid_motions"] = r.check.invalid_motions;
+  putFields(j, r.checks);
+  j["start_distance"] = r.start_distance;
+  j["goal_distance"] = r.goal_distance;
+  j["valid"] = r.check.valid();
+  if (const std::optional<PathFault>& first = r.check.first) {
+    const Pose& x = first->pose;
+    j["first_collision"] = {
+        {"segment", first->segment},
+        {"t", first->t},
+        {"state", first->state ? nlohmann::json(*first->state) : nlohmann::json(nullptr)},
+        {"reason", reasonName(first->reason)},
+        {"pose", {x.p.x(), x.p.y(), x.p.z(), x.q.x(), x.q.y(), x.q.z(), x.q.w()}}};
   } else {
-    std::cout << "problem:    " << pb.name << " (" << o.cfg << ")\n"
-              << "path:       " << o.path << ": " << path.size() << " states, " << path.size() - 1
-              << " motions\n"
-              << "resolution: scale " << scale << ": longest valid segment "
-              << space.translationSegment() * scale << " (translation), "
-              << space.rotationSegment() * scale << " rad (rotation)\n"
-              << "states:     " << path.size() << " checked, " << invalid_states << " invalid\n"
-              << "motions:    " << r.motions << " checked, " << invalid_motions << " invalid ("
-              << state_checks << " state checks, " << fcl_calls << " FCL calls)\n"
-              << "ends:       start gap " << space.distance(path.front(), pb.start) << ", goal gap "
-              << space.distance(path.back(), pb.goal) << "\n";
-    if (first) {
-      std::cout << "first collision: segment " << first->segment << " (states " << first->segment
-                << " -> " << first->segment + 1 << ") at t = " << first->t;
-      if (first->state) std::cout << " (path state " << *first->state << ")";
-      std::cout << ": " << describe(first->reason) << " at pose " << poseText(first->pose) << "\n";
-    }
-    std::cout << (valid ? "valid" : "INVALID") << "\n";
+    j["first_collision"] = nullptr;
   }
-  return valid ? kExitSolved : kExitPathInvalid;
+  std::cout << j.dump() << "\n";
+}
+
+void printText(const ValidateReport& r) {
+  std::cout << "problem:    " << r.problem << " (" << r.cfg << ")\n"
+            << "path:       " << r.path << ": " << r.check.states << " states, "
+            << r.check.states - 1 << " motions\n"
+            << "resolution: scale " << r.resolution_scale << ": longest valid segment "
+            << r.translation_segment << " (translation), " << r.rotation_segment
+            << " rad (rotation)\n"
+            << "states:     " << r.check.states << " checked, " << r.check.invalid_states
+            << " invalid\n"
+            << "motions:    " << r.check.motions << " checked, " << r.check.invalid_motions
+            << " invalid (" << r.checks.state_checks << " state checks, " << r.checks.fcl_calls
+            << " FCL calls)\n"
+            << "ends:       start gap " << r.start_distance << ", goal gap " << r.goal_distance
+            << "\n";
+  if (const std::optional<PathFault>& first = r.check.first) {
+    std::cout << "first collision: segment " << first->segment << " (states " << first->segment
+              << " -> " << first->segment + 1 << ") at t = " << first->t;
+    if (first->state) std::cout << " (path state " << *first->state << ")";
+    std::cout << ": " << describe(first->reason) << " at pose " << poseText(first->pose) << "\n";
+  }
+  std::cout << (r.check.valid() ? "valid" : "INVALID") << "\n";
+}
+
+int runValidate(const ValidateOptions& o) {
+  const ValidateReport r = computeValidate(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
+  return r.check.valid() ? kExitSolved : kExitPathInvalid;
 }
 
 const Registrar reg(

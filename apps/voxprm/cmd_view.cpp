@@ -3,12 +3,15 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "command.h"
 #include "output_paths.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/scene/gltf_export.h"
@@ -33,41 +36,54 @@ struct ViewOptions {
   int resolution{96};
   int relaxation{6};
   bool border_obstacle{false};
+  bool json{false};
 };
 
-std::string sizeText(const std::filesystem::path& file) {
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(file, ec);
-  if (ec) return "?";
-  if (bytes >= 10 * 1024) return std::to_string((bytes + 512) / 1024) + " KiB";
-  return std::to_string(bytes) + " bytes";
-}
+/// What view wrote.
+struct ViewReport {
+  std::string title{};
+  std::size_t world_triangles{0}, robot_triangles{0}, path_states{0};
+  struct Medial {
+    std::size_t voxels{0};
+    std::string dims{};  // "nx x ny x nz"
+    double voxel_size_m{0.0};
+  };
+  std::optional<Medial> medial{};  // with --medial
+  struct File {
+    std::string path{};
+    const char* format{""};  // "HTML viewer", "glTF binary", "PLY"
+    std::optional<std::uintmax_t> bytes{};
+  };
+  std::vector<File> files{};
+};
 
-int runView(const ViewOptions& o) {
+void checkOptions(const ViewOptions& o) {
   if (o.html.empty() && o.glb.empty() && o.ply.empty())
     throw InputError("view: nothing to write: give --html, --glb and/or --ply");
-  if (o.poses < 0 || o.poses > 10000)
-    throw InputError("--poses: must be in [0, 10000], got " + std::to_string(o.poses));
+  requireInRange("--poses", o.poses, {0, 10000});
   if (!(o.duration_s > 0 && o.duration_s <= 1e6)) {
     std::ostringstream m;
     m << "--duration: must be in (0, 1e6] seconds, got " << o.duration_s;
     throw InputError(m.str());
   }
-  if (o.resolution < 1)
-    throw InputError("--resolution: must be a positive integer, got " +
-                     std::to_string(o.resolution));
-  if (o.relaxation < 0 || o.relaxation > 26)
-    throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
+  requireAtLeast("--resolution", o.resolution, 1);
+  requireInRange("--relaxation", o.relaxation, kRelaxationRange);
   requireOutputFile("--html", o.html);
   requireOutputFile("--glb", o.glb);
   requireOutputFile("--ply", o.ply);
   // Fail before the (slow) mesh loading when the viewer cannot be written anyway.
   if (!o.html.empty() && !htmlViewerAvailable())
     throw InputError("voxprm was built without the web viewer (npm not found at build time)");
+}
+
+/// Builds the scene and writes the files `o` asks for.
+ViewReport computeView(const ViewOptions& o) {
+  checkOptions(o);
   const Problem problem = loadProblem(o.cfg);
   std::vector<Pose> path;
   if (!o.path.empty()) path = readPath(o.path);
   Scene scene = sceneFromProblem(problem, path);
+  ViewReport r;
   if (o.medial) {
     // The same box and grid as `voxprm voxelize <cfg>`: the cfg's volume.
     VoxelConfig cfg;
@@ -76,26 +92,79 @@ int runView(const ViewOptions& o) {
     cfg.border_as_obstacle = o.border_obstacle;
     const VoxelMap map = buildVoxelMap(problem.world, problem.volume_cfg, cfg);
     scene.point_sets.push_back(medialPointSet(map));
-    std::cout << "medial voxels: " << map.stats().medial_voxels << " of " << map.grid().dimsString()
-              << " voxels (" << map.voxelSize() << " per voxel)\n";
+    r.medial = ViewReport::Medial{.voxels = map.stats().medial_voxels,
+                                  .dims = map.grid().dimsString(),
+                                  .voxel_size_m = map.voxelSize()};
   }
+  r.title = scene.title;
+  r.world_triangles = scene.world.size();
+  r.robot_triangles = scene.robot.size();
+  r.path_states = scene.path.size();
+  auto written = [&](const std::string& file, const char* format) {
+    std::error_code ec;
+    const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
+    r.files.push_back({.path = file,
+                       .format = format,
+                       .bytes = ec ? std::nullopt : std::optional<std::uintmax_t>(bytes)});
+  };
   const ExportOptions exports{.robot_poses = static_cast<std::size_t>(o.poses)};
-
-  std::cout << "scene '" << scene.title << "': world " << scene.world.size() << " triangles, robot "
-            << scene.robot.size() << " triangles, path " << scene.path.size() << " states\n";
   if (!o.html.empty()) {
     writeHtmlViewer(o.html, scene,
                     {.duration_s = o.duration_s, .ghost_poses = static_cast<std::size_t>(o.poses)});
-    std::cout << "wrote " << o.html << " (HTML viewer, " << sizeText(o.html) << ")\n";
+    written(o.html, "HTML viewer");
   }
   if (!o.glb.empty()) {
     writeGlb(o.glb, scene, exports);
-    std::cout << "wrote " << o.glb << " (glTF binary, " << sizeText(o.glb) << ")\n";
+    written(o.glb, "glTF binary");
   }
   if (!o.ply.empty()) {
     writePly(o.ply, scene, exports);
-    std::cout << "wrote " << o.ply << " (PLY, " << sizeText(o.ply) << ")\n";
+    written(o.ply, "PLY");
   }
+  return r;
+}
+
+void printJson(const ViewReport& r) {
+  nlohmann::json j;
+  j["scene"] = r.title;
+  j["world_triangles"] = r.world_triangles;
+  j["robot_triangles"] = r.robot_triangles;
+  j["path_states"] = r.path_states;
+  if (r.medial)
+    j["medial"] = {{"medial_voxels", r.medial->voxels},
+                   {"dims", r.medial->dims},
+                   {"voxel_size_m", r.medial->voxel_size_m}};
+  nlohmann::json files = nlohmann::json::array();
+  for (const auto& f : r.files)
+    files.push_back({{"path", f.path},
+                     {"format", f.format},
+                     {"bytes", f.bytes ? nlohmann::json(*f.bytes) : nlohmann::json(nullptr)}});
+  j["files"] = files;
+  std::cout << j.dump() << "\n";
+}
+
+std::string sizeText(const std::optional<std::uintmax_t>& bytes) {
+  if (!bytes) return "?";
+  if (*bytes >= 10 * 1024) return std::to_string((*bytes + 512) / 1024) + " KiB";
+  return std::to_string(*bytes) + " bytes";
+}
+
+void printText(const ViewReport& r) {
+  if (r.medial)
+    std::cout << "medial voxels: " << r.medial->voxels << " of " << r.medial->dims << " voxels ("
+              << r.medial->voxel_size_m << " per voxel)\n";
+  std::cout << "scene '" << r.title << "': world " << r.world_triangles << " triangles, robot "
+            << r.robot_triangles << " triangles, path " << r.path_states << " states\n";
+  for (const auto& f : r.files)
+    std::cout << "wrote " << f.path << " (" << f.format << ", " << sizeText(f.bytes) << ")\n";
+}
+
+int runView(const ViewOptions& o) {
+  const ViewReport r = computeView(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
   return kExitSolved;
 }
 
@@ -123,6 +192,7 @@ const Registrar reg(
           ->capture_default_str();
       sub.add_flag("--border-obstacle", o->border_obstacle,
                    "with --medial: the volume's faces count as obstacles");
+      sub.add_flag("--json", o->json, "print one JSON object");
       sub.footer("Exit status: 0 written, 2 bad input.");
       return [o] { return runView(*o); };
     });

@@ -14,6 +14,7 @@
 
 #include "command.h"
 #include "output_paths.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/memory.h"
@@ -113,14 +114,11 @@ Input readInput(const std::string& file) {
 }
 
 void checkOptions(const VoxelizeOptions& o) {
-  if (o.resolution < 1)
-    throw InputError("--resolution: must be a positive integer, got " +
-                     std::to_string(o.resolution));
+  requireAtLeast("--resolution", o.resolution, 1);
   if (o.voxel_size && !(*o.voxel_size > 0.0 && std::isfinite(*o.voxel_size)))
     throw InputError("--voxel-size: must be a positive number of metres, got " +
                      number(*o.voxel_size));
-  if (o.relaxation < 0 || o.relaxation > 26)
-    throw InputError("--relaxation: must be in 0..26, got " + std::to_string(o.relaxation));
+  requireInRange("--relaxation", o.relaxation, kRelaxationRange);
   if (o.metric != "euclidean" && o.metric != "chessboard")
     throw InputError("--metric: unknown metric '" + o.metric +
                      "' (expected euclidean or chessboard)");
@@ -130,46 +128,33 @@ void checkOptions(const VoxelizeOptions& o) {
   requireOutputFolder("--out-dir", o.out_dir);
 }
 
-nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+struct Stage {
+  const char* name;
+  double seconds;
+  std::uint64_t bytes;
+};
 
-int runVoxelize(const VoxelizeOptions& o) {
-  checkOptions(o);
-  const Input in = readInput(o.input);
+/// What voxelize built and wrote.
+struct VoxelizeReport {
+  std::string input{}, kind{}, name{};  // kind "cfg" or "mesh"
+  std::size_t triangles{0};
+  GridGeometry grid;
+  Metric metric{Metric::euclidean};
+  int relaxation{0};
+  bool fill_solid{true}, border_obstacle{false};
+  VoxelMapStats stats{};
+  std::vector<Stage> stages{};  // time and bytes allocated per stage
+  std::uint64_t peak_rss_bytes{0};
+  std::vector<std::filesystem::path> files{};
+  [[nodiscard]] double bytesPerVoxel() const {
+    return static_cast<double>(stats.buffer_bytes) / static_cast<double>(grid.voxelCount());
+  }
+};
 
-  VoxelConfig cfg;
-  cfg.metric = parseMetric(o.metric);
-  cfg.relaxation = o.relaxation;
-  cfg.border_as_obstacle = o.border_obstacle;
-  cfg.fill_solid = !o.no_fill;
-  cfg.medial_distance = o.medial_distance;
-  cfg.threads = o.threads;
-  if (o.max_memory_mb)
-    cfg.memory_limit_bytes = static_cast<std::uint64_t>(*o.max_memory_mb * 1024.0 * 1024.0);
-  Aabb box = in.box;
-  if (o.voxel_size) {
-    cfg.voxel_size_m = *o.voxel_size;
-  } else if (in.pad) {
-    // The voxel size comes from the mesh's own box; the padding adds a voxel on each side.
-    VoxelConfig unpadded;
-    unpadded.cells_longest_axis = o.resolution;
-    cfg.voxel_size_m = voxelGridFor(box, unpadded).voxelSize();
-  } else {
-    cfg.cells_longest_axis = o.resolution;
-  }
-  if (in.pad && cfg.voxel_size_m > 0.0) {
-    box.min.array() -= cfg.voxel_size_m;
-    box.max.array() += cfg.voxel_size_m;
-  }
-  Progress progress(
-      "voxel map",
-      voxelGridFor(box, cfg).voxelCount() * static_cast<std::uint64_t>(cfg.stageCount()),
-      !quiet() && !o.json);
-  cfg.progress = &progress;
-  const VoxelMap map = buildVoxelMap(in.world, box, cfg);
-  progress.finish();
-  const VoxelMapStats& st = map.stats();
+/// The PNG slices (all three through a point, or the --slice ones) and the .npy grids.
+std::vector<std::filesystem::path> writeFiles(const VoxelizeOptions& o, const Input& in,
+                                              const VoxelMap& map, bool medial_distance) {
   const GridGeometry& g = map.grid();
-
   const std::filesystem::path out_dir = o.out_dir.empty()
                                             ? std::filesystem::path("voxprm-out") / in.name
                                             : std::filesystem::path(o.out_dir);
@@ -208,83 +193,148 @@ int runVoxelize(const VoxelizeOptions& o) {
     writeDistanceNpy(files.back(), map);
     files.push_back(out_dir / (in.name + "_medial.npy"));
     writeMedialNpy(files.back(), map);
-    if (cfg.medial_distance) {
+    if (medial_distance) {
       files.push_back(out_dir / (in.name + "_medial_distance.npy"));
       writeFileAtomic(files.back(), npyBytes(map.medialDistance(), npyShape(g)));
     }
   }
-  const bool finite = std::isfinite(st.max_clearance_m);
-  struct Stage {
-    const char* name;
-    double seconds;
-    std::uint64_t bytes;
-  };
+  return files;
+}
+
+/// Builds the voxel map and writes its images and grids.
+VoxelizeReport computeVoxelize(const VoxelizeOptions& o) {
+  checkOptions(o);
+  const Input in = readInput(o.input);
+
+  VoxelConfig cfg;
+  cfg.metric = parseMetric(o.metric);
+  cfg.relaxation = o.relaxation;
+  cfg.border_as_obstacle = o.border_obstacle;
+  cfg.fill_solid = !o.no_fill;
+  cfg.medial_distance = o.medial_distance;
+  cfg.threads = o.threads;
+  if (o.max_memory_mb)
+    cfg.memory_limit_bytes = static_cast<std::uint64_t>(*o.max_memory_mb * 1024.0 * 1024.0);
+  Aabb box = in.box;
+  if (o.voxel_size) {
+    cfg.voxel_size_m = *o.voxel_size;
+  } else if (in.pad) {
+    // The voxel size comes from the mesh's own box; the padding adds a voxel on each side.
+    VoxelConfig unpadded;
+    unpadded.cells_longest_axis = o.resolution;
+    cfg.voxel_size_m = voxelGridFor(box, unpadded).voxelSize();
+  } else {
+    cfg.cells_longest_axis = o.resolution;
+  }
+  if (in.pad && cfg.voxel_size_m > 0.0) {
+    box.min.array() -= cfg.voxel_size_m;
+    box.max.array() += cfg.voxel_size_m;
+  }
+  Progress progress(
+      "voxel map",
+      voxelGridFor(box, cfg).voxelCount() * static_cast<std::uint64_t>(cfg.stageCount()),
+      !quiet() && !o.json);
+  cfg.progress = &progress;
+  const VoxelMap map = buildVoxelMap(in.world, box, cfg);
+  progress.finish();
+  const VoxelMapStats& st = map.stats();
   std::vector<Stage> stages = {{"voxelize", st.voxelize_s, st.flags_bytes},
                                {"fill", st.fill_s, 0},
                                {"distance", st.distance_s, st.distance_bytes + st.nearest_bytes},
                                {"medial", st.medial_s, 0}};
   if (cfg.medial_distance)
     stages.push_back({"medial_distance", st.medial_distance_s, st.medial_distance_bytes});
-  const double bpv = static_cast<double>(st.buffer_bytes) / static_cast<double>(g.voxelCount());
+  std::vector<std::filesystem::path> files = writeFiles(o, in, map, cfg.medial_distance);
+  return {.input = o.input,
+          .kind = in.kind,
+          .name = in.name,
+          .triangles = in.world.size(),
+          .grid = map.grid(),
+          .metric = cfg.metric,
+          .relaxation = cfg.relaxation,
+          .fill_solid = cfg.fill_solid,
+          .border_obstacle = cfg.border_as_obstacle,
+          .stats = st,
+          .stages = std::move(stages),
+          .peak_rss_bytes = peakRssBytes(),
+          .files = std::move(files)};
+}
 
-  if (o.json) {
-    nlohmann::json j;
-    j["input"] = o.input;
-    j["kind"] = in.kind;
-    j["name"] = in.name;
-    j["triangles"] = in.world.size();
-    j["grid"] = {{"dims", {g.dims().x(), g.dims().y(), g.dims().z()}},
-                 {"voxels", g.voxelCount()},
-                 {"voxel_size_m", g.voxelSize()},
-                 {"min", vec(g.bounds().min)},
-                 {"max", vec(g.bounds().max)}};
-    j["metric"] = std::string(metricName(cfg.metric));
-    j["relaxation"] = cfg.relaxation;
-    j["fill_solid"] = cfg.fill_solid;
-    j["border_obstacle"] = cfg.border_as_obstacle;
-    j["surface_voxels"] = st.surface_voxels;
-    j["filled_voxels"] = st.filled_voxels;
-    j["border_voxels"] = st.border_voxels;
-    j["occupied_voxels"] = st.occupied_voxels;
-    j["free_voxels"] = st.free_voxels;
-    j["medial_voxels"] = st.medial_voxels;
-    j["max_clearance_m"] = finite ? nlohmann::json(st.max_clearance_m) : nlohmann::json(nullptr);
-    nlohmann::json js = nlohmann::json::array();
-    for (const Stage& s : stages)
-      js.push_back({{"name", s.name}, {"seconds", s.seconds}, {"bytes", s.bytes}});
-    j["stages"] = js;
-    j["total_seconds"] = st.total_s;
-    j["buffer_bytes"] = st.buffer_bytes;
-    j["bytes_per_voxel"] = bpv;
-    j["peak_rss_bytes"] = peakRssBytes();
-    nlohmann::json jf = nlohmann::json::array();
-    for (const auto& f : files) jf.push_back(f.string());
-    j["files"] = jf;
-    std::cout << j.dump() << "\n";
-    return kExitSolved;
-  }
-  std::cout << "input:     " << o.input << " (" << in.kind << " '" << in.name << "', "
-            << in.world.size() << " triangles)\n"
+nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+void printJson(const VoxelizeReport& r) {
+  const GridGeometry& g = r.grid;
+  const VoxelMapStats& st = r.stats;
+  nlohmann::json j;
+  j["input"] = r.input;
+  j["kind"] = r.kind;
+  j["name"] = r.name;
+  j["triangles"] = r.triangles;
+  j["grid"] = {{"dims", {g.dims().x(), g.dims().y(), g.dims().z()}},
+               {"voxels", g.voxelCount()},
+               {"voxel_size_m", g.voxelSize()},
+               {"min", vec(g.bounds().min)},
+               {"max", vec(g.bounds().max)}};
+  j["metric"] = std::string(metricName(r.metric));
+  j["relaxation"] = r.relaxation;
+  j["fill_solid"] = r.fill_solid;
+  j["border_obstacle"] = r.border_obstacle;
+  j["surface_voxels"] = st.surface_voxels;
+  j["filled_voxels"] = st.filled_voxels;
+  j["border_voxels"] = st.border_voxels;
+  j["occupied_voxels"] = st.occupied_voxels;
+  j["free_voxels"] = st.free_voxels;
+  j["medial_voxels"] = st.medial_voxels;
+  j["max_clearance_m"] = std::isfinite(st.max_clearance_m) ? nlohmann::json(st.max_clearance_m)
+                                                           : nlohmann::json(nullptr);
+  nlohmann::json js = nlohmann::json::array();
+  for (const Stage& s : r.stages)
+    js.push_back({{"name", s.name}, {"seconds", s.seconds}, {"bytes", s.bytes}});
+  j["stages"] = js;
+  j["total_seconds"] = st.total_s;
+  j["buffer_bytes"] = st.buffer_bytes;
+  j["bytes_per_voxel"] = r.bytesPerVoxel();
+  j["peak_rss_bytes"] = r.peak_rss_bytes;
+  nlohmann::json jf = nlohmann::json::array();
+  for (const auto& f : r.files) jf.push_back(f.string());
+  j["files"] = jf;
+  std::cout << j.dump() << "\n";
+}
+
+void printText(const VoxelizeReport& r) {
+  const GridGeometry& g = r.grid;
+  const VoxelMapStats& st = r.stats;
+  const bool finite = std::isfinite(st.max_clearance_m);
+  std::cout << "input:     " << r.input << " (" << r.kind << " '" << r.name << "', " << r.triangles
+            << " triangles)\n"
             << "grid:      " << g.dimsString() << " = " << g.voxelCount() << " voxels of "
             << g.voxelSize() << " m over [" << g.bounds().min.transpose() << "] .. ["
             << g.bounds().max.transpose() << "]\n"
             << "occupied:  " << st.occupied_voxels << " (surface " << st.surface_voxels
             << ", filled " << st.filled_voxels << ", border " << st.border_voxels << ")\n"
             << "free:      " << st.free_voxels << "\n"
-            << "medial:    " << st.medial_voxels << " (relaxation " << cfg.relaxation << ", "
-            << metricName(cfg.metric) << " distance)\n"
+            << "medial:    " << st.medial_voxels << " (relaxation " << r.relaxation << ", "
+            << metricName(r.metric) << " distance)\n"
             << "clearance: max "
             << (finite ? number(st.max_clearance_m) + " m" : "inf (no obstacle)") << "\n";
   std::cout << "stages:   ";
-  for (const Stage& s : stages)
+  for (const Stage& s : r.stages)
     std::cout << " " << s.name << " " << std::fixed << std::setprecision(3) << s.seconds << " s"
               << (s.bytes ? " (+" + formatBytes(s.bytes) + ")" : "") << ";";
   std::cout << std::defaultfloat << " total " << std::setprecision(3) << st.total_s << " s\n"
             << std::setprecision(6) << "memory:    " << formatBytes(st.buffer_bytes) << " ("
-            << std::setprecision(3) << bpv << " B per voxel), peak RSS "
-            << formatBytes(peakRssBytes()) << "\n";
-  for (std::size_t i = 0; i < files.size(); ++i)
-    std::cout << (i == 0 ? "wrote:     " : "           ") << files[i].string() << "\n";
+            << std::setprecision(3) << r.bytesPerVoxel() << " B per voxel), peak RSS "
+            << formatBytes(r.peak_rss_bytes) << "\n";
+  for (std::size_t i = 0; i < r.files.size(); ++i)
+    std::cout << (i == 0 ? "wrote:     " : "           ") << r.files[i].string() << "\n";
+}
+
+int runVoxelize(const VoxelizeOptions& o) {
+  const VoxelizeReport r = computeVoxelize(o);
+  if (o.json)
+    printJson(r);
+  else
+    printText(r);
   return kExitSolved;
 }
 

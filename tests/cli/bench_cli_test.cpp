@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -112,6 +113,32 @@ TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAPlot) {
          {"sampler", "seed", "state_checks", "fcl_calls", "motion_checks", "roadmap_vertices",
           "roadmap_edges", "samples", "path_length", "path_states"})
       EXPECT_EQ(again[i].at(key), runs[i].at(key)) << key << " in row " << i;
+}
+
+TEST(BenchCli, JsonSummarizesEachConfiguration) {
+  const auto dir = testing::scratchDir() / "bench-json";
+  const testing::CliRun r =
+      testing::runVoxprm("bench " + testing::quoted(kData / "Easy.cfg") +
+                         " --no-ompl --runs 2 --seed 5 --time-limit " + testing::scaledSeconds(20) +
+                         " --ours voxel --out-dir " + testing::quoted(dir) + " --json -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["runs"], 2);
+  ASSERT_EQ(j["summary"].size(), 1u);
+  const auto& s = j["summary"][0];
+  EXPECT_EQ(s["problem"], "Easy");
+  EXPECT_EQ(s["planner"], "voxprm-prm");
+  EXPECT_EQ(s["sampler"], "voxel");
+  EXPECT_EQ(s["runs"], 2);
+  EXPECT_EQ(s["solved"], 2);
+  EXPECT_EQ(s["fine_recheck_failures"], 0);
+  // The medians of the rows runs.csv holds.
+  const auto runs = runsOf(dir);
+  ASSERT_EQ(runs.size(), 2u);
+  const double checks =
+      (std::stod(runs[0].at("state_checks")) + std::stod(runs[1].at("state_checks"))) / 2;
+  EXPECT_DOUBLE_EQ(s["state_checks_median"].get<double>(), checks);
+  EXPECT_LE(s["time_q1_s"].get<double>(), s["time_median_s"].get<double>());
 }
 
 }  // namespace

@@ -265,7 +265,7 @@ const std::vector<BadInput> kCatalogue = {
      "--slices: cannot create folder 'afile/s': 'afile' is a file", "p.path"},
     // voxelize's options.
     {"VoxelizeResolutionZero", "voxelize easy.cfg --resolution 0 --out-dir vox",
-     "--resolution: must be a positive integer, got 0", "vox"},
+     "--resolution: must be at least 1, got 0", "vox"},
     {"VoxelizeGridTooLarge", "voxelize easy.cfg --resolution 100000 --out-dir vox",
      "voxel grid: 100000 x 77904 x 97407 voxels is too large for exact float32 distances (the sum "
      "of (cells - 1)^2 over the axes must stay below 2^24, e.g. 2365 cells per axis for a cube)",
@@ -303,7 +303,7 @@ const std::vector<BadInput> kCatalogue = {
     {"ViewNothingToWrite", "view easy.cfg",
      "view: nothing to write: give --html, --glb and/or --ply", ""},
     {"ViewPosesNegative", "view easy.cfg --glb v.glb --poses -1",
-     "--poses: must be in [0, 10000], got -1", "v.glb"},
+     "--poses: must be in 0..10000, got -1", "v.glb"},
     {"ViewDurationZero", "view easy.cfg --glb v.glb --duration 0",
      "--duration: must be in (0, 1e6] seconds, got 0", "v.glb"},
     {"ViewRelaxationOutOfRange", "view easy.cfg --glb v.glb --medial --relaxation 30",

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "voxprm/core/file_io.h"
@@ -38,6 +39,24 @@ std::filesystem::path tempDir() {
   auto dir = std::filesystem::path(::testing::TempDir()) / "voxprm_view_cli";
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+TEST(ViewCli, JsonReportsTheSceneTheMedialVoxelsAndTheFiles) {
+  const auto dir = tempDir();
+  const std::string glb = (dir / "j.glb").string();
+  const CliRun r = voxprm("view " + kData + "/Easy.cfg --path " + kData + "/Easy.path --glb '" +
+                          glb + "' --medial --resolution 32 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scene"], "Easy");
+  EXPECT_EQ(j["world_triangles"], 174);
+  EXPECT_EQ(j["robot_triangles"], 56);
+  EXPECT_EQ(j["path_states"], 40);
+  EXPECT_GT(j["medial"]["medial_voxels"].get<int>(), 0);
+  ASSERT_EQ(j["files"].size(), 1u);
+  EXPECT_EQ(j["files"][0]["path"], glb);
+  EXPECT_EQ(j["files"][0]["format"], "glTF binary");
+  EXPECT_EQ(j["files"][0]["bytes"].get<std::uintmax_t>(), std::filesystem::file_size(glb));
 }
 
 TEST(ViewCli, WritesGlbAndPlyOfEasyWithItsPath) {
@@ -111,13 +130,13 @@ TEST(ViewCli, BadInputExitsTwoWithOneLine) {
            Case{"view " + easy,
                 "voxprm: error: view: nothing to write: give --html, --glb and/or --ply\n"},
            Case{"view " + easy + " --glb " + out + " --poses -1",
-                "voxprm: error: --poses: must be in [0, 10000], got -1\n"},
+                "voxprm: error: --poses: must be in 0..10000, got -1\n"},
            Case{"view " + easy + " --glb " + out + " --duration 0",
                 "voxprm: error: --duration: must be in (0, 1e6] seconds, got 0\n"},
            Case{"view " + easy + " --glb " + out + " --medial --relaxation 27",
                 "voxprm: error: --relaxation: must be in 0..26, got 27\n"},
            Case{"view " + easy + " --glb " + out + " --medial --resolution 0",
-                "voxprm: error: --resolution: must be a positive integer, got 0\n"},
+                "voxprm: error: --resolution: must be at least 1, got 0\n"},
            Case{"view /nonexistent.cfg --glb " + out,
                 "voxprm: error: cannot read problem file '/nonexistent.cfg': no such file\n"},
            Case{"view " + easy + " --glb /nonexistent-dir/x.glb",
