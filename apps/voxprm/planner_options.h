@@ -1,9 +1,8 @@
 #pragma once
 // Planner options several subcommands share.
 #include <CLI/CLI.hpp>
-#include <sstream>
 
-#include "voxprm/core/error.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/planning/planner.h"
 
 namespace voxprm::cli {
@@ -17,12 +16,10 @@ inline void addRotationWeightOption(CLI::App& sub, double& weight) {
       ->capture_default_str();
 }
 
-/// @throws InputError "--rotation-weight: must be 0 (the robot's) or a positive number, got W"
+/// @throws InputError "--rotation-weight: must be a finite number >= 0, got W" (the rule of
+///         validNeighborRotationWeight)
 inline void requireRotationWeight(double weight) {
-  if (validNeighborRotationWeight(weight)) return;
-  std::ostringstream m;
-  m << "--rotation-weight: must be 0 (the robot's) or a positive number, got " << weight;
-  throw InputError(m.str());
+  requireNonNegative("--rotation-weight", weight);
 }
 
 }  // namespace voxprm::cli

@@ -230,8 +230,7 @@ TEST(RoadmapCli, BadInputExitsTwoWithItsMessage) {
             "voxprm: error: --samples: must be at least 1, got 0\n");
   EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
                           "--rotation-weight -3")),
-            "voxprm: error: --rotation-weight: must be 0 (the robot's) or a positive number, got "
-            "-3\n");
+            "voxprm: error: --rotation-weight: must be a finite number >= 0, got -3\n");
   const auto missing = scratch() / "missing.vxr";
   EXPECT_EQ(err(runVoxprm("query " + quoted(missing) + " --start " + poseArgs(pb.start) +
                           " --goal " + poseArgs(pb.goal))),
