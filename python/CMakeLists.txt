@@ -26,7 +26,10 @@ if(NOT pybind11_FOUND)
 endif()
 message(STATUS "voxprm: Python module ON (${Python3_EXECUTABLE})")
 
-pybind11_add_module(_voxprm MODULE NO_EXTRAS src/module.cpp)
+# One source a topic (src/bindings.h); src/module.cpp is the PYBIND11_MODULE.
+pybind11_add_module(_voxprm MODULE NO_EXTRAS
+  src/module.cpp src/convert.cpp src/problem.cpp src/voxel_map.cpp src/plan.cpp src/validate.cpp
+  src/roadmap.cpp)
 target_link_libraries(_voxprm PRIVATE voxprm::problem voxprm_warnings)
 target_compile_definitions(_voxprm PRIVATE VOXPRM_VERSION="${PROJECT_VERSION}")
 set_target_properties(_voxprm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/voxprm)

@@ -1,0 +1,309 @@
+// Multi-query roadmaps: build_roadmap, load_roadmap, and a Roadmap's save and queries.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "convert.h"
+#include "voxel_map.h"
+#include "voxprm/core/error.h"
+#include "voxprm/core/names.h"
+#include "voxprm/core/timer.h"
+#include "voxprm/planning/planner.h"
+#include "voxprm/problem/problem.h"
+#include "voxprm/problem/roadmap_file.h"
+#include "voxprm/sampling/sampler_registry.h"
+
+namespace voxprm::python {
+namespace {
+
+/// Deadline for "no time limit" (Deadline needs a finite number): about 115 days.
+constexpr double kNoTimeLimitS = 1e7;
+
+void requireTimeLimit(const std::optional<double>& t) {
+  if (t && !(*t > 0.0 && *t <= kNoTimeLimitS))
+    throw InputError("time_limit: must be a positive number of seconds, got " + number(*t));
+}
+
+py::dict planStats(const PlanStats& s) {
+  py::dict d;
+  d["state_checks"] = s.checks.state_checks;
+  d["fcl_calls"] = s.checks.fcl_calls;
+  d["motion_checks"] = s.checks.motion_checks;
+  d["roadmap_vertices"] = s.roadmap_vertices;
+  d["roadmap_edges"] = s.roadmap_edges;
+  d["batches"] = s.batches;
+  d["expansions"] = s.expansions;
+  d["samples"] = s.samples_drawn;
+  d["sampling_s"] = s.sampling_s;
+  d["connect_s"] = s.connect_s;
+  d["query_s"] = s.query_s;
+  d["queries"] = s.queries;
+  d["rejected_paths"] = s.rejected_paths;
+  return d;
+}
+
+struct PyQueryResult {
+  std::string status;
+  std::string message;
+  py::array_t<double> path;
+  py::dict stats;
+  [[nodiscard]] bool solved() const { return status == toString(QueryStatus::kSolved); }
+};
+
+/// A problem's multi-query roadmap held by Python; keeps its problem alive. Queries and saves
+/// run without the GIL and RoadmapPlanner is not thread-safe, so every use holds mutex().
+class PyRoadmap {
+ public:
+  PyRoadmap(std::shared_ptr<const Problem> problem, std::unique_ptr<ProblemRoadmap> roadmap)
+      : problem_(std::move(problem)), roadmap_(std::move(roadmap)) {}
+  /// @pre mutex() held
+  [[nodiscard]] ProblemRoadmap& get() { return *roadmap_; }
+  [[nodiscard]] const ProblemRoadmap& get() const { return *roadmap_; }
+  [[nodiscard]] std::mutex& mutex() const { return *mutex_; }
+  py::dict build_stats;  ///< what build_roadmap's growth did (empty for a loaded roadmap)
+
+ private:
+  std::shared_ptr<const Problem> problem_;  // before roadmap_: destroyed after it
+  std::unique_ptr<ProblemRoadmap> roadmap_;
+  std::unique_ptr<std::mutex> mutex_{std::make_unique<std::mutex>()};  // movable holder
+};
+
+PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uint64_t> samples,
+                       std::optional<double> time_limit_s, const RoadmapOptions& options) {
+  if (!samples && !time_limit_s)
+    throw InputError("build_roadmap: give samples, time_limit or both");
+  if (samples && *samples == 0) throw InputError("samples: must be at least 1, got 0");
+  requireTimeLimit(time_limit_s);
+  requireKnown("planner", options.planner, plannerNames());
+  requireKnown("sampler", options.sampler.substr(0, options.sampler.find(':')), samplerNames());
+  std::unique_ptr<ProblemRoadmap> rm;
+  PlanStats stats;
+  double grow_s = 0.0;
+  {
+    py::gil_scoped_release release;
+    const Stopwatch wall;
+    rm = std::make_unique<ProblemRoadmap>(*pb, options);
+    const Deadline deadline(time_limit_s.value_or(kNoTimeLimitS) - wall.seconds());
+    const Stopwatch grow;
+    if (samples)
+      (void)rm->planner().growTo(*samples, deadline, stats);
+    else
+      (void)rm->planner().growFor(deadline, stats);
+    grow_s = grow.seconds();
+  }
+  PyRoadmap out(std::move(pb), std::move(rm));
+  out.build_stats = planStats(stats);
+  out.build_stats["preprocess_s"] = out.get().preprocessSeconds();
+  out.build_stats["grow_s"] = grow_s;
+  // The checker's counters over preparation and growth.
+  const CollisionChecker& c = out.get().checker();
+  out.build_stats["state_checks"] = c.stateChecks();
+  out.build_stats["fcl_calls"] = c.fclCalls();
+  out.build_stats["motion_checks"] = c.motionChecks();
+  out.build_stats["certified_states"] = c.certifiedStates();
+  out.build_stats["certified_motions"] = c.certifiedMotions();
+  out.build_stats["triangle_checks"] = c.triangleChecks();
+  out.build_stats["skipped_states"] = c.skippedStates();
+  return out;
+}
+
+PyRoadmap loadRoadmap(const std::filesystem::path& file, std::shared_ptr<const Problem> pb,
+                      unsigned threads) {
+  std::unique_ptr<ProblemRoadmap> rm;
+  {
+    py::gil_scoped_release release;
+    rm = ProblemRoadmap::load(file, *pb, threads);
+  }
+  return PyRoadmap(std::move(pb), std::move(rm));
+}
+
+PyQueryResult queryRoadmap(PyRoadmap& self, const PoseArray& start, const PoseArray& goal,
+                           double time_limit_s, bool grow) {
+  const Pose a = poseArg(start, "start"), b = poseArg(goal, "goal");
+  requireTimeLimit(time_limit_s);
+  QueryResult r;
+  {
+    py::gil_scoped_release release;
+    const std::lock_guard lock(self.mutex());
+    r = self.get().planner().query(a, b, Deadline(time_limit_s), grow);
+  }
+  PyQueryResult out;
+  out.status = std::string(toString(r.status));
+  out.message = r.message;
+  out.path = pathArray(r.path);
+  const QueryStats& q = r.stats;
+  out.stats = planStats(q.search);
+  out.stats["validate_s"] = q.validate_s;
+  out.stats["connect_s"] = q.connect_s;
+  out.stats["search_s"] = q.search_s;
+  out.stats["grow_s"] = q.grow_s;
+  out.stats["total_s"] = q.total_s;
+  out.stats["start_edges"] = q.start_edges;
+  out.stats["goal_edges"] = q.goal_edges;
+  out.stats["connection_checks"] = q.connection_checks;
+  out.stats["batches_added"] = q.batches_added;
+  out.stats["path_length"] = q.path_length;
+  return out;
+}
+
+}  // namespace
+
+void bindRoadmap(py::module_& m) {
+  py::class_<PyQueryResult>(m, "QueryResult", "What Roadmap.query_result found.")
+      .def_readonly("status", &PyQueryResult::status,
+                    "'solved', 'disconnected', 'timeout', 'invalid start' or 'invalid goal'.")
+      .def_property_readonly("solved", &PyQueryResult::solved)
+      .def_readonly("message", &PyQueryResult::message)
+      .def_readonly("path", &PyQueryResult::path,
+                    "(N, 7) float64 from the start to the goal pose (N = 0 unsolved).")
+      .def_readonly("stats", &PyQueryResult::stats)
+      .def("__repr__", [](const PyQueryResult& r) {
+        return "<voxprm.QueryResult " + r.status + ", " + std::to_string(r.path.shape(0)) +
+               " states>";
+      });
+
+  py::class_<PyRoadmap>(m, "Roadmap",
+                        "A problem's multi-query roadmap (build_roadmap or load_roadmap).")
+      .def(
+          "save",
+          [](const PyRoadmap& r, const std::filesystem::path& file) {
+            py::gil_scoped_release release;
+            const std::lock_guard lock(r.mutex());
+            r.get().save(file);
+          },
+          py::arg("path"),
+          "Writes the .vxr file atomically (temporary name, fsync, rename), with the voxel map.")
+      .def("query_result", &queryRoadmap, py::arg("start"), py::arg("goal"), py::kw_only(),
+           py::arg("time_limit") = 10.0, py::arg("grow") = false,
+           "Connects start and goal ([x y z qx qy qz qw] each) to the roadmap, A*, shortcut, "
+           "re-validation. With grow=True, adds batches until connected or time_limit passes "
+           "(they stay). Start and goal never stay in the roadmap.")
+      .def(
+          "query",
+          [](PyRoadmap& r, const PoseArray& start, const PoseArray& goal, double time_limit_s,
+             bool grow) { return queryRoadmap(r, start, goal, time_limit_s, grow).path; },
+          py::arg("start"), py::arg("goal"), py::kw_only(), py::arg("time_limit") = 10.0,
+          py::arg("grow") = false,
+          "query_result(...).path: the (N, 7) path, empty (0, 7) when there is none.")
+      .def_property_readonly("vertices",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().roadmap().vertexCount();
+                             })
+      .def_property_readonly("edges",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().roadmap().edgeCount();
+                             })
+      .def_property_readonly("components",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().componentCount();
+                             })
+      .def_property_readonly("samples_drawn",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().planner().samplesDrawn();
+                             })
+      .def_property_readonly(
+          "poses",
+          [](const PyRoadmap& r) {
+            const std::lock_guard lock(r.mutex());
+
+            const Roadmap& map = r.get().planner().roadmap();
+            std::vector<Pose> poses;
+            for (std::uint32_t v = 0; v < map.vertexCount(); ++v) poses.push_back(map.pose(v));
+            return pathArray(poses);
+          },
+          "(V, 7) float64, the vertices' poses (a copy).")
+      .def_property_readonly(
+          "edge_list",
+          [](const PyRoadmap& r) {
+            const std::lock_guard lock(r.mutex());
+
+            const std::vector<RoadmapEdge> edges = r.get().planner().edges();
+            py::array_t<std::uint32_t> a({static_cast<py::ssize_t>(edges.size()), py::ssize_t{2}});
+            for (std::size_t i = 0; i < edges.size(); ++i) {
+              a.mutable_data()[2 * i] = edges[i].u;
+              a.mutable_data()[2 * i + 1] = edges[i].v;
+            }
+            return a;
+          },
+          "(E, 2) uint32 vertex pairs u < v (a copy).")
+      .def_property_readonly("options",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+
+                               const RoadmapOptions& o = r.get().options();
+                               py::dict d;
+                               d["planner"] = o.planner;
+                               d["sampler"] = o.sampler;
+                               d["resolution"] = o.resolution;
+                               d["relaxation"] = o.relaxation;
+                               d["seed"] = o.seed;
+                               d["neighbors"] = o.neighbors;
+                               d["neighbor_rotation_weight"] = o.neighbor_rotation_weight;
+                               d["batch_size"] = o.batch_size;
+                               d["threads"] = o.threads;
+                               return d;
+                             })
+      .def_property_readonly(
+          "voxel_map",
+          [](const PyRoadmap& r) -> py::object {
+            const std::lock_guard lock(r.mutex());
+
+            const auto& map = r.get().sampler().voxel_map;
+            return map ? py::cast(PyVoxelMap(map)) : py::none();
+          },
+          "The voxel map the roadmap was built on (None for samplers without one).")
+      .def_readonly("build_stats", &PyRoadmap::build_stats)
+      .def_property_readonly("preprocess_s",
+                             [](const PyRoadmap& r) {
+                               const std::lock_guard lock(r.mutex());
+                               return r.get().preprocessSeconds();
+                             })
+      .def("__repr__", [](const PyRoadmap& r) {
+        const std::lock_guard lock(r.mutex());
+
+        const Roadmap& map = r.get().planner().roadmap();
+        return "<voxprm.Roadmap " + std::to_string(map.vertexCount()) + " vertices, " +
+               std::to_string(map.edgeCount()) + " edges>";
+      });
+
+  m.def(
+      "build_roadmap",
+      [](std::shared_ptr<const Problem> pb, std::optional<std::uint64_t> samples,
+         std::optional<double> time_limit, const std::string& planner, const std::string& sampler,
+         std::uint64_t seed, unsigned threads, int resolution, int relaxation) {
+        RoadmapOptions o;
+        o.planner = planner;
+        o.sampler = sampler;
+        o.seed = seed;
+        o.threads = threads;
+        o.resolution = resolution;
+        o.relaxation = relaxation;
+        return buildRoadmap(std::move(pb), samples, time_limit, o);
+      },
+      py::arg("problem"), py::kw_only(), py::arg("samples") = py::none(),
+      py::arg("time_limit") = py::none(), py::arg("planner") = "prm", py::arg("sampler") = "voxel",
+      py::arg("seed") = 1, py::arg("threads") = 2, py::arg("resolution") = 0,
+      py::arg("relaxation") = -1,
+      "Grows a multi-query roadmap (no start or goal) in whole batches until `samples` samples "
+      "were drawn or `time_limit` seconds passed, whichever comes first (give one or both).");
+
+  m.def("load_roadmap", &loadRoadmap, py::arg("path"), py::arg("problem"), py::kw_only(),
+        py::arg("threads") = 2,
+        "Reads a .vxr file for `problem`; refuses a file built for another problem (InputError).");
+}
+
+}  // namespace voxprm::python
