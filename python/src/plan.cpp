@@ -3,15 +3,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "bindings.h"
 #include "convert.h"
+#include "stats_dict.h"
 #include "voxel_map.h"
-#include "voxprm/core/error.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/names.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
@@ -37,9 +37,7 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
                   std::uint64_t seed, unsigned threads, std::optional<double> time_limit_s,
                   int resolution, int relaxation) {
   // Cheap checks first, so that bad arguments fail before the voxel map is built.
-  if (time_limit_s && !(*time_limit_s > 0.0 && std::isfinite(*time_limit_s)))
-    throw InputError("time_limit: must be a positive number of seconds, got " +
-                     number(*time_limit_s));
+  if (time_limit_s) requirePositiveSeconds("time_limit", *time_limit_s);
   requireKnown("planner", planner, plannerNames());
   requireKnown("sampler", sampler.substr(0, sampler.find(':')), samplerNames());
   const double limit_s = time_limit_s.value_or(defaultTimeLimitSeconds(pb));
@@ -47,9 +45,8 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
   PlanResult r;
   std::shared_ptr<const VoxelMap> map;
   std::size_t medial_voxels = 0;
-  std::uint64_t checks = 0, fcl = 0, motions = 0, certified_states = 0, certified_motions = 0,
-                triangle_checks = 0, skipped_states = 0;
-  double time_s = 0.0, preprocess_s = 0.0;
+  CheckCounters checks;
+  double time_s = 0.0;
   {
     py::gil_scoped_release release;
     const Stopwatch wall;
@@ -63,15 +60,7 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
     auto p = makePlanner(planner, setup.planningContext(), config);
     r = p->solve(Deadline(limit_s - wall.seconds()));
     time_s = wall.seconds();
-    preprocess_s = setup.preprocessSeconds();
-    const CollisionChecker& c = setup.checker();
-    checks = c.stateChecks();
-    fcl = c.fclCalls();
-    motions = c.motionChecks();
-    certified_states = c.certifiedStates();
-    certified_motions = c.certifiedMotions();
-    triangle_checks = c.triangleChecks();
-    skipped_states = c.skippedStates();
+    checks = setup.checker().counters();  // the set-up's start and goal checks and the solve
     medial_voxels = setup.sampler().medial_voxels;
     map = setup.sampler().voxel_map;
   }
@@ -83,31 +72,13 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
   out.sampler = sampler;
   out.seed = seed;
   out.voxel_map = map ? py::cast(PyVoxelMap(map)) : py::none();
-  const PlanStats& s = r.stats;
   py::dict& d = out.stats;
   d["time_limit_s"] = limit_s;
   d["time_s"] = time_s;
-  d["preprocess_s"] = preprocess_s;
-  d["collision_checks"] = checks;
-  d["fcl_calls"] = fcl;
-  d["motion_checks"] = motions;
-  d["certified_states"] = certified_states;
-  d["certified_motions"] = certified_motions;
-  d["triangle_checks"] = triangle_checks;
-  d["skipped_states"] = skipped_states;
   d["medial_voxels"] = medial_voxels;
-  d["roadmap_vertices"] = s.roadmap_vertices;
-  d["roadmap_edges"] = s.roadmap_edges;
-  d["samples"] = s.samples_drawn;
-  d["batches"] = s.batches;
-  d["expansions"] = s.expansions;
-  d["sampling_s"] = s.sampling_s;
-  d["connect_s"] = s.connect_s;
-  d["query_s"] = s.query_s;
-  d["queries"] = s.queries;
-  d["rejected_paths"] = s.rejected_paths;
-  d["path_length"] = s.path_length;
-  d["path_states"] = s.path_states;
+  putFields(d, checks);
+  putFields(d, r.stats);  // its preprocess_s: the set-up's
+  putAlias(d, "collision_checks", "state_checks");
   return out;
 }
 

@@ -4,6 +4,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -14,7 +16,9 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "stats_dict.h"
 #include "voxel_map.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
 #include "voxprm/core/timer.h"
@@ -32,24 +36,6 @@ constexpr double kNoTimeLimitS = 1e7;
 void requireTimeLimit(const std::optional<double>& t) {
   if (t && !(*t > 0.0 && *t <= kNoTimeLimitS))
     throw InputError("time_limit: must be a positive number of seconds, got " + number(*t));
-}
-
-py::dict planStats(const PlanStats& s) {
-  py::dict d;
-  d["state_checks"] = s.checks.state_checks;
-  d["fcl_calls"] = s.checks.fcl_calls;
-  d["motion_checks"] = s.checks.motion_checks;
-  d["roadmap_vertices"] = s.roadmap_vertices;
-  d["roadmap_edges"] = s.roadmap_edges;
-  d["batches"] = s.batches;
-  d["expansions"] = s.expansions;
-  d["samples"] = s.samples_drawn;
-  d["sampling_s"] = s.sampling_s;
-  d["connect_s"] = s.connect_s;
-  d["query_s"] = s.query_s;
-  d["queries"] = s.queries;
-  d["rejected_paths"] = s.rejected_paths;
-  return d;
 }
 
 struct PyQueryResult {
@@ -82,7 +68,9 @@ PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uin
                        std::optional<double> time_limit_s, const RoadmapOptions& options) {
   if (!samples && !time_limit_s)
     throw InputError("build_roadmap: give samples, time_limit or both");
-  if (samples && *samples == 0) throw InputError("samples: must be at least 1, got 0");
+  if (samples)
+    requireAtLeast("samples",
+                   static_cast<std::int64_t>(std::min<std::uint64_t>(*samples, INT64_MAX)), 1);
   requireTimeLimit(time_limit_s);
   requireKnown("planner", options.planner, plannerNames());
   requireKnown("sampler", options.sampler.substr(0, options.sampler.find(':')), samplerNames());
@@ -101,19 +89,12 @@ PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uin
       (void)rm->planner().growFor(deadline, stats);
     grow_s = grow.seconds();
   }
+  stats.preprocess_s = rm->preprocessSeconds();
   PyRoadmap out(std::move(pb), std::move(rm));
-  out.build_stats = planStats(stats);
-  out.build_stats["preprocess_s"] = out.get().preprocessSeconds();
+  // The checker's counts over preparation (start and goal, the sampler) and growth.
+  putFields(out.build_stats, out.get().checker().counters());
+  putFields(out.build_stats, stats);
   out.build_stats["grow_s"] = grow_s;
-  // The checker's counters over preparation and growth.
-  const CollisionChecker& c = out.get().checker();
-  out.build_stats["state_checks"] = c.stateChecks();
-  out.build_stats["fcl_calls"] = c.fclCalls();
-  out.build_stats["motion_checks"] = c.motionChecks();
-  out.build_stats["certified_states"] = c.certifiedStates();
-  out.build_stats["certified_motions"] = c.certifiedMotions();
-  out.build_stats["triangle_checks"] = c.triangleChecks();
-  out.build_stats["skipped_states"] = c.skippedStates();
   return out;
 }
 
@@ -141,18 +122,7 @@ PyQueryResult queryRoadmap(PyRoadmap& self, const PoseArray& start, const PoseAr
   out.status = std::string(toString(r.status));
   out.message = r.message;
   out.path = pathArray(r.path);
-  const QueryStats& q = r.stats;
-  out.stats = planStats(q.search);
-  out.stats["validate_s"] = q.validate_s;
-  out.stats["connect_s"] = q.connect_s;
-  out.stats["search_s"] = q.search_s;
-  out.stats["grow_s"] = q.grow_s;
-  out.stats["total_s"] = q.total_s;
-  out.stats["start_edges"] = q.start_edges;
-  out.stats["goal_edges"] = q.goal_edges;
-  out.stats["connection_checks"] = q.connection_checks;
-  out.stats["batches_added"] = q.batches_added;
-  out.stats["path_length"] = q.path_length;
+  putFields(out.stats, r.stats);
   return out;
 }
 

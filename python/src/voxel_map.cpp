@@ -11,6 +11,7 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/problem/problem.h"
 
@@ -48,13 +49,11 @@ py::dict voxelStats(const VoxelMapStats& s) {
 
 PyVoxelMap voxelize(const Problem& pb, int resolution, std::optional<double> voxel_size,
                     int relaxation, bool medial_distance, unsigned threads) {
-  if (resolution < 1)
-    throw InputError("resolution: must be a positive integer, got " + std::to_string(resolution));
+  requireAtLeast("resolution", resolution, 1);
   if (voxel_size && !(*voxel_size > 0.0 && std::isfinite(*voxel_size)))
     throw InputError("voxel_size: must be a positive number of metres, got " + number(*voxel_size));
-  if (relaxation < 0 || relaxation > 26)
-    throw InputError("relaxation: must be in 0..26, got " + std::to_string(relaxation));
-  if (threads == 0) throw InputError("threads: must be at least 1, got 0");
+  requireInRange("relaxation", relaxation, kRelaxationRange);
+  requireAtLeast("threads", threads, 1);
   VoxelConfig cfg;
   cfg.cells_longest_axis = resolution;
   cfg.voxel_size_m = voxel_size.value_or(0.0);

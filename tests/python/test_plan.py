@@ -32,8 +32,12 @@ def test_stats_report_the_run(solved):
     assert s["certified_states"] > 0 and s["medial_voxels"] > 0
     # Certified states, triangle verdicts and FCL calls each answer an in-bounds check.
     assert s["triangle_checks"] > 0
-    assert s["collision_checks"] >= (
+    assert s["state_checks"] >= (
         s["certified_states"] + s["triangle_checks"] + s["fcl_calls"])
+    assert s["collision_checks"] == s["state_checks"]  # the old name, for one release
+    # The whole run's checks include the samplers' own.
+    assert s["state_checks"] >= s["sampler_validity_checks"] and s["motion_checks"] > 0
+    assert s["samples"] == s["sampler_calls"] and s["samples_failed"] == 0
     assert 0 < s["preprocess_s"] <= s["time_s"]
     assert s["path_length"] > 0
     assert solved.voxel_map is not None and solved.voxel_map.stats["medial_voxels"] > 0

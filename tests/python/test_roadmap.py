@@ -14,6 +14,9 @@ def test_build_draws_whole_batches(built):
     # 300 samples are asked for; batches are 32 samples: 10 batches.
     assert built.samples_drawn == 320 and built.vertices <= 320
     assert built.build_stats["batches"] == 10
+    s = built.build_stats
+    assert s["roadmap_vertices"] == built.vertices and s["roadmap_edges"] == built.edges
+    assert s["samples"] == built.samples_drawn and s["motion_checks"] > 0
     assert built.edge_list.shape == (built.edges, 2)
     assert np.all(built.edge_list[:, 0] < built.edge_list[:, 1])
     assert built.poses.shape == (built.vertices, 7)
@@ -40,6 +43,15 @@ def test_save_load_round_trip_and_same_answers(easy, built, tmp_path):
     np.testing.assert_array_equal(a[0], easy.start)
     np.testing.assert_array_equal(a[-1], easy.goal)
     assert voxprm.validate(easy, a, resolution_scale=0.1).valid
+
+
+def test_query_stats_count_the_query(easy, built):
+    r = built.query_result(easy.start, easy.goal, grow=True, time_limit=30)
+    s = r.stats
+    assert s["state_checks"] >= 2 and s["motion_checks"] >= s["connection_checks"]
+    assert s["roadmap_vertices"] == built.vertices and s["roadmap_edges"] == built.edges
+    assert s["path_states"] == r.path.shape[0] and s["path_length"] >= 0
+    assert s["batches"] == s["batches_added"]
 
 
 def test_queries_leave_the_roadmap_as_it_was(easy, built):

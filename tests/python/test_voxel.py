@@ -99,7 +99,7 @@ def test_voxel_size_and_errors(easy):
     assert m.voxel_size == 50.0
     np.testing.assert_array_equal(m.dims, np.ceil((easy.bounds[1] - easy.bounds[0]) / 50.0))
     cases = [
-        (dict(resolution=0), "resolution: must be a positive integer, got 0"),
+        (dict(resolution=0), "resolution: must be at least 1, got 0"),
         (dict(relaxation=27), "relaxation: must be in 0..26, got 27"),
         (dict(voxel_size=-1.0), "voxel_size: must be a positive number of metres, got -1"),
         (dict(threads=0), "threads: must be at least 1, got 0"),
