@@ -358,11 +358,7 @@ void printText(const BenchReport& r) {
 }
 
 int runBench(const BenchOptions& o) {
-  const BenchReport r = computeBench(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(computeBench(o), o.json);
   return kExitSolved;
 }
 

@@ -151,11 +151,7 @@ void printText(const DensityReport& r) {
 }
 
 int runDensity(const DensityOptions& o) {
-  const DensityReport r = computeDensity(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(computeDensity(o), o.json);
   return kExitSolved;
 }
 

@@ -12,7 +12,7 @@
 #include "command.h"
 #include "output_paths.h"
 #include "planner_options.h"
-#include "stats_json.h"
+#include "report_fields.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
@@ -23,6 +23,7 @@
 #include "voxprm/planning/planner.h"
 #include "voxprm/planning/prm.h"
 #include "voxprm/planning/roadmap_builder.h"
+#include "voxprm/planning/stats_fields.h"
 #include "voxprm/problem/planning_setup.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
@@ -133,10 +134,7 @@ void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const 
 
 /// What a plan run did.
 struct PlanReport {
-  std::string problem{};  // the problem's name
-  std::string cfg{}, planner{}, sampler{};
-  std::uint64_t seed{0};
-  unsigned threads{0};
+  PlannerRun run{};
   double neighbor_rotation_weight{0.0};  // as the planner used it (0 given: the robot's)
   double time_limit_s{0.0};
   PlanStatus status{PlanStatus::kTimeout};
@@ -173,12 +171,7 @@ void checkOptions(const PlanOptions& o) {
 PlanReport computePlan(const PlanOptions& o) {
   checkOptions(o);  // before any mesh is loaded
   const Problem pb = loadProblem(o.cfg);
-  PlanReport r{.problem = pb.name,
-               .cfg = o.cfg,
-               .planner = o.planner,
-               .sampler = o.sampler,
-               .seed = o.seed,
-               .threads = o.threads,
+  PlanReport r{.run = {pb.name, o.cfg, o.planner, o.sampler, o.seed, o.threads},
                .time_limit_s = o.time_limit_s.value_or(defaultTimeLimitSeconds(pb))};
 
   const Stopwatch wall;  // everything after the problem is loaded
@@ -227,12 +220,7 @@ PlanReport computePlan(const PlanOptions& o) {
 
 void printJson(const PlanReport& r) {
   nlohmann::json j;
-  j["problem"] = r.problem;
-  j["cfg"] = r.cfg;
-  j["planner"] = r.planner;
-  j["sampler"] = r.sampler;
-  j["seed"] = r.seed;
-  j["threads"] = r.threads;
+  putFields(j, r.run);
   j["neighbor_rotation_weight"] = r.neighbor_rotation_weight;
   j["time_limit_s"] = r.time_limit_s;
   j["solved"] = r.solved();
@@ -250,8 +238,7 @@ void printJson(const PlanReport& r) {
 void printText(const PlanReport& r) {
   const PlanStats& s = r.stats;
   std::cout << std::fixed << std::setprecision(3);
-  std::cout << r.problem << ": " << r.planner << " with the " << r.sampler << " sampler, seed "
-            << r.seed << ", " << r.threads << " thread(s)\n";
+  printHeadline(r.run, "");
   if (r.solved())
     std::cout << "solved in " << r.time_s << " s";
   else
@@ -272,10 +259,7 @@ void printText(const PlanReport& r) {
 
 int runPlan(const PlanOptions& o) {
   const PlanReport r = computePlan(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(r, o.json);
   return r.solved() ? kExitSolved : kExitNoSolution;
 }
 

@@ -14,12 +14,13 @@
 #include <vector>
 
 #include "command.h"
-#include "stats_json.h"
+#include "report_fields.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/core/stats.h"
 #include "voxprm/core/timer.h"
+#include "voxprm/planning/stats_fields.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/problem/roadmap_file.h"
 
@@ -191,8 +192,7 @@ void printJson(const QueryReport& report) {
   j["load_s"] = report.load_s;
   j["roadmap_vertices"] = report.roadmap_vertices;
   j["roadmap_edges"] = report.roadmap_edges;
-  putAlias(j, "vertices", "roadmap_vertices");
-  putAlias(j, "edges", "roadmap_edges");
+  putRoadmapAliases(j);
   j["grew"] = report.grew;
   j["save_s"] = report.save_s;
   j["solved"] = report.solved;
@@ -244,10 +244,7 @@ void printText(const QueryReport& report) {
 
 int runQuery(const QueryOptions& o) {
   const QueryReport r = computeQuery(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(r, o.json);
   return r.solved == r.answers.size() ? kExitSolved : kExitNoSolution;
 }
 

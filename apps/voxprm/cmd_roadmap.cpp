@@ -14,12 +14,13 @@
 
 #include "command.h"
 #include "planner_options.h"
-#include "stats_json.h"
+#include "report_fields.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
 #include "voxprm/core/progress.h"
 #include "voxprm/core/timer.h"
+#include "voxprm/planning/stats_fields.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/problem/roadmap_file.h"
 
@@ -46,10 +47,8 @@ std::string megabytes(std::uintmax_t bytes) {
 
 /// What roadmap build did.
 struct BuildReport {
-  std::string problem{};  // the problem's name
-  std::string cfg{}, out{}, planner{}, sampler{}, connect{};
-  std::uint64_t seed{0};
-  unsigned threads{0};
+  PlannerRun run{};
+  std::string out{}, connect{};
   std::size_t components{0};
   /// The checker's counts over preparation (start and goal checks, the sampler) and growth.
   CheckCounters checks{};
@@ -90,14 +89,10 @@ BuildReport computeBuild(const BuildOptions& o) {
   Progress progress("roadmap samples", by_time ? 0 : target, !quiet() && !o.json);
   options.progress = &progress;
   ProblemRoadmap roadmap(pb, options);
-  BuildReport r{.problem = pb.name,
-                .cfg = o.cfg,
-                .out = o.out,
-                .planner = options.planner,
-                .sampler = options.sampler,
-                .connect = o.connect,
-                .seed = options.seed,
-                .threads = options.threads};
+  BuildReport r{
+      .run = {pb.name, o.cfg, options.planner, options.sampler, options.seed, options.threads},
+      .out = o.out,
+      .connect = o.connect};
   const double preprocess_s = wall.seconds();
   const Deadline deadline(o.time_limit_s ? *o.time_limit_s - preprocess_s : 1e9);
   if (by_time)
@@ -120,19 +115,13 @@ BuildReport computeBuild(const BuildOptions& o) {
 
 void printJson(const BuildReport& r) {
   nlohmann::json j;
-  j["problem"] = r.problem;
-  j["cfg"] = r.cfg;
+  putFields(j, r.run);
   j["out"] = r.out;
-  j["planner"] = r.planner;
-  j["sampler"] = r.sampler;
-  j["seed"] = r.seed;
   j["connect"] = r.connect;
-  j["threads"] = r.threads;
   j["components"] = r.components;
   putFields(j, r.checks);
   putFields(j, r.stats);
-  putAlias(j, "vertices", "roadmap_vertices");
-  putAlias(j, "edges", "roadmap_edges");
+  putRoadmapAliases(j);
   j["grow_s"] = r.grow_s;
   j["save_s"] = r.save_s;
   j["time_s"] = r.time_s;
@@ -143,8 +132,7 @@ void printJson(const BuildReport& r) {
 
 void printText(const BuildReport& r) {
   std::cout << std::fixed << std::setprecision(3);
-  std::cout << r.problem << ": " << r.planner << " roadmap with the " << r.sampler
-            << " sampler, seed " << r.seed << ", " << r.threads << " thread(s)\n";
+  printHeadline(r.run, " roadmap");
   std::cout << r.stats.roadmap_vertices << " vertices, " << r.stats.roadmap_edges << " edges, "
             << r.components << " components from " << r.stats.samples_drawn << " samples in "
             << r.grow_s << " s (preprocessing " << r.stats.preprocess_s << " s)\n";
@@ -153,11 +141,7 @@ void printText(const BuildReport& r) {
 }
 
 int runBuild(const BuildOptions& o) {
-  const BuildReport r = computeBuild(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(computeBuild(o), o.json);
   return kExitSolved;
 }
 
@@ -213,8 +197,7 @@ void printJson(const InfoReport& r) {
   j["queries"] = r.queries;
   j["roadmap_vertices"] = r.roadmap_vertices;
   j["roadmap_edges"] = r.roadmap_edges;
-  putAlias(j, "vertices", "roadmap_vertices");
-  putAlias(j, "edges", "roadmap_edges");
+  putRoadmapAliases(j);
   j["world_hash"] = hex(r.signature.world_hash);
   j["robot_hash"] = hex(r.signature.robot_hash);
   j["voxel_map"] = r.voxel_dims.has_value();
@@ -234,11 +217,7 @@ void printText(const InfoReport& r) {
 }
 
 int runInfo(const std::string& file, bool json) {
-  const InfoReport r = computeInfo(file);
-  if (json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(computeInfo(file), json);
   return kExitSolved;
 }
 

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "command.h"
-#include "stats_json.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/core/error.h"
+#include "voxprm/planning/stats_fields.h"
 #include "voxprm/problem/problem.h"
 
 namespace voxprm::cli {
@@ -139,10 +139,7 @@ void printText(const ValidateReport& r) {
 
 int runValidate(const ValidateOptions& o) {
   const ValidateReport r = computeValidate(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(r, o.json);
   return r.check.valid() ? kExitSolved : kExitPathInvalid;
 }
 

@@ -160,11 +160,7 @@ void printText(const ViewReport& r) {
 }
 
 int runView(const ViewOptions& o) {
-  const ViewReport r = computeView(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(computeView(o), o.json);
   return kExitSolved;
 }
 

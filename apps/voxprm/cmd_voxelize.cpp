@@ -330,11 +330,7 @@ void printText(const VoxelizeReport& r) {
 }
 
 int runVoxelize(const VoxelizeOptions& o) {
-  const VoxelizeReport r = computeVoxelize(o);
-  if (o.json)
-    printJson(r);
-  else
-    printText(r);
+  printReport(computeVoxelize(o), o.json);
   return kExitSolved;
 }
 

@@ -35,4 +35,14 @@ struct Registrar {
 bool quiet();
 void setQuiet(bool q);
 
+/// Prints a command's report: printJson(report) with --json, else printText(report) (found by
+/// argument-dependent lookup beside the report's type).
+template <class Report>
+void printReport(const Report& report, bool json) {
+  if (json)
+    printJson(report);
+  else
+    printText(report);
+}
+
 }  // namespace voxprm::cli

@@ -9,12 +9,12 @@
 
 #include "bindings.h"
 #include "convert.h"
-#include "stats_dict.h"
 #include "voxel_map.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/names.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
+#include "voxprm/planning/stats_fields.h"
 #include "voxprm/problem/planning_setup.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"

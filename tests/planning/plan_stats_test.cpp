@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "voxprm/planning/planner.h"
 #include "voxprm/planning/roadmap_planner.h"
+#include "voxprm/planning/stats_fields.h"
 
 namespace voxprm {
 namespace {
@@ -72,6 +74,26 @@ TEST(QueryStats, TheTableListsItsFieldsThenItsSearchsUnderNamesOfTheirOwn) {
   std::size_t plan_fields = 0;
   PlanStats::forEachField(q.search, [&](const char*, auto&) { ++plan_fields; });
   EXPECT_EQ(fields.size(), 10 + plan_fields - 3);
+}
+
+TEST(StatsFields, PutFieldsWritesEveryFieldOfTheTablesUnderItsName) {
+  QueryStats q;
+  q.total_s = 0.5;
+  q.search.checks.fcl_calls = 7;
+  q.search.roadmap_vertices = 40;
+  q.search.solve_s = 9.0;  // the query's total_s is listed instead
+  std::map<std::string, double> out;
+  putFields(out, q);
+  std::size_t expected = 0;
+  QueryStats::forEachField(q, [&](const char*, const auto&) { ++expected; });
+  CheckCounters::forEachField([&](const char*, auto) { ++expected; });
+  EXPECT_EQ(out.size(), expected);
+  EXPECT_EQ(out.at("total_s"), 0.5);
+  EXPECT_EQ(out.at("fcl_calls"), 7);
+  EXPECT_EQ(out.at("roadmap_vertices"), 40);
+  EXPECT_EQ(out.count("solve_s"), 0u);
+  putAlias(out, "time_s", "total_s");
+  EXPECT_EQ(out.at("time_s"), 0.5);
 }
 
 }  // namespace
