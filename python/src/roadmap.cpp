@@ -126,9 +126,48 @@ PyQueryResult queryRoadmap(PyRoadmap& self, const PoseArray& start, const PoseAr
   return out;
 }
 
-}  // namespace
+/// A read-only property of a roadmap, read under its mutex: f(const ProblemRoadmap&).
+template <class F>
+auto locked(F f) {
+  return [f](const PyRoadmap& r) {
+    const std::lock_guard lock(r.mutex());
+    return f(r.get());
+  };
+}
 
-void bindRoadmap(py::module_& m) {
+py::array_t<double> posesArray(const ProblemRoadmap& r) {
+  const Roadmap& map = r.planner().roadmap();
+  std::vector<Pose> poses;
+  for (std::uint32_t v = 0; v < map.vertexCount(); ++v) poses.push_back(map.pose(v));
+  return pathArray(poses);
+}
+
+py::array_t<std::uint32_t> edgeArray(const ProblemRoadmap& r) {
+  const std::vector<RoadmapEdge> edges = r.planner().edges();
+  py::array_t<std::uint32_t> a({static_cast<py::ssize_t>(edges.size()), py::ssize_t{2}});
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    a.mutable_data()[2 * i] = edges[i].u;
+    a.mutable_data()[2 * i + 1] = edges[i].v;
+  }
+  return a;
+}
+
+py::dict optionsDict(const ProblemRoadmap& r) {
+  const RoadmapOptions& o = r.options();
+  py::dict d;
+  d["planner"] = o.planner;
+  d["sampler"] = o.sampler;
+  d["resolution"] = o.resolution;
+  d["relaxation"] = o.relaxation;
+  d["seed"] = o.seed;
+  d["neighbors"] = o.neighbors;
+  d["neighbor_rotation_weight"] = o.neighbor_rotation_weight;
+  d["batch_size"] = o.batch_size;
+  d["threads"] = o.threads;
+  return d;
+}
+
+void bindQueryResult(py::module_& m) {
   py::class_<PyQueryResult>(m, "QueryResult", "What Roadmap.query_result found.")
       .def_readonly("status", &PyQueryResult::status,
                     "'solved', 'disconnected', 'timeout', 'invalid start' or 'invalid goal'.")
@@ -141,7 +180,9 @@ void bindRoadmap(py::module_& m) {
         return "<voxprm.QueryResult " + r.status + ", " + std::to_string(r.path.shape(0)) +
                " states>";
       });
+}
 
+void bindRoadmapClass(py::module_& m) {
   py::class_<PyRoadmap>(m, "Roadmap",
                         "A problem's multi-query roadmap (build_roadmap or load_roadmap).")
       .def(
@@ -165,90 +206,44 @@ void bindRoadmap(py::module_& m) {
           py::arg("start"), py::arg("goal"), py::kw_only(), py::arg("time_limit") = 10.0,
           py::arg("grow") = false,
           "query_result(...).path: the (N, 7) path, empty (0, 7) when there is none.")
-      .def_property_readonly("vertices",
-                             [](const PyRoadmap& r) {
-                               const std::lock_guard lock(r.mutex());
-                               return r.get().planner().roadmap().vertexCount();
-                             })
-      .def_property_readonly("edges",
-                             [](const PyRoadmap& r) {
-                               const std::lock_guard lock(r.mutex());
-                               return r.get().planner().roadmap().edgeCount();
-                             })
-      .def_property_readonly("components",
-                             [](const PyRoadmap& r) {
-                               const std::lock_guard lock(r.mutex());
-                               return r.get().planner().componentCount();
-                             })
-      .def_property_readonly("samples_drawn",
-                             [](const PyRoadmap& r) {
-                               const std::lock_guard lock(r.mutex());
-                               return r.get().planner().samplesDrawn();
-                             })
+      .def_property_readonly("vertices", locked([](const ProblemRoadmap& r) {
+                               return r.planner().roadmap().vertexCount();
+                             }))
+      .def_property_readonly("edges", locked([](const ProblemRoadmap& r) {
+                               return r.planner().roadmap().edgeCount();
+                             }))
+      .def_property_readonly("components", locked([](const ProblemRoadmap& r) {
+                               return r.planner().componentCount();
+                             }))
+      .def_property_readonly("samples_drawn", locked([](const ProblemRoadmap& r) {
+                               return r.planner().samplesDrawn();
+                             }))
+      .def_property_readonly("poses", locked(posesArray),
+                             "(V, 7) float64, the vertices' poses (a copy).")
+      .def_property_readonly("edge_list", locked(edgeArray),
+                             "(E, 2) uint32 vertex pairs u < v (a copy).")
+      .def_property_readonly("options", locked(optionsDict))
       .def_property_readonly(
-          "poses",
-          [](const PyRoadmap& r) {
-            const std::lock_guard lock(r.mutex());
-
-            const Roadmap& map = r.get().planner().roadmap();
-            std::vector<Pose> poses;
-            for (std::uint32_t v = 0; v < map.vertexCount(); ++v) poses.push_back(map.pose(v));
-            return pathArray(poses);
-          },
-          "(V, 7) float64, the vertices' poses (a copy).")
-      .def_property_readonly(
-          "edge_list",
-          [](const PyRoadmap& r) {
-            const std::lock_guard lock(r.mutex());
-
-            const std::vector<RoadmapEdge> edges = r.get().planner().edges();
-            py::array_t<std::uint32_t> a({static_cast<py::ssize_t>(edges.size()), py::ssize_t{2}});
-            for (std::size_t i = 0; i < edges.size(); ++i) {
-              a.mutable_data()[2 * i] = edges[i].u;
-              a.mutable_data()[2 * i + 1] = edges[i].v;
-            }
-            return a;
-          },
-          "(E, 2) uint32 vertex pairs u < v (a copy).")
-      .def_property_readonly("options",
-                             [](const PyRoadmap& r) {
-                               const std::lock_guard lock(r.mutex());
-
-                               const RoadmapOptions& o = r.get().options();
-                               py::dict d;
-                               d["planner"] = o.planner;
-                               d["sampler"] = o.sampler;
-                               d["resolution"] = o.resolution;
-                               d["relaxation"] = o.relaxation;
-                               d["seed"] = o.seed;
-                               d["neighbors"] = o.neighbors;
-                               d["neighbor_rotation_weight"] = o.neighbor_rotation_weight;
-                               d["batch_size"] = o.batch_size;
-                               d["threads"] = o.threads;
-                               return d;
-                             })
-      .def_property_readonly(
-          "voxel_map",
-          [](const PyRoadmap& r) -> py::object {
-            const std::lock_guard lock(r.mutex());
-
-            const auto& map = r.get().sampler().voxel_map;
+          "voxel_map", locked([](const ProblemRoadmap& r) -> py::object {
+            const auto& map = r.sampler().voxel_map;
             return map ? py::cast(PyVoxelMap(map)) : py::none();
-          },
+          }),
           "The voxel map the roadmap was built on (None for samplers without one).")
       .def_readonly("build_stats", &PyRoadmap::build_stats)
       .def_property_readonly("preprocess_s",
-                             [](const PyRoadmap& r) {
-                               const std::lock_guard lock(r.mutex());
-                               return r.get().preprocessSeconds();
-                             })
-      .def("__repr__", [](const PyRoadmap& r) {
-        const std::lock_guard lock(r.mutex());
+                             locked([](const ProblemRoadmap& r) { return r.preprocessSeconds(); }))
+      .def("__repr__", locked([](const ProblemRoadmap& r) {
+             const Roadmap& map = r.planner().roadmap();
+             return "<voxprm.Roadmap " + std::to_string(map.vertexCount()) + " vertices, " +
+                    std::to_string(map.edgeCount()) + " edges>";
+           }));
+}
 
-        const Roadmap& map = r.get().planner().roadmap();
-        return "<voxprm.Roadmap " + std::to_string(map.vertexCount()) + " vertices, " +
-               std::to_string(map.edgeCount()) + " edges>";
-      });
+}  // namespace
+
+void bindRoadmap(py::module_& m) {
+  bindQueryResult(m);
+  bindRoadmapClass(m);
 
   m.def(
       "build_roadmap",

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "bindings.h"
 #include "convert.h"
@@ -66,6 +67,26 @@ PyVoxelMap voxelize(const Problem& pb, int resolution, std::optional<double> vox
   return PyVoxelMap(std::make_shared<const VoxelMap>(buildVoxelMap(pb.world, pb.bounds, cfg)));
 }
 
+/// A property viewing one of the map's buffers: buffer(map) is a span of one value per voxel.
+template <class Buffer>
+auto bufferView(Buffer buffer) {
+  return [buffer](py::object self) {
+    const VoxelMap& map = self.cast<PyVoxelMap&>().map();
+    const auto values = buffer(map);
+    using T = std::remove_cv_t<typename decltype(values)::element_type>;
+    return gridView(py::dtype::of<T>(), values.data(), values.size(), map.grid(), self);
+  };
+}
+
+/// A property viewing one flag bit as a bool mask (PyVoxelMap::mask).
+auto maskView(std::uint8_t bit) {
+  return [bit](py::object self) {
+    PyVoxelMap& m = self.cast<PyVoxelMap&>();
+    const auto& mask = m.mask(bit);
+    return gridView(py::dtype("bool"), mask.data(), mask.size(), m.map().grid(), self);
+  };
+}
+
 }  // namespace
 
 void bindVoxelMap(py::module_& m) {
@@ -76,46 +97,21 @@ Grids are read-only NumPy arrays of shape (nz, ny, nx) in C order: arr[k, j, i] 
 origin + (i + 0.5, j + 0.5, k + 0.5) * voxel_size. flags, distance and medial_distance are views
 of the map's own buffers (no copy; each array's base is this object, which keeps them alive).)doc")
       .def_property_readonly(
-          "flags",
-          [](py::object self) {
-            const VoxelMap& map = self.cast<PyVoxelMap&>().map();
-            return gridView(py::dtype::of<std::uint8_t>(), map.flags().data(), map.flags().size(),
-                            map.grid(), self);
-          },
+          "flags", bufferView([](const VoxelMap& map) { return map.flags(); }),
           "uint8 per voxel: bit 1 occupied, bit 2 medial (the map's buffer, no copy).")
       .def_property_readonly(
-          "distance",
-          [](py::object self) {
-            const VoxelMap& map = self.cast<PyVoxelMap&>().map();
-            return gridView(py::dtype::of<float>(), map.distance().data(), map.distance().size(),
-                            map.grid(), self);
-          },
+          "distance", bufferView([](const VoxelMap& map) { return map.distance(); }),
           "float32 per voxel: distance (metres) from the voxel's centre to the nearest occupied "
           "voxel's centre, 0 when occupied, inf when nothing is (the map's buffer, no copy).")
       .def_property_readonly(
-          "medial_distance",
-          [](py::object self) {
-            const VoxelMap& map = self.cast<PyVoxelMap&>().map();
-            return gridView(py::dtype::of<float>(), map.medialDistance().data(),
-                            map.medialDistance().size(), map.grid(), self);
-          },
+          "medial_distance", bufferView([](const VoxelMap& map) { return map.medialDistance(); }),
           "float32 per voxel: distance (metres) to the nearest medial voxel; None unless built "
           "with medial_distance=True (the map's buffer, no copy).")
       .def_property_readonly(
-          "occupancy",
-          [](py::object self) {
-            PyVoxelMap& m = self.cast<PyVoxelMap&>();
-            const auto& mask = m.mask(kVoxelOccupied);
-            return gridView(py::dtype("bool"), mask.data(), mask.size(), m.map().grid(), self);
-          },
+          "occupancy", maskView(kVoxelOccupied),
           "bool per voxel: occupied (unpacked from flags once, then owned by this object).")
       .def_property_readonly(
-          "medial",
-          [](py::object self) {
-            PyVoxelMap& m = self.cast<PyVoxelMap&>();
-            const auto& mask = m.mask(kVoxelMedial);
-            return gridView(py::dtype("bool"), mask.data(), mask.size(), m.map().grid(), self);
-          },
+          "medial", maskView(kVoxelMedial),
           "bool per voxel: medial (unpacked from flags once, then owned by this object).")
       .def_property_readonly(
           "shape",
