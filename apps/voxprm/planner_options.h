@@ -1,12 +1,20 @@
 #pragma once
 // Planner options several subcommands share.
 #include <CLI/CLI.hpp>
-#include <sstream>
+#include <string>
 
-#include "voxprm/core/error.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/planning/planner.h"
+#include "voxprm/sampling/sampler_registry.h"
 
 namespace voxprm::cli {
+
+/// The voxel sampler's settings for a subcommand's --help footer, from the settings table.
+inline std::string voxelSettingsFooter() {
+  return "Voxel sampler settings (--sampler voxel:key=value,key=value; also medial, "
+         "medial-band):\n" +
+         voxelSamplerSettingsHelp();
+}
 
 /// --rotation-weight: PlannerConfig::neighbor_rotation_weight (0, the default, = the robot's).
 inline void addRotationWeightOption(CLI::App& sub, double& weight) {
@@ -17,12 +25,10 @@ inline void addRotationWeightOption(CLI::App& sub, double& weight) {
       ->capture_default_str();
 }
 
-/// @throws InputError "--rotation-weight: must be 0 (the robot's) or a positive number, got W"
+/// @throws InputError "--rotation-weight: must be a finite number >= 0, got W" (the rule of
+///         validNeighborRotationWeight)
 inline void requireRotationWeight(double weight) {
-  if (validNeighborRotationWeight(weight)) return;
-  std::ostringstream m;
-  m << "--rotation-weight: must be 0 (the robot's) or a positive number, got " << weight;
-  throw InputError(m.str());
+  requireNonNegative("--rotation-weight", weight);
 }
 
 }  // namespace voxprm::cli
