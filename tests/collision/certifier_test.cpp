@@ -12,11 +12,11 @@
 #include "voxprm/collision/certified_checker.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/collision/mesh_checker.h"
-#include "voxprm/voxel/voxel_map.h"
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/robot_radii.h"
 #include "voxprm/geometry/sphere_tree.h"
 #include "voxprm/problem/problem.h"
+#include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
 namespace {
