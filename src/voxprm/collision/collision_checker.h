@@ -9,7 +9,8 @@
 //  - CertifiedChecker (certified_checker.h): a decorator over another checker that answers
 //    what the voxel distance field proves (ClearanceCertifier) without asking it, with the same
 //    answers. Built once a sampler's map exists and handed to the planner.
-//  - tests/collision: a small fake checker over boxes, for tests of the contract itself.
+//  - tests/support/fake_checker.h: a small fake checker (a ball among boxes), for tests of the
+//    contract itself (tests/collision/checker_contract_test.cpp) and of planning on any checker.
 // DiscreteChecker below holds the motion algorithm they share (OMPL's DiscreteMotionValidator).
 //
 // Thread safety: every const member function of these interfaces may be called from several
