@@ -274,7 +274,7 @@ BenchReport computeBench(const BenchOptions& o) {
   const std::vector<Config> configs = configsOf(o);
   std::vector<Problem> problems;
   for (const auto& c : o.cfgs) problems.push_back(loadProblem(c));
-  std::filesystem::create_directories(o.out_dir);
+  createOutputFolder(o.out_dir);
 
   BenchReport report{.out_dir = o.out_dir};
   const std::size_t total = problems.size() * static_cast<std::size_t>(o.runs) * configs.size();

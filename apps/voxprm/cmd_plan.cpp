@@ -119,7 +119,7 @@ void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const 
     });
   }
   for (const Pose& x : r.path) path.push_back(x.p);
-  std::filesystem::create_directories(dir);
+  createOutputFolder(dir);
   const Vec3i at = map->grid()
                        .voxelContaining(pb.start.p)
                        .cwiseMax(0)

@@ -148,7 +148,7 @@ QueryReport computeQuery(const QueryOptions& o) {
   RoadmapPlanner& planner = roadmap.planner();
   const std::uint64_t samples_before = planner.samplesDrawn();
 
-  if (!o.out.empty() && !single) std::filesystem::create_directories(o.out);
+  if (!o.out.empty() && !single) createOutputFolder(o.out);
   for (std::size_t i = 0; i < queries.size(); ++i) {
     QueryReport::Answer a{.line = queries[i].line,
                           .result = planner.query(queries[i].start, queries[i].goal,

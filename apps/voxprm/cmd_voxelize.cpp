@@ -180,7 +180,7 @@ std::vector<std::filesystem::path> writeFiles(const VoxelizeOptions& o, const In
       }
       at_index.emplace_back(&spec, index);
     }
-    std::filesystem::create_directories(out_dir);
+    createOutputFolder(out_dir);
     for (const auto& [spec, index] : at_index) {
       files.push_back(out_dir / (in.name + "_slice_" + spec->text + ".png"));
       writeFileAtomic(files.back(), encodePng(renderSlice(map, spec->axis, index)));

@@ -1,12 +1,22 @@
 // voxprm command-line tool: dispatches to the registered subcommands and turns failures into
-// one clear line on stderr and an exit code (0 solved / ok, 1 no solution, 2 bad input).
+// one clear line on stderr and an exit code (0 solved / ok, 1 no solution, 2 bad input, 130 /
+// 143 / 129 stopped by SIGINT / SIGTERM / SIGHUP).
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <new>
+#include <thread>
 
 #include "command.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/file_io.h"
 
 namespace voxprm::cli {
 
@@ -23,12 +33,48 @@ void setQuiet(bool q) { g_quiet = q; }
 
 }  // namespace voxprm::cli
 
+namespace {
+
+/// SIGINT, SIGTERM and SIGHUP stop a run at once, whatever it is doing, and leave no partial
+/// output. The three are blocked in every thread (threads inherit the mask, so this runs before
+/// any is started) and one watcher thread waits for them with sigwait. On one, it removes the
+/// temporary files of writes in flight and the output folders this run made that are still
+/// empty, prints one line and ends the process with 128 + the signal's number, the shell's
+/// convention. Every finished output file is whole (writeFileAtomic renames only complete
+/// files), so a file that a stopped `roadmap build --out` would have replaced stays as it was.
+/// A signal the parent set to be ignored (a background job of a script ignores SIGINT) stays
+/// ignored: an ignored signal is discarded, never pending.
+/// SIGPIPE keeps its default action: when the reader of stdout goes away (`| head -c 10`) the
+/// process ends quietly. Reports go to stdout only after the output files are written, so
+/// those are whole too.
+void stopOnSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::signal(SIGPIPE, SIG_DFL);
+  std::thread([set] {
+    int sig = 0;
+    while (sigwait(&set, &sig) != 0) {
+    }
+    voxprm::removePartialOutputBeforeExit();
+    const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+    char line[64];
+    const int n = std::snprintf(line, sizeof line, "voxprm: stopped by %s\n", name);
+    (void)!::write(STDERR_FILENO, line, static_cast<std::size_t>(n));
+    ::_exit(128 + sig);
+  }).detach();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace voxprm;
+  stopOnSignals();
   CLI::App app{
       "voxprm: voxel-guided PRM motion planning for rigid bodies (SE(3)) among triangle "
       "meshes.\nExit status: 0 success or solved, 1 no solution within the limits, 2 bad input "
-      "or usage."};
+      "or usage, 130 / 143 / 129 stopped by SIGINT / SIGTERM / SIGHUP (no partial output)."};
   app.name("voxprm");
   app.require_subcommand(1);
   app.set_version_flag("--version", "voxprm 0.1.0");

@@ -9,6 +9,7 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "interrupt.h"
 #include "voxel_map.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/names.h"
@@ -47,8 +48,7 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
   std::size_t medial_voxels = 0;
   CheckCounters checks;
   double time_s = 0.0;
-  {
-    py::gil_scoped_release release;
+  runInterruptible([&](std::stop_token stop) {
     const Stopwatch wall;
     PlanningSetup setup(pb, {.sampler = sampler,
                              .threads = threads,
@@ -58,12 +58,12 @@ PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::stri
     config.threads = threads;
     config.seed = seed;
     auto p = makePlanner(planner, setup.planningContext(), config);
-    r = p->solve(Deadline(limit_s - wall.seconds()));
+    r = p->solve(Deadline(limit_s - wall.seconds(), std::move(stop)));
     time_s = wall.seconds();
     checks = setup.checker().counters();  // the set-up's start and goal checks and the solve
     medial_voxels = setup.sampler().medial_voxels;
     map = setup.sampler().voxel_map;
-  }
+  });
   PyPlanResult out;
   out.status = std::string(toString(r.status));
   out.message = r.message;
@@ -108,7 +108,8 @@ void bindPlan(py::module_& m) {
         py::arg("time_limit") = py::none(), py::arg("resolution") = 0, py::arg("relaxation") = -1,
         "Solves the problem as `voxprm plan` does: time_limit seconds for everything after "
         "loading (default: the cfg's, else 60); resolution/relaxation tune the voxel samplers "
-        "(0 / -1 = their own). Same seed, same path.");
+        "(0 / -1 = their own). Same seed, same path. Ctrl-C (KeyboardInterrupt) stops it; other "
+        "Python threads run while it plans.");
 }
 
 }  // namespace voxprm::python

@@ -16,6 +16,7 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "interrupt.h"
 #include "voxel_map.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
@@ -77,18 +78,17 @@ PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uin
   std::unique_ptr<ProblemRoadmap> rm;
   PlanStats stats;
   double grow_s = 0.0;
-  {
-    py::gil_scoped_release release;
+  runInterruptible([&](std::stop_token stop) {
     const Stopwatch wall;
     rm = std::make_unique<ProblemRoadmap>(*pb, options);
-    const Deadline deadline(time_limit_s.value_or(kNoTimeLimitS) - wall.seconds());
+    const Deadline deadline(time_limit_s.value_or(kNoTimeLimitS) - wall.seconds(), std::move(stop));
     const Stopwatch grow;
     if (samples)
       (void)rm->planner().growTo(*samples, deadline, stats);
     else
       (void)rm->planner().growFor(deadline, stats);
     grow_s = grow.seconds();
-  }
+  });
   stats.preprocess_s = rm->preprocessSeconds();
   PyRoadmap out(std::move(pb), std::move(rm));
   // The checker's counts over preparation (start and goal, the sampler) and growth.
@@ -113,11 +113,10 @@ PyQueryResult queryRoadmap(PyRoadmap& self, const PoseArray& start, const PoseAr
   const Pose a = poseArg(start, "start"), b = poseArg(goal, "goal");
   requireTimeLimit(time_limit_s);
   QueryResult r;
-  {
-    py::gil_scoped_release release;
+  runInterruptible([&](std::stop_token stop) {
     const std::lock_guard lock(self.mutex());
-    r = self.get().planner().query(a, b, Deadline(time_limit_s), grow);
-  }
+    r = self.get().planner().query(a, b, Deadline(time_limit_s, std::move(stop)), grow);
+  });
   PyQueryResult out;
   out.status = std::string(toString(r.status));
   out.message = r.message;
@@ -264,7 +263,8 @@ void bindRoadmap(py::module_& m) {
       py::arg("seed") = 1, py::arg("threads") = 2, py::arg("resolution") = 0,
       py::arg("relaxation") = -1,
       "Grows a multi-query roadmap (no start or goal) in whole batches until `samples` samples "
-      "were drawn or `time_limit` seconds passed, whichever comes first (give one or both).");
+      "were drawn or `time_limit` seconds passed, whichever comes first (give one or both). "
+      "Ctrl-C (KeyboardInterrupt) stops it; other Python threads run while it grows.");
 
   m.def("load_roadmap", &loadRoadmap, py::arg("path"), py::arg("problem"), py::kw_only(),
         py::arg("threads") = 2,
