@@ -1,0 +1,300 @@
+// Incremental exact Euclidean distance transform by dirty lines through the separable passes.
+//
+// Method. The squared Euclidean distance transform is separable (Felzenszwalb and Huttenlocher,
+// "Distance Transforms of Sampled Functions", Theory of Computing 8, 2012):
+//   g1 = Px(f),  g2 = Py(g1),  d = Pz(g2),
+// where f is 0 at sites and +inf elsewhere and each pass P_a maps every grid line along axis a
+// on its own: out(q) = min over q' of the line [(q - q')^2 + in(q')], the lower envelope of
+// parabolas, O(n) per line (FH's Algorithm 1, here in exact 64-bit integer arithmetic). With an
+// outside of sites, each line also gets parabolas at q' = -1 and q' = n with value 0: the
+// voxels beyond the box's faces along that axis (in the x pass they are the outside voxels of the
+// row; in the y and z passes the outside voxels have g = 0 at every coordinate, and a parabola
+// of value 0 just beyond the face is the lowest of them). This class keeps g1, g2 and d, and on
+// update() recomputes exactly the lines whose input may have changed:
+//   - x rows holding a site that changed, and every x row after a shift along x;
+//   - y columns holding a g1 value that the x pass changed, and every column after a y shift;
+//   - z lines holding a g2 value that the y pass changed, and every line after a z shift;
+//   - and the rows, columns and lines through the slabs that entered the box.
+// Lines are read and written in logical order through the circular offset, so a shift moves no
+// voxel: it changes the offset and resets the slots of the slabs that left.
+//
+// Why it is exact. Invariant: after update(), g1 = Px(f), g2 = Py(g1) and d = Pz(g2) for the
+// current sites and logical geometry. Each output line of P_a is a function of its input line
+// alone: the sequence of input values in logical order along a (for Px, the sites). Suppose the
+// invariant held before a batch of changes. An x row's sequence changes only if a site on it
+// changed, its slots entered the box, or the logical order along x changed (a shift along x):
+// all of these rows are recomputed, so g1 is right everywhere after the x pass. A y column's
+// input sequence, g1 along it in logical order, can differ from the one its stored g2 was
+// computed from only if a g1 value on it changed (each write of g1 compares the old value and
+// marks the column), or the logical order along y changed (a shift along y marks all columns),
+// or its slots entered (marked). A column with none of these has the same input sequence, so its
+// stored g2 is still its output - even where a slot now holds a different voxel of the world
+// with an equal value. So g2 is right after the y pass, and by the same argument d after the z
+// pass. Shifts along an axis keep the logical order along the other two, which is what makes
+// the comparison test valid for their lines. Truncation: clipping every pass's output at T^2
+// gives min(d^2, T^2), because min over q' of [min(in(q'), T^2) + (q - q')^2] =
+// min(out(q), T^2) (the q' = q term bounds it by T^2, and every other term is at least the
+// unclipped one or above T^2); clipped values stop changing beyond T, so changes die out there.
+// The oracle test (tests/voxel/incremental_edt_test.cpp) compares with a from-scratch transform
+// after seeded random sequences of site changes and shifts, with and without truncation and an
+// outside of sites.
+//
+// Cost. Per update: (x rows recomputed) nx + (y columns) ny + (z lines) nz, plus O(1) per changed
+// value; with truncation T, a change reaches at most the lines within T of it. Memory: 13 bytes
+// a voxel (sites, g1, g2, d) plus one byte per line and per voxel for marks.
+#include "voxprm/voxel/incremental_edt.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "voxprm/core/error.h"
+
+namespace voxprm {
+namespace {
+
+constexpr std::uint32_t kInf = kNoSiteSquared;
+
+/// Floor of a / b for b > 0.
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+}  // namespace
+
+/// Per-update scratch for one line: its input and output in logical order, and the envelope.
+struct IncrementalEdt::Scratch {
+  explicit Scratch(int n)
+      : in(static_cast<std::size_t>(n)),
+        out(static_cast<std::size_t>(n)),
+        v(static_cast<std::size_t>(n) + 2),
+        F(static_cast<std::size_t>(n) + 2),
+        f(static_cast<std::size_t>(n) + 2),
+        start(static_cast<std::size_t>(n) + 3) {}
+  std::vector<std::uint32_t> in, out;
+  std::vector<std::int64_t> v, F, f;
+  std::vector<std::int64_t> start;
+
+  /// out = the lower envelope of (q - q')^2 + in[q'] over q' in [0, n), with border parabolas
+  /// of value 0 at -1 and n when `border`; clipped at `clip`.
+  void envelope(int n, bool border, std::uint32_t clip) {
+    int k = -1;
+    auto push = [&](std::int64_t q, std::int64_t fq) {
+      const std::int64_t Fq = fq + q * q;
+      // Pop while the new parabola's intersection with the top lies at or left of the top's own
+      // left boundary: (Fq - F[k]) / (q - v[k]) <= (F[k] - F[k-1]) / (v[k] - v[k-1]), both
+      // denominators positive. |F| < 2^33 and |v| < 2^13: the products fit in 64 bits.
+      while (k > 0 && (Fq - F[k]) * (v[k] - v[k - 1]) <= (F[k] - F[k - 1]) * (q - v[k])) --k;
+      ++k;
+      v[k] = q;
+      F[k] = Fq;
+      f[k] = fq;
+    };
+    if (border) push(-1, 0);
+    for (int q = 0; q < n; ++q)
+      if (in[q] != kInf) push(q, in[q]);
+    if (border) push(n, 0);
+    if (k < 0) {
+      std::fill(out.begin(), out.begin() + n, clip);
+      return;
+    }
+    // Parabola m is the lowest for q > (F[m] - F[m-1]) / (2 (v[m] - v[m-1])).
+    start[0] = 0;
+    for (int m = 1; m <= k; ++m)
+      start[m] =
+          std::clamp<std::int64_t>(floorDiv(F[m] - F[m - 1], 2 * (v[m] - v[m - 1])) + 1, 0, n);
+    start[k + 1] = n;
+    for (int m = 0; m <= k; ++m) {
+      for (std::int64_t q = start[m]; q < start[m + 1]; ++q) {
+        const std::int64_t dq = q - v[m];
+        const std::int64_t value = dq * dq + f[m];
+        out[q] = value >= clip ? clip : static_cast<std::uint32_t>(value);
+      }
+    }
+  }
+};
+
+IncrementalEdt::IncrementalEdt(const Vec3i& dims, IncrementalEdtOptions options)
+    : dims_(dims), options_(options) {
+  for (int a = 0; a < 3; ++a)
+    VOXPRM_DEMAND(dims[a] >= 1 && dims[a] <= 4096, "IncrementalEdt: 1 <= n <= 4096 per axis");
+  const std::uint64_t n = static_cast<std::uint64_t>(dims.x()) * dims.y() * dims.z();
+  VOXPRM_DEMAND(n < (std::uint64_t{1} << 32), "IncrementalEdt: fewer than 2^32 voxels");
+  VOXPRM_DEMAND(options.truncation < 65536, "IncrementalEdt: truncation below 65536 voxels");
+  clip_ = options.truncation > 0 ? options.truncation * options.truncation : kInf;
+  sites_.assign(n, 0);
+  // No sites yet: every pass gives +inf (clipped), or the border's distances when the outside is
+  // sites; one update over every line establishes the invariant.
+  g1_.assign(n, clip_);
+  g2_.assign(n, clip_);
+  d_.assign(n, clip_);
+  xmark_.assign(static_cast<std::size_t>(dims.y()) * dims.z(), 0);
+  ymark_.assign(static_cast<std::size_t>(dims.x()) * dims.z(), 0);
+  zmark_.assign(static_cast<std::size_t>(dims.x()) * dims.y(), 0);
+  changed_mark_.assign(n, 0);
+  markAll(xmark_, xlist_);
+  markAll(ymark_, ylist_);
+  markAll(zmark_, zlist_);
+  (void)update();
+}
+
+std::uint32_t IncrementalEdt::physical(const Vec3i& v) const {
+  const auto wrap = [&](int a) {
+    const int p = v[a] + offset_[a];
+    return p >= dims_[a] ? p - dims_[a] : p;
+  };
+  return static_cast<std::uint32_t>(wrap(0) + dims_.x() * (wrap(1) + dims_.y() * wrap(2)));
+}
+
+Vec3i IncrementalEdt::logical(std::uint32_t p) const {
+  const int px = static_cast<int>(p % static_cast<std::uint32_t>(dims_.x()));
+  const std::uint32_t r = p / static_cast<std::uint32_t>(dims_.x());
+  const int py = static_cast<int>(r % static_cast<std::uint32_t>(dims_.y()));
+  const int pz = static_cast<int>(r / static_cast<std::uint32_t>(dims_.y()));
+  const Vec3i phys{px, py, pz};
+  Vec3i v;
+  for (int a = 0; a < 3; ++a) {
+    const int l = phys[a] - offset_[a];
+    v[a] = l < 0 ? l + dims_[a] : l;
+  }
+  return v;
+}
+
+void IncrementalEdt::mark(std::vector<std::uint8_t>& marks, std::vector<std::uint32_t>& list,
+                          std::uint32_t line) {
+  if (marks[line] != 0) return;
+  marks[line] = 1;
+  list.push_back(line);
+}
+
+void IncrementalEdt::markAll(std::vector<std::uint8_t>& marks, std::vector<std::uint32_t>& list) {
+  for (std::uint32_t l = 0; l < marks.size(); ++l) mark(marks, list, l);
+}
+
+void IncrementalEdt::markChanged(std::uint32_t p) {
+  if (changed_mark_[p] != 0) return;
+  changed_mark_[p] = 1;
+  changed_.push_back(p);
+}
+
+void IncrementalEdt::setSite(const Vec3i& v, bool site) {
+  const std::uint32_t p = physical(v);
+  const std::uint8_t s = site ? 1 : 0;
+  if (sites_[p] == s) return;
+  sites_[p] = s;
+  const std::uint32_t nx = static_cast<std::uint32_t>(dims_.x());
+  mark(xmark_, xlist_, p / nx);  // the row (py, pz)
+}
+
+void IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
+  const std::uint8_t s = entering_site ? 1 : 0;
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  for (int a = 0; a < 3; ++a) {
+    if (by[a] == 0) continue;
+    const int n = dims_[a];
+    const int count = std::min(n, std::abs(by[a]));
+    // The slots of the slabs that leave: logical [0, count) for a positive shift, [n - count, n)
+    // for a negative one; they become the entering slabs under the new offset.
+    const int first_logical = by[a] > 0 ? 0 : n - count;
+    std::vector<std::uint8_t> slab(static_cast<std::size_t>(n), 0);  // physical coordinate a
+    for (int t = 0; t < count; ++t) {
+      const int phys = (first_logical + t + offset_[a]) % n;
+      slab[static_cast<std::size_t>(phys)] = 1;
+    }
+    offset_[a] = static_cast<int>(((offset_[a] + by[a]) % n + n) % n);
+    for (int pz = 0; pz < nz; ++pz)
+      for (int py = 0; py < ny; ++py)
+        for (int px = 0; px < nx; ++px) {
+          const int c[3] = {px, py, pz};
+          if (slab[static_cast<std::size_t>(c[a])] == 0) continue;
+          const std::uint32_t p = static_cast<std::uint32_t>(px + nx * (py + ny * pz));
+          sites_[p] = s;
+          entered_.push_back(p);
+          mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
+          mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
+          mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
+        }
+    // The logical order along a changed for every line along a.
+    markAll(a == 0 ? xmark_ : a == 1 ? ymark_ : zmark_, a == 0 ? xlist_ : a == 1 ? ylist_ : zlist_);
+  }
+}
+
+const std::vector<std::uint32_t>& IncrementalEdt::update() {
+  for (std::uint32_t p : changed_) changed_mark_[p] = 0;
+  changed_.clear();
+  work_ = {};
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  const std::size_t sx = 1, sy = static_cast<std::size_t>(nx), sz = sy * ny;
+  const bool border = options_.outside_is_site;
+
+  // x pass: rows (py, pz); logical q is physical (q + ox) mod nx.
+  Scratch sc(std::max({nx, ny, nz}));
+  for (std::uint32_t row : xlist_) {
+    xmark_[row] = 0;
+    const std::size_t base = static_cast<std::size_t>(row) * sy;
+    const std::uint32_t pz = row / static_cast<std::uint32_t>(ny);
+    for (int q = 0; q < nx; ++q) {
+      const int px = (q + offset_.x()) % nx;
+      sc.in[q] = sites_[base + px * sx] != 0 ? 0 : kInf;
+    }
+    sc.envelope(nx, border, clip_);
+    for (int q = 0; q < nx; ++q) {
+      const int px = (q + offset_.x()) % nx;
+      std::uint32_t& g = g1_[base + px * sx];
+      if (g == sc.out[q]) continue;
+      g = sc.out[q];
+      mark(ymark_, ylist_, static_cast<std::uint32_t>(px) + static_cast<std::uint32_t>(nx) * pz);
+    }
+  }
+  work_.x_lines = xlist_.size();
+  xlist_.clear();
+
+  // y pass: columns (px, pz).
+  for (std::uint32_t col : ylist_) {
+    ymark_[col] = 0;
+    const std::uint32_t px = col % static_cast<std::uint32_t>(nx);
+    const std::uint32_t pz = col / static_cast<std::uint32_t>(nx);
+    const std::size_t base = px + pz * sz;
+    for (int q = 0; q < ny; ++q) sc.in[q] = g1_[base + ((q + offset_.y()) % ny) * sy];
+    sc.envelope(ny, border, clip_);
+    for (int q = 0; q < ny; ++q) {
+      const int py = (q + offset_.y()) % ny;
+      std::uint32_t& g = g2_[base + py * sy];
+      if (g == sc.out[q]) continue;
+      g = sc.out[q];
+      mark(zmark_, zlist_, px + static_cast<std::uint32_t>(nx) * static_cast<std::uint32_t>(py));
+    }
+  }
+  work_.y_lines = ylist_.size();
+  ylist_.clear();
+
+  // z pass: lines (px, py).
+  for (std::uint32_t line : zlist_) {
+    zmark_[line] = 0;
+    const std::size_t base = line;  // px + nx py
+    for (int q = 0; q < nz; ++q) sc.in[q] = g2_[base + ((q + offset_.z()) % nz) * sz];
+    sc.envelope(nz, border, clip_);
+    for (int q = 0; q < nz; ++q) {
+      const std::size_t p = base + ((q + offset_.z()) % nz) * sz;
+      if (d_[p] == sc.out[q]) continue;
+      d_[p] = sc.out[q];
+      markChanged(static_cast<std::uint32_t>(p));
+    }
+  }
+  work_.z_lines = zlist_.size();
+  zlist_.clear();
+
+  for (std::uint32_t p : entered_) markChanged(p);
+  entered_.clear();
+  return changed_;
+}
+
+std::vector<std::uint32_t> IncrementalEdt::logicalField() const {
+  std::vector<std::uint32_t> out(d_.size());
+  std::size_t i = 0;
+  for (int z = 0; z < dims_.z(); ++z)
+    for (int y = 0; y < dims_.y(); ++y)
+      for (int x = 0; x < dims_.x(); ++x) out[i++] = d_[physical({x, y, z})];
+  return out;
+}
+
+}  // namespace voxprm

@@ -1,0 +1,97 @@
+#pragma once
+// An exact squared Euclidean distance field over a fixed-size box of voxels whose sites (the
+// occupied voxels) change over time, and which can move (a rolling window: circular storage, no
+// voxel copied). After update(), every voxel's value equals, exactly, what a from-scratch
+// transform of the current sites gives; the work is in proportion to the grid lines whose input
+// changed, not to the grid. The method and its proof open incremental_edt.cpp.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "voxprm/core/types.h"
+
+namespace voxprm {
+
+/// "No site in reach": the value of every voxel of a box without sites (and no truncation).
+inline constexpr std::uint32_t kNoSiteSquared = 0xFFFFFFFFu;
+
+struct IncrementalEdtOptions {
+  /// 0: exact distances. T > 0: values are min(d^2, T^2), exact too, and a change propagates
+  /// no further than T voxels, which bounds the work of an update.
+  std::uint32_t truncation{0};
+  /// Whether everything outside the box counts as a site (an unknown outside treated as
+  /// occupied); otherwise the outside is empty space.
+  bool outside_is_site{false};
+};
+
+/// The field lives in physical storage: voxel (i, j, k) of the box's logical coordinates
+/// (0 <= i < nx, ...) is stored at physical (i + o_x mod n_x, ...), linear index
+/// px + nx (py + ny pz), where o is the window's offset. shift() moves the box through the world
+/// by changing o; a voxel of the world keeps its physical slot while it stays in the box.
+class IncrementalEdt {
+ public:
+  /// An empty box (no sites). @pre 1 <= n_a <= 4096 per axis, nx ny nz < 2^32
+  explicit IncrementalEdt(const Vec3i& dims, IncrementalEdtOptions options = {});
+
+  [[nodiscard]] const Vec3i& dims() const { return dims_; }
+  [[nodiscard]] const Vec3i& offset() const { return offset_; }
+  [[nodiscard]] const IncrementalEdtOptions& options() const { return options_; }
+  /// The physical linear index of logical voxel `v`. @pre 0 <= v < dims
+  [[nodiscard]] std::uint32_t physical(const Vec3i& v) const;
+  /// The logical coordinates of physical linear index `p`.
+  [[nodiscard]] Vec3i logical(std::uint32_t p) const;
+
+  /// Makes logical voxel `v` a site or not; takes effect at the next update().
+  void setSite(const Vec3i& v, bool site);
+  [[nodiscard]] bool site(const Vec3i& v) const { return sites_[physical(v)] != 0; }
+
+  /// Moves the box by `by` voxels through the world: the voxel at logical v afterwards is the
+  /// one that was at v + by. The slabs that leave the box are dropped; the slabs that enter take
+  /// their place in the same physical slots, with site = `entering_site` (unknown space as
+  /// occupied or free). Takes effect at the next update().
+  void shift(const Vec3i& by, bool entering_site);
+
+  /// Brings the field up to date with every setSite and shift since the last update.
+  /// @return the physical indices of the voxels whose value changed, plus every voxel that
+  ///         entered the box (each once, in no particular order); valid until the next call.
+  const std::vector<std::uint32_t>& update();
+
+  /// The squared distance, in voxel units, from logical voxel v to its nearest site
+  /// (min(d^2, T^2) with truncation; kNoSiteSquared when the box has no site and no truncation).
+  [[nodiscard]] std::uint32_t squared(const Vec3i& v) const { return d_[physical(v)]; }
+  /// The same by physical index.
+  [[nodiscard]] std::uint32_t squaredAt(std::uint32_t p) const { return d_[p]; }
+  /// The whole field in logical order (index i + nx (j + ny k)): for tests and output.
+  [[nodiscard]] std::vector<std::uint32_t> logicalField() const;
+
+  /// Lines each pass recomputed in the last update(): the measure of its work.
+  struct Work {
+    std::uint64_t x_lines{0}, y_lines{0}, z_lines{0};
+  };
+  [[nodiscard]] const Work& lastWork() const { return work_; }
+  /// Bytes of storage per voxel (sites, two intermediate passes, the field).
+  static constexpr std::size_t kBytesPerVoxel = 1 + 4 + 4 + 4;
+
+ private:
+  struct Scratch;
+  void markAll(std::vector<std::uint8_t>& marks, std::vector<std::uint32_t>& list);
+  static void mark(std::vector<std::uint8_t>& marks, std::vector<std::uint32_t>& list,
+                   std::uint32_t line);
+  void markChanged(std::uint32_t p);
+
+  Vec3i dims_;
+  Vec3i offset_{0, 0, 0};
+  IncrementalEdtOptions options_;
+  std::uint32_t clip_;  // T^2, or kNoSiteSquared
+  std::vector<std::uint8_t> sites_;
+  std::vector<std::uint32_t> g1_, g2_, d_;  // after the x pass, the y pass, the z pass
+  // Lines to recompute per pass: x rows by (py, pz), y columns by (px, pz), z lines by (px, py).
+  std::vector<std::uint8_t> xmark_, ymark_, zmark_;
+  std::vector<std::uint32_t> xlist_, ylist_, zlist_;
+  std::vector<std::uint8_t> changed_mark_;
+  std::vector<std::uint32_t> changed_;
+  std::vector<std::uint32_t> entered_;  // physical slots that entered since the last update
+  Work work_;
+};
+
+}  // namespace voxprm
