@@ -185,9 +185,10 @@ void IncrementalEdt::setSite(const Vec3i& v, bool site) {
   mark(xmark_, xlist_, p / nx);  // the row (py, pz)
 }
 
-void IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
+std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
   const std::uint8_t s = entering_site ? 1 : 0;
   const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  std::vector<std::uint32_t> entered;
   for (int a = 0; a < 3; ++a) {
     if (by[a] == 0) continue;
     const int n = dims_[a];
@@ -209,6 +210,7 @@ void IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
           const std::uint32_t p = static_cast<std::uint32_t>(px + nx * (py + ny * pz));
           sites_[p] = s;
           entered_.push_back(p);
+          entered.push_back(p);
           mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
           mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
           mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
@@ -216,6 +218,10 @@ void IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
     // The logical order along a changed for every line along a.
     markAll(a == 0 ? xmark_ : a == 1 ? ymark_ : zmark_, a == 0 ? xlist_ : a == 1 ? ylist_ : zlist_);
   }
+  // A slot in the slabs of two axes entered twice.
+  std::sort(entered.begin(), entered.end());
+  entered.erase(std::unique(entered.begin(), entered.end()), entered.end());
+  return entered;
 }
 
 const std::vector<std::uint32_t>& IncrementalEdt::update() {

@@ -49,7 +49,8 @@ class IncrementalEdt {
   /// one that was at v + by. The slabs that leave the box are dropped; the slabs that enter take
   /// their place in the same physical slots, with site = `entering_site` (unknown space as
   /// occupied or free). Takes effect at the next update().
-  void shift(const Vec3i& by, bool entering_site);
+  /// @return the physical slots that entered (each once), for a map that shares the layout
+  std::vector<std::uint32_t> shift(const Vec3i& by, bool entering_site);
 
   /// Brings the field up to date with every setSite and shift since the last update.
   /// @return the physical indices of the voxels whose value changed, plus every voxel that

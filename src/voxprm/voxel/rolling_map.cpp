@@ -1,0 +1,145 @@
+// Rolling occupancy map with an incremental distance field; see rolling_map.h for the model.
+// Cost of a scan: the cells its rays walk (each ray clipped to the window) plus one update per
+// distinct voxel touched; the distance field's update is IncrementalEdt's.
+#include "voxprm/voxel/rolling_map.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "voxprm/core/error.h"
+#include "voxprm/voxel/ray_walk.h"
+
+namespace voxprm {
+namespace {
+
+constexpr float kUnknown = std::numeric_limits<float>::quiet_NaN();
+
+/// Clips the segment a -> b (index space) to the box [lo, hi) shrunk by a hair, so that the
+/// clipped end's floor stays inside: Liang-Barsky. @return false when it misses the box
+bool clipSegment(Vec3& a, Vec3& b, const Vec3& lo, const Vec3& hi, bool& end_clipped) {
+  constexpr double kHair = 1e-9;
+  double t0 = 0.0, t1 = 1.0;
+  const Vec3 d = b - a;
+  for (int i = 0; i < 3; ++i) {
+    const double l = lo[i], h = hi[i] - kHair * std::max(1.0, std::abs(hi[i]));
+    if (d[i] == 0.0) {
+      if (a[i] < l || a[i] > h) return false;
+      continue;
+    }
+    double s0 = (l - a[i]) / d[i], s1 = (h - a[i]) / d[i];
+    if (s0 > s1) std::swap(s0, s1);
+    t0 = std::max(t0, s0);
+    t1 = std::min(t1, s1);
+    if (t0 > t1) return false;
+  }
+  end_clipped = t1 < 1.0;
+  const Vec3 a0 = a;
+  a = a0 + t0 * d;
+  b = a0 + t1 * d;
+  return true;
+}
+
+}  // namespace
+
+RollingMap::RollingMap(const RollingMapConfig& config, const Vec3& centre_world)
+    : config_(config),
+      edt_(config.dims,
+           {.truncation = config.truncation, .outside_is_site = config.unknown_is_occupied}) {
+  VOXPRM_DEMAND(config.voxel_size > 0 && std::isfinite(config.voxel_size),
+                "RollingMap: positive voxel size");
+  const std::size_t n = static_cast<std::size_t>(config.dims.prod());
+  odds_.assign(n, kUnknown);
+  mark_.assign(n, 0);
+  lo_ = latticeVoxel(centre_world) - config.dims / 2;
+  if (config.unknown_is_occupied)
+    for (int k = 0; k < config.dims.z(); ++k)
+      for (int j = 0; j < config.dims.y(); ++j)
+        for (int i = 0; i < config.dims.x(); ++i) edt_.setSite({i, j, k}, true);
+  (void)edt_.update();
+}
+
+Vec3i RollingMap::latticeVoxel(const Vec3& p_world) const {
+  const Vec3 x = (p_world - config_.lattice_origin) / config_.voxel_size;
+  return {static_cast<int>(std::floor(x.x())), static_cast<int>(std::floor(x.y())),
+          static_cast<int>(std::floor(x.z()))};
+}
+
+Vec3 RollingMap::centre(const Vec3i& c) const {
+  return config_.lattice_origin + (c.cast<double>() + Vec3::Constant(0.5)) * config_.voxel_size;
+}
+
+bool RollingMap::inWindow(const Vec3i& c) const {
+  const Vec3i v = c - lo_;
+  return (v.array() >= 0).all() && (v.array() < config_.dims.array()).all();
+}
+
+Vec3i RollingMap::moveTo(const Vec3& centre_world) {
+  const Vec3i lo = latticeVoxel(centre_world) - config_.dims / 2;
+  const Vec3i by = lo - lo_;
+  if (by == Vec3i::Zero()) return by;
+  for (std::uint32_t p : edt_.shift(by, config_.unknown_is_occupied)) odds_[p] = kUnknown;
+  lo_ = lo;
+  return by;
+}
+
+ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points_sensor) {
+  ScanStats st;
+  st.points = points_sensor.size();
+  const double h = config_.voxel_size;
+  const Vec3 lo = lo_.cast<double>(), hi = (lo_ + config_.dims).cast<double>();
+  const Vec3 origin_index = (sensor.p - config_.lattice_origin) / h;
+  touched_.clear();
+  for (const Vec3& ps : points_sensor) {
+    if (!ps.allFinite()) {
+      ++st.dropped_invalid;
+      continue;
+    }
+    const double range = ps.norm();
+    if (range < config_.min_range) {
+      ++st.dropped_near;
+      continue;
+    }
+    bool hit = true;
+    Vec3 pw = sensor.apply(ps);
+    if (range > config_.max_range) {
+      pw = sensor.p + (pw - sensor.p) * (config_.max_range / range);
+      hit = false;
+      ++st.max_range_rays;
+    }
+    Vec3 a = origin_index, b = (pw - config_.lattice_origin) / h;
+    bool end_clipped = false;
+    if (!clipSegment(a, b, lo, hi, end_clipped)) continue;
+    if (end_clipped) hit = false;  // the hit lies outside the window
+    const Vec3i last(static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y())),
+                     static_cast<int>(std::floor(b.z())));
+    st.cells_walked += walkSegment(a, b, [&](const Vec3i& c) {
+      const Vec3i v = (c - lo_).cwiseMax(0).cwiseMin(config_.dims - Vec3i::Ones());
+      const std::uint32_t p = edt_.physical(v);
+      const std::uint8_t m = (hit && c == last) ? 2 : 1;
+      if (mark_[p] == 0) touched_.push_back(p);
+      mark_[p] = std::max(mark_[p], m);
+      return true;
+    });
+  }
+  for (std::uint32_t p : touched_) {
+    const bool was_site = siteOf(odds_[p]);
+    float& o = odds_[p];
+    const float base = std::isnan(o) ? 0.0f : o;
+    if (mark_[p] == 2) {
+      o = std::min(base + config_.hit, config_.clamp_max);
+      ++st.hit_voxels;
+    } else {
+      o = std::max(base + config_.miss, config_.clamp_min);
+      ++st.free_voxels;
+    }
+    mark_[p] = 0;
+    const bool is_site = siteOf(o);
+    if (is_site != was_site) {
+      edt_.setSite(edt_.logical(p), is_site);
+      ++st.site_changes;
+    }
+  }
+  return st;
+}
+
+}  // namespace voxprm

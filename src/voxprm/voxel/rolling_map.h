@@ -1,0 +1,121 @@
+#pragma once
+// A map built from range scans in a window that moves with the sensor: clamped log-odds
+// occupancy with free-space clearing along every ray, and the window's exact distance field
+// kept up to date incrementally.
+//
+// Geometry. A fixed world lattice: lattice voxel (I, J, K) is the cell origin + [I, I+1) h x
+// [J, J+1) h x [K, K+1) h. The window holds the lattice voxels lo + [0, n) per axis; moving the
+// window changes lo by whole voxels, so a world point's lattice voxel never changes and world
+// <-> voxel conversion is exact across moves. Storage is circular (IncrementalEdt's layout): a
+// move by m voxels resets the m slabs that leave (they come back unknown) and copies nothing.
+//
+// Occupancy (as OctoMap, Hornung et al., Autonomous Robots 2013, with its defaults): each voxel
+// holds the log-odds of being occupied, or unknown (never observed). A scan's rays are walked
+// voxel by voxel (ray_walk.h); the end voxel of a ray that hit gains `hit`, every voxel it passed
+// loses `miss` (a voxel that is both in one scan counts as a hit, as OctoMap's insertPointCloud
+// does); values are clamped to [clamp_min, clamp_max], so that an obstacle that moves away is
+// cleared after a bounded number of scans through its old place. Rays longer than max_range
+// clear up to max_range and do not hit. A voxel is occupied when its log-odds exceed
+// `occupied_above`. The distance field's sites are the occupied voxels, and the unknown ones too
+// when `unknown_is_occupied`.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "voxprm/core/types.h"
+#include "voxprm/voxel/incremental_edt.h"
+
+namespace voxprm {
+
+/// log(p / (1 - p)).
+[[nodiscard]] inline float logOdds(double p) { return static_cast<float>(std::log(p / (1 - p))); }
+
+struct RollingMapConfig {
+  Vec3i dims{128, 128, 64};  ///< window voxels per axis
+  double voxel_size{1.0};    ///< h, in the world's units
+  Vec3 lattice_origin{Vec3::Zero()};
+  // OctoMap's defaults (octomap::OccupancyOcTreeBase): hit 0.7, miss 0.4, clamping 0.1192 and
+  // 0.971, occupancy threshold 0.5.
+  float hit{logOdds(0.7)};
+  float miss{logOdds(0.4)};  ///< negative
+  float clamp_min{logOdds(0.1192)};
+  float clamp_max{logOdds(0.971)};
+  float occupied_above{0.0f};
+  double min_range{0.0};  ///< points nearer the sensor are dropped (the robot itself)
+  double max_range{std::numeric_limits<double>::infinity()};
+  bool unknown_is_occupied{false};
+  std::uint32_t truncation{0};  ///< of the distance field, in voxels (0: exact everywhere)
+};
+
+/// What one scan did.
+struct ScanStats {
+  std::uint64_t points{0};
+  std::uint64_t dropped_near{0};     ///< nearer than min_range
+  std::uint64_t dropped_invalid{0};  ///< a NaN or infinite coordinate
+  std::uint64_t max_range_rays{0};   ///< longer than max_range: cleared, no hit
+  std::uint64_t hit_voxels{0};       ///< distinct voxels hit in the window
+  std::uint64_t free_voxels{0};      ///< distinct voxels passed (and not hit)
+  std::uint64_t cells_walked{0};     ///< voxels visited by the ray walks
+  std::uint64_t site_changes{0};     ///< voxels that became or stopped being sites
+};
+
+class RollingMap {
+ public:
+  /// A window of unknown voxels centred on `centre_world`. @pre config.voxel_size > 0
+  RollingMap(const RollingMapConfig& config, const Vec3& centre_world);
+
+  [[nodiscard]] const RollingMapConfig& config() const { return config_; }
+  [[nodiscard]] const Vec3i& dims() const { return config_.dims; }
+  /// The lattice voxel holding `p_world` (floor((p - origin) / h)).
+  [[nodiscard]] Vec3i latticeVoxel(const Vec3& p_world) const;
+  /// The centre of lattice voxel `c`.
+  [[nodiscard]] Vec3 centre(const Vec3i& c) const;
+  /// The lattice voxel of the window's logical voxel 0.
+  [[nodiscard]] const Vec3i& windowLow() const { return lo_; }
+  /// Whether lattice voxel `c` is in the window.
+  [[nodiscard]] bool inWindow(const Vec3i& c) const;
+
+  /// Moves the window so that `centre_world`'s voxel is at logical n / 2 (per axis). The slabs
+  /// that leave are dropped and come back unknown. @return the move, in voxels
+  Vec3i moveTo(const Vec3& centre_world);
+
+  /// Integrates one scan taken at `sensor` (T_world_sensor): points in the sensor frame.
+  ScanStats integrate(const Pose& sensor, std::span<const Vec3> points_sensor);
+
+  /// Brings the distance field up to date. @return the physical slots whose distance changed
+  const std::vector<std::uint32_t>& updateDistance() { return edt_.update(); }
+
+  /// Unknown (never observed since it entered the window). @pre inWindow(c)
+  [[nodiscard]] bool unknown(const Vec3i& c) const { return std::isnan(odds_[slot(c)]); }
+  /// Log-odds (NaN when unknown). @pre inWindow(c)
+  [[nodiscard]] float logOddsAt(const Vec3i& c) const { return odds_[slot(c)]; }
+  [[nodiscard]] bool occupied(const Vec3i& c) const {
+    return odds_[slot(c)] > config_.occupied_above;
+  }
+  /// Whether the distance field counts `c` as an obstacle. @pre inWindow(c)
+  [[nodiscard]] bool site(const Vec3i& c) const { return edt_.site(c - lo_); }
+  /// Squared distance in voxels to the nearest site, as of the last updateDistance().
+  [[nodiscard]] std::uint32_t squaredDistance(const Vec3i& c) const {
+    return edt_.squared(c - lo_);
+  }
+  [[nodiscard]] const IncrementalEdt& distanceField() const { return edt_; }
+  /// Bytes of storage per voxel: the log-odds, a scan mark, and the distance field's.
+  static constexpr std::size_t kBytesPerVoxel = 4 + 1 + IncrementalEdt::kBytesPerVoxel;
+
+ private:
+  [[nodiscard]] std::uint32_t slot(const Vec3i& c) const { return edt_.physical(c - lo_); }
+  [[nodiscard]] bool siteOf(float odds) const {
+    return std::isnan(odds) ? config_.unknown_is_occupied : odds > config_.occupied_above;
+  }
+
+  RollingMapConfig config_;
+  Vec3i lo_;
+  IncrementalEdt edt_;
+  std::vector<float> odds_;         // physical layout, NaN = unknown
+  std::vector<std::uint8_t> mark_;  // per scan: 1 passed, 2 hit
+  std::vector<std::uint32_t> touched_;
+};
+
+}  // namespace voxprm
