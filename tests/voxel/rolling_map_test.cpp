@@ -1,7 +1,7 @@
 // RollingMap: clearing of an obstacle that moves away (the exact number of scans OctoMap's
-// clamped log-odds need), the distance field against a from-scratch transform of the map's sites
-// after seeded random scans and moves, exact world <-> voxel across moves, and the points it
-// drops.
+// clamped log-odds need), the distance field, the medial voxels and the distance from them
+// against from-scratch passes over the map's sites after seeded random scans and moves, exact world
+// <-> voxel across moves, and the points it drops.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "voxprm/voxel/distance.h"
+#include "voxprm/voxel/grid.h"
+#include "voxprm/voxel/medial.h"
 #include "voxprm/voxel/rolling_map.h"
 
 namespace voxprm {
@@ -88,10 +90,12 @@ TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
     c.lattice_origin = Vec3(-3.2, 1.1, 0.4);
     c.unknown_is_occupied = unknown_occupied;
     c.max_range = 12.0;
+    c.medial_distance = true;
     std::mt19937_64 rng(unknown_occupied ? 2 : 1);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Vec3 at(5.0, 9.0, 5.0);
     RollingMap map(c, at);
+    std::size_t max_medial = 0;
     for (int s = 0; s < 40; ++s) {
       at += Vec3(u(rng), u(rng), 0.3 * u(rng));
       (void)map.moveTo(at);
@@ -117,6 +121,31 @@ TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
           }
       std::vector<float> dist(flags.size());
       distanceTransform(flags, 1, pd, {.threads = 1, .squared = true}, dist);
+      // Medial voxels: markMedial over the window's field (its own border counts as obstacle,
+      // as the map's does), and the distance from them.
+      std::vector<float> window(static_cast<std::size_t>(d.prod()));
+      for (int k = 0; k < d.z(); ++k)
+        for (int j = 0; j < d.y(); ++j)
+          for (int i = 0; i < d.x(); ++i)
+            window[static_cast<std::size_t>(i + d.x() * (j + d.y() * k))] =
+                dist[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))];
+      std::vector<std::uint8_t> medial(window.size(), 0);
+      const std::size_t medial_count = markMedial(window, d, c.relaxation, medial, 1);
+      ASSERT_EQ(map.medialVoxelCount(), medial_count) << "scan " << s;
+      max_medial = std::max(max_medial, medial_count);
+      std::vector<float> from_medial(window.size());
+      distanceTransform(medial, kVoxelMedial, d, {.threads = 1, .squared = true}, from_medial);
+      for (int k = 0; k < d.z(); ++k)
+        for (int j = 0; j < d.y(); ++j)
+          for (int i = 0; i < d.x(); ++i) {
+            const std::size_t at = static_cast<std::size_t>(i + d.x() * (j + d.y() * k));
+            const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
+            ASSERT_EQ(map.medial(cell), (medial[at] & kVoxelMedial) != 0)
+                << "scan " << s << " voxel " << i << " " << j << " " << k;
+            const float m = from_medial[at];
+            ASSERT_EQ(map.squaredMedialDistance(cell),
+                      std::isinf(m) ? kNoSiteSquared : static_cast<std::uint32_t>(m));
+          }
       for (int k = 0; k < d.z(); ++k)
         for (int j = 0; j < d.y(); ++j)
           for (int i = 0; i < d.x(); ++i) {
@@ -128,6 +157,7 @@ TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
                 << "scan " << s << " voxel " << i << " " << j << " " << k;
           }
     }
+    EXPECT_GT(max_medial, 50U) << "the oracle compared medial voxels";
   }
 }
 

@@ -47,15 +47,18 @@ RollingMap::RollingMap(const RollingMapConfig& config, const Vec3& centre_world)
            {.truncation = config.truncation, .outside_is_site = config.unknown_is_occupied}) {
   VOXPRM_DEMAND(config.voxel_size > 0 && std::isfinite(config.voxel_size),
                 "RollingMap: positive voxel size");
+  VOXPRM_DEMAND(config.relaxation >= 0 && config.relaxation <= 26, "RollingMap: relaxation 0..26");
   const std::size_t n = static_cast<std::size_t>(config.dims.prod());
   odds_.assign(n, kUnknown);
   mark_.assign(n, 0);
+  medial_.assign(n, 0);
+  if (config.medial_distance) medial_edt_.emplace(config.dims);
   lo_ = latticeVoxel(centre_world) - config.dims / 2;
   if (config.unknown_is_occupied)
     for (int k = 0; k < config.dims.z(); ++k)
       for (int j = 0; j < config.dims.y(); ++j)
         for (int i = 0; i < config.dims.x(); ++i) edt_.setSite({i, j, k}, true);
-  (void)edt_.update();
+  (void)updateDistance();
 }
 
 Vec3i RollingMap::latticeVoxel(const Vec3& p_world) const {
@@ -77,9 +80,72 @@ Vec3i RollingMap::moveTo(const Vec3& centre_world) {
   const Vec3i lo = latticeVoxel(centre_world) - config_.dims / 2;
   const Vec3i by = lo - lo_;
   if (by == Vec3i::Zero()) return by;
-  for (std::uint32_t p : edt_.shift(by, config_.unknown_is_occupied)) odds_[p] = kUnknown;
+  // Entering slots come in unknown and not medial (updateDistance decides); the medial field
+  // resets them to "no site" the same way.
+  for (std::uint32_t p : edt_.shift(by, config_.unknown_is_occupied)) {
+    odds_[p] = kUnknown;
+    if (medial_[p] != 0) --medial_count_;
+    medial_[p] = 0;
+  }
+  if (medial_edt_) (void)medial_edt_->shift(by, false);
   lo_ = lo;
+  // The faces on the side the window moved from hold voxels whose neighbours left.
+  const Vec3i& n = config_.dims;
+  for (int a = 0; a < 3; ++a) {
+    if (by[a] == 0) continue;
+    const int face = by[a] > 0 ? 0 : n[a] - 1;
+    Vec3i v;
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    v[a] = face;
+    for (v[c] = 0; v[c] < n[c]; ++v[c])
+      for (v[b] = 0; v[b] < n[b]; ++v[b]) face_slots_.push_back(edt_.physical(v));
+  }
   return by;
+}
+
+bool RollingMap::medialAt(const Vec3i& v) const {
+  const std::uint32_t d = edt_.squared(v);
+  if (d == 0 || d == kNoSiteSquared) return false;
+  const Vec3i& n = config_.dims;
+  int uphill = 0;
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0 && dk == 0) continue;
+        const Vec3i u = v + Vec3i(di, dj, dk);
+        // Outside the window counts as an obstacle (distance 0), as markMedial's border.
+        if ((u.array() < 0).any() || (u.array() >= n.array()).any()) continue;
+        if (edt_.squared(u) >= d && ++uphill > config_.relaxation) return false;
+      }
+  return true;
+}
+
+const std::vector<std::uint32_t>& RollingMap::updateDistance() {
+  const std::vector<std::uint32_t>& changed = edt_.update();
+  const Vec3i& n = config_.dims;
+  auto refresh = [&](std::uint32_t p) {
+    const Vec3i v = edt_.logical(p);
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const Vec3i u = v + Vec3i(di, dj, dk);
+          if ((u.array() < 0).any() || (u.array() >= n.array()).any()) continue;
+          const std::uint32_t q = edt_.physical(u);
+          const std::uint8_t m = medialAt(u) ? 1 : 0;
+          if (medial_[q] == m) continue;
+          medial_[q] = m;
+          if (m != 0)
+            ++medial_count_;
+          else
+            --medial_count_;
+          if (medial_edt_) medial_edt_->setSite(u, m != 0);
+        }
+  };
+  for (std::uint32_t p : changed) refresh(p);
+  for (std::uint32_t p : face_slots_) refresh(p);
+  face_slots_.clear();
+  if (medial_edt_) (void)medial_edt_->update();
+  return changed;
 }
 
 ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points_sensor) {

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -47,6 +48,10 @@ struct RollingMapConfig {
   double max_range{std::numeric_limits<double>::infinity()};
   bool unknown_is_occupied{false};
   std::uint32_t truncation{0};  ///< of the distance field, in voxels (0: exact everywhere)
+  /// The medial axis' relaxation factor (0..26; see medial.h's markMedial).
+  int relaxation{2};
+  /// Keep the distance from the medial voxels too (a second incremental field).
+  bool medial_distance{false};
 };
 
 /// What one scan did.
@@ -84,8 +89,20 @@ class RollingMap {
   /// Integrates one scan taken at `sensor` (T_world_sensor): points in the sensor frame.
   ScanStats integrate(const Pose& sensor, std::span<const Vec3> points_sensor);
 
-  /// Brings the distance field up to date. @return the physical slots whose distance changed
-  const std::vector<std::uint32_t>& updateDistance() { return edt_.update(); }
+  /// Brings the distance field, the medial voxels and (when kept) the distance from them up to
+  /// date. The medial flag of a voxel depends on its distance and its 26 neighbours', so it is
+  /// recomputed for the voxels whose distance changed, their neighbours, and after a move the
+  /// voxels of the window's new faces (whose outside neighbours changed).
+  /// @return the physical slots whose distance changed (and every slot that entered)
+  const std::vector<std::uint32_t>& updateDistance();
+  /// A medial voxel, as of the last updateDistance(). @pre inWindow(c)
+  [[nodiscard]] bool medial(const Vec3i& c) const { return medial_[slot(c)] != 0; }
+  [[nodiscard]] std::size_t medialVoxelCount() const { return medial_count_; }
+  /// Squared distance in voxels to the nearest medial voxel (kNoSiteSquared when none).
+  /// @pre config().medial_distance and inWindow(c)
+  [[nodiscard]] std::uint32_t squaredMedialDistance(const Vec3i& c) const {
+    return medial_edt_->squared(c - lo_);
+  }
 
   /// Unknown (never observed since it entered the window). @pre inWindow(c)
   [[nodiscard]] bool unknown(const Vec3i& c) const { return std::isnan(odds_[slot(c)]); }
@@ -101,8 +118,11 @@ class RollingMap {
     return edt_.squared(c - lo_);
   }
   [[nodiscard]] const IncrementalEdt& distanceField() const { return edt_; }
-  /// Bytes of storage per voxel: the log-odds, a scan mark, and the distance field's.
-  static constexpr std::size_t kBytesPerVoxel = 4 + 1 + IncrementalEdt::kBytesPerVoxel;
+  /// Bytes of storage per voxel: the log-odds, a scan mark, the medial flag and the distance
+  /// field's (twice with the medial distance).
+  [[nodiscard]] std::size_t bytesPerVoxel() const {
+    return 4 + 1 + 1 + IncrementalEdt::kBytesPerVoxel * (medial_edt_ ? 2 : 1);
+  }
 
  private:
   [[nodiscard]] std::uint32_t slot(const Vec3i& c) const { return edt_.physical(c - lo_); }
@@ -110,11 +130,18 @@ class RollingMap {
     return std::isnan(odds) ? config_.unknown_is_occupied : odds > config_.occupied_above;
   }
 
+  /// Whether logical voxel v is a relaxed local maximum of the distance field.
+  [[nodiscard]] bool medialAt(const Vec3i& v) const;
+
   RollingMapConfig config_;
   Vec3i lo_;
   IncrementalEdt edt_;
-  std::vector<float> odds_;         // physical layout, NaN = unknown
-  std::vector<std::uint8_t> mark_;  // per scan: 1 passed, 2 hit
+  std::optional<IncrementalEdt> medial_edt_;
+  std::vector<std::uint8_t> medial_;  // physical layout
+  std::size_t medial_count_{0};
+  std::vector<std::uint32_t> face_slots_;  // the window's new faces after moves (physical)
+  std::vector<float> odds_;                // physical layout, NaN = unknown
+  std::vector<std::uint8_t> mark_;         // per scan: 1 passed, 2 hit
   std::vector<std::uint32_t> touched_;
 };
 
