@@ -16,6 +16,7 @@
 #include "voxprm/core/rng.h"
 #include "voxprm/geometry/robot_radii.h"
 #include "voxprm/sampling/voxel_sampler.h"
+#include "voxprm/voxel/rolling_map.h"
 #include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
@@ -169,6 +170,68 @@ TEST(VoxelField, TheSamplerAndTheCertificateReadOnlyTheInterface) {
   EXPECT_GT(found, 200);
   EXPECT_EQ(a.counters(), b.counters());
   EXPECT_GT(a.counters().certified_states, 0u);
+}
+
+/// A rolling sensor map over the dense map's grid (lattice and window aligned with it), every
+/// voxel observed as the dense map has it: occupied at the clamp's top, free at its bottom.
+std::shared_ptr<RollingMap> rollingCopy(const VoxelMap& dense) {
+  const GridGeometry& g = dense.grid();
+  RollingMapConfig c;
+  c.dims = g.dims();
+  c.voxel_size = g.voxelSize();
+  c.lattice_origin = g.origin();
+  c.relaxation = dense.relaxation();
+  c.medial_distance = dense.hasMedialDistance();
+  const Vec3 centre =
+      g.origin() + ((g.dims() / 2).cast<double>() + Vec3::Constant(0.5)) * g.voxelSize();
+  auto map = std::make_shared<RollingMap>(c, centre);
+  EXPECT_EQ(map->windowLow(), Vec3i::Zero());
+  for (std::size_t id = 0; id < g.voxelCount(); ++id)
+    map->setLogOdds(g.voxel(id), dense.occupied(id) ? c.clamp_max : c.clamp_min);
+  (void)map->updateDistance();
+  return map;
+}
+
+// A map built from sensors stands in for the dense map: filled with the same occupancy, the
+// rolling window's incremental fields give the dense map's distances, medial voxels, medial
+// distances and selections bit for bit, so the sampler builds the same candidates and draws
+// the same poses.
+TEST(VoxelField, ARollingSensorMapReadsAsTheDenseMap) {
+  const Room r;
+  const auto built = VoxelGuide::build(r.world, r.robot, r.bounds, r.config());
+  const VoxelMap& dense = *built->denseMap();
+  ASSERT_TRUE(dense.hasMedialDistance());
+  const std::shared_ptr<const RollingMap> rolling = rollingCopy(dense);
+  EXPECT_EQ(rolling->grid().origin(), dense.grid().origin());
+  EXPECT_EQ(rolling->freeVoxelCount(), dense.freeVoxelCount());
+  EXPECT_EQ(rolling->medialVoxelCount(), dense.medialVoxelCount());
+  for (std::size_t id = 0; id < dense.grid().voxelCount(); ++id) {
+    ASSERT_EQ(rolling->voxelDistance(id), dense.voxelDistance(id)) << id;
+    ASSERT_EQ(rolling->medial(id), dense.medial(id)) << id;
+    ASSERT_EQ(rolling->voxelMedialDistance(id), dense.voxelMedialDistance(id)) << id;
+  }
+  Rng rng(11);
+  for (int i = 0; i < 40; ++i) {
+    VoxelQuery q;
+    q.free_only = rng.uniform01() < 0.8;
+    q.medial_only = rng.uniform01() < 0.3;
+    q.min_clearance_m = rng.uniform(-0.5, 0.6);
+    q.max_clearance_m = q.min_clearance_m + rng.uniform(0.0, 2.0);
+    if (rng.uniform01() < 0.5) q.max_medial_distance_m = rng.uniform(0.0, 1.0);
+    ASSERT_EQ(dense.select(q), rolling->select(q)) << "query " << i;
+  }
+  const auto other = VoxelGuide::fromField(rolling, r.robot, r.bounds, r.config());
+  EXPECT_EQ(built->candidates(), other->candidates());
+  EXPECT_EQ(built->medialVoxels(), other->medialVoxels());
+  ASSERT_FALSE(built->candidates().empty());
+  const MeshChecker fcl(r.robot, r.world, Se3Space(r.bounds));
+  VoxelSampler sa(fcl, built, "voxel"), sb(fcl, other, "voxel");
+  for (int i = 0; i < 200; ++i) {
+    Rng ra(300 + i), rb(300 + i);
+    Pose pa, pb;
+    ASSERT_EQ(sa.sample(ra, pa), sb.sample(rb, pb)) << i;
+    ASSERT_EQ(pa.p, pb.p) << i;
+  }
 }
 
 TEST(VoxelField, ABandModeNeedsTheMedialDistance) {

@@ -61,24 +61,24 @@ TEST(RollingMap, AnObstacleThatMovesAwayIsClearedAfterTheScansThatSeeThroughIt) 
   EXPECT_TRUE(map.unknown(face));
   for (int s = 0; s < 5; ++s) (void)map.integrate(at, scan(o, box));
   (void)map.updateDistance();
-  EXPECT_TRUE(map.occupied(face));
+  EXPECT_TRUE(map.occupiedCell(face));
   EXPECT_FLOAT_EQ(map.logOddsAt(face), c.clamp_max);  // 5 hits pass the clamp
   EXPECT_TRUE(map.site(face));
   EXPECT_EQ(map.squaredDistance(face), 0U);
   EXPECT_EQ(map.squaredDistance({38, 32, 16}), 4U);
-  EXPECT_FALSE(map.occupied({35, 32, 16}));  // passed by every ray: free
+  EXPECT_FALSE(map.occupiedCell({35, 32, 16}));  // passed by every ray: free
   // The box is gone: from clamp_max 3.5, each scan's miss (log-odds of 0.4, -0.405) takes the
   // face voxel down; 8 leave it at 0.26 (occupied), the 9th at -0.15 (free).
   for (int s = 0; s < 8; ++s) (void)map.integrate(at, scan(o, std::nullopt));
-  EXPECT_TRUE(map.occupied(face));
+  EXPECT_TRUE(map.occupiedCell(face));
   (void)map.integrate(at, scan(o, std::nullopt));
   (void)map.updateDistance();
-  EXPECT_FALSE(map.occupied(face));
+  EXPECT_FALSE(map.occupiedCell(face));
   EXPECT_FALSE(map.site(face));
   for (int z = 14; z <= 19; ++z)
     for (int y = 30; y <= 35; ++y)
       for (int x = 40; x <= 44; ++x)
-        EXPECT_FALSE(map.occupied({x, y, z})) << x << " " << y << " " << z;
+        EXPECT_FALSE(map.occupiedCell({x, y, z})) << x << " " << y << " " << z;
   EXPECT_GT(map.squaredDistance(face), 100U);  // the nearest site is the wall at x = 60 now
 }
 
@@ -114,7 +114,7 @@ TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
         for (int j = 0; j < d.y(); ++j)
           for (int i = 0; i < d.x(); ++i) {
             const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
-            const bool site = map.unknown(cell) ? unknown_occupied : map.occupied(cell);
+            const bool site = map.unknown(cell) ? unknown_occupied : map.occupiedCell(cell);
             ASSERT_EQ(map.site(cell), site);
             flags[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))] =
                 site ? 1 : 0;
@@ -140,7 +140,7 @@ TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
           for (int i = 0; i < d.x(); ++i) {
             const std::size_t at = static_cast<std::size_t>(i + d.x() * (j + d.y() * k));
             const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
-            ASSERT_EQ(map.medial(cell), (medial[at] & kVoxelMedial) != 0)
+            ASSERT_EQ(map.medialCell(cell), (medial[at] & kVoxelMedial) != 0)
                 << "scan " << s << " voxel " << i << " " << j << " " << k;
             const float m = from_medial[at];
             ASSERT_EQ(map.squaredMedialDistance(cell),
@@ -174,7 +174,7 @@ TEST(RollingMap, WorldPointsKeepTheirVoxelAndLeavingSlabsComeBackUnknown) {
   const Vec3i low = map.windowLow() + Vec3i(1, 8, 4);
   const Pose sensor{map.centre(map.windowLow() + Vec3i(8, 8, 4)), Quat::Identity()};
   (void)map.integrate(sensor, std::vector<Vec3>{map.centre(low) - sensor.p});
-  EXPECT_TRUE(map.occupied(low));
+  EXPECT_TRUE(map.occupiedCell(low));
   const Vec3i mid = map.windowLow() + Vec3i(5, 8, 4);
   EXPECT_FALSE(map.unknown(mid));
   EXPECT_EQ(map.moveTo(Vec3(2.0 + 5 * 0.25, 2.0, 1.0)), Vec3i(5, 0, 0));
@@ -201,8 +201,8 @@ TEST(RollingMap, DropsNearAndInvalidPointsAndClearsLongRaysWithoutAHit) {
   EXPECT_EQ(s.dropped_invalid, 1U);
   EXPECT_EQ(s.max_range_rays, 1U);
   EXPECT_EQ(s.hit_voxels, 1U);  // only the ray of length 5
-  EXPECT_TRUE(map.occupied({9, 4, 4}));
-  EXPECT_FALSE(map.occupied({14, 4, 4}));  // cleared by the long ray
+  EXPECT_TRUE(map.occupiedCell({9, 4, 4}));
+  EXPECT_FALSE(map.occupiedCell({14, 4, 4}));  // cleared by the long ray
   EXPECT_FALSE(map.unknown({14, 4, 4}));
   EXPECT_TRUE(map.unknown({15, 4, 4}));  // past its 10 units
 }

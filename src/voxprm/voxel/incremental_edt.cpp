@@ -181,6 +181,10 @@ void IncrementalEdt::setSite(const Vec3i& v, bool site) {
   const std::uint8_t s = site ? 1 : 0;
   if (sites_[p] == s) return;
   sites_[p] = s;
+  if (s != 0)
+    ++site_count_;
+  else
+    --site_count_;
   const std::uint32_t nx = static_cast<std::uint32_t>(dims_.x());
   mark(xmark_, xlist_, p / nx);  // the row (py, pz)
 }
@@ -208,6 +212,7 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
           const int c[3] = {px, py, pz};
           if (slab[static_cast<std::size_t>(c[a])] == 0) continue;
           const std::uint32_t p = static_cast<std::uint32_t>(px + nx * (py + ny * pz));
+          site_count_ = site_count_ - sites_[p] + s;
           sites_[p] = s;
           entered_.push_back(p);
           entered.push_back(p);

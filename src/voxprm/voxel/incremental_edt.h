@@ -4,6 +4,7 @@
 // voxel copied). After update(), every voxel's value equals, exactly, what a from-scratch
 // transform of the current sites gives; the work is in proportion to the grid lines whose input
 // changed, not to the grid. The method and its proof open incremental_edt.cpp.
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -44,6 +45,9 @@ class IncrementalEdt {
   /// Makes logical voxel `v` a site or not; takes effect at the next update().
   void setSite(const Vec3i& v, bool site);
   [[nodiscard]] bool site(const Vec3i& v) const { return sites_[physical(v)] != 0; }
+  [[nodiscard]] bool siteAt(std::uint32_t p) const { return sites_[p] != 0; }
+  /// The number of sites in the box.
+  [[nodiscard]] std::size_t siteCount() const { return site_count_; }
 
   /// Moves the box by `by` voxels through the world: the voxel at logical v afterwards is the
   /// one that was at v + by. The slabs that leave the box are dropped; the slabs that enter take
@@ -85,6 +89,7 @@ class IncrementalEdt {
   IncrementalEdtOptions options_;
   std::uint32_t clip_;  // T^2, or kNoSiteSquared
   std::vector<std::uint8_t> sites_;
+  std::size_t site_count_{0};
   std::vector<std::uint32_t> g1_, g2_, d_;  // after the x pass, the y pass, the z pass
   // Lines to recompute per pass: x rows by (py, pz), y columns by (px, pz), z lines by (px, py).
   std::vector<std::uint8_t> xmark_, ymark_, zmark_;

@@ -43,6 +43,9 @@ bool clipSegment(Vec3& a, Vec3& b, const Vec3& lo, const Vec3& hi, bool& end_cli
 
 RollingMap::RollingMap(const RollingMapConfig& config, const Vec3& centre_world)
     : config_(config),
+      lo_(latticeVoxel(centre_world) - config.dims / 2),
+      grid_(config.lattice_origin + lo_.cast<double>() * config.voxel_size, config.voxel_size,
+            config.dims),
       edt_(config.dims,
            {.truncation = config.truncation, .outside_is_site = config.unknown_is_occupied}) {
   VOXPRM_DEMAND(config.voxel_size > 0 && std::isfinite(config.voxel_size),
@@ -53,7 +56,6 @@ RollingMap::RollingMap(const RollingMapConfig& config, const Vec3& centre_world)
   mark_.assign(n, 0);
   medial_.assign(n, 0);
   if (config.medial_distance) medial_edt_.emplace(config.dims);
-  lo_ = latticeVoxel(centre_world) - config.dims / 2;
   if (config.unknown_is_occupied)
     for (int k = 0; k < config.dims.z(); ++k)
       for (int j = 0; j < config.dims.y(); ++j)
@@ -89,6 +91,8 @@ Vec3i RollingMap::moveTo(const Vec3& centre_world) {
   }
   if (medial_edt_) (void)medial_edt_->shift(by, false);
   lo_ = lo;
+  grid_ = GridGeometry(config_.lattice_origin + lo_.cast<double>() * config_.voxel_size,
+                       config_.voxel_size, config_.dims);
   // The faces on the side the window moved from hold voxels whose neighbours left.
   const Vec3i& n = config_.dims;
   for (int a = 0; a < 3; ++a) {
@@ -146,6 +150,58 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
   face_slots_.clear();
   if (medial_edt_) (void)medial_edt_->update();
   return changed;
+}
+
+void RollingMap::setLogOdds(const Vec3i& c, float log_odds) {
+  const std::uint32_t p = slot(c);
+  odds_[p] = log_odds;
+  const bool site = siteOf(log_odds);
+  if (site != edt_.siteAt(p)) edt_.setSite(c - lo_, site);
+}
+
+std::uint32_t RollingMap::slotOf(std::size_t id) const {
+  const std::size_t nx = static_cast<std::size_t>(config_.dims.x());
+  const std::size_t ny = static_cast<std::size_t>(config_.dims.y());
+  return edt_.physical({static_cast<int>(id % nx), static_cast<int>((id / nx) % ny),
+                        static_cast<int>(id / (nx * ny))});
+}
+
+double RollingMap::metres(std::uint32_t squared) const {
+  if (squared == kNoSiteSquared) return std::numeric_limits<double>::infinity();
+  // The same float operations as distanceTransform's last step, so that the values are equal
+  // to a dense VoxelMap's bit for bit.
+  return std::sqrt(static_cast<float>(squared)) * static_cast<float>(config_.voxel_size);
+}
+
+bool RollingMap::occupied(std::size_t id) const { return edt_.siteAt(slotOf(id)); }
+bool RollingMap::medial(std::size_t id) const { return medial_[slotOf(id)] != 0; }
+double RollingMap::voxelDistance(std::size_t id) const {
+  return metres(edt_.squaredAt(slotOf(id)));
+}
+double RollingMap::voxelMedialDistance(std::size_t id) const {
+  VOXPRM_DEMAND(medial_edt_.has_value(), "RollingMap: built without the medial distance");
+  return metres(medial_edt_->squaredAt(slotOf(id)));
+}
+std::size_t RollingMap::freeVoxelCount() const {
+  return static_cast<std::size_t>(config_.dims.prod()) - edt_.siteCount();
+}
+
+std::vector<std::size_t> RollingMap::select(const VoxelQuery& q) const {
+  VOXPRM_DEMAND(medial_edt_.has_value() || !std::isfinite(q.max_medial_distance_m),
+                "RollingMap::select: a medial band needs the medial distance");
+  std::vector<std::size_t> out;
+  const std::size_t n = grid_.voxelCount();
+  for (std::size_t id = 0; id < n; ++id) {
+    const std::uint32_t p = slotOf(id);
+    if (q.free_only && edt_.siteAt(p)) continue;
+    if (q.medial_only && medial_[p] == 0) continue;
+    const double d = metres(edt_.squaredAt(p));
+    if (d < q.min_clearance_m || d > q.max_clearance_m) continue;
+    if (medial_edt_ && !(metres(medial_edt_->squaredAt(p)) <= q.max_medial_distance_m)) continue;
+    if (q.box_world && !q.box_world->contains(grid_.centre(id))) continue;
+    out.push_back(id);
+  }
+  return out;
 }
 
 ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points_sensor) {

@@ -26,7 +26,9 @@
 #include <vector>
 
 #include "voxprm/core/types.h"
+#include "voxprm/voxel/grid.h"
 #include "voxprm/voxel/incremental_edt.h"
+#include "voxprm/voxel/voxel_field.h"
 
 namespace voxprm {
 
@@ -66,7 +68,11 @@ struct ScanStats {
   std::uint64_t site_changes{0};     ///< voxels that became or stopped being sites
 };
 
-class RollingMap {
+/// Also a VoxelField (the samplers' and the certificate's view): its grid() is the window at
+/// its current place, voxel ids are the window's logical linear indices, an obstacle is a site
+/// (occupied, or unknown when unknown_is_occupied), distances are sqrt(d^2) h in float as
+/// VoxelMap's (min(d, T) h with truncation). Read it between updates, not during one.
+class RollingMap final : public VoxelField {
  public:
   /// A window of unknown voxels centred on `centre_world`. @pre config.voxel_size > 0
   RollingMap(const RollingMapConfig& config, const Vec3& centre_world);
@@ -86,6 +92,10 @@ class RollingMap {
   /// that leave are dropped and come back unknown. @return the move, in voxels
   Vec3i moveTo(const Vec3& centre_world);
 
+  /// Sets a voxel's log-odds directly (NaN: unknown), as a prior map or a test does.
+  /// @pre inWindow(c)
+  void setLogOdds(const Vec3i& c, float log_odds);
+
   /// Integrates one scan taken at `sensor` (T_world_sensor): points in the sensor frame.
   ScanStats integrate(const Pose& sensor, std::span<const Vec3> points_sensor);
 
@@ -96,8 +106,8 @@ class RollingMap {
   /// @return the physical slots whose distance changed (and every slot that entered)
   const std::vector<std::uint32_t>& updateDistance();
   /// A medial voxel, as of the last updateDistance(). @pre inWindow(c)
-  [[nodiscard]] bool medial(const Vec3i& c) const { return medial_[slot(c)] != 0; }
-  [[nodiscard]] std::size_t medialVoxelCount() const { return medial_count_; }
+  [[nodiscard]] bool medialCell(const Vec3i& c) const { return medial_[slot(c)] != 0; }
+  [[nodiscard]] std::size_t medialVoxelCount() const override { return medial_count_; }
   /// Squared distance in voxels to the nearest medial voxel (kNoSiteSquared when none).
   /// @pre config().medial_distance and inWindow(c)
   [[nodiscard]] std::uint32_t squaredMedialDistance(const Vec3i& c) const {
@@ -108,7 +118,8 @@ class RollingMap {
   [[nodiscard]] bool unknown(const Vec3i& c) const { return std::isnan(odds_[slot(c)]); }
   /// Log-odds (NaN when unknown). @pre inWindow(c)
   [[nodiscard]] float logOddsAt(const Vec3i& c) const { return odds_[slot(c)]; }
-  [[nodiscard]] bool occupied(const Vec3i& c) const {
+  /// Observed occupied (log-odds above occupied_above). @pre inWindow(c)
+  [[nodiscard]] bool occupiedCell(const Vec3i& c) const {
     return odds_[slot(c)] > config_.occupied_above;
   }
   /// Whether the distance field counts `c` as an obstacle. @pre inWindow(c)
@@ -118,6 +129,18 @@ class RollingMap {
     return edt_.squared(c - lo_);
   }
   [[nodiscard]] const IncrementalEdt& distanceField() const { return edt_; }
+  // VoxelField, by the window's logical linear index.
+  [[nodiscard]] const GridGeometry& grid() const override { return grid_; }
+  [[nodiscard]] Metric metric() const override { return Metric::euclidean; }
+  [[nodiscard]] int relaxation() const override { return config_.relaxation; }
+  [[nodiscard]] bool occupied(std::size_t id) const override;
+  [[nodiscard]] bool medial(std::size_t id) const override;
+  [[nodiscard]] double voxelDistance(std::size_t id) const override;
+  [[nodiscard]] bool hasMedialDistance() const override { return medial_edt_.has_value(); }
+  [[nodiscard]] double voxelMedialDistance(std::size_t id) const override;
+  [[nodiscard]] std::size_t freeVoxelCount() const override;
+  [[nodiscard]] std::vector<std::size_t> select(const VoxelQuery& query) const override;
+
   /// Bytes of storage per voxel: the log-odds, a scan mark, the medial flag and the distance
   /// field's (twice with the medial distance).
   [[nodiscard]] std::size_t bytesPerVoxel() const {
@@ -126,6 +149,10 @@ class RollingMap {
 
  private:
   [[nodiscard]] std::uint32_t slot(const Vec3i& c) const { return edt_.physical(c - lo_); }
+  /// The physical slot of logical linear index id.
+  [[nodiscard]] std::uint32_t slotOf(std::size_t id) const;
+  /// sqrt(d^2) h as distanceTransform writes it (float), +inf for no site.
+  [[nodiscard]] double metres(std::uint32_t squared) const;
   [[nodiscard]] bool siteOf(float odds) const {
     return std::isnan(odds) ? config_.unknown_is_occupied : odds > config_.occupied_above;
   }
@@ -135,6 +162,7 @@ class RollingMap {
 
   RollingMapConfig config_;
   Vec3i lo_;
+  GridGeometry grid_;
   IncrementalEdt edt_;
   std::optional<IncrementalEdt> medial_edt_;
   std::vector<std::uint8_t> medial_;  // physical layout
