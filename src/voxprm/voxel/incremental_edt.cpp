@@ -64,19 +64,23 @@ std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
 /// Per-update scratch for one line: its input and output in logical order, and the envelope.
 struct IncrementalEdt::Scratch {
   explicit Scratch(int n)
-      : in(static_cast<std::size_t>(n)),
-        out(static_cast<std::size_t>(n)),
+      : in(static_cast<std::size_t>(n) * kBlock),
+        out(static_cast<std::size_t>(n) * kBlock),
         v(static_cast<std::size_t>(n) + 2),
         F(static_cast<std::size_t>(n) + 2),
         f(static_cast<std::size_t>(n) + 2),
         start(static_cast<std::size_t>(n) + 3) {}
+  /// Lines gathered at once by the y and z passes: adjacent lines share cache lines, so a block
+  /// of 16 reads each 64-byte line of the grid once instead of 16 times.
+  static constexpr int kBlock = 16;
   std::vector<std::uint32_t> in, out;
   std::vector<std::int64_t> v, F, f;
   std::vector<std::int64_t> start;
 
   /// out = the lower envelope of (q - q')^2 + in[q'] over q' in [0, n), with border parabolas
   /// of value 0 at -1 and n when `border`; clipped at `clip`.
-  void envelope(int n, bool border, std::uint32_t clip) {
+  void envelope(const std::uint32_t* in, std::uint32_t* out, int n, bool border,
+                std::uint32_t clip) {
     int k = -1;
     auto push = [&](std::int64_t q, std::int64_t fq) {
       const std::int64_t Fq = fq + q * q;
@@ -94,7 +98,7 @@ struct IncrementalEdt::Scratch {
       if (in[q] != kInf) push(q, in[q]);
     if (border) push(n, 0);
     if (k < 0) {
-      std::fill(out.begin(), out.begin() + n, clip);
+      std::fill(out, out + n, clip);
       return;
     }
     // Parabola m is the lowest for q > (F[m] - F[m-1]) / (2 (v[m] - v[m-1])).
@@ -234,23 +238,22 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   changed_.clear();
   work_ = {};
   const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
-  const std::size_t sx = 1, sy = static_cast<std::size_t>(nx), sz = sy * ny;
+  const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * ny;
   const bool border = options_.outside_is_site;
-
-  // x pass: rows (py, pz); logical q is physical (q + ox) mod nx.
   Scratch sc(std::max({nx, ny, nz}));
+  // Logical q along an axis of n voxels with offset o is physical q + o, wrapped once.
+  const auto phys = [](int q, int o, int n) { return q + o < n ? q + o : q + o - n; };
+
+  // x pass: rows (py, pz), contiguous in memory.
   for (std::uint32_t row : xlist_) {
     xmark_[row] = 0;
     const std::size_t base = static_cast<std::size_t>(row) * sy;
     const std::uint32_t pz = row / static_cast<std::uint32_t>(ny);
+    for (int q = 0; q < nx; ++q) sc.in[q] = sites_[base + phys(q, offset_.x(), nx)] != 0 ? 0 : kInf;
+    sc.envelope(sc.in.data(), sc.out.data(), nx, border, clip_);
     for (int q = 0; q < nx; ++q) {
-      const int px = (q + offset_.x()) % nx;
-      sc.in[q] = sites_[base + px * sx] != 0 ? 0 : kInf;
-    }
-    sc.envelope(nx, border, clip_);
-    for (int q = 0; q < nx; ++q) {
-      const int px = (q + offset_.x()) % nx;
-      std::uint32_t& g = g1_[base + px * sx];
+      const int px = phys(q, offset_.x(), nx);
+      std::uint32_t& g = g1_[base + px];
       if (g == sc.out[q]) continue;
       g = sc.out[q];
       mark(ymark_, ylist_, static_cast<std::uint32_t>(px) + static_cast<std::uint32_t>(nx) * pz);
@@ -259,38 +262,58 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   work_.x_lines = xlist_.size();
   xlist_.clear();
 
-  // y pass: columns (px, pz).
-  for (std::uint32_t col : ylist_) {
-    ymark_[col] = 0;
-    const std::uint32_t px = col % static_cast<std::uint32_t>(nx);
-    const std::uint32_t pz = col / static_cast<std::uint32_t>(nx);
-    const std::size_t base = px + pz * sz;
-    for (int q = 0; q < ny; ++q) sc.in[q] = g1_[base + ((q + offset_.y()) % ny) * sy];
-    sc.envelope(ny, border, clip_);
-    for (int q = 0; q < ny; ++q) {
-      const int py = (q + offset_.y()) % ny;
-      std::uint32_t& g = g2_[base + py * sy];
-      if (g == sc.out[q]) continue;
-      g = sc.out[q];
-      mark(zmark_, zlist_, px + static_cast<std::uint32_t>(nx) * static_cast<std::uint32_t>(py));
+  // The y and z passes: lines `step` apart element to element, taken in sorted order in blocks
+  // of up to kBlock lines adjacent in memory (line l + b starts at base(l) + b).
+  const auto blocked = [&](std::vector<std::uint32_t>& list, std::vector<std::uint8_t>& marks,
+                           int n, int offset, std::size_t step,
+                           const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                           auto&& base_of, auto&& on_change) {
+    std::sort(list.begin(), list.end());
+    for (std::size_t i = 0; i < list.size();) {
+      const std::size_t b0 = base_of(list[i]);
+      int w = 1;
+      while (i + w < list.size() && w < Scratch::kBlock && list[i + w] == list[i] + w &&
+             base_of(list[i + w]) == b0 + w)
+        ++w;
+      for (int q = 0; q < n; ++q) {
+        const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+        for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + q] = row[b];
+      }
+      for (int b = 0; b < w; ++b) {
+        const std::size_t at = static_cast<std::size_t>(b) * n;
+        sc.envelope(sc.in.data() + at, sc.out.data() + at, n, border, clip_);
+      }
+      for (int q = 0; q < n; ++q) {
+        const int pq = phys(q, offset, n);
+        std::uint32_t* row = dst.data() + b0 + pq * step;
+        for (int b = 0; b < w; ++b) {
+          const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + q];
+          if (row[b] == value) continue;
+          row[b] = value;
+          on_change(list[i + b], pq, b0 + b + pq * step);
+        }
+      }
+      for (int b = 0; b < w; ++b) marks[list[i + b]] = 0;
+      i += static_cast<std::size_t>(w);
     }
-  }
+  };
+
+  // y pass: columns (px, pz), the column px + nx pz starting at px + pz nx ny.
+  blocked(
+      ylist_, ymark_, ny, offset_.y(), sy, g1_, g2_,
+      [&](std::uint32_t col) { return col % sy + (col / sy) * sz; },
+      [&](std::uint32_t col, int py, std::size_t) {
+        mark(zmark_, zlist_,
+             static_cast<std::uint32_t>(col % sy + sy * static_cast<std::size_t>(py)));
+      });
   work_.y_lines = ylist_.size();
   ylist_.clear();
 
-  // z pass: lines (px, py).
-  for (std::uint32_t line : zlist_) {
-    zmark_[line] = 0;
-    const std::size_t base = line;  // px + nx py
-    for (int q = 0; q < nz; ++q) sc.in[q] = g2_[base + ((q + offset_.z()) % nz) * sz];
-    sc.envelope(nz, border, clip_);
-    for (int q = 0; q < nz; ++q) {
-      const std::size_t p = base + ((q + offset_.z()) % nz) * sz;
-      if (d_[p] == sc.out[q]) continue;
-      d_[p] = sc.out[q];
-      markChanged(static_cast<std::uint32_t>(p));
-    }
-  }
+  // z pass: lines (px, py), the line px + nx py starting there.
+  blocked(
+      zlist_, zmark_, nz, offset_.z(), sz, g2_, d_,
+      [](std::uint32_t line) { return static_cast<std::size_t>(line); },
+      [&](std::uint32_t, int, std::size_t p) { markChanged(static_cast<std::uint32_t>(p)); });
   work_.z_lines = zlist_.size();
   zlist_.clear();
 
