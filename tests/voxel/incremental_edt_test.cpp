@@ -204,17 +204,26 @@ TEST(IncrementalEdt, ShiftsKeepWorldVoxelsInTheirSlots) {
 }
 
 // Work is in proportion to what changed: one new site in a 64^3 box with truncation 4 recomputes
-// only the rows, columns and lines within reach, not the box.
-TEST(IncrementalEdt, ASmallChangeRecomputesOnlyNearbyLines) {
+// its row and updates in part only the columns and lines within reach, reading a few values per
+// voxel it changes, not the box.
+TEST(IncrementalEdt, ASmallChangeUpdatesOnlyNearbyLines) {
   IncrementalEdt edt({64, 64, 64}, {.truncation = 4});
   edt.setSite({30, 30, 30}, true);
-  (void)edt.update();
+  const auto changed = edt.update().size();
   const auto& w = edt.lastWork();
   EXPECT_EQ(w.x_lines, 1U);
-  EXPECT_LE(w.y_lines, 9U);       // the x pass changed |x - 30| <= 4 in one row
-  EXPECT_LE(w.z_lines, 9U * 9U);  // the y pass changed a 9 x 9 patch
+  EXPECT_EQ(w.y_lines + w.z_lines, 0U);  // nothing whole
+  EXPECT_LE(w.y_partial, 9U);            // the x pass changed |x - 30| <= 4 in one row
+  EXPECT_LE(w.z_partial, 9U * 9U);       // the y pass changed a 9 x 9 patch
+  EXPECT_GT(changed, 100U);
+  EXPECT_LE(w.partial_reads, 8 * changed);
   EXPECT_EQ(edt.squared({33, 30, 30}), 9U);
   EXPECT_EQ(edt.squared({40, 30, 30}), 16U);
+  // Removing it again: its parabolas held the envelope, so the lines are recomputed whole.
+  edt.setSite({30, 30, 30}, false);
+  (void)edt.update();
+  EXPECT_GT(edt.lastWork().y_lines, 0U);
+  EXPECT_EQ(edt.squared({33, 30, 30}), 16U);
 }
 
 }  // namespace

@@ -10,11 +10,12 @@
 // voxels beyond the box's faces along that axis (in the x pass they are the outside voxels of the
 // row; in the y and z passes the outside voxels have g = 0 at every coordinate, and a parabola
 // of value 0 just beyond the face is the lowest of them). This class keeps g1, g2 and d, and on
-// update() recomputes exactly the lines whose input may have changed:
-//   - x rows holding a site that changed, and every x row after a shift along x;
-//   - y columns holding a g1 value that the x pass changed, and every column after a y shift;
-//   - z lines holding a g2 value that the y pass changed, and every line after a z shift;
-//   - and the rows, columns and lines through the slabs that entered the box.
+// update() brings up to date exactly the lines whose input may have changed:
+//   - x rows holding a site that changed, and every x row after a shift along x, whole;
+//   - y columns holding a g1 value that the x pass changed: in part, from those changes (below);
+//     whole after a shift along y;
+//   - z lines holding a g2 value that the y pass changed, likewise;
+//   - and, whole, the rows, columns and lines through the slabs that entered the box.
 // Lines are read and written in logical order through the circular offset, so a shift moves no
 // voxel: it changes the offset and resets the slots of the slabs that left.
 //
@@ -25,13 +26,31 @@
 // changed, its slots entered the box, or the logical order along x changed (a shift along x):
 // all of these rows are recomputed, so g1 is right everywhere after the x pass. A y column's
 // input sequence, g1 along it in logical order, can differ from the one its stored g2 was
-// computed from only if a g1 value on it changed (each write of g1 compares the old value and
-// marks the column), or the logical order along y changed (a shift along y marks all columns),
-// or its slots entered (marked). A column with none of these has the same input sequence, so its
-// stored g2 is still its output - even where a slot now holds a different voxel of the world
-// with an equal value. So g2 is right after the y pass, and by the same argument d after the z
-// pass. Shifts along an axis keep the logical order along the other two, which is what makes
-// the comparison test valid for their lines. Truncation: clipping every pass's output at T^2
+// computed from only if a g1 value on it changed (each write of g1 that changes it records the
+// column, the position and the old value), or the logical order along y changed (a shift along y
+// marks all columns whole), or its slots entered (marked whole). A column with none of these has
+// the same input sequence, so its stored g2 is still its output - even where a slot now holds a
+// different voxel of the world with an equal value. So g2 is right after the y pass, and by the
+// same argument d after the z pass. Shifts along an axis keep the logical order along the other
+// two, which is what makes the comparison test valid for their lines.
+//
+// Partial lines. Write p_i(q) = (q - i)^2 + in(i) for input i's parabola and o = min(clip,
+// min_i p_i) for the line's output. For any parabola p, h = p - o = max(p - clip, max_i (p -
+// p_i)) is convex in q: each p - p_i is linear in q (the squares cancel) and p - clip is convex.
+// So {q : h(q) < t} is an interval, found from any start by walking downhill while h decreases
+// (on integers a convex sequence that stops decreasing never decreases again) and then
+// widening. An input that was lowered from old to v at i replaces p_i by a parabola below it
+// everywhere, so the new output is min(o, (q - i)^2 + v): it changes exactly on the interval
+// where h = (q - i)^2 + v - o < 0, which is written; lowered inputs are applied one after
+// another (min is associative). An input that was raised matters only where its old parabola
+// was the output: the zeros of h = p_old - o >= 0, an interval; if o is below the clip somewhere
+// on it, the line is recomputed whole, else the raise changes nothing. A line with many
+// changes, or whose partial updates read more than 4 n values, is recomputed whole too: that
+// reads only the input, so it is exact whatever partial writes came before. The old value
+// recorded for a position is its first one in the update, the one the next pass's stored output
+// was computed from.
+//
+// Truncation: clipping every pass's output at T^2
 // gives min(d^2, T^2), because min over q' of [min(in(q'), T^2) + (q - q')^2] =
 // min(out(q), T^2) (the q' = q term bounds it by T^2, and every other term is at least the
 // unclipped one or above T^2); clipped values stop changing beyond T, so changes die out there.
@@ -39,13 +58,19 @@
 // after seeded random sequences of site changes and shifts, with and without truncation and an
 // outside of sites.
 //
-// Cost. Per update: (x rows recomputed) nx + (y columns) ny + (z lines) nz, plus O(1) per changed
-// value; with truncation T, a change reaches at most the lines within T of it. Memory: 13 bytes
-// a voxel (sites, g1, g2, d) plus one byte per line and per voxel for marks.
+// Cost. Per update: nx per x row recomputed; per y column or z line updated in part, the values
+// its walks read (about the outputs that change, plus the walk to them); ny or nz per line
+// recomputed whole (a raise that held the envelope, a shift); with truncation T a change reaches
+// only the lines within T of it. When more values change in one pass than an eighth of the
+// voxels (a first scan, a large move), the next pass is done whole, which is cheaper than
+// sorting that many changes. Memory: 13 bytes a voxel (sites, g1, g2, d) plus a byte per line
+// and per voxel for marks, and the change lists.
 #include "voxprm/voxel/incremental_edt.h"
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
+#include <utility>
 
 #include "voxprm/core/error.h"
 
@@ -244,30 +269,50 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   // Logical q along an axis of n voxels with offset o is physical q + o, wrapped once.
   const auto phys = [](int q, int o, int n) { return q + o < n ? q + o : q + o - n; };
 
-  // x pass: rows (py, pz), contiguous in memory.
+  // Logical position of physical coordinate p along an axis of n voxels with offset o.
+  const auto logi = [](int p, int o, int n) { return p >= o ? p - o : p - o + n; };
+
+  // More changes than this in one pass (an eighth of the voxels: a first scan, a large move)
+  // recompute the next pass whole.
+  const std::size_t many = d_.size() / 8;
+  bool y_all = false, z_all = false;
+
+  // x pass: rows (py, pz), contiguous in memory, recomputed whole; each value that changes is
+  // a change of its y column's input.
   for (std::uint32_t row : xlist_) {
     xmark_[row] = 0;
     const std::size_t base = static_cast<std::size_t>(row) * sy;
+    const std::uint32_t py = row % static_cast<std::uint32_t>(ny);
     const std::uint32_t pz = row / static_cast<std::uint32_t>(ny);
+    const std::uint32_t qy =
+        static_cast<std::uint32_t>(logi(static_cast<int>(py), offset_.y(), ny));
     for (int q = 0; q < nx; ++q) sc.in[q] = sites_[base + phys(q, offset_.x(), nx)] != 0 ? 0 : kInf;
     sc.envelope(sc.in.data(), sc.out.data(), nx, border, clip_);
     for (int q = 0; q < nx; ++q) {
       const int px = phys(q, offset_.x(), nx);
       std::uint32_t& g = g1_[base + px];
       if (g == sc.out[q]) continue;
+      if (!y_all) {
+        ychanges_.push_back(
+            {static_cast<std::uint32_t>(px) + static_cast<std::uint32_t>(nx) * pz, qy, g});
+        if (ychanges_.size() > many) {  // the whole pass is cheaper than sorting the changes
+          y_all = true;
+          ychanges_.clear();
+          markAll(ymark_, ylist_);
+        }
+      }
       g = sc.out[q];
-      mark(ymark_, ylist_, static_cast<std::uint32_t>(px) + static_cast<std::uint32_t>(nx) * pz);
     }
   }
   work_.x_lines = xlist_.size();
   xlist_.clear();
 
-  // The y and z passes: lines `step` apart element to element, taken in sorted order in blocks
-  // of up to kBlock lines adjacent in memory (line l + b starts at base(l) + b).
-  const auto blocked = [&](std::vector<std::uint32_t>& list, std::vector<std::uint8_t>& marks,
-                           int n, int offset, std::size_t step,
-                           const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
-                           auto&& base_of, auto&& on_change) {
+  // Whole lines of the y and z passes: `step` apart element to element, taken in sorted order
+  // in blocks of up to kBlock lines adjacent in memory (line l + b starts at base(l) + b).
+  // on_change(line, logical q, physical index, old value) for every output that changes.
+  const auto whole = [&](std::vector<std::uint32_t>& list, int n, int offset, std::size_t step,
+                         const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                         auto&& base_of, auto&& on_change) {
     std::sort(list.begin(), list.end());
     for (std::size_t i = 0; i < list.size();) {
       const std::size_t b0 = base_of(list[i]);
@@ -289,32 +334,159 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         for (int b = 0; b < w; ++b) {
           const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + q];
           if (row[b] == value) continue;
+          on_change(list[i + b], q, b0 + b + pq * step, row[b]);
           row[b] = value;
-          on_change(list[i + b], pq, b0 + b + pq * step);
         }
       }
-      for (int b = 0; b < w; ++b) marks[list[i + b]] = 0;
       i += static_cast<std::size_t>(w);
     }
   };
 
-  // y pass: columns (px, pz), the column px + nx pz starting at px + pz nx ny.
-  blocked(
-      ylist_, ymark_, ny, offset_.y(), sy, g1_, g2_,
-      [&](std::uint32_t col) { return col % sy + (col / sy) * sz; },
-      [&](std::uint32_t col, int py, std::size_t) {
-        mark(zmark_, zlist_,
-             static_cast<std::uint32_t>(col % sy + sy * static_cast<std::size_t>(py)));
-      });
-  work_.y_lines = ylist_.size();
-  ylist_.clear();
+  // Lines not recomputed whole, from their changed inputs (see the file's opening comment):
+  // every change of a line raised to a value whose old parabola was on the envelope (its win
+  // region holds a value below the clip) sends the line to `refull`; otherwise each lowered
+  // input q' of new value v lowers the output to (q - q')^2 + v on the interval where that is
+  // below the output, found by walking the convex h(q) = (q - q')^2 + v - out(q) downhill.
+  const auto partial =
+      [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks, int n, int offset,
+          std::size_t step, const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+          auto&& base_of, auto&& on_change, std::vector<std::uint32_t>& refull) -> std::uint64_t {
+    std::stable_sort(changes.begin(), changes.end(), [](const Change& x, const Change& y) {
+      return x.line != y.line ? x.line < y.line : x.q < y.q;
+    });
+    std::uint64_t lines = 0;
+    for (std::size_t i = 0; i < changes.size();) {
+      std::size_t j = i;
+      while (j < changes.size() && changes[j].line == changes[i].line) ++j;
+      const std::uint32_t line = changes[i].line;
+      if (marks[line] != 0) {  // recomputed whole already
+        i = j;
+        continue;
+      }
+      ++lines;
+      const std::size_t b0 = base_of(line);
+      const auto at = [&](int q) { return b0 + phys(q, offset, n) * step; };
+      const auto out = [&](int q) -> std::int64_t {
+        ++work_.partial_reads;
+        return dst[at(q)];
+      };
+      // {q: h(q) < t} for h convex on [0, n), searched from q0.
+      const auto sublevel = [&](int q0, auto&& h, std::int64_t t) -> std::pair<int, int> {
+        int q = q0;
+        std::int64_t hq = h(q0);
+        if (hq >= t) {
+          const std::int64_t hl = q0 > 0 ? h(q0 - 1) : std::numeric_limits<std::int64_t>::max();
+          const std::int64_t hr = q0 + 1 < n ? h(q0 + 1) : std::numeric_limits<std::int64_t>::max();
+          const int dir = hl < hr ? -1 : 1;
+          std::int64_t hn = dir < 0 ? hl : hr;
+          if (hn >= hq) return {0, 0};
+          q += dir;
+          hq = hn;
+          while (hq >= t) {
+            const int nq = q + dir;
+            if (nq < 0 || nq >= n) return {0, 0};
+            hn = h(nq);
+            if (hn >= hq) return {0, 0};
+            q = nq;
+            hq = hn;
+          }
+        }
+        int lo = q, hi = q + 1;
+        while (lo > 0 && h(lo - 1) < t) --lo;
+        while (hi < n && h(hi) < t) ++hi;
+        return {lo, hi};
+      };
+      // A line whose partial updates read more than a few times its length is cheaper whole
+      // (many changes, or wide intervals: a first scan of a region); recomputing it whole
+      // after some partial writes is still exact, since it reads only the input.
+      const std::uint64_t budget = work_.partial_reads + 4 * static_cast<std::uint64_t>(n);
+      bool whole_line = j - i > static_cast<std::size_t>(n) / 8;
+      for (std::size_t c = i; c < j && !whole_line; ++c) {
+        if (c > i && changes[c].q == changes[c - 1].q) continue;  // first old value counts
+        const int q0 = static_cast<int>(changes[c].q);
+        const std::uint32_t now = src[at(q0)];
+        if (now <= changes[c].old || changes[c].old == kInf) continue;
+        const std::int64_t old = changes[c].old;
+        const auto h = [&](int q) {
+          const std::int64_t dq = q - q0;
+          return dq * dq + old - out(q);
+        };
+        const auto [lo, hi] = sublevel(q0, h, 1);  // h >= 0: its zeros, the old win region
+        for (int q = lo; q < hi && !whole_line; ++q)
+          if (out(q) < clip_) whole_line = true;
+        if (work_.partial_reads > budget) whole_line = true;
+      }
+      if (whole_line) {
+        refull.push_back(line);
+        i = j;
+        continue;
+      }
+      for (std::size_t c = i; c < j; ++c) {
+        if (work_.partial_reads > budget) {
+          refull.push_back(line);
+          break;
+        }
+        if (c > i && changes[c].q == changes[c - 1].q) continue;
+        const int q0 = static_cast<int>(changes[c].q);
+        const std::uint32_t now = src[at(q0)];
+        if (now >= changes[c].old || now == kInf) continue;
+        const std::int64_t v = now;
+        const auto h = [&](int q) {
+          const std::int64_t dq = q - q0;
+          return dq * dq + v - out(q);
+        };
+        const auto [lo, hi] = sublevel(q0, h, 0);
+        for (int q = lo; q < hi; ++q) {
+          const std::int64_t dq = q - q0;
+          const std::size_t p = at(q);
+          const std::uint32_t old_out = dst[p];
+          dst[p] = static_cast<std::uint32_t>(dq * dq + v);
+          on_change(line, q, p, old_out);
+        }
+      }
+      i = j;
+    }
+    changes.clear();
+    return lines;
+  };
 
-  // z pass: lines (px, py), the line px + nx py starting there.
-  blocked(
-      zlist_, zmark_, nz, offset_.z(), sz, g2_, d_,
-      [](std::uint32_t line) { return static_cast<std::size_t>(line); },
-      [&](std::uint32_t, int, std::size_t p) { markChanged(static_cast<std::uint32_t>(p)); });
-  work_.z_lines = zlist_.size();
+  // y pass: columns (px, pz), column px + nx pz starting at px + pz nx ny; a changed value at
+  // (px, py, pz) is a change of z line px + nx py at logical z of pz.
+  const auto ybase = [&](std::uint32_t col) { return col % sy + (col / sy) * sz; };
+  const auto ychange = [&](std::uint32_t col, int q, std::size_t, std::uint32_t old) {
+    const std::uint32_t pz = col / static_cast<std::uint32_t>(nx);
+    const std::uint32_t py = static_cast<std::uint32_t>(phys(q, offset_.y(), ny));
+    if (z_all) return;
+    zchanges_.push_back({static_cast<std::uint32_t>(col % sy + sy * py),
+                         static_cast<std::uint32_t>(logi(static_cast<int>(pz), offset_.z(), nz)),
+                         old});
+    if (zchanges_.size() > many) {
+      z_all = true;
+      zchanges_.clear();
+      markAll(zmark_, zlist_);
+    }
+  };
+  whole(ylist_, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
+  std::vector<std::uint32_t> refull;
+  work_.y_partial =
+      partial(ychanges_, ymark_, ny, offset_.y(), sy, g1_, g2_, ybase, ychange, refull);
+  whole(refull, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
+  for (std::uint32_t col : ylist_) ymark_[col] = 0;
+  work_.y_lines = ylist_.size() + refull.size();
+  ylist_.clear();
+  refull.clear();
+
+  // z pass: lines (px, py), line px + nx py starting there.
+  const auto zbase = [](std::uint32_t line) { return static_cast<std::size_t>(line); };
+  const auto zchange = [&](std::uint32_t, int, std::size_t p, std::uint32_t) {
+    markChanged(static_cast<std::uint32_t>(p));
+  };
+  whole(zlist_, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
+  work_.z_partial =
+      partial(zchanges_, zmark_, nz, offset_.z(), sz, g2_, d_, zbase, zchange, refull);
+  whole(refull, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
+  for (std::uint32_t line : zlist_) zmark_[line] = 0;
+  work_.z_lines = zlist_.size() + refull.size();
   zlist_.clear();
 
   for (std::uint32_t p : entered_) markChanged(p);

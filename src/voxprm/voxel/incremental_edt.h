@@ -69,9 +69,12 @@ class IncrementalEdt {
   /// The whole field in logical order (index i + nx (j + ny k)): for tests and output.
   [[nodiscard]] std::vector<std::uint32_t> logicalField() const;
 
-  /// Lines each pass recomputed in the last update(): the measure of its work.
+  /// The last update()'s work: lines each pass recomputed whole, lines it updated in part
+  /// from their changed inputs, and the values those partial updates read.
   struct Work {
     std::uint64_t x_lines{0}, y_lines{0}, z_lines{0};
+    std::uint64_t y_partial{0}, z_partial{0};
+    std::uint64_t partial_reads{0};
   };
   [[nodiscard]] const Work& lastWork() const { return work_; }
   /// Bytes of storage per voxel (sites, two intermediate passes, the field).
@@ -92,8 +95,16 @@ class IncrementalEdt {
   std::size_t site_count_{0};
   std::vector<std::uint32_t> g1_, g2_, d_;  // after the x pass, the y pass, the z pass
   // Lines to recompute per pass: x rows by (py, pz), y columns by (px, pz), z lines by (px, py).
+  // x rows are always recomputed whole; y columns and z lines whole when marked (a shift, an
+  // entering slab), else from the list of their input values that changed.
   std::vector<std::uint8_t> xmark_, ymark_, zmark_;
   std::vector<std::uint32_t> xlist_, ylist_, zlist_;
+  struct Change {
+    std::uint32_t line;  ///< the y column or z line
+    std::uint32_t q;     ///< logical position along it
+    std::uint32_t old;   ///< the input value before this update
+  };
+  std::vector<Change> ychanges_, zchanges_;
   std::vector<std::uint8_t> changed_mark_;
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> entered_;  // physical slots that entered since the last update
