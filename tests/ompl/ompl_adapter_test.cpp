@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <ompl/base/ScopedState.h>
 
 #include "voxprm/core/error.h"
@@ -100,6 +102,20 @@ TEST(OmplAdapter, OmplsPrmWithTheVoxelSamplerSolvesANarrowPassage) {
   }
   EXPECT_TRUE(crossed);
   EXPECT_GT(run.roadmap_vertices, 2u);
+}
+
+// OMPL's own clock arithmetic overflows on a huge limit (an instant timeout): such a limit is no
+// limit, as a Deadline's. No duration is asserted.
+TEST(OmplAdapter, ATimeLimitTooLargeForTheClockIsNoLimit) {
+  NarrowPassage w;
+  const Se3Space space(w.bounds);
+  const MeshChecker checker(w.robot, w.world, space);
+  VoxelSamplerConfig cfg = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
+  cfg.cells_longest_axis = 64;
+  cfg.free_seeds_world = {w.start.p, w.goal.p};
+  const auto guide = VoxelGuide::build(w.world, w.robot, w.bounds, cfg);
+  for (const double limit : {1e308, std::numeric_limits<double>::infinity()})
+    EXPECT_TRUE(runOmplPrm(checker, w.start, w.goal, "voxel", limit, 7, guide).solved) << limit;
 }
 
 TEST(OmplAdapter, UnknownOmplSamplerListsTheValidOnes) {

@@ -139,6 +139,9 @@ class CheckerAdapter : public ob::StateValidityChecker {
   const CollisionChecker& checker_;
 };
 
+/// About 31 years: OMPL's time points (system_clock, nanoseconds since 1970, 64 bits) reach 2262.
+constexpr double kOmplLongestLimitS = 1e9;
+
 void seedOmplOnce(std::uint64_t seed) {
   static std::once_flag once;
   std::call_once(once, [seed] {
@@ -203,8 +206,13 @@ OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start, const Pos
   auto prm = std::make_shared<og::PRM>(si);
   prm->setProblemDefinition(pdef);
   prm->setup();
+  // OMPL adds the limit to system_clock's nanoseconds through a (long) cast, which overflows (an
+  // instant timeout) long before 1e308 s: a limit past kOmplLongestLimitS is no limit, as a
+  // voxprm Deadline's past the clock's range.
   const ob::PlannerStatus status =
-      prm->solve(ob::timedPlannerTerminationCondition(std::max(0.0, time_limit_s)));
+      prm->solve(time_limit_s >= kOmplLongestLimitS
+                     ? ob::plannerNonTerminatingCondition()
+                     : ob::timedPlannerTerminationCondition(std::max(0.0, time_limit_s)));
 
   OmplRun run;
   run.time_s = watch.seconds() + (sampler == "voxel" && guide ? guide->buildSeconds() : 0.0);

@@ -71,9 +71,12 @@ struct OmplRun {
 
 /// Runs ompl::geometric::PRM (k = 10 nearest, its defaults) from start to goal with the given
 /// OMPL sampler, validity from `checker` (voxprm's FCL checker), OMPL's discrete motion validator
-/// at the checker's segment fraction, until solved or `time_limit_s`.
-/// OMPL's random numbers: ompl::RNG::setSeed(seed) is applied once per process (OMPL allows no
-/// more), so a sequence of runs in one process is reproducible as a whole.
+/// at the checker's segment fraction, until solved or `time_limit_s` (past 1e9 s, which OMPL's
+/// clock arithmetic would overflow, no limit).
+/// OMPL's random numbers: ompl::RNG::setSeed(seed mod 2^32) (OMPL's seeds are 32 bits; it makes
+/// 0 a 1) is applied once per process, with the first call's seed (OMPL allows no more), so a
+/// sequence of runs in one process is reproducible as a whole. The voxel sampler takes all 64
+/// bits (omplVoxelSamplerAllocator).
 /// @param guide the voxel guide for sampler "voxel" (ignored otherwise)
 /// @throws InputError for an unknown sampler name (listing the valid ones)
 [[nodiscard]] OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start,
