@@ -7,6 +7,7 @@
 #include "../support/fake_checker.h"
 #include "../support/input_error.h"
 #include "synthetic_problems.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/planning/path_tools.h"
 #include "voxprm/planning/planner.h"
@@ -214,13 +215,12 @@ TEST(PlannerFactory, NamesAndErrors) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)");
   }
-  PlannerConfig zero;
-  zero.threads = 0;
-  try {
-    (void)plannerFor("prm", p, zero);
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "planner threads: must be at least 1, got 0");
+  // Threads: 1..maxThreads(), in the words of core/checks.h (checks_test has them).
+  for (const auto threads : {0u, static_cast<unsigned>(maxThreads() + 1)}) {
+    PlannerConfig config;
+    config.threads = threads;
+    EXPECT_EQ(testing::messageOf([&] { (void)plannerFor("prm", p, config); }),
+              testing::messageOf([&] { requireThreadCount("planner threads", threads); }));
   }
   PlannerConfig negative;
   negative.neighbor_rotation_weight = -0.5;

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
 #include <tuple>
 
 #include "synthetic_problems.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/planning/path_tools.h"
 #include "voxprm/planning/roadmap_planner.h"
@@ -304,7 +306,11 @@ TEST(RoadmapPlanner, BadConfigAndPlannerNames) {
         try {
           RoadmapPlanner planner(PrmVariant::kPrm, *p.checker, uniform(p), bad);
         } catch (const InputError& e) {
-          EXPECT_STREQ(e.what(), "planner threads: must be at least 1, got 0");
+          EXPECT_EQ(e.what(),
+                    "planner threads: must be in 1.." + std::to_string(maxThreads()) +
+                        " (8 x the " + std::to_string(hardwareThreads()) +
+                        (hardwareThreads() == 1 ? " hardware thread" : " hardware threads") +
+                        "), got 0");
           throw;
         }
       },

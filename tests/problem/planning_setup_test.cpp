@@ -9,6 +9,7 @@
 #include "voxprm/collision/certified_checker.h"
 #include "voxprm/collision/mesh_checker.h"
 #include "voxprm/collision/path_check.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
 #include "voxprm/planning/planner.h"
@@ -80,7 +81,10 @@ TEST(PlanningSetup, UniformSamplerHasNoVoxelMap) {
 TEST(PlanningSetup, ExactMessages) {
   Problem pb = wallProblem();
   EXPECT_EQ(messageOf([&] { PlanningSetup s(pb, {.threads = 0}); }),
-            "threads: must be at least 1, got 0");
+            messageOf([] { requireThreadCount("threads", 0); }));
+  const auto too_many = static_cast<unsigned>(maxThreads() + 1);
+  EXPECT_EQ(messageOf([&] { PlanningSetup s(pb, {.threads = too_many}); }),
+            messageOf([&] { requireThreadCount("threads", too_many); }));
   EXPECT_EQ(messageOf([&] { PlanningSetup s(pb, {.resolution = 1}); }),
             "resolution: must be in 2..2048, got 1");
   EXPECT_EQ(messageOf([&] { PlanningSetup s(pb, {.relaxation = 27}); }),

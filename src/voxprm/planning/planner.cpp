@@ -24,7 +24,7 @@ std::string_view toString(PlanStatus status) {
 std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar"}; }
 
 void validatePlannerConfig(const PlannerConfig& config) {
-  requireAtLeast("planner threads", config.threads, 1);
+  requireThreadCount("planner threads", config.threads);
   requireAtLeast("planner batch size", config.batch_size, 1);
   // validNeighborRotationWeight's rule, with the shared message.
   requireNonNegative("planner neighbour rotation weight", config.neighbor_rotation_weight);

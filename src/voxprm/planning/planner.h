@@ -127,7 +127,7 @@ enum class ConnectionStrategy {
 
 /// Planner options (defaults as OMPL where OMPL has one).
 struct PlannerConfig {
-  unsigned threads{2};  ///< sampling and edge-check threads. @pre > 0
+  unsigned threads{2};  ///< sampling and edge-check threads, 1..maxThreads() (core/checks.h)
   std::uint64_t seed{1};
   unsigned neighbors{0};  ///< k; 0 = the planner's default (PRM 10, LazyPRM 5, as OMPL)
   /// Weight of the rotation distance in the metric that picks a new vertex's k nearest (and a
@@ -158,15 +158,16 @@ struct PlannerConfig {
   return weight >= 0.0 && std::isfinite(weight);
 }
 
-/// @throws InputError for threads == 0, batch_size == 0, a neighbour rotation weight below 0 or
-///         not finite, or revalidate_scale outside (0, 1]: one line in the shared form of
-///         core/checks.h naming the setting ("planner threads: must be at least 1, got 0").
+/// @throws InputError for threads outside 1..maxThreads() (core/checks.h), batch_size == 0, a
+///         neighbour rotation weight below 0 or not finite, or revalidate_scale outside (0, 1]:
+///         one line in the shared form of core/checks.h naming the setting ("planner threads:
+///         must be in 1..16 (8 x the 2 hardware threads), got 0").
 void validatePlannerConfig(const PlannerConfig& config);
 
 /// "prm", "lazyprm", "prmstar".
 [[nodiscard]] std::vector<std::string> plannerNames();
-/// @throws InputError "unknown planner '<name>' (valid: prm, lazyprm, prmstar)", or for
-///         threads == 0 / batch_size == 0 / revalidate_scale outside (0, 1].
+/// @throws InputError "unknown planner '<name>' (valid: prm, lazyprm, prmstar)", or as
+///         validatePlannerConfig.
 [[nodiscard]] std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,
                                                    const PlannerConfig& config = {});
 

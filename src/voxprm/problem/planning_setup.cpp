@@ -41,7 +41,7 @@ void requireValidStartGoal(const Problem& problem, const CollisionChecker& check
 
 PlanningSetup::PlanningSetup(const Problem& problem, const SetupOptions& options)
     : problem_(problem) {
-  requireAtLeast("threads", options.threads, 1);
+  requireThreadCount("threads", options.threads);
   requireVoxelSettings(options.resolution, options.relaxation);
   const Stopwatch watch;
   mesh_ = std::make_unique<MeshChecker>(problem.robot, problem.world, Se3Space(problem.bounds));

@@ -19,7 +19,7 @@ namespace voxprm {
 struct SetupOptions {
   /// A samplerNames() entry; a voxel sampler's may carry settings ("voxel:uniform=0.3").
   std::string sampler{"voxel"};
-  /// Threads of the sampler's preparation (the voxel map). @pre > 0
+  /// Threads of the sampler's preparation (the voxel map), 1..maxThreads() (core/checks.h).
   unsigned threads{2};
   /// Voxel samplers: grid cells along the bounds' longest axis, 2..2048 (0 = the sampler's own).
   int resolution{0};
@@ -43,8 +43,9 @@ class PlanningSetup {
   /// Builds the FCL checker, checks start and goal with it (so that a bad cfg fails before the
   /// voxel map is built), prepares the sampler and binds it to the planner's checker.
   /// @param problem must outlive the setup (the samplers refer to its meshes)
-  /// @throws InputError "threads: must be at least 1, got 0", "resolution: must be in 2..2048,
-  ///         got <n>", "relaxation: must be in 0..26, got <n>", the sampler registry's "unknown
+  /// @throws InputError "threads: must be in 1..16 (8 x the 2 hardware threads), got 0" (the
+  ///         bound is core/checks.h's maxThreads()), "resolution: must be in 2..2048, got <n>",
+  ///         "relaxation: must be in 0..26, got <n>", the sampler registry's "unknown
   ///         sampler '<name>' (valid: ...)" or bad-setting message, or "<cfg>: start pose is
   ///         invalid: out of bounds" / "... in contact with the world" (same for the goal;
   ///         <cfg> is the problem's cfg path, or its name when built in code).

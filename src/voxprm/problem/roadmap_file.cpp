@@ -486,7 +486,7 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
 ProblemRoadmap::ProblemRoadmap(const Problem& problem, const RoadmapOptions& options)
     : problem_(problem), options_(options) {
   const Stopwatch watch;
-  requireAtLeast("threads", options_.threads, 1);
+  requireThreadCount("threads", options_.threads);
   (void)prmVariant(options_.planner);  // fail before the voxel map is built
   mesh_ = std::make_unique<MeshChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
   requireValidStartGoal(problem, *mesh_);
@@ -499,7 +499,7 @@ ProblemRoadmap::ProblemRoadmap(const Problem& problem, RoadmapFile contents,
                                const std::filesystem::path& file, unsigned threads)
     : problem_(problem), options_(contents.options) {
   const Stopwatch watch;
-  requireAtLeast("threads", threads, 1);
+  requireThreadCount("threads", threads);
   options_.threads = threads;
   mesh_ = std::make_unique<MeshChecker>(problem.robot, problem.world, Se3Space(problem.bounds));
   signature_ = problemSignature(problem, *mesh_);

@@ -61,7 +61,8 @@ struct RoadmapOptions {
   double revalidate_scale{0.1};     ///< fine re-validation scale of query paths
   /// PlannerConfig::neighbor_rotation_weight as given (0 = the robot's).
   double neighbor_rotation_weight{0.0};
-  unsigned threads{2};  ///< not stored: results do not depend on it. @pre > 0
+  /// Not stored: results do not depend on it. 1..maxThreads() (core/checks.h).
+  unsigned threads{2};
   /// Not stored: counts samples as the roadmap grows (a progress bar); not owned, may be null.
   Progress* progress{nullptr};
 };

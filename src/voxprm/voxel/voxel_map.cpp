@@ -20,6 +20,7 @@ void VoxelConfig::validate() const {
   requireNonNegative("voxel config voxel_size_m", voxel_size_m);
   if (voxel_size_m == 0.0) requireAtLeast("voxel config cells_longest_axis", cells_longest_axis, 1);
   requireInRange("voxel config relaxation", relaxation, kRelaxationRange);
+  requireThreadCount("voxel config threads", threads, 0);
 }
 
 std::uint64_t VoxelConfig::bytesPerVoxel() const {

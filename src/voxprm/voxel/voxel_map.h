@@ -37,7 +37,8 @@ struct VoxelConfig {
   bool nearest_obstacle{false};
   /// Compute the distance from the medial voxels (+4 B per voxel).
   bool medial_distance{false};
-  /// Worker threads, 0 = all hardware threads. Results do not depend on it.
+  /// Worker threads, 0 = all hardware threads (at most maxThreads(), core/checks.h). Results do
+  /// not depend on it.
   unsigned threads{0};
   /// Counts voxels x stages as the build goes (a progress bar on a terminal); not owned, may be
   /// null. Stages: voxelize, fill, distance, medial, and the medial distance when asked for, so
@@ -48,7 +49,8 @@ struct VoxelConfig {
 
   /// @throws InputError in the shared form (core/checks.h) naming the field, e.g. "voxel config
   ///         relaxation: must be in 0..26, got 27": voxel_size_m negative or not finite,
-  ///         cells_longest_axis < 1 (when voxel_size_m is 0), relaxation outside 0..26.
+  ///         cells_longest_axis < 1 (when voxel_size_m is 0), relaxation outside 0..26,
+  ///         threads outside 0..maxThreads().
   void validate() const;
   /// Build stages counted by `progress`.
   [[nodiscard]] int stageCount() const { return medial_distance ? 5 : 4; }
