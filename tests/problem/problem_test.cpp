@@ -105,6 +105,20 @@ TEST(Cfg, UnknownKeysAreReportedNotFatal) {
   EXPECT_EQ(p.warnings[0], "t.cfg:28: unknown key 'colour' in [problem]");
 }
 
+// A key is its section and name, as boost's config parser sees it: the same name in two
+// sections is two keys; [planner] keys are a list, one planner a line, and may repeat.
+TEST(Cfg, RepeatsAreRefusedOnlyWithinASectionOtherThanPlanner) {
+  const Problem p = fromText(easyCfg() + "[planner]\nprm=\nprm=\n[extra]\nstart.x = 1\n");
+  EXPECT_EQ(p.planners, (std::vector<std::string>{"prm", "prm"}));
+  EXPECT_EQ(p.start.p.x(), 270.0);
+  EXPECT_EQ(
+      messageOf([] { (void)parseCfg("[problem]\ncolour = red\n\ncolour = blue\n", "u.cfg"); }),
+      "u.cfg:4: key 'colour' repeats line 2");
+  // Keys before any section header are in the unnamed section.
+  EXPECT_EQ(messageOf([] { (void)parseCfg("a = 1\na = 2\n", "v.cfg"); }),
+            "v.cfg:2: key 'a' repeats line 1");
+}
+
 TEST(Cfg, PathsResolveRelativeToTheCfg) {
   const Problem p = loadProblem(kData / "Easy.cfg");
   EXPECT_EQ(p.robot_path, kData / "Easy_robot.dae");
@@ -159,6 +173,14 @@ INSTANTIATE_TEST_SUITE_P(
                              "t.cfg:26: key 'run_count' must be a positive integer, not '2.5'"},
                       BadCfg{"BadSection", "[benchmark]", "[benchmark",
                              "t.cfg:24: malformed section header '[benchmark'"},
+                      BadCfg{"RepeatedKey", "goal.theta = 0\n", "goal.theta = 0\nstart.x = 271\n",
+                             "t.cfg:15: key 'start.x' repeats line 4"},
+                      BadCfg{"RepeatedKeyInASecondSection", "run_count=30\n",
+                             "run_count=30\n[problem]\nrobot = other.dae\n",
+                             "t.cfg:28: key 'robot' repeats line 2"},
+                      BadCfg{"RepeatedTimeLimit", "run_count=30\n",
+                             "time_limit = 5\nrun_count=30\n",
+                             "t.cfg:26: key 'time_limit' repeats line 25"},
                       BadCfg{"MissingMesh", "robot = Easy_robot.dae", "robot = nope.dae",
                              "cannot read mesh file '" VOXPRM_DATA_DIR
                              "/omplapp/nope.dae': no such file"}),

@@ -95,6 +95,12 @@ std::vector<CfgEntry> parseCfg(const std::string& text, const std::string& name)
     throw InputError(name + ": not a text cfg file (binary data at byte " + std::to_string(nul) +
                      ")");
   std::vector<CfgEntry> out;
+  // Each key's first line. A key is its section and name ("problem.start.x"), as boost's config
+  // parser names it. OMPL.app declares every [problem] and [benchmark] key it reads, and
+  // boost::program_options::store refuses a declared key given twice; a key it does not read is
+  // refused here too (one value of two would be ignored either way). [planner] keys are a list
+  // (OMPL.app's benchmark adds a planner once for each of its lines), so they may repeat.
+  std::map<std::string, int> first_line;
   std::istringstream in(text);
   std::string raw, section;
   int line_no = 0;
@@ -116,6 +122,10 @@ std::vector<CfgEntry> parseCfg(const std::string& text, const std::string& name)
     CfgEntry e{section, trim(line.substr(0, eq)), trim(line.substr(eq + 1)), line_no};
     if (e.key.empty())
       throw InputError(name + ":" + std::to_string(line_no) + ": empty key in '" + line + "'");
+    if (const auto [it, fresh] = first_line.emplace(section + "." + e.key, line_no);
+        !fresh && section != "planner")
+      throw InputError(name + ":" + std::to_string(line_no) + ": key '" + e.key +
+                       "' repeats line " + std::to_string(it->second));
     out.push_back(std::move(e));
   }
   return out;

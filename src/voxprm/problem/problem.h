@@ -54,7 +54,9 @@ struct Problem {
 };
 
 /// Parses INI text. @throws InputError "<name>:<line>: ..." for a line that is neither a
-/// section, a comment, blank, nor key = value.
+/// section, a comment, blank, nor key = value, and "<name>:<line>: key '<key>' repeats line
+/// <first>" for a key given twice in a section other than [planner] (as OMPL.app, whose boost
+/// config parser refuses a repeated option).
 [[nodiscard]] std::vector<CfgEntry> parseCfg(const std::string& text, const std::string& name);
 
 /// Reads a cfg and loads its meshes.

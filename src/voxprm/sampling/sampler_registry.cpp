@@ -40,6 +40,7 @@ const VoxelSamplerSetting& settingNamed(const std::string& key) {
 
 void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
   std::vector<VoxelSamplerSetting::Field> given;
+  std::vector<std::string> given_items;  // as typed, beside `given`
   std::size_t start = 0;
   while (start < options.size()) {
     std::size_t end = options.find(',', start);
@@ -51,10 +52,16 @@ void applyOptions(VoxelSamplerConfig& cfg, const std::string& options) {
       throw InputError("voxel sampler setting '" + item + "' is not key=value");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     const VoxelSamplerSetting& setting = settingNamed(key);
+    // A setting given twice is refused, as a cfg key is: which of the two was meant is unknown.
+    if (const auto at = std::find(given.begin(), given.end(), setting.field); at != given.end())
+      throw InputError("voxel sampler setting '" + key + "' is given twice: '" +
+                       given_items[static_cast<std::size_t>(at - given.begin())] + "' and '" +
+                       item + "'");
     const double v = optionNumber(key, value);
     setting.check(v);
     setting.set(cfg, v);
     given.push_back(setting.field);
+    given_items.push_back(item);
   }
   const auto was_given = [&](const VoxelSamplerSetting::Field& f) {
     return std::find(given.begin(), given.end(), f) != given.end();
