@@ -41,10 +41,10 @@ namespace {
 
 struct BenchOptions {
   std::vector<std::string> cfgs;
-  int runs{10};
+  std::int64_t runs{10};             // integers as std::int64_t (planner_options.h)
   std::optional<double> time_limit;  // absent: each cfg's own
-  std::uint64_t seed{1};
-  unsigned threads{2};
+  std::string seed{"1"};             // parseSeed
+  std::int64_t threads{2};
   double rotation_weight{0.0};  // voxprm's PRM: PlannerConfig::neighbor_rotation_weight
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
                                 "maxclear", "medial",   "medial-band", "voxel"};
@@ -53,6 +53,15 @@ struct BenchOptions {
   std::string out_dir{"bench-out"};
   bool json{false};
 };
+
+// What the seed does on OMPL's side (ompl_adapter.cpp's seedOmplOnce and OmplVoxelSampler).
+constexpr const char* kOmplSeedHelp =
+    "\nSeeds: voxprm's planner and samplers use all 64 bits of each run's seed. OMPL's RNG takes "
+    "32: before the first OMPL run of the process, ompl::RNG::setSeed(seed mod 2^32) is called "
+    "once with --seed (OMPL makes 0 a 1); every OMPL run then draws from that one stream, so "
+    "OMPL's runs repeat as a whole (same --seed, problems, runs and samplers), not run by run. "
+    "The voxel sampler under OMPL draws from voxprm's generator, seeded with the run's 64-bit "
+    "seed.\n";
 
 // A CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a quote or a
 // line break, as a sampler's settings do ("voxel:uniform=0.5,gaussian=0.25").
@@ -247,10 +256,11 @@ std::string summaryMarkdown(const std::vector<SummaryRow>& rows) {
 }
 
 std::vector<Config> configsOf(const BenchOptions& o) {
-  requireAtLeast("--runs", o.runs, 1);
-  requireAtLeast("--threads", o.threads, 1);
+  requireInRange("--runs", o.runs, {1, INT32_MAX});
+  (void)parseSeed("--seed", o.seed);
+  requireThreadCount("--threads", o.threads);
   requireRotationWeight(o.rotation_weight);
-  if (o.time_limit) requirePositiveSeconds("--time-limit", *o.time_limit);
+  if (o.time_limit) requireTimeLimit("--time-limit", *o.time_limit);
   requireOutputFolder("--out-dir", o.out_dir);
   for (const auto& s : o.ours)
     requireKnown("sampler", s.substr(0, s.find(':')), samplerNames(), "--ours: ");
@@ -272,6 +282,8 @@ std::vector<Config> configsOf(const BenchOptions& o) {
 /// Runs every configuration on every problem and writes runs.csv, summary.md and the plot.
 BenchReport computeBench(const BenchOptions& o) {
   const std::vector<Config> configs = configsOf(o);
+  const std::uint64_t first_seed = parseSeed("--seed", o.seed);
+  const auto threads = static_cast<unsigned>(o.threads);
   std::vector<Problem> problems;
   for (const auto& c : o.cfgs) problems.push_back(loadProblem(c));
   std::filesystem::create_directories(o.out_dir);
@@ -284,15 +296,16 @@ BenchReport computeBench(const BenchOptions& o) {
         o.time_limit ? *o.time_limit : (pb.time_limit_s > 0 ? pb.time_limit_s : 60);
     const MeshChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
     for (int run = 0; run < o.runs; ++run) {
-      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(run);
+      // Modulo 2^64: the seeds after 2^64 - 1 are 0, 1, ...
+      const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(run);
       for (const auto& c : configs) {
         Run r;
 #ifdef VOXPRM_HAVE_OMPL
         if (c.planner == "ompl-prm")
-          r = runOmpl(pb, checker, c.sampler, limit, seed, o.threads);
+          r = runOmpl(pb, checker, c.sampler, limit, seed, threads);
         else
 #endif
-          r = runOurs(pb, checker, c.sampler, limit, seed, o.threads, o.rotation_weight);
+          r = runOurs(pb, checker, c.sampler, limit, seed, threads, o.rotation_weight);
         r.problem = pb.name;
         r.config = c;
         r.run = run;
@@ -364,17 +377,18 @@ const Registrar reg(
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<BenchOptions>();
       sub.add_option("problems", o->cfgs, "OMPL.app .cfg files")->required();
-      sub.add_option("--runs", o->runs, "Runs per configuration")->capture_default_str();
-      sub.add_option("--time-limit", o->time_limit, "Seconds per run (default: each cfg's own)");
-      sub.add_option("--seed", o->seed, "Seed of the first run (run i uses seed + i)")
+      sub.add_option("--runs", o->runs, "Runs per configuration (1..2^31 - 1)")
           ->capture_default_str();
-      sub.add_option("--threads", o->threads, "Threads for voxprm's planner")
+      sub.add_option("--time-limit", o->time_limit,
+                     timeLimitHelp("Seconds per run (default: each cfg's own)"));
+      addSeedOption(sub, o->seed, "Seed of the first run: run i uses seed + i, modulo 2^64");
+      sub.add_option("--threads", o->threads, threadsHelp("Threads for voxprm's planner"))
           ->capture_default_str();
       sub.add_option(
           "--ours", o->ours,
           "voxprm samplers to run (space-separated; voxel settings as voxel:uniform=0.3,band=4)");
       addRotationWeightOption(sub, o->rotation_weight);
-      sub.footer(voxelSettingsFooter());
+      sub.footer(voxelSettingsFooter() + kOmplSeedHelp);
       sub.add_option("--ompl", o->ompl, "OMPL samplers to run with OMPL's PRM (space-separated)");
       sub.add_flag("--no-ompl", o->no_ompl, "Run only voxprm's planner");
       sub.add_option("--out-dir", o->out_dir, "Where to write runs.csv, summary.md, the plot")

@@ -6,6 +6,7 @@
 // workspace", above 1 over-sampled, below 1 under-sampled. The samplers draw as at a run's
 // start (no StateSampler::beginBatch), so the voxel sampler's late bridge share does not show.
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 
 #include "command.h"
 #include "output_paths.h"
+#include "planner_options.h"
 #include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
@@ -30,10 +32,11 @@ struct DensityOptions {
   std::string cfg;
   std::vector<std::string> samplers{"uniform", "gaussian",    "bridge", "obstacle",
                                     "medial",  "medial-band", "voxel"};
-  int samples{2000};
-  int bins{24};
-  int resolution{128};
-  std::uint64_t seed{1};
+  // Integers as std::int64_t (planner_options.h); checkOptions puts them in range.
+  std::int64_t samples{2000};
+  std::int64_t bins{24};
+  std::int64_t resolution{128};
+  std::string seed{"1"};  // parseSeed
   std::string out{"density.png"};
   bool json{false};
 };
@@ -53,9 +56,10 @@ struct DensityReport {
 };
 
 void checkOptions(const DensityOptions& o) {
-  requireAtLeast("--samples", o.samples, 1);
+  requireInRange("--samples", o.samples, {1, INT32_MAX});
   requireInRange("--bins", o.bins, {2, 1000});
   requireInRange("--resolution", o.resolution, kResolutionRange);
+  (void)parseSeed("--seed", o.seed);
   // A sampler name may carry settings ("voxel:uniform=0.3"); prepareSampler checks those.
   for (const auto& name : o.samplers)
     requireKnown("sampler", name.substr(0, name.find(':')), samplerNames(), "--samplers: ");
@@ -69,16 +73,16 @@ DensityReport computeDensity(const DensityOptions& o) {
   const Se3Space space(pb.bounds);
   const MeshChecker checker(pb.robot, pb.world, space);
   VoxelConfig vc;
-  vc.cells_longest_axis = o.resolution;
+  vc.cells_longest_axis = static_cast<int>(o.resolution);
+  const int bins = static_cast<int>(o.bins);
+  const int samples = static_cast<int>(o.samples);
   vc.free_seeds_world = {pb.start.p, pb.goal.p};
   const VoxelMap map = buildVoxelMap(pb.world, pb.bounds, vc);
   const double cmax = map.stats().max_clearance_m;
   if (!(cmax > 0 && std::isfinite(cmax)))
     throw InputError(o.cfg + ": the world has no obstacle inside the bounds");
-  const auto bin = [&](double c) {
-    return std::min(o.bins - 1, static_cast<int>(c / cmax * o.bins));
-  };
-  std::vector<double> free_share(o.bins, 0.0);
+  const auto bin = [&](double c) { return std::min(bins - 1, static_cast<int>(c / cmax * bins)); };
+  std::vector<double> free_share(bins, 0.0);
   std::size_t free_count = 0;
   for (std::size_t id = 0; id < map.grid().voxelCount(); ++id)
     if (!map.occupied(id)) {
@@ -88,16 +92,16 @@ DensityReport computeDensity(const DensityOptions& o) {
   for (double& f : free_share) f /= static_cast<double>(free_count);
 
   DensityReport r{.problem = pb.name, .out = o.out, .max_clearance_m = cmax};
-  for (int b = 0; b < o.bins; ++b) r.bin_centres_m.push_back((b + 0.5) * cmax / o.bins);
+  for (int b = 0; b < bins; ++b) r.bin_centres_m.push_back((b + 0.5) * cmax / bins);
   std::vector<LineSeries> series;
   for (const auto& name : o.samplers) {
     const SamplerContext ctx{checker, pb.robot, pb.world, 2, {pb.start.p, pb.goal.p}};
     const PreparedSampler prepared = prepareSampler(name, ctx);
     auto sampler = prepared.allocator(checker)();
-    const Rng root(o.seed);
-    std::vector<double> share(o.bins, 0.0);
+    const Rng root(parseSeed("--seed", o.seed));
+    std::vector<double> share(bins, 0.0);
     int valid = 0;
-    for (int i = 0; i < o.samples; ++i) {
+    for (int i = 0; i < samples; ++i) {
       Rng rng = root.fork(static_cast<std::uint64_t>(i));
       Pose x;
       if (!sampler->sample(rng, x)) continue;
@@ -107,7 +111,7 @@ DensityReport computeDensity(const DensityOptions& o) {
       ++valid;
     }
     DensityReport::Sampler s{.name = name, .valid_samples = valid};
-    for (int b = 0; b < o.bins; ++b)
+    for (int b = 0; b < bins; ++b)
       s.density.push_back(valid > 0 && free_share[b] > 0 ? share[b] / valid / free_share[b] : 0);
     series.push_back({name, r.bin_centres_m, s.density});
     r.samplers.push_back(std::move(s));
@@ -162,11 +166,13 @@ const Registrar reg(
       auto o = std::make_shared<DensityOptions>();
       sub.add_option("cfg", o->cfg, "OMPL.app problem (.cfg)")->required();
       sub.add_option("--samplers", o->samplers, "samplers (space-separated)");
-      sub.add_option("--samples", o->samples, "samples per sampler")->capture_default_str();
-      sub.add_option("--bins", o->bins, "clearance bins")->capture_default_str();
-      sub.add_option("--resolution", o->resolution, "distance-field cells along the longest axis")
+      sub.add_option("--samples", o->samples, "samples per sampler (1..2^31 - 1)")
           ->capture_default_str();
-      sub.add_option("--seed", o->seed, "random seed")->capture_default_str();
+      sub.add_option("--bins", o->bins, "clearance bins (2..1000)")->capture_default_str();
+      sub.add_option("--resolution", o->resolution,
+                     "distance-field cells along the longest axis (2..2048)")
+          ->capture_default_str();
+      addSeedOption(sub, o->seed, "random seed");
       sub.add_option("--out", o->out, "PNG file")->capture_default_str();
       sub.add_flag("--json", o->json, "print one JSON object");
       return [o] { return runDensity(*o); };

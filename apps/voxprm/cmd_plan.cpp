@@ -1,5 +1,6 @@
 // voxprm plan: solves an OMPL.app problem with a roadmap planner and writes the path in
 // OMPL.app's .path format.
+#include <cstdint>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -40,17 +41,18 @@ struct PlanOptions {
   std::string cfg;
   std::string planner{"prm"};
   std::string sampler{"voxel"};
-  int resolution{0};   // voxel samplers: cells along the longest axis (0 = the sampler's own)
-  int relaxation{-1};  // voxel samplers: medial relaxation (-1 = the sampler's own)
+  // Integers as std::int64_t (planner_options.h); checkOptions puts them in range.
+  std::int64_t resolution{0};   // voxel samplers: cells along the longest axis (0 = their own)
+  std::int64_t relaxation{-1};  // voxel samplers: medial relaxation (-1 = the sampler's own)
   std::string html;
   std::string glb;
   std::string ply;
   std::string slices;
   std::optional<double> time_limit_s;
-  std::uint64_t seed{1};
-  unsigned threads{2};
+  std::string seed{"1"};  // parseSeed
+  std::int64_t threads{2};
   std::string connect{"component"};
-  unsigned expand_every{0};
+  std::int64_t expand_every{0};
   double rotation_weight{0.0};  // 0 = the robot's (PlannerConfig::neighbor_rotation_weight)
   std::string out;
   bool json{false};
@@ -148,8 +150,10 @@ struct PlanReport {
 };
 
 void checkOptions(const PlanOptions& o) {
-  if (o.time_limit_s) requirePositiveSeconds("--time-limit", *o.time_limit_s);
-  requireAtLeast("--threads", o.threads, 1);
+  if (o.time_limit_s) requireTimeLimit("--time-limit", *o.time_limit_s);
+  (void)parseSeed("--seed", o.seed);
+  requireThreadCount("--threads", o.threads);
+  requireInRange("--expand-every", o.expand_every, {0, UINT32_MAX});
   if (o.resolution != 0) requireInRange("--resolution", o.resolution, kResolutionRange);
   if (o.relaxation != -1) requireInRange("--relaxation", o.relaxation, kRelaxationRange);
   requireKnown("planner", o.planner, plannerNames());
@@ -171,25 +175,27 @@ void checkOptions(const PlanOptions& o) {
 PlanReport computePlan(const PlanOptions& o) {
   checkOptions(o);  // before any mesh is loaded
   const Problem pb = loadProblem(o.cfg);
-  PlanReport r{.run = {pb.name, o.cfg, o.planner, o.sampler, o.seed, o.threads},
+  const std::uint64_t seed = parseSeed("--seed", o.seed);
+  const auto threads = static_cast<unsigned>(o.threads);
+  PlanReport r{.run = {pb.name, o.cfg, o.planner, o.sampler, seed, threads},
                .time_limit_s = o.time_limit_s.value_or(defaultTimeLimitSeconds(pb))};
 
   const Stopwatch wall;  // everything after the problem is loaded
   // The checker (start and goal checked), the sampler, and its certificate on the checker.
   PlanningSetup setup(pb, {.sampler = o.sampler,
-                           .threads = o.threads,
-                           .resolution = o.resolution,
-                           .relaxation = o.relaxation});
+                           .threads = threads,
+                           .resolution = static_cast<int>(o.resolution),
+                           .relaxation = static_cast<int>(o.relaxation)});
   const CollisionChecker& checker = setup.checker();
   const PreparedSampler& prepared = setup.sampler();
   r.medial_voxels = prepared.medial_voxels;
 
   PlannerConfig config;
-  config.threads = o.threads;
-  config.seed = o.seed;
+  config.threads = threads;
+  config.seed = seed;
   config.connection =
       o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
-  config.expand_every = o.expand_every;
+  config.expand_every = static_cast<unsigned>(o.expand_every);
   config.neighbor_rotation_weight = o.rotation_weight;
   r.neighbor_rotation_weight = RoadmapBuilder::neighborRotationWeight(checker, config);
   Progress progress("roadmap samples", 0, !quiet() && !o.json);
@@ -275,10 +281,10 @@ const Registrar reg(
                          " (voxel samplers take settings: voxel:uniform=0.3,band=4)")
           ->capture_default_str();
       sub.add_option("--time-limit", o->time_limit_s,
-                     "seconds for everything after loading (default: the cfg's [benchmark] "
-                     "time_limit, else 60)");
-      sub.add_option("--seed", o->seed, "random seed")->capture_default_str();
-      sub.add_option("--threads", o->threads, "sampling and edge-check threads")
+                     timeLimitHelp("seconds for everything after loading (default: the cfg's "
+                                   "[benchmark] time_limit, else 60)"));
+      addSeedOption(sub, o->seed, "random seed");
+      sub.add_option("--threads", o->threads, threadsHelp("sampling and edge-check threads"))
           ->capture_default_str();
       sub.add_option("--connect", o->connect,
                      "prm: try all k nearest neighbours ('all', as OMPL) or the nearest of each "
@@ -286,11 +292,12 @@ const Registrar reg(
           ->capture_default_str();
       sub.add_option("--expand-every", o->expand_every,
                      "prm/prmstar: a roadmap-expansion batch (random bounce walks, as OMPL's "
-                     "PRM) after every N sample batches; 0 = never")
+                     "PRM) after every N sample batches; 0 = never (0..2^32 - 1)")
           ->capture_default_str();
       addRotationWeightOption(sub, o->rotation_weight);
       sub.add_option("--resolution", o->resolution,
-                     "voxel samplers: grid cells along the bounds' longest axis");
+                     "voxel samplers: grid cells along the bounds' longest axis (2..2048; "
+                     "default: the sampler's own)");
       sub.add_option("--relaxation", o->relaxation,
                      "voxel samplers: medial relaxation factor k (0..26)");
       sub.add_option("--out", o->out, "write the path here (OMPL.app .path format)");

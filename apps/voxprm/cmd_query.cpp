@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "command.h"
+#include "planner_options.h"
 #include "report_fields.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
@@ -39,14 +40,18 @@ struct QueryOptions {
   std::string out;
   double time_limit_s{kDefaultQueryTimeS};
   bool grow{false};
-  unsigned threads{2};
+  std::int64_t threads{2};  // as std::int64_t (planner_options.h)
   bool json{false};
 };
 
 /// x y z qx qy qz qw -> a pose; `where` names the source in messages.
 Pose poseFrom(const double* v, const std::string& where) {
   for (int i = 0; i < 7; ++i)
-    if (!std::isfinite(v[i])) throw InputError(where + ": values must be finite numbers");
+    if (!std::isfinite(v[i])) {
+      std::ostringstream m;
+      m << where << ": must be 7 finite numbers (x y z qx qy qz qw), got " << v[i];
+      throw InputError(m.str());
+    }
   const Quat q(v[6], v[3], v[4], v[5]);
   const double norm = q.norm();
   if (!(std::abs(norm - 1.0) <= kUnitTolerance)) {
@@ -118,8 +123,8 @@ struct QueryReport {
 };
 
 std::vector<Query> queriesOf(const QueryOptions& o) {
-  requirePositiveSeconds("--time-limit", o.time_limit_s);
-  requireAtLeast("--threads", o.threads, 1);
+  requireTimeLimit("--time-limit", o.time_limit_s);
+  requireThreadCount("--threads", o.threads);
   const bool single = !o.start.empty() || !o.goal.empty();
   if (single && !o.queries.empty())
     throw InputError("--queries: give either --start and --goal or --queries, not both");
@@ -143,7 +148,7 @@ QueryReport computeQuery(const QueryOptions& o) {
     throw InputError(o.file + ": no problem cfg stored in the roadmap file; give --cfg");
   const Problem pb = loadProblem(report.cfg);
   report.problem = pb.name;
-  ProblemRoadmap roadmap(pb, std::move(contents), o.file, o.threads);
+  ProblemRoadmap roadmap(pb, std::move(contents), o.file, static_cast<unsigned>(o.threads));
   report.load_s = loading.seconds();
   RoadmapPlanner& planner = roadmap.planner();
   const std::uint64_t samples_before = planner.samplesDrawn();
@@ -263,10 +268,11 @@ const Registrar reg(
                      "file of queries: one start/goal pair a line (14 numbers), # comments");
       sub.add_option("--out", o->out,
                      "write the path here (one query) or query_<n>.path into this folder");
-      sub.add_option("--time-limit", o->time_limit_s, "seconds per query")->capture_default_str();
+      sub.add_option("--time-limit", o->time_limit_s, timeLimitHelp("seconds per query"))
+          ->capture_default_str();
       sub.add_flag("--grow", o->grow,
                    "grow the roadmap when a query needs it, then save the file again");
-      sub.add_option("--threads", o->threads, "edge-check and sampling threads")
+      sub.add_option("--threads", o->threads, threadsHelp("edge-check and sampling threads"))
           ->capture_default_str();
       sub.add_flag("--json", o->json, "print one JSON object");
       sub.footer(

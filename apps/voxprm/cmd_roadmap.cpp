@@ -1,11 +1,11 @@
 // voxprm roadmap build: grows a multi-query roadmap for an OMPL.app problem (no start or goal)
 // and saves it with the voxel map it was built on (.vxr); voxprm roadmap info: what a file holds.
-#include <algorithm>
-#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -32,9 +32,15 @@ constexpr std::uint64_t kDefaultSamples = 1000;
 struct BuildOptions {
   std::string cfg;
   std::string out;
-  std::optional<std::uint64_t> samples;
+  // Integers as std::int64_t (planner_options.h); computeBuild copies them into `roadmap`.
+  std::optional<std::int64_t> samples;
   std::optional<double> time_limit_s;
-  RoadmapOptions roadmap;
+  std::string seed{"1"};  // parseSeed
+  std::int64_t threads{2};
+  std::int64_t neighbors{0};
+  std::int64_t resolution{0};
+  std::int64_t relaxation{-1};
+  RoadmapOptions roadmap;  // its seed, threads, neighbors, resolution and relaxation: the above
   std::string connect{"component"};
   bool json{false};
 };
@@ -59,15 +65,14 @@ struct BuildReport {
 };
 
 void checkOptions(const BuildOptions& o) {
-  if (o.time_limit_s) requirePositiveSeconds("--time-limit", *o.time_limit_s);
-  if (o.samples)
-    requireAtLeast("--samples",
-                   static_cast<std::int64_t>(std::min<std::uint64_t>(*o.samples, INT64_MAX)), 1);
-  requireAtLeast("--threads", o.roadmap.threads, 1);
-  if (o.roadmap.resolution != 0)
-    requireInRange("--resolution", o.roadmap.resolution, kResolutionRange);
-  if (o.roadmap.relaxation != -1)
-    requireInRange("--relaxation", o.roadmap.relaxation, kRelaxationRange);
+  if (o.time_limit_s) requireTimeLimit("--time-limit", *o.time_limit_s);
+  // A roadmap's vertices have 32-bit ids, and every sample may become one.
+  if (o.samples) requireInRange("--samples", *o.samples, {1, UINT32_MAX});
+  (void)parseSeed("--seed", o.seed);
+  requireThreadCount("--threads", o.threads);
+  requireInRange("--neighbors", o.neighbors, {0, UINT32_MAX});
+  if (o.resolution != 0) requireInRange("--resolution", o.resolution, kResolutionRange);
+  if (o.relaxation != -1) requireInRange("--relaxation", o.relaxation, kRelaxationRange);
   requireKnown("planner", o.roadmap.planner, plannerNames());
   requireKnown("--connect strategy", o.connect, {"all", "component"});
   requireRotationWeight(o.roadmap.neighbor_rotation_weight);
@@ -78,6 +83,11 @@ void checkOptions(const BuildOptions& o) {
 BuildReport computeBuild(const BuildOptions& o) {
   checkOptions(o);
   RoadmapOptions options = o.roadmap;
+  options.seed = parseSeed("--seed", o.seed);
+  options.threads = static_cast<unsigned>(o.threads);
+  options.neighbors = static_cast<unsigned>(o.neighbors);
+  options.resolution = static_cast<int>(o.resolution);
+  options.relaxation = static_cast<int>(o.relaxation);
   options.connection =
       o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   const Problem pb = loadProblem(o.cfg);
@@ -85,7 +95,7 @@ BuildReport computeBuild(const BuildOptions& o) {
   // --time-limit alone grows for that long; --samples (default 1000) stops at that many samples
   // or at the time limit (default: none).
   const bool by_time = o.time_limit_s && !o.samples;
-  const std::uint64_t target = o.samples.value_or(kDefaultSamples);
+  const auto target = static_cast<std::uint64_t>(o.samples.value_or(kDefaultSamples));
   Progress progress("roadmap samples", by_time ? 0 : target, !quiet() && !o.json);
   options.progress = &progress;
   ProblemRoadmap roadmap(pb, options);
@@ -94,7 +104,8 @@ BuildReport computeBuild(const BuildOptions& o) {
       .out = o.out,
       .connect = o.connect};
   const double preprocess_s = wall.seconds();
-  const Deadline deadline(o.time_limit_s ? *o.time_limit_s - preprocess_s : 1e9);
+  const Deadline deadline(o.time_limit_s ? *o.time_limit_s - preprocess_s
+                                         : std::numeric_limits<double>::infinity());
   if (by_time)
     roadmap.planner().growFor(deadline, r.stats);
   else
@@ -230,10 +241,11 @@ const Registrar reg(
       build->add_option("cfg", o->cfg, "OMPL.app problem (.cfg)")->required();
       build->add_option("--out", o->out, "the roadmap file to write (.vxr)")->required();
       build->add_option("--samples", o->samples,
-                        "grow until this many samples were drawn (default 1000 without "
-                        "--time-limit)");
-      build->add_option("--time-limit", o->time_limit_s,
-                        "seconds for everything after loading; alone, grow for that long");
+                        "grow until this many samples were drawn (1..2^32 - 1; default 1000 "
+                        "without --time-limit)");
+      build->add_option(
+          "--time-limit", o->time_limit_s,
+          timeLimitHelp("seconds for everything after loading; alone, grow for that long"));
       build->add_option("--planner", o->roadmap.planner, "planner: " + joinNames(plannerNames()))
           ->capture_default_str();
       build
@@ -241,20 +253,22 @@ const Registrar reg(
                        "valid-state sampler: " + joinNames(samplerNames()) +
                            " (voxel samplers take settings: voxel:uniform=0.3,band=4)")
           ->capture_default_str();
-      build->add_option("--seed", o->roadmap.seed, "random seed")->capture_default_str();
-      build->add_option("--threads", o->roadmap.threads, "sampling and edge-check threads")
+      addSeedOption(*build, o->seed, "random seed");
+      build->add_option("--threads", o->threads, threadsHelp("sampling and edge-check threads"))
           ->capture_default_str();
-      build->add_option("--neighbors", o->roadmap.neighbors,
-                        "k nearest neighbours tried per vertex (0 = the planner's default)");
+      build->add_option("--neighbors", o->neighbors,
+                        "k nearest neighbours tried per vertex (0 = the planner's default; "
+                        "0..2^32 - 1)");
       build
           ->add_option("--connect", o->connect,
                        "PRM: try all k nearest (all, as OMPL) or the nearest of each component "
                        "(component)")
           ->capture_default_str();
       addRotationWeightOption(*build, o->roadmap.neighbor_rotation_weight);
-      build->add_option("--resolution", o->roadmap.resolution,
-                        "voxel samplers: grid cells along the bounds' longest axis");
-      build->add_option("--relaxation", o->roadmap.relaxation,
+      build->add_option("--resolution", o->resolution,
+                        "voxel samplers: grid cells along the bounds' longest axis (2..2048; "
+                        "default: the sampler's own)");
+      build->add_option("--relaxation", o->relaxation,
                         "voxel samplers: medial relaxation factor k (0..26)");
       build->add_flag("--json", o->json, "print one JSON object");
       build->footer(voxelSettingsFooter() + "\nExit status: 0 written, 2 bad input.");

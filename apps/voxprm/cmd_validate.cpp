@@ -152,7 +152,8 @@ const Registrar reg(
       sub.add_option("path", o->path, "path file: one 'x y z qx qy qz qw' line per state")
           ->required();
       sub.add_option("--resolution-scale", o->resolution_scale,
-                     "scale of OMPL's longest valid segment (1 = OMPL's default, 0.1 = 10x finer)")
+                     "scale of OMPL's longest valid segment (1 = OMPL's default, 0.1 = 10x "
+                     "finer; 0 < scale <= 1e6)")
           ->capture_default_str();
       sub.add_flag("--json", o->json, "print one JSON object");
       sub.footer("Exit status: 0 the path is valid, 1 it is not, 2 bad input.");

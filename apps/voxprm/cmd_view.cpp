@@ -30,11 +30,12 @@ struct ViewOptions {
   std::string html;
   std::string glb;
   std::string ply;
-  int poses{10};
+  // Integers as std::int64_t (planner_options.h); checkOptions puts them in range.
+  std::int64_t poses{10};
   double duration_s{10.0};
   bool medial{false};
-  int resolution{96};
-  int relaxation{6};
+  std::int64_t resolution{96};
+  std::int64_t relaxation{6};
   bool border_obstacle{false};
   bool json{false};
 };
@@ -66,7 +67,7 @@ void checkOptions(const ViewOptions& o) {
     m << "--duration: must be in (0, 1e6] seconds, got " << o.duration_s;
     throw InputError(m.str());
   }
-  requireAtLeast("--resolution", o.resolution, 1);
+  requireInRange("--resolution", o.resolution, kResolutionRange);
   requireInRange("--relaxation", o.relaxation, kRelaxationRange);
   requireOutputFile("--html", o.html);
   requireOutputFile("--glb", o.glb);
@@ -87,8 +88,8 @@ ViewReport computeView(const ViewOptions& o) {
   if (o.medial) {
     // The same box and grid as `voxprm voxelize <cfg>`: the cfg's volume.
     VoxelConfig cfg;
-    cfg.cells_longest_axis = o.resolution;
-    cfg.relaxation = o.relaxation;
+    cfg.cells_longest_axis = static_cast<int>(o.resolution);
+    cfg.relaxation = static_cast<int>(o.relaxation);
     cfg.border_as_obstacle = o.border_obstacle;
     const VoxelMap map = buildVoxelMap(problem.world, problem.volume_cfg, cfg);
     scene.point_sets.push_back(medialPointSet(map));
@@ -175,14 +176,16 @@ const Registrar reg(
       sub.add_option("--ply", o->ply, "write binary PLY (MeshLab, Blender)");
       sub.add_option("--poses", o->poses,
                      "robot copies along the path in the .glb/.ply (and hidden ghosts in the "
-                     "viewer)")
+                     "viewer; 0..10000)")
           ->capture_default_str();
-      sub.add_option("--duration", o->duration_s, "seconds of the viewer's animation at 1x")
+      sub.add_option("--duration", o->duration_s,
+                     "seconds of the viewer's animation at 1x (0 < seconds <= 1e6)")
           ->capture_default_str();
       sub.add_flag("--medial", o->medial,
                    "voxelize the world over the cfg's volume and add the medial voxels, coloured "
                    "by clearance");
-      sub.add_option("--resolution", o->resolution, "voxels along the volume's longest axis")
+      sub.add_option("--resolution", o->resolution,
+                     "voxels along the volume's longest axis (2..2048)")
           ->capture_default_str();
       sub.add_option("--relaxation", o->relaxation, "medial relaxation k in 0..26")
           ->capture_default_str();

@@ -30,14 +30,15 @@ namespace {
 
 struct VoxelizeOptions {
   std::string input;
-  int resolution{128};
+  // Integers as std::int64_t (planner_options.h); checkOptions puts them in range.
+  std::int64_t resolution{128};
   std::optional<double> voxel_size;
   std::string metric{"euclidean"};
-  int relaxation{2};
+  std::int64_t relaxation{2};
   bool border_obstacle{false};
   bool no_fill{false};
   bool medial_distance{false};
-  unsigned threads{0};
+  std::int64_t threads{0};
   std::optional<double> max_memory_mb;
   std::string out_dir;
   std::vector<double> slice_at;
@@ -114,7 +115,7 @@ Input readInput(const std::string& file) {
 }
 
 void checkOptions(const VoxelizeOptions& o) {
-  requireAtLeast("--resolution", o.resolution, 1);
+  requireInRange("--resolution", o.resolution, kVoxelizeResolutionRange);
   if (o.voxel_size && !(*o.voxel_size > 0.0 && std::isfinite(*o.voxel_size)))
     throw InputError("--voxel-size: must be a positive number of metres, got " +
                      number(*o.voxel_size));
@@ -122,8 +123,13 @@ void checkOptions(const VoxelizeOptions& o) {
   if (o.metric != "euclidean" && o.metric != "chessboard")
     throw InputError("--metric: unknown metric '" + o.metric +
                      "' (expected euclidean or chessboard)");
-  if (o.max_memory_mb && !(*o.max_memory_mb > 0.0 && std::isfinite(*o.max_memory_mb)))
+  // A limit past 2^64 bytes (inf too) is no limit, as a time limit past the clock's range.
+  if (o.max_memory_mb && !(*o.max_memory_mb > 0.0))
     throw InputError("--max-memory-mb: must be a positive number, got " + number(*o.max_memory_mb));
+  requireThreadCount("--threads", o.threads, 0);
+  for (const double v : o.slice_at)
+    if (!std::isfinite(v))
+      throw InputError("--slice-at: must be 3 finite numbers (X Y Z in metres), got " + number(v));
   (void)parseSlices(o.slices);
   requireOutputFolder("--out-dir", o.out_dir);
 }
@@ -161,6 +167,14 @@ std::vector<std::filesystem::path> writeFiles(const VoxelizeOptions& o, const In
   std::optional<Vec3> at;
   if (o.slice_at.size() == 3) at = Vec3(o.slice_at[0], o.slice_at[1], o.slice_at[2]);
   std::vector<std::filesystem::path> files;
+  if (at && o.slices.empty() && !g.linearAt(*at)) {
+    const Aabb& b = g.bounds();
+    std::ostringstream m;
+    m << "--slice-at " << at->x() << " " << at->y() << " " << at->z()
+      << ": outside the grid, which spans (" << b.min.x() << ", " << b.min.y() << ", " << b.min.z()
+      << ") .. (" << b.max.x() << ", " << b.max.y() << ", " << b.max.z() << ")";
+    throw InputError(m.str());
+  }
   if (o.slices.empty()) {
     files = writeSlicePngs(map, out_dir, in.name, at);
   } else {
@@ -208,23 +222,26 @@ VoxelizeReport computeVoxelize(const VoxelizeOptions& o) {
 
   VoxelConfig cfg;
   cfg.metric = parseMetric(o.metric);
-  cfg.relaxation = o.relaxation;
+  cfg.relaxation = static_cast<int>(o.relaxation);
   cfg.border_as_obstacle = o.border_obstacle;
   cfg.fill_solid = !o.no_fill;
   cfg.medial_distance = o.medial_distance;
-  cfg.threads = o.threads;
-  if (o.max_memory_mb)
-    cfg.memory_limit_bytes = static_cast<std::uint64_t>(*o.max_memory_mb * 1024.0 * 1024.0);
+  cfg.threads = static_cast<unsigned>(o.threads);
+  if (o.max_memory_mb) {
+    const double bytes = *o.max_memory_mb * 1024.0 * 1024.0;
+    // 2^64 as a double: a limit at or past it is no limit (converting it would overflow).
+    cfg.memory_limit_bytes = bytes < 0x1p64 ? static_cast<std::uint64_t>(bytes) : UINT64_MAX;
+  }
   Aabb box = in.box;
   if (o.voxel_size) {
     cfg.voxel_size_m = *o.voxel_size;
   } else if (in.pad) {
     // The voxel size comes from the mesh's own box; the padding adds a voxel on each side.
     VoxelConfig unpadded;
-    unpadded.cells_longest_axis = o.resolution;
+    unpadded.cells_longest_axis = static_cast<int>(o.resolution);
     cfg.voxel_size_m = voxelGridFor(box, unpadded).voxelSize();
   } else {
-    cfg.cells_longest_axis = o.resolution;
+    cfg.cells_longest_axis = static_cast<int>(o.resolution);
   }
   if (in.pad && cfg.voxel_size_m > 0.0) {
     box.min.array() -= cfg.voxel_size_m;
@@ -345,7 +362,7 @@ const Registrar reg(
           ->required();
       auto* res = sub.add_option("--resolution", o->resolution,
                                  "voxels along the longest axis of the box (a mesh file's box "
-                                 "before padding, so its grid has 2 more)")
+                                 "before padding, so its grid has 2 more; 1..4096)")
                       ->capture_default_str();
       auto* vs = sub.add_option("--voxel-size", o->voxel_size, "voxel edge in metres");
       res->excludes(vs);
@@ -358,10 +375,13 @@ const Registrar reg(
       sub.add_flag("--no-fill", o->no_fill, "do not fill the inside of closed meshes");
       sub.add_flag("--medial-distance", o->medial_distance,
                    "also compute the distance from the medial voxels");
-      sub.add_option("--threads", o->threads, "worker threads (0 = all cores)")
+      sub.add_option("--threads", o->threads,
+                     "worker threads (0 = all cores; 0.." + std::to_string(maxThreads()) + ": " +
+                         std::to_string(kThreadsPerHardwareThread) + " x the hardware threads)")
           ->capture_default_str();
       sub.add_option("--max-memory-mb", o->max_memory_mb,
-                     "refuse grids whose buffers need more (MiB; default 8192)");
+                     "refuse grids whose buffers need more (MiB; default 8192; a limit past "
+                     "2^64 bytes, such as inf, is none)");
       sub.add_option("--out-dir", o->out_dir, "where to write files (default voxprm-out/<name>)");
       sub.add_option("--slice-at", o->slice_at,
                      "world point X Y Z the slices pass through (default: the grid's middle)")

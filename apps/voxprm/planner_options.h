@@ -16,6 +16,28 @@ inline std::string voxelSettingsFooter() {
          voxelSamplerSettingsHelp();
 }
 
+// Integer options are read into std::int64_t, whatever the setting's own type, so that a
+// negative or huge value reaches the range check as typed: CLI11 reads "-5" into an unsigned
+// option as 2^64 - 5. --seed is read as text, since a seed takes all 64 bits unsigned.
+
+/// The help text of a --threads option: what the threads do, and their range.
+inline std::string threadsHelp(const std::string& what) {
+  return what + " (1.." + std::to_string(maxThreads()) + ": " +
+         std::to_string(kThreadsPerHardwareThread) + " x the hardware threads)";
+}
+
+/// What --help says of a --time-limit: `what`, then that a limit too large for the clock is none.
+inline std::string timeLimitHelp(const std::string& what) {
+  return what + "; a limit too large for the clock (such as 1e308 or inf) is no limit";
+}
+
+/// --seed, read as text (parseSeed checks it: 0..2^64 - 1).
+inline CLI::Option* addSeedOption(CLI::App& sub, std::string& seed, const std::string& help) {
+  return sub.add_option("--seed", seed, help + " (0..2^64 - 1)")
+      ->capture_default_str()
+      ->type_name("UINT");
+}
+
 /// --rotation-weight: PlannerConfig::neighbor_rotation_weight (0, the default, = the robot's).
 inline void addRotationWeightOption(CLI::App& sub, double& weight) {
   sub.add_option("--rotation-weight", weight,

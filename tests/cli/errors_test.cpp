@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_runner.h"
@@ -104,6 +105,7 @@ void writeFixtures() {
     writeCfg("zeroaxis.cfg", "goal.axis.x = 1", "goal.axis.x = 0");
     writeCfg("volume.cfg", "volume.max.z = -72.85", "volume.max.z = -504.85");
     writeCfg("timelimit.cfg", "time_limit = 20.0", "time_limit = 0");
+    writeCfg("repeat.cfg", "goal.theta = 0", "start.x = 271\ngoal.theta = 0");
     // Start / goal on the wall between them (validate's first collision on the straight line).
     writeCfg("startcontact.cfg", "start.z = -200.0", "start.z = -315");
     writeCfg("goalcontact.cfg", "goal.z = -400.0", "goal.z = -315");
@@ -145,6 +147,23 @@ void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
 const std::string kSamplers =
     "uniform, gaussian, bridge, obstacle, maxclear, medial, medial-band, voxel";
 
+// Thread counts: lo..8 x the machine's hardware threads (std::thread::hardware_concurrency(), 1
+// when unknown), the reason in the message.
+const std::int64_t kHardwareThreads =
+    std::thread::hardware_concurrency() == 0 ? 1 : std::thread::hardware_concurrency();
+const std::int64_t kMaxThreads = 8 * kHardwareThreads;
+std::string threadsMessage(const std::string& option, std::int64_t lo, const std::string& got) {
+  return option + ": must be in " + std::to_string(lo) + ".." + std::to_string(kMaxThreads) +
+         " (8 x the " + std::to_string(kHardwareThreads) +
+         (kHardwareThreads == 1 ? " hardware thread" : " hardware threads") + "), got " + got;
+}
+const std::string kOneThreadTooMany = std::to_string(kMaxThreads + 1);
+
+const std::string kSeedMessage = "--seed: must be a non-negative integer below 2^64, got ";
+// A query that needs no roadmap file: its options are checked before the file is read.
+const std::string kQuery =
+    "query m.vxr --start 270 160 -200 0 0 0 1 --goal 270 160 -400 0 0 0 1 --out q.path";
+
 // The catalogue. Keep docs/errors.md in step (same case names).
 const std::vector<BadInput> kCatalogue = {
     // Files.
@@ -181,6 +200,8 @@ const std::vector<BadInput> kCatalogue = {
      "volume.cfg:23: volume.min.z = -504.85 is not below volume.max.z = -504.85", "vox"},
     {"CfgTimeLimitZero", "plan timelimit.cfg --out p.path",
      "timelimit.cfg:25: key 'time_limit' must be positive, not '0'", "p.path"},
+    {"CfgRepeatedKey", "plan repeat.cfg --out p.path",
+     "repeat.cfg:14: key 'start.x' repeats line 4", "p.path"},
     {"StartInContact", "plan startcontact.cfg --out p.path",
      "startcontact.cfg: start pose (x, y, z = 270, 160, -315) is in contact with the world mesh "
      "'Easy_env.dae'",
@@ -219,14 +240,34 @@ const std::vector<BadInput> kCatalogue = {
      "--time-limit: must be a positive number of seconds, got -1", "p.path"},
     {"PlanTimeLimitNaN", "plan easy.cfg --time-limit nan --out p.path",
      "--time-limit: must be a positive number of seconds, got nan", "p.path"},
+    {"PlanTimeLimitMinusInfinity", "plan easy.cfg --time-limit -inf --out p.path",
+     "--time-limit: must be a positive number of seconds, got -inf", "p.path"},
     {"PlanThreadsZero", "plan easy.cfg --threads 0 --out p.path",
-     "--threads: must be at least 1, got 0", "p.path"},
+     threadsMessage("--threads", 1, "0"), "p.path"},
+    {"PlanThreadsNegative", "plan easy.cfg --threads -1 --out p.path",
+     threadsMessage("--threads", 1, "-1"), "p.path"},
+    {"PlanThreadsOneTooMany", "plan easy.cfg --threads " + kOneThreadTooMany + " --out p.path",
+     threadsMessage("--threads", 1, kOneThreadTooMany), "p.path"},
+    {"PlanThreadsABillion", "plan easy.cfg --threads 1000000000 --out p.path",
+     threadsMessage("--threads", 1, "1000000000"), "p.path"},
+    {"PlanSeedNegative", "plan easy.cfg --seed -5 --out p.path", kSeedMessage + "-5", "p.path"},
+    {"PlanSeedTwoToThe64", "plan easy.cfg --seed 18446744073709551616 --out p.path",
+     kSeedMessage + "18446744073709551616", "p.path"},
+    {"PlanSeedFraction", "plan easy.cfg --seed 1.5 --out p.path", kSeedMessage + "1.5", "p.path"},
+    {"PlanExpandEveryNegative", "plan easy.cfg --expand-every -1 --out p.path",
+     "--expand-every: must be in 0..4294967295, got -1", "p.path"},
+    {"PlanExpandEveryTooLarge", "plan easy.cfg --expand-every 4294967296 --out p.path",
+     "--expand-every: must be in 0..4294967295, got 4294967296", "p.path"},
     {"PlanThreadsNotANumber", "plan easy.cfg --threads two --out p.path",
      "Could not convert: --threads = two (see voxprm --help)", "p.path"},
     {"PlanRelaxationOutOfRange", "plan easy.cfg --relaxation 27 --out p.path",
      "--relaxation: must be in 0..26, got 27", "p.path"},
+    {"PlanRelaxationBelowTheDefault", "plan easy.cfg --relaxation -2 --out p.path",
+     "--relaxation: must be in 0..26, got -2", "p.path"},
     {"PlanResolutionOutOfRange", "plan easy.cfg --resolution 100000 --out p.path",
      "--resolution: must be in 2..2048, got 100000", "p.path"},
+    {"PlanResolutionOne", "plan easy.cfg --resolution 1 --out p.path",
+     "--resolution: must be in 2..2048, got 1", "p.path"},
     {"PlanGridOverMemoryLimit", "plan easy.cfg --resolution 2048 --out p.path",
      "voxel map needs 54.7 GiB (2048 x 1596 x 1995 voxels at 9 B per voxel), more than the "
      "memory limit of 8.00 GiB",
@@ -253,22 +294,75 @@ const std::vector<BadInput> kCatalogue = {
      "voxel sampler setting 'resolution': must be in 2..2048, got 1e+12", "p.path"},
     {"PlanSamplerRefineNegative", "plan easy.cfg --sampler voxel:refine=-5 --out p.path",
      "voxel sampler setting 'refine': must be in 0..1000, got -5", "p.path"},
+    {"PlanSamplerSettingRepeated",
+     "plan easy.cfg --sampler voxel:band=4,uniform=0.3,band=5 --out p.path",
+     "voxel sampler setting 'band' is given twice: 'band=4' and 'band=5'", "p.path"},
     {"PlanUnknownConnectStrategy", "plan easy.cfg --connect bogus --out p.path",
      "unknown --connect strategy 'bogus' (valid: all, component)", "p.path"},
     {"PlanRotationWeightNegative", "plan easy.cfg --rotation-weight -2 --out p.path",
      "--rotation-weight: must be a finite number >= 0, got -2", "p.path"},
+    {"PlanRotationWeightInfinite", "plan easy.cfg --rotation-weight inf --out p.path",
+     "--rotation-weight: must be a finite number >= 0, got inf", "p.path"},
     {"PlanOutInMissingFolder", "plan easy.cfg --out nodir/p.path",
      "--out: cannot write 'nodir/p.path': folder 'nodir' does not exist", "nodir"},
     {"PlanOutIsAFolder", "plan easy.cfg --out folder.cfg --ply p.ply",
      "--out: cannot write 'folder.cfg': it is a directory", "p.ply"},
     {"PlanSlicesIntoAFile", "plan easy.cfg --out p.path --slices afile/s",
      "--slices: cannot create folder 'afile/s': 'afile' is a file", "p.path"},
+    // roadmap build's options.
+    {"RoadmapSamplesZero", "roadmap build easy.cfg --out m.vxr --samples 0",
+     "--samples: must be in 1..4294967295, got 0", "m.vxr"},
+    {"RoadmapSamplesNegative", "roadmap build easy.cfg --out m.vxr --samples -1",
+     "--samples: must be in 1..4294967295, got -1", "m.vxr"},
+    {"RoadmapSamplesTooMany", "roadmap build easy.cfg --out m.vxr --samples 4294967296",
+     "--samples: must be in 1..4294967295, got 4294967296", "m.vxr"},
+    {"RoadmapTimeLimitNaN", "roadmap build easy.cfg --out m.vxr --time-limit nan",
+     "--time-limit: must be a positive number of seconds, got nan", "m.vxr"},
+    {"RoadmapSeedNegative", "roadmap build easy.cfg --out m.vxr --seed -1", kSeedMessage + "-1",
+     "m.vxr"},
+    {"RoadmapThreadsABillion", "roadmap build easy.cfg --out m.vxr --threads 1000000000",
+     threadsMessage("--threads", 1, "1000000000"), "m.vxr"},
+    {"RoadmapNeighborsNegative", "roadmap build easy.cfg --out m.vxr --neighbors -1",
+     "--neighbors: must be in 0..4294967295, got -1", "m.vxr"},
+    {"RoadmapResolutionOutOfRange", "roadmap build easy.cfg --out m.vxr --resolution 2049",
+     "--resolution: must be in 2..2048, got 2049", "m.vxr"},
+    {"RoadmapRelaxationOutOfRange", "roadmap build easy.cfg --out m.vxr --relaxation 27",
+     "--relaxation: must be in 0..26, got 27", "m.vxr"},
+    // query's options (checked before the roadmap file is read).
+    {"QueryTimeLimitZero", kQuery + " --time-limit 0",
+     "--time-limit: must be a positive number of seconds, got 0", "q.path"},
+    {"QueryTimeLimitNaN", kQuery + " --time-limit nan",
+     "--time-limit: must be a positive number of seconds, got nan", "q.path"},
+    {"QueryThreadsZero", kQuery + " --threads 0", threadsMessage("--threads", 1, "0"), "q.path"},
+    {"QueryThreadsABillion", kQuery + " --threads 1000000000",
+     threadsMessage("--threads", 1, "1000000000"), "q.path"},
+    {"QueryStartNotFinite",
+     "query m.vxr --start 270 nan -200 0 0 0 1 --goal 270 160 -400 0 0 0 1 --out q.path",
+     "--start: must be 7 finite numbers (x y z qx qy qz qw), got nan", "q.path"},
     // voxelize's options.
     {"VoxelizeResolutionZero", "voxelize easy.cfg --resolution 0 --out-dir vox",
-     "--resolution: must be at least 1, got 0", "vox"},
-    {"VoxelizeGridTooLarge", "voxelize easy.cfg --resolution 100000 --out-dir vox",
-     "voxel grid: 100000 x 77904 x 97407 voxels is too large for exact float32 distances (the sum "
+     "--resolution: must be in 1..4096, got 0", "vox"},
+    {"VoxelizeResolutionTooLarge", "voxelize easy.cfg --resolution 100000 --out-dir vox",
+     "--resolution: must be in 1..4096, got 100000", "vox"},
+    {"VoxelizeGridTooLarge", "voxelize easy.cfg --resolution 4096 --out-dir vox",
+     "voxel grid: 4096 x 3191 x 3990 voxels is too large for exact float32 distances (the sum "
      "of (cells - 1)^2 over the axes must stay below 2^24, e.g. 2365 cells per axis for a cube)",
+     "vox"},
+    {"VoxelizeThreadsNegative", "voxelize easy.cfg --threads -1 --out-dir vox",
+     threadsMessage("--threads", 0, "-1"), "vox"},
+    {"VoxelizeThreadsOneTooMany",
+     "voxelize easy.cfg --threads " + kOneThreadTooMany + " --out-dir vox",
+     threadsMessage("--threads", 0, kOneThreadTooMany), "vox"},
+    {"VoxelizeMaxMemoryNaN", "voxelize easy.cfg --max-memory-mb nan --out-dir vox",
+     "--max-memory-mb: must be a positive number, got nan", "vox"},
+    {"VoxelizeVoxelSizeNaN", "voxelize easy.cfg --voxel-size nan --out-dir vox",
+     "--voxel-size: must be a positive number of metres, got nan", "vox"},
+    {"VoxelizeSliceAtNaN", "voxelize easy.cfg --slice-at 0 nan 0 --out-dir vox",
+     "--slice-at: must be 3 finite numbers (X Y Z in metres), got nan", "vox"},
+    {"VoxelizeSliceAtOutsideTheGrid",
+     "voxelize easy.cfg --resolution 16 --slice-at 0 0 0 --out-dir vox",
+     "--slice-at 0 0 0: outside the grid, which spans (14.46, -24.25, -504.85) .. (457.96, "
+     "336.094, -61.35)",
      "vox"},
     {"VoxelizeGridOverMemoryLimit",
      "voxelize easy.cfg --resolution 1000 --max-memory-mb 64 --out-dir vox",
@@ -293,6 +387,10 @@ const std::vector<BadInput> kCatalogue = {
     // validate's options and path files.
     {"ValidateScaleZero", "validate easy.cfg Easy.path --resolution-scale 0",
      "--resolution-scale: must be in (0, 1e6], got 0", ""},
+    {"ValidateScaleNaN", "validate easy.cfg Easy.path --resolution-scale nan",
+     "--resolution-scale: must be in (0, 1e6], got nan", ""},
+    {"ValidateScaleTooLarge", "validate easy.cfg Easy.path --resolution-scale 2e6",
+     "--resolution-scale: must be in (0, 1e6], got 2e+06", ""},
     {"ValidatePathMissing", "validate easy.cfg nope.path",
      "cannot read path file 'nope.path': no such file", ""},
     {"ValidatePathBinary", "validate easy.cfg binary.path",
@@ -304,34 +402,57 @@ const std::vector<BadInput> kCatalogue = {
      "view: nothing to write: give --html, --glb and/or --ply", ""},
     {"ViewPosesNegative", "view easy.cfg --glb v.glb --poses -1",
      "--poses: must be in 0..10000, got -1", "v.glb"},
+    {"ViewPosesTooMany", "view easy.cfg --glb v.glb --poses 10001",
+     "--poses: must be in 0..10000, got 10001", "v.glb"},
     {"ViewDurationZero", "view easy.cfg --glb v.glb --duration 0",
      "--duration: must be in (0, 1e6] seconds, got 0", "v.glb"},
+    {"ViewDurationTooLong", "view easy.cfg --glb v.glb --duration 1e7",
+     "--duration: must be in (0, 1e6] seconds, got 1e+07", "v.glb"},
+    {"ViewResolutionOne", "view easy.cfg --glb v.glb --medial --resolution 1",
+     "--resolution: must be in 2..2048, got 1", "v.glb"},
     {"ViewRelaxationOutOfRange", "view easy.cfg --glb v.glb --medial --relaxation 30",
      "--relaxation: must be in 0..26, got 30", "v.glb"},
     {"ViewOutputInMissingFolder", "view easy.cfg --ply v.ply --glb nodir/v.glb",
      "--glb: cannot write 'nodir/v.glb': folder 'nodir' does not exist", "v.ply"},
     // density's options.
     {"DensitySamplesZero", "density easy.cfg --samples 0 --out d.png",
-     "--samples: must be at least 1, got 0", "d.png"},
+     "--samples: must be in 1..2147483647, got 0", "d.png"},
+    {"DensitySamplesTooMany", "density easy.cfg --samples 2147483648 --out d.png",
+     "--samples: must be in 1..2147483647, got 2147483648", "d.png"},
     {"DensityBinsOne", "density easy.cfg --bins 1 --out d.png", "--bins: must be in 2..1000, got 1",
      "d.png"},
+    {"DensityBinsTooMany", "density easy.cfg --bins 1001 --out d.png",
+     "--bins: must be in 2..1000, got 1001", "d.png"},
     {"DensityResolutionZero", "density easy.cfg --resolution 0 --out d.png",
      "--resolution: must be in 2..2048, got 0", "d.png"},
+    {"DensityResolutionTooLarge", "density easy.cfg --resolution 2049 --out d.png",
+     "--resolution: must be in 2..2048, got 2049", "d.png"},
+    {"DensitySeedNegative", "density easy.cfg --seed -1 --out d.png", kSeedMessage + "-1", "d.png"},
     {"DensityUnknownSampler", "density easy.cfg --samplers uniform magic --out d.png",
      "--samplers: unknown sampler 'magic' (valid: " + kSamplers + ")", "d.png"},
     {"DensityOutInMissingFolder", "density easy.cfg --out nodir/d.png",
      "--out: cannot write 'nodir/d.png': folder 'nodir' does not exist", "nodir"},
     // bench's options.
     {"BenchRunsZero", "bench easy.cfg --no-ompl --runs 0 --out-dir b",
-     "--runs: must be at least 1, got 0", "b"},
+     "--runs: must be in 1..2147483647, got 0", "b"},
+    {"BenchRunsTooMany", "bench easy.cfg --no-ompl --runs 2147483648 --out-dir b",
+     "--runs: must be in 1..2147483647, got 2147483648", "b"},
     {"BenchThreadsZero", "bench easy.cfg --no-ompl --threads 0 --out-dir b",
-     "--threads: must be at least 1, got 0", "b"},
+     threadsMessage("--threads", 1, "0"), "b"},
+    {"BenchThreadsABillion", "bench easy.cfg --no-ompl --threads 1000000000 --out-dir b",
+     threadsMessage("--threads", 1, "1000000000"), "b"},
+    {"BenchSeedNegative", "bench easy.cfg --no-ompl --seed -5 --out-dir b", kSeedMessage + "-5",
+     "b"},
+    {"BenchSeedTwoToThe64", "bench easy.cfg --no-ompl --seed 18446744073709551616 --out-dir b",
+     kSeedMessage + "18446744073709551616", "b"},
     {"BenchRotationWeightNegative", "bench easy.cfg --no-ompl --rotation-weight -1 --out-dir b",
      "--rotation-weight: must be a finite number >= 0, got -1", "b"},
     {"BenchTimeLimitNegative", "bench easy.cfg --no-ompl --time-limit -1 --out-dir b",
      "--time-limit: must be a positive number of seconds, got -1", "b"},
     {"BenchTimeLimitZero", "bench easy.cfg --no-ompl --time-limit 0 --out-dir b",
      "--time-limit: must be a positive number of seconds, got 0", "b"},
+    {"BenchTimeLimitNaN", "bench easy.cfg --no-ompl --time-limit nan --out-dir b",
+     "--time-limit: must be a positive number of seconds, got nan", "b"},
     {"BenchOutDirUnderAFile", "bench easy.cfg --no-ompl --out-dir afile/b",
      "--out-dir: cannot create folder 'afile/b': 'afile' is a file", ""},
     {"BenchUnknownSampler", "bench easy.cfg --no-ompl --ours uniform magic --out-dir b",

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,10 +16,12 @@
 
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/collision/mesh_checker.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
 
+#include "../support/input_error.h"
 #include "cli_runner.h"
 
 namespace voxprm {
@@ -164,6 +167,33 @@ TEST(PlanCli, NoSolutionExitsOneAndWritesNoPath) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// A time limit past the clock's range is no limit: the run solves instead of timing out at once
+// (Deadline once overflowed into the past). No duration is asserted.
+TEST(PlanCli, ATimeLimitTooLargeForTheClockIsNoLimit) {
+  for (const char* limit : {"1e308", "inf"}) {
+    const PlanRun r = plan(kEasy + " --seed 1 --json --time-limit " + limit);
+    ASSERT_EQ(r.status, 0) << limit << " " << r.err << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["solved"], true) << limit;
+    EXPECT_EQ(j["status"], "solved") << limit;
+  }
+}
+
+// Seeds are 64 bits end to end: 2^64 - 1 is accepted and reported as given, the same seed gives
+// the same path, and a seed with the same low 32 bits gives another one.
+TEST(PlanCli, SeedsTakeAll64Bits) {
+  const auto a = scratch() / "seed_a.path", b = scratch() / "seed_b.path",
+             c = scratch() / "seed_c.path";
+  const std::string top = " --seed 18446744073709551615 --time-limit 60 --out ";
+  const PlanRun ra = plan(kEasy + top + quoted(a) + " --json");
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  EXPECT_EQ(nlohmann::json::parse(ra.out)["seed"].get<std::uint64_t>(), 18446744073709551615u);
+  ASSERT_EQ(plan(kEasy + top + quoted(b)).status, 0);
+  ASSERT_EQ(plan(kEasy + " --seed 4294967295 --time-limit 60 --out " + quoted(c)).status, 0);
+  EXPECT_EQ(readFile(a, "path"), readFile(b, "path"));
+  EXPECT_NE(readFile(a, "path"), readFile(c, "path"));
+}
+
 TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
   struct Case {
     std::string args;
@@ -173,7 +203,8 @@ TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
       {kEasy + " --time-limit 0", "--time-limit: must be a positive number of seconds, got 0"},
       {kEasy + " --time-limit -2.5",
        "--time-limit: must be a positive number of seconds, got -2.5"},
-      {kEasy + " --threads 0", "--threads: must be at least 1, got 0"},
+      // The range and its reason as core/checks.h words them (their own test: checks_test).
+      {kEasy + " --threads 0", testing::messageOf([] { requireThreadCount("--threads", 0); })},
       {kEasy + " --relaxation 27", "--relaxation: must be in 0..26, got 27"},
       {kEasy + " --resolution 1", "--resolution: must be in 2..2048, got 1"},
       {kEasy + " --rotation-weight -1", "--rotation-weight: must be a finite number >= 0, got -1"},

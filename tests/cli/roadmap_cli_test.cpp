@@ -228,7 +228,7 @@ TEST(RoadmapCli, BadInputExitsTwoWithItsMessage) {
             "voxprm: error: --start: start pose is invalid: out of bounds\n");
   EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
                           "--samples 0")),
-            "voxprm: error: --samples: must be at least 1, got 0\n");
+            "voxprm: error: --samples: must be in 1..4294967295, got 0\n");
   EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
                           "--rotation-weight -3")),
             "voxprm: error: --rotation-weight: must be a finite number >= 0, got -3\n");

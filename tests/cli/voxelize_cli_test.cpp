@@ -93,7 +93,7 @@ TEST(VoxelizeCli, TextReport) {
 TEST(VoxelizeCli, BadOptionsExitTwoWithOneLine) {
   const std::string cfg = kData + "/Easy.cfg ";
   const std::pair<std::string, std::string> cases[] = {
-      {"--resolution 0", "voxprm: error: --resolution: must be at least 1, got 0\n"},
+      {"--resolution 0", "voxprm: error: --resolution: must be in 1..4096, got 0\n"},
       {"--voxel-size=-0.5",
        "voxprm: error: --voxel-size: must be a positive number of metres, got -0.5\n"},
       {"--relaxation 27", "voxprm: error: --relaxation: must be in 0..26, got 27\n"},

@@ -136,7 +136,7 @@ TEST(ViewCli, BadInputExitsTwoWithOneLine) {
            Case{"view " + easy + " --glb " + out + " --medial --relaxation 27",
                 "voxprm: error: --relaxation: must be in 0..26, got 27\n"},
            Case{"view " + easy + " --glb " + out + " --medial --resolution 0",
-                "voxprm: error: --resolution: must be at least 1, got 0\n"},
+                "voxprm: error: --resolution: must be in 2..2048, got 0\n"},
            Case{"view /nonexistent.cfg --glb " + out,
                 "voxprm: error: cannot read problem file '/nonexistent.cfg': no such file\n"},
            Case{"view " + easy + " --glb /nonexistent-dir/x.glb",
