@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 
 namespace voxprm::python {
@@ -48,7 +49,9 @@ py::array_t<double> pathArray(const std::vector<Pose>& path) {
 
 Pose poseFrom(const double* v, const std::string& what) {
   for (int i = 0; i < 7; ++i)
-    if (!std::isfinite(v[i])) throw InputError(what + ": bad number " + number(v[i]));
+    if (!std::isfinite(v[i]))
+      throw InputError(what + ": must be 7 finite numbers [x y z qx qy qz qw], got " +
+                       number(v[i]));
   Quat q(v[6], v[3], v[4], v[5]);
   const double n = q.norm();
   if (std::abs(n - 1.0) > 1e-3)
@@ -71,6 +74,16 @@ std::vector<Pose> pathArg(const PoseArray& a) {
   for (py::ssize_t i = 0; i < a.shape(0); ++i)
     path.push_back(poseFrom(a.data() + 7 * i, "path row " + std::to_string(i)));
   return path;
+}
+
+std::uint64_t seedArg(const py::handle& v, const std::string& name) {
+  // __index__: int and NumPy's integers, not floats or strings.
+  if (!PyIndex_Check(v.ptr()))
+    throw py::type_error(name + ": must be an integer, got " +
+                         py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
+  const auto i = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+  if (!i) throw py::error_already_set();
+  return parseSeed(name, py::str(i).cast<std::string>());
 }
 
 py::tuple meshArrays(const TriangleMesh& mesh) {

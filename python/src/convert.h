@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,8 @@ using PoseArray = py::array_t<double, py::array::c_style | py::array::forcecast>
 /// (N, 7) rows as poseArray.
 [[nodiscard]] py::array_t<double> pathArray(const std::vector<Pose>& path);
 /// A pose from 7 finite numbers; the quaternion must have norm 1 within 1e-3 (as path files).
-/// @throws InputError "<what>: bad number <v>" / "<what>: quaternion norm <n> is not 1"
+/// @throws InputError "<what>: must be 7 finite numbers [x y z qx qy qz qw], got <v>" /
+///         "<what>: quaternion norm <n> is not 1"
 [[nodiscard]] Pose poseFrom(const double* v, const std::string& what);
 /// @throws InputError "<what>: expected 7 numbers [x y z qx qy qz qw], got shape <shape>", or
 ///         as poseFrom
@@ -34,6 +36,10 @@ using PoseArray = py::array_t<double, py::array::c_style | py::array::forcecast>
 /// @throws InputError "path: expected an (N, 7) array of [x y z qx qy qz qw] rows, got shape
 ///         <shape>", or as poseFrom for "path row <i>"
 [[nodiscard]] std::vector<Pose> pathArg(const PoseArray& a);
+/// A seed keyword argument: any Python integer (int, NumPy's) in 0..2^64 - 1, as the CLI's
+/// --seed. @throws py::type_error "<name>: must be an integer, got <type>" for a non-integer;
+///         InputError (a ValueError) "<name>: must be a non-negative integer below 2^64, got <v>"
+[[nodiscard]] std::uint64_t seedArg(const py::handle& v, const std::string& name);
 /// (vertices (V, 3) float64, triangles (T, 3) uint32), copies.
 [[nodiscard]] py::tuple meshArrays(const TriangleMesh& mesh);
 /// (min, max) as two arrays of 3.

@@ -33,11 +33,21 @@ struct PyPlanResult {
   [[nodiscard]] bool solved() const { return status == toString(PlanStatus::kSolved); }
 };
 
+// Integers arrive as std::int64_t (a negative count reaches the range check instead of
+// pybind11's TypeError for an unsigned) and the seed as any Python integer (seedArg).
 PyPlanResult plan(const Problem& pb, const std::string& sampler, const std::string& planner,
-                  std::uint64_t seed, unsigned threads, std::optional<double> time_limit_s,
-                  int resolution, int relaxation) {
+                  const py::object& seed_arg, std::int64_t threads_arg,
+                  std::optional<double> time_limit_s, std::int64_t resolution_arg,
+                  std::int64_t relaxation_arg) {
   // Cheap checks first, so that bad arguments fail before the voxel map is built.
-  if (time_limit_s) requirePositiveSeconds("time_limit", *time_limit_s);
+  if (time_limit_s) requireTimeLimit("time_limit", *time_limit_s);
+  const std::uint64_t seed = seedArg(seed_arg, "seed");
+  requireThreadCount("threads", threads_arg);
+  if (resolution_arg != 0) requireInRange("resolution", resolution_arg, kResolutionRange);
+  if (relaxation_arg != -1) requireInRange("relaxation", relaxation_arg, kRelaxationRange);
+  const auto threads = static_cast<unsigned>(threads_arg);
+  const auto resolution = static_cast<int>(resolution_arg);
+  const auto relaxation = static_cast<int>(relaxation_arg);
   requireKnown("planner", planner, plannerNames());
   requireKnown("sampler", sampler.substr(0, sampler.find(':')), samplerNames());
   const double limit_s = time_limit_s.value_or(defaultTimeLimitSeconds(pb));
@@ -107,8 +117,12 @@ void bindPlan(py::module_& m) {
         py::arg("planner") = "prm", py::arg("seed") = 1, py::arg("threads") = 2,
         py::arg("time_limit") = py::none(), py::arg("resolution") = 0, py::arg("relaxation") = -1,
         "Solves the problem as `voxprm plan` does: time_limit seconds for everything after "
-        "loading (default: the cfg's, else 60); resolution/relaxation tune the voxel samplers "
-        "(0 / -1 = their own). Same seed, same path.");
+        "loading (default: the cfg's, else 60; a limit too large for the clock, such as 1e308 "
+        "or inf, is no limit); resolution (2..2048) and relaxation (0..26) tune the voxel "
+        "samplers (0 / -1 = their own); threads 1..8 x the hardware threads; seed any integer "
+        "in 0..2^64 - 1, all 64 bits used. Same seed, same path. Out-of-range values raise "
+        "InputError (a ValueError) with the CLI's message, e.g. 'seed: must be a non-negative "
+        "integer below 2^64, got -5'.");
 }
 
 }  // namespace voxprm::python

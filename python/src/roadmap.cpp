@@ -4,10 +4,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <algorithm>
-#include <climits>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -30,12 +29,12 @@
 namespace voxprm::python {
 namespace {
 
-/// Deadline for "no time limit" (Deadline needs a finite number): about 115 days.
-constexpr double kNoTimeLimitS = 1e7;
+/// No time limit: Deadline saturates, so infinity never expires.
+constexpr double kNoTimeLimitS = std::numeric_limits<double>::infinity();
 
-void requireTimeLimit(const std::optional<double>& t) {
-  if (t && !(*t > 0.0 && *t <= kNoTimeLimitS))
-    throw InputError("time_limit: must be a positive number of seconds, got " + number(*t));
+/// A time_limit keyword: positive; past the clock's range (inf too) no limit.
+void requireTimeLimitArg(const std::optional<double>& t) {
+  if (t) requireTimeLimit("time_limit", *t);
 }
 
 struct PyQueryResult {
@@ -64,14 +63,15 @@ class PyRoadmap {
   std::unique_ptr<std::mutex> mutex_{std::make_unique<std::mutex>()};  // movable holder
 };
 
-PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uint64_t> samples,
+PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::int64_t> samples_arg,
                        std::optional<double> time_limit_s, const RoadmapOptions& options) {
-  if (!samples && !time_limit_s)
+  if (!samples_arg && !time_limit_s)
     throw InputError("build_roadmap: give samples, time_limit or both");
-  if (samples)
-    requireAtLeast("samples",
-                   static_cast<std::int64_t>(std::min<std::uint64_t>(*samples, INT64_MAX)), 1);
-  requireTimeLimit(time_limit_s);
+  // As `voxprm roadmap build --samples`: a roadmap's vertices have 32-bit ids.
+  if (samples_arg) requireInRange("samples", *samples_arg, {1, UINT32_MAX});
+  std::optional<std::uint64_t> samples;
+  if (samples_arg) samples = static_cast<std::uint64_t>(*samples_arg);
+  requireTimeLimitArg(time_limit_s);
   requireKnown("planner", options.planner, plannerNames());
   requireKnown("sampler", options.sampler.substr(0, options.sampler.find(':')), samplerNames());
   std::unique_ptr<ProblemRoadmap> rm;
@@ -99,7 +99,9 @@ PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::uin
 }
 
 PyRoadmap loadRoadmap(const std::filesystem::path& file, std::shared_ptr<const Problem> pb,
-                      unsigned threads) {
+                      std::int64_t threads_arg) {
+  requireThreadCount("threads", threads_arg);
+  const auto threads = static_cast<unsigned>(threads_arg);
   std::unique_ptr<ProblemRoadmap> rm;
   {
     py::gil_scoped_release release;
@@ -111,7 +113,7 @@ PyRoadmap loadRoadmap(const std::filesystem::path& file, std::shared_ptr<const P
 PyQueryResult queryRoadmap(PyRoadmap& self, const PoseArray& start, const PoseArray& goal,
                            double time_limit_s, bool grow) {
   const Pose a = poseArg(start, "start"), b = poseArg(goal, "goal");
-  requireTimeLimit(time_limit_s);
+  requireTimeLimitArg(time_limit_s);
   QueryResult r;
   {
     py::gil_scoped_release release;
@@ -198,14 +200,16 @@ void bindRoadmapClass(py::module_& m) {
            py::arg("time_limit") = 10.0, py::arg("grow") = false,
            "Connects start and goal ([x y z qx qy qz qw] each) to the roadmap, A*, shortcut, "
            "re-validation. With grow=True, adds batches until connected or time_limit passes "
-           "(they stay). Start and goal never stay in the roadmap.")
+           "(they stay; a time_limit too large for the clock, such as 1e308 or inf, is no "
+           "limit). Start and goal never stay in the roadmap.")
       .def(
           "query",
           [](PyRoadmap& r, const PoseArray& start, const PoseArray& goal, double time_limit_s,
              bool grow) { return queryRoadmap(r, start, goal, time_limit_s, grow).path; },
           py::arg("start"), py::arg("goal"), py::kw_only(), py::arg("time_limit") = 10.0,
           py::arg("grow") = false,
-          "query_result(...).path: the (N, 7) path, empty (0, 7) when there is none.")
+          "query_result(...).path: the (N, 7) path, empty (0, 7) when there is none (time_limit "
+          "as query_result's).")
       .def_property_readonly("vertices", locked([](const ProblemRoadmap& r) {
                                return r.planner().roadmap().vertexCount();
                              }))
@@ -247,16 +251,21 @@ void bindRoadmap(py::module_& m) {
 
   m.def(
       "build_roadmap",
-      [](std::shared_ptr<const Problem> pb, std::optional<std::uint64_t> samples,
+      [](std::shared_ptr<const Problem> pb, std::optional<std::int64_t> samples,
          std::optional<double> time_limit, const std::string& planner, const std::string& sampler,
-         std::uint64_t seed, unsigned threads, int resolution, int relaxation) {
+         const py::object& seed, std::int64_t threads, std::int64_t resolution,
+         std::int64_t relaxation) {
+        // Integers as std::int64_t, the seed as any Python integer (plan.cpp's rule).
         RoadmapOptions o;
         o.planner = planner;
         o.sampler = sampler;
-        o.seed = seed;
-        o.threads = threads;
-        o.resolution = resolution;
-        o.relaxation = relaxation;
+        o.seed = seedArg(seed, "seed");
+        requireThreadCount("threads", threads);
+        if (resolution != 0) requireInRange("resolution", resolution, kResolutionRange);
+        if (relaxation != -1) requireInRange("relaxation", relaxation, kRelaxationRange);
+        o.threads = static_cast<unsigned>(threads);
+        o.resolution = static_cast<int>(resolution);
+        o.relaxation = static_cast<int>(relaxation);
         return buildRoadmap(std::move(pb), samples, time_limit, o);
       },
       py::arg("problem"), py::kw_only(), py::arg("samples") = py::none(),
@@ -264,11 +273,14 @@ void bindRoadmap(py::module_& m) {
       py::arg("seed") = 1, py::arg("threads") = 2, py::arg("resolution") = 0,
       py::arg("relaxation") = -1,
       "Grows a multi-query roadmap (no start or goal) in whole batches until `samples` samples "
-      "were drawn or `time_limit` seconds passed, whichever comes first (give one or both).");
+      "(1..2^32 - 1) were drawn or `time_limit` seconds passed, whichever comes first (give one "
+      "or both; a time_limit too large for the clock, such as 1e308 or inf, is no limit). seed, "
+      "threads, resolution and relaxation as voxprm.plan's.");
 
   m.def("load_roadmap", &loadRoadmap, py::arg("path"), py::arg("problem"), py::kw_only(),
         py::arg("threads") = 2,
-        "Reads a .vxr file for `problem`; refuses a file built for another problem (InputError).");
+        "Reads a .vxr file for `problem`; refuses a file built for another problem (InputError). "
+        "threads 1..8 x the hardware threads.");
 }
 
 }  // namespace voxprm::python

@@ -48,19 +48,20 @@ py::dict voxelStats(const VoxelMapStats& s) {
   return d;
 }
 
-PyVoxelMap voxelize(const Problem& pb, int resolution, std::optional<double> voxel_size,
-                    int relaxation, bool medial_distance, unsigned threads) {
-  requireAtLeast("resolution", resolution, 1);
+// Integers as std::int64_t: a negative count reaches the range check (plan.cpp's rule).
+PyVoxelMap voxelize(const Problem& pb, std::int64_t resolution, std::optional<double> voxel_size,
+                    std::int64_t relaxation, bool medial_distance, std::int64_t threads) {
+  requireInRange("resolution", resolution, kVoxelizeResolutionRange);
   if (voxel_size && !(*voxel_size > 0.0 && std::isfinite(*voxel_size)))
     throw InputError("voxel_size: must be a positive number of metres, got " + number(*voxel_size));
   requireInRange("relaxation", relaxation, kRelaxationRange);
-  requireAtLeast("threads", threads, 1);
+  requireThreadCount("threads", threads);
   VoxelConfig cfg;
-  cfg.cells_longest_axis = resolution;
+  cfg.cells_longest_axis = static_cast<int>(resolution);
   cfg.voxel_size_m = voxel_size.value_or(0.0);
-  cfg.relaxation = relaxation;
+  cfg.relaxation = static_cast<int>(relaxation);
   cfg.medial_distance = medial_distance;
-  cfg.threads = threads;
+  cfg.threads = static_cast<unsigned>(threads);
   // As the voxel samplers build theirs: over the state space's bounds, start and goal free.
   cfg.free_seeds_world = {pb.start.p, pb.goal.p};
   py::gil_scoped_release release;
@@ -152,11 +153,17 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
           "The array index (k, j, i) of the voxel containing a world point, None outside.")
       .def(
           "centre",
-          [](const PyVoxelMap& m, int k, int j, int i) {
-            return vec3Array(m.map().grid().centre(Vec3i(i, j, k)));
+          [](const PyVoxelMap& m, std::int64_t k, std::int64_t j, std::int64_t i) {
+            const Vec3i& d = m.map().grid().dims();
+            requireInRange("k", k, {0, d.z() - 1});
+            requireInRange("j", j, {0, d.y() - 1});
+            requireInRange("i", i, {0, d.x() - 1});
+            return vec3Array(m.map().grid().centre(
+                Vec3i(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k))));
           },
           py::arg("k"), py::arg("j"), py::arg("i"),
-          "World centre of the voxel at array index (k, j, i).")
+          "World centre of the voxel at array index (k, j, i); each index within the shape "
+          "(InputError otherwise).")
       .def("__repr__", [](const PyVoxelMap& m) {
         return "<voxprm.VoxelMap " + m.map().grid().dimsString() + " voxels of " +
                number(m.map().voxelSize()) + ">";
@@ -166,8 +173,9 @@ of the map's own buffers (no copy; each array's base is this object, which keeps
         py::arg("voxel_size") = py::none(), py::arg("relaxation") = 2,
         py::arg("medial_distance") = false, py::arg("threads") = 2,
         "Builds the voxel map of a problem's world over its bounds (start and goal seed the "
-        "solid fill, as the voxel samplers do): `resolution` voxels along the longest axis, or "
-        "cubes of `voxel_size` metres when given; medial voxels with relaxation 0..26.");
+        "solid fill, as the voxel samplers do): `resolution` (1..4096) voxels along the longest "
+        "axis, or cubes of `voxel_size` metres when given; medial voxels with relaxation 0..26; "
+        "threads 1..8 x the hardware threads.");
 }
 
 }  // namespace voxprm::python

@@ -88,7 +88,7 @@ def test_exact_messages(easy, built, tmp_path):
     assert message(lambda: voxprm.build_roadmap(easy)) == (
         "build_roadmap: give samples, time_limit or both")
     assert message(lambda: voxprm.build_roadmap(easy, samples=0)) == (
-        "samples: must be at least 1, got 0")
+        "samples: must be in 1..4294967295, got 0")
     assert message(lambda: built.query(easy.start[:3], easy.goal)) == (
         "start: expected 7 numbers [x y z qx qy qz qw], got shape (3,)")
     missing = tmp_path / "none.vxr"

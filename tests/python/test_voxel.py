@@ -1,12 +1,15 @@
 """voxprm.voxelize: grids as NumPy views of the map's buffers, laid out (nz, ny, nx), and the
 distance field against brute force and SciPy's exact EDT."""
 import gc
+import os
 
 import numpy as np
 import pytest
 from scipy import ndimage
 
 import voxprm
+
+HW = os.cpu_count() or 1  # as std::thread::hardware_concurrency()
 
 
 @pytest.fixture(scope="module")
@@ -99,10 +102,11 @@ def test_voxel_size_and_errors(easy):
     assert m.voxel_size == 50.0
     np.testing.assert_array_equal(m.dims, np.ceil((easy.bounds[1] - easy.bounds[0]) / 50.0))
     cases = [
-        (dict(resolution=0), "resolution: must be at least 1, got 0"),
+        (dict(resolution=0), "resolution: must be in 1..4096, got 0"),
         (dict(relaxation=27), "relaxation: must be in 0..26, got 27"),
         (dict(voxel_size=-1.0), "voxel_size: must be a positive number of metres, got -1"),
-        (dict(threads=0), "threads: must be at least 1, got 0"),
+        (dict(threads=0), f"threads: must be in 1..{8 * HW} (8 x the {HW} hardware "
+                          f"thread{'' if HW == 1 else 's'}), got 0"),
     ]
     for kwargs, message in cases:
         with pytest.raises(ValueError) as e:
