@@ -1,15 +1,12 @@
 // voxprm query: answers start/goal queries on a saved roadmap (.vxr): connect, A*, shortcut,
 // re-validate at the fine resolution; with --grow, grows the roadmap when a query needs it and
 // saves the file again.
-#include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <optional>
-#include <sstream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,18 +14,17 @@
 #include "report_fields.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
-#include "voxprm/core/file_io.h"
 #include "voxprm/core/stats.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/stats_fields.h"
 #include "voxprm/problem/problem.h"
+#include "voxprm/problem/queries_file.h"
 #include "voxprm/problem/roadmap_file.h"
 
 namespace voxprm::cli {
 namespace {
 
 constexpr double kDefaultQueryTimeS = 10.0;
-constexpr double kUnitTolerance = 1e-3;
 
 struct QueryOptions {
   std::string file;
@@ -43,63 +39,6 @@ struct QueryOptions {
   bool json{false};
 };
 
-/// x y z qx qy qz qw -> a pose; `where` names the source in messages.
-Pose poseFrom(const double* v, const std::string& where) {
-  for (int i = 0; i < 7; ++i)
-    if (!std::isfinite(v[i])) throw InputError(where + ": values must be finite numbers");
-  const Quat q(v[6], v[3], v[4], v[5]);
-  const double norm = q.norm();
-  if (!(std::abs(norm - 1.0) <= kUnitTolerance)) {
-    std::ostringstream m;
-    m << where << ": quaternion (qx qy qz qw) must have unit length, got norm " << norm;
-    throw InputError(m.str());
-  }
-  return Pose{Vec3(v[0], v[1], v[2]), q.normalized()};
-}
-
-struct Query {
-  Pose start, goal;
-  int line{0};  // in the --queries file (0 for --start/--goal)
-};
-
-std::vector<Query> readQueries(const std::string& file) {
-  const std::string text = readFile(file, "queries file");
-  std::vector<Query> out;
-  std::istringstream in(text);
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream fields(line);
-    std::vector<double> v;
-    std::string token;
-    while (fields >> token) {
-      double x = 0;
-      std::size_t used = 0;
-      try {
-        x = std::stod(token, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != token.size())
-        throw InputError(file + ":" + std::to_string(n) + ": '" + token + "' is not a number");
-      v.push_back(x);
-    }
-    if (v.empty()) continue;
-    const std::string where = file + ":" + std::to_string(n);
-    if (v.size() != 14)
-      throw InputError(where +
-                       ": expected 14 numbers (start x y z qx qy qz qw, goal x y z qx "
-                       "qy qz qw), got " +
-                       std::to_string(v.size()));
-    out.push_back(
-        {poseFrom(v.data(), where + " start"), poseFrom(v.data() + 7, where + " goal"), n});
-  }
-  if (out.empty())
-    throw InputError(file + ": no queries (one start/goal pair of 14 numbers a line)");
-  return out;
-}
-
 /// What query did.
 struct QueryReport {
   std::string roadmap{}, cfg{};
@@ -108,7 +47,7 @@ struct QueryReport {
   std::size_t roadmap_vertices{0}, roadmap_edges{0};  // after the queries
   bool grew{false};                                   // and was saved again
   struct Answer {
-    int line{0};  // in the --queries file (0 for --start/--goal)
+    std::size_t line{0};  // in the --queries file (0 for --start/--goal)
     QueryResult result{};
     std::string out{};  // the path file written; empty when none was
   };
@@ -117,7 +56,7 @@ struct QueryReport {
   double median_ms{0.0}, p90_ms{0.0};
 };
 
-std::vector<Query> queriesOf(const QueryOptions& o) {
+std::vector<PoseQuery> queriesOf(const QueryOptions& o) {
   requirePositiveSeconds("--time-limit", o.time_limit_s);
   requireAtLeast("--threads", o.threads, 1);
   const bool single = !o.start.empty() || !o.goal.empty();
@@ -128,12 +67,13 @@ std::vector<Query> queriesOf(const QueryOptions& o) {
   if (single && (o.start.size() != 7 || o.goal.size() != 7))
     throw InputError("--start and --goal: both are needed, 7 numbers each (x y z qx qy qz qw)");
   if (!single) return readQueries(o.queries);
-  return {{poseFrom(o.start.data(), "--start"), poseFrom(o.goal.data(), "--goal"), 0}};
+  return {{poseFromNumbers(std::span<const double, 7>(o.start.data(), 7), "--start"),
+           poseFromNumbers(std::span<const double, 7>(o.goal.data(), 7), "--goal"), 0}};
 }
 
 /// Answers the queries, writes their paths and, when the roadmap grew, the roadmap file.
 QueryReport computeQuery(const QueryOptions& o) {
-  const std::vector<Query> queries = queriesOf(o);
+  const std::vector<PoseQuery> queries = queriesOf(o);
   const bool single = o.queries.empty();
 
   const Stopwatch loading;
