@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -281,6 +282,30 @@ TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
     EXPECT_EQ(refused(other), b + ": roadmap file version " + std::to_string(version) +
                                   " is not supported (this voxprm reads version 2)");
   }
+  // Poses that no roadmap holds: a NaN coordinate, a quaternion that is not unit.
+  odd = readRoadmapFile(good);
+  odd.poses[3].p.y() = std::nan("");
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (vertex 3 has a non-finite pose)");
+  odd = readRoadmapFile(good);
+  odd.poses[5].q = Quat(0, 0, 2, 0);
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (vertex 5 has a quaternion of norm 2)");
+  // Dims whose product is 2^64: in 64 bits it wraps to 0 voxels, which the empty fields match.
+  odd = readRoadmapFile(good);
+  odd.voxel_map.emplace();
+  odd.voxel_map->voxel_size_m = 1.0;
+  odd.voxel_map->dims = Vec3i(1 << 21, 1 << 21, 1 << 22);
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (voxel flags runs past the end)");
+  odd.voxel_map->dims = Vec3i(2, 3, 4);
+  odd.voxel_map->voxel_size_m = 0.0;
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (voxel grid 2 x 3 x 4, origin 0 0 0, voxel size 0)");
   EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(scratch() / "none.vxr"); }),
             "cannot read roadmap file '" + (scratch() / "none.vxr").string() + "': no such file");
   // Every truncation is refused, never parsed.

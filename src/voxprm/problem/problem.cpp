@@ -217,7 +217,7 @@ std::vector<Pose> readPath(const std::filesystem::path& file) {
   std::istringstream in(text);
   std::string line;
   std::vector<Pose> path;
-  int line_no = 0;
+  std::size_t line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
     if (trim(line).empty()) continue;

@@ -30,6 +30,7 @@
 
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <iomanip>
 #include <sstream>
@@ -49,6 +50,8 @@ namespace {
 
 constexpr char kMagic[8] = {'V', 'O', 'X', 'P', 'R', 'M', 'R', 'M'};
 constexpr std::size_t kHeaderBytes = 32;
+// Stored quaternions were unit when written (to rounding); a larger deviation is damage.
+constexpr double kStoredUnitTolerance = 1e-6;
 
 // xxHash64's round and avalanche constants and structure (Collet), written here from the
 // published description.
@@ -439,6 +442,11 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
     poses += sizeof d;
     x.p = Vec3(d[0], d[1], d[2]);
     x.q = Quat(d[6], d[3], d[4], d[5]);  // Eigen's (w, x, y, z) constructor
+    const auto v = static_cast<std::size_t>(&x - c.poses.data());
+    if (!x.p.allFinite() || !x.q.coeffs().allFinite())
+      r.corrupt("vertex " + std::to_string(v) + " has a non-finite pose");
+    if (!(std::abs(x.q.norm() - 1.0) <= kStoredUnitTolerance))
+      r.corrupt("vertex " + std::to_string(v) + " has a quaternion of norm " + num(x.q.norm()));
   }
   const auto e = r.get<std::uint64_t>("edges");
   if (e > UINT32_MAX * std::uint64_t{64}) r.corrupt("edge count " + std::to_string(e));
@@ -468,12 +476,18 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
     m.metric = static_cast<Metric>(metric);
     m.relaxation = r.get<std::int32_t>("voxel map");
     const bool medial = r.get<std::uint8_t>("voxel map") != 0;
-    if ((m.dims.array() < 1).any() || !(m.voxel_size_m > 0.0))
+    if ((m.dims.array() < 1).any() || !(m.voxel_size_m > 0.0) || !std::isfinite(m.voxel_size_m) ||
+        !m.origin_world.allFinite())
       r.corrupt("voxel grid " + std::to_string(m.dims.x()) + " x " + std::to_string(m.dims.y()) +
-                " x " + std::to_string(m.dims.z()));
-    const std::uint64_t n = static_cast<std::uint64_t>(m.dims.x()) *
-                            static_cast<std::uint64_t>(m.dims.y()) *
-                            static_cast<std::uint64_t>(m.dims.z());
+                " x " + std::to_string(m.dims.z()) + ", origin " + num(m.origin_world.x()) + " " +
+                num(m.origin_world.y()) + " " + num(m.origin_world.z()) + ", voxel size " +
+                num(m.voxel_size_m));
+    // Saturated: three int32 factors can overflow 64 bits, which would wrap to a small count
+    // that the bytes left could hold.
+    const std::uint64_t xy =
+        static_cast<std::uint64_t>(m.dims.x()) * static_cast<std::uint64_t>(m.dims.y());
+    const auto z = static_cast<std::uint64_t>(m.dims.z());
+    const std::uint64_t n = xy > UINT64_MAX / z ? UINT64_MAX : xy * z;
     m.flags = r.getArray<std::uint8_t>(n, "voxel flags");
     m.distance_m = r.getArray<float>(n, "voxel distance");
     if (medial) m.medial_distance_m = r.getArray<float>(n, "voxel medial distance");
