@@ -6,7 +6,8 @@
 # that causes it rather than at random in a later run; coverage feedback from the threaded code
 # still varies a little: two runs kept 293 and 299 cfg_parse inputs). Fails on any crash, sanitizer report, oracle
 # mismatch (the targets abort), leak, timeout or out-of-memory.
-# Usage: scripts/fuzz.sh [target]...   (default: all of cfg_parse mesh_voxelize edt_oracle nn_oracle)
+# Usage: scripts/fuzz.sh [target]...   (default: all of cfg_parse mesh_voxelize edt_oracle nn_oracle
+#        roadmap_read path_read queries_read)
 # Environment: VOXPRM_FUZZ_BUILD (default build-fuzz), VOXPRM_FUZZ_SEED (default 1),
 # VOXPRM_FUZZ_SECONDS (set: run each target for that long instead, with a random seed - for
 # exploring, not CI), VOXPRM_JOBS (build parallelism, default nproc).
@@ -17,11 +18,14 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${VOXPRM_FUZZ_BUILD:-$here/build-fuzz}
 seconds=${VOXPRM_FUZZ_SECONDS:-}
 seed=${VOXPRM_FUZZ_SEED:-1}
-# Inputs per target in CI: about 20-30 s each on this 2-core machine.
-declare -A runs_of=([cfg_parse]=100000 [mesh_voxelize]=800 [edt_oracle]=10000 [nn_oracle]=50000)
+# Inputs per target in CI: about 20-30 s of CPU each on this 2-core machine (its wall time when
+# the machine is otherwise idle).
+declare -A runs_of=([cfg_parse]=100000 [mesh_voxelize]=800 [edt_oracle]=10000 [nn_oracle]=50000
+  [roadmap_read]=170000 [path_read]=330000 [queries_read]=200000)
 jobs=${VOXPRM_JOBS:-$(nproc)}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(cfg_parse mesh_voxelize edt_oracle nn_oracle)
+[ ${#targets[@]} -gt 0 ] ||
+  targets=(cfg_parse mesh_voxelize edt_oracle nn_oracle roadmap_read path_read queries_read)
 
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/setup.sh installs it)" >&2; exit 2; }
 t0=$SECONDS
