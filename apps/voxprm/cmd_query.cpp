@@ -15,6 +15,7 @@
 #include "report_fields.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/file_io.h"
 #include "voxprm/core/stats.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/stats_fields.h"
