@@ -53,6 +53,27 @@ TEST(Roadmap, AStarFindsTheShortestPathOfABellmanFordOracle) {
   }
 }
 
+// A stored roadmap's edges are distinct, so they are added without the look for an existing
+// one: a vertex of 200,000 edges (a star, as a hand-made file may hold) loads in linear time
+// and reads back as addEdge would have built it.
+TEST(Roadmap, DistinctEdgesOfAStarAreAddedWithoutTheDuplicateLook) {
+  const Se3Space space(Aabb{Vec3::Zero(), Vec3::Constant(10)});
+  Roadmap a(space), b(space);
+  Rng rng(3);
+  constexpr std::uint32_t kLeaves = 200000;
+  for (std::uint32_t v = 0; v <= kLeaves; ++v) {
+    const Pose x{rng.inBox(Aabb{Vec3::Zero(), Vec3::Constant(10)}), rng.rotation()};
+    (void)a.addVertex(x);
+    (void)b.addVertex(x);
+  }
+  for (std::uint32_t v = 1; v <= kLeaves; ++v) a.addNewEdge(0, v, EdgeState::kValid);
+  for (std::uint32_t v = 1; v <= 1000; ++v) b.addEdge(0, v, EdgeState::kValid);
+  EXPECT_EQ(a.edgeCount(), kLeaves);
+  EXPECT_EQ(a.componentCount(), 1U);
+  EXPECT_TRUE(a.maybeConnected(1, kLeaves));
+  for (std::uint32_t v = 1; v <= 1000; ++v) ASSERT_EQ(a.edgeState(0, v), b.edgeState(0, v)) << v;
+}
+
 TEST(Roadmap, RemovingEdgesAndRebuildingComponents) {
   const Se3Space space(Aabb{Vec3::Zero(), Vec3::Constant(10)});
   Roadmap map(space);

@@ -293,6 +293,14 @@ TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
   writeRoadmapFile(bad, odd);
   EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
             b + ": corrupt roadmap file (vertex 5 has a quaternion of norm 2)");
+  // An edge given twice.
+  odd = readRoadmapFile(good);
+  ASSERT_FALSE(odd.edges.empty());
+  odd.edges.push_back(odd.edges.front());
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (edge " + std::to_string(odd.edges.front().u) + "-" +
+                std::to_string(odd.edges.front().v) + " repeated)");
   // Dims whose product is 2^64: in 64 bits it wraps to 0 voxels, which the empty fields match.
   odd = readRoadmapFile(good);
   odd.voxel_map.emplace();
@@ -354,7 +362,9 @@ TEST(RoadmapFile, ASaveKilledAtRandomMomentsLeavesTheOldOrTheNewFile) {
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     ASSERT_TRUE(WIFSIGNALED(status));
     // Killed while writing: its temporary file is there (a later save removes it).
-    mid_write += std::filesystem::exists(dir / ("map.vxr.tmp." + std::to_string(child))) ? 1 : 0;
+    const std::string tmp = "map.vxr.tmp." + std::to_string(child) + ".";
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      mid_write += entry.path().filename().string().rfind(tmp, 0) == 0 ? 1 : 0;
     const RoadmapFile now = readRoadmapFile(target);  // throws if broken
     const std::string bytes = slurp(target);
     ASSERT_TRUE(bytes == bytes_a || bytes == bytes_b) << "round " << round;

@@ -27,6 +27,11 @@ Roadmap::Arc* Roadmap::arc(std::uint32_t u, std::uint32_t v) {
 void Roadmap::addEdge(std::uint32_t u, std::uint32_t v, EdgeState state) {
   VOXPRM_DEMAND(u != v && u < poses_.size() && v < poses_.size(), "bad roadmap edge");
   if (arc(u, v) != nullptr) return;
+  addNewEdge(u, v, state);
+}
+
+void Roadmap::addNewEdge(std::uint32_t u, std::uint32_t v, EdgeState state) {
+  VOXPRM_DEMAND(u != v && u < poses_.size() && v < poses_.size(), "bad roadmap edge");
   const double w = space_.distance(poses_[u], poses_[v]);
   adjacency_[u].push_back({v, w, state});
   adjacency_[v].push_back({u, w, state});

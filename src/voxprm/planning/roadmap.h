@@ -19,6 +19,10 @@ class Roadmap {
   std::uint32_t addVertex(const Pose& x);
   /// Adds edge u-v with weight distance(u, v), and unites the components.
   void addEdge(std::uint32_t u, std::uint32_t v, EdgeState state);
+  /// addEdge without the look for an existing u-v edge, which costs the degree of u: for edge
+  /// lists already known to be distinct (a stored roadmap), so that a vertex of a million edges
+  /// loads in linear time. @pre no edge u-v yet
+  void addNewEdge(std::uint32_t u, std::uint32_t v, EdgeState state);
   /// Removes edge u-v (if present). Components become conservative until rebuildComponents().
   void removeEdge(std::uint32_t u, std::uint32_t v);
   void setEdgeState(std::uint32_t u, std::uint32_t v, EdgeState state);

@@ -231,10 +231,18 @@ void RoadmapPlanner::restore(std::span<const Pose> poses, std::span<const Roadma
   builder_.clear();
   for (const Pose& x : poses) builder_.addVertex(x);
   Roadmap& map = builder_.roadmap();
+  // Distinct edges are added without a look for each in its vertex's list (quadratic in a
+  // vertex's degree); distinctness is checked once, by sorting.
+  std::vector<std::uint64_t> keys;
+  keys.reserve(edges.size());
   for (const RoadmapEdge& e : edges) {
     VOXPRM_DEMAND(e.u < e.v && e.v < poses.size(), "stored roadmap edge out of range");
-    map.addEdge(e.u, e.v, e.state);
+    keys.push_back(std::uint64_t{e.u} << 32 | e.v);
   }
+  std::sort(keys.begin(), keys.end());
+  VOXPRM_DEMAND(std::adjacent_find(keys.begin(), keys.end()) == keys.end(),
+                "stored roadmap edge repeated");
+  for (const RoadmapEdge& e : edges) map.addNewEdge(e.u, e.v, e.state);
   builder_.setSamplesDrawn(samples_drawn);
   builder_.setQueriesRun(queries_run);
 }

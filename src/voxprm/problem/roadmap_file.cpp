@@ -27,7 +27,9 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -187,7 +189,7 @@ std::string readWhole(const std::filesystem::path& file) {
   return bytes;
 }
 
-/// Removes `<file>.tmp.<pid>` files left by writers that were killed (writeFileAtomic's
+/// Removes `<file>.tmp.<pid>.<n>` files left by writers that were killed (writeFileAtomic's
 /// temporary names): only those whose process no longer exists, so a live writer's stays.
 void removeStaleTemporaries(const std::filesystem::path& file) {
   const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
@@ -196,7 +198,13 @@ void removeStaleTemporaries(const std::filesystem::path& file) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string digits = name.substr(prefix.size());
+    std::string digits = name.substr(prefix.size());
+    const auto dot = digits.find('.');
+    if (dot != std::string::npos) {  // <pid>.<counter>
+      if (digits.find_first_not_of("0123456789", dot + 1) != std::string::npos) continue;
+      digits.resize(dot);
+    }
+    if (digits.empty()) continue;
     if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
     const auto pid = static_cast<pid_t>(std::stol(digits));
     if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(entry.path(), ec);
@@ -464,6 +472,15 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
                 std::to_string(vertices) + " vertices");
     if (state > 1) r.corrupt("edge state " + std::to_string(state));
     edge.state = static_cast<EdgeState>(state);
+  }
+  {  // a roadmap has each edge once: sorted keys find a repeat in O(E log E)
+    std::vector<std::uint64_t> keys(e);
+    for (std::size_t i = 0; i < e; ++i) keys[i] = std::uint64_t{c.edges[i].u} << 32 | c.edges[i].v;
+    std::sort(keys.begin(), keys.end());
+    const auto rep = std::adjacent_find(keys.begin(), keys.end());
+    if (rep != keys.end())
+      r.corrupt("edge " + std::to_string(*rep >> 32) + "-" + std::to_string(*rep & 0xFFFFFFFFu) +
+                " repeated");
   }
 
   if (r.get<std::uint8_t>("voxel map") != 0) {
