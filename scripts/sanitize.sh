@@ -2,8 +2,9 @@
 # Sanitizer jobs (CI runs them after scripts/test.sh, which has installed the packages):
 #  1. ASan + UBSan: the whole test suite built at -O1 (UB is fatal: -fno-sanitize-recover), run
 #     by ctest; leaks are reported by LeakSanitizer at each test process's exit.
-#  2. TSan: the multi-threaded parts (distance field, voxelization, voxel map, PRM planners,
-#     sampler preparation, collision checker) built at -O1, their test executables run directly.
+#  2. TSan: the multi-threaded parts (distance field, voxelization, voxel map, LIDAR simulator,
+#     PRM planners, sampler preparation, collision checker) built at -O1, their test executables
+#     run directly.
 # Usage: scripts/sanitize.sh [asan|tsan]...   (default: both)
 # Environment: VOXPRM_ASAN_BUILD, VOXPRM_TSAN_BUILD (build folders, default build-asan and
 # build-tsan), VOXPRM_JOBS (build and test parallelism, default nproc), VOXPRM_SANITIZE_WERROR
@@ -53,7 +54,8 @@ run_asan() {
 run_tsan() {
   local t0=$SECONDS
   # The multi-threaded code and the tests that run it with 2 or 3 threads.
-  local targets=(voxprm_voxel_test voxprm_planning_test voxprm_sampling_test voxprm_collision_test)
+  local targets=(voxprm_voxel_test voxprm_sensor_test voxprm_planning_test voxprm_sampling_test
+                 voxprm_collision_test)
   cmake -S "$here" -B "$tsan_build" "${common[@]}" -DVOXPRM_SANITIZE=thread >/dev/null
   cmake --build "$tsan_build" -j "$jobs" --target "${targets[@]}"
   echo "sanitize: tsan build $((SECONDS - t0)) s" >&2
