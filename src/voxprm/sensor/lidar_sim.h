@@ -14,11 +14,11 @@
 // rounding); the nearest such meeting is the one returned. That is Embree's closest-hit query
 // with tfar = max_range, exact up to the float rounding of the scene and the rays; in robust
 // mode a ray through an edge shared by two triangles meets one of them (no leaks through a
-// closed surface). With range noise sigma > 0 the measured range is
-// max(0, r + sigma n), n a standard normal deviate drawn from the caller's generator, one per
-// return in ray order (none when sigma is 0), so a scan is a function of the pose and the
-// generator's state alone, whatever the thread count. The measured point is the beam direction
-// times the measured range, in the sensor frame.
+// closed surface). With range noise sigma > 0 the measured range is max(0, r + sigma n), n a
+// standard normal deviate drawn from the caller's generator, one per return in ray order (none
+// when sigma is 0), so a scan is a function of the pose and the generator's state alone,
+// whatever the thread count. The measured point is the beam direction times the measured range,
+// in the sensor frame.
 //
 // Casting. The world is put in one Embree 3 scene (one triangle geometry, robust and
 // high-quality build, vertices in float relative to the world box's centre so that float
@@ -67,7 +67,8 @@ enum class RayQuery : std::uint8_t {
   kPacket16,  ///< rtcIntersect16, one tile a packet
 };
 
-/// Computation settings (they do not change the result).
+/// Computation settings: the thread count does not change a scan, the query kind only by float
+/// rounding.
 struct LidarCasting {
   unsigned threads{1};  ///< 0: all hardware threads
   RayQuery query{RayQuery::kStream};
