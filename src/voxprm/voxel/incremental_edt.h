@@ -2,8 +2,9 @@
 // An exact squared Euclidean distance field over a fixed-size box of voxels whose sites (the
 // occupied voxels) change over time, and which can move (a rolling window: circular storage, no
 // voxel copied). After update(), every voxel's value equals, exactly, what a from-scratch
-// transform of the current sites gives; the work is in proportion to the grid lines whose input
-// changed, not to the grid. The method and its proof open incremental_edt.cpp.
+// transform of the current sites gives; the work follows the values that change (rows of changed
+// sites, then the parts of columns and lines their changes reach), not the grid. The method and
+// its proof open incremental_edt.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <span>
