@@ -274,7 +274,7 @@ BenchReport computeBench(const BenchOptions& o) {
   const std::vector<Config> configs = configsOf(o);
   std::vector<Problem> problems;
   for (const auto& c : o.cfgs) problems.push_back(loadProblem(c));
-  std::filesystem::create_directories(o.out_dir);
+  const OutputFolder folder("--out-dir", o.out_dir);
 
   BenchReport report{.out_dir = o.out_dir};
   const std::size_t total = problems.size() * static_cast<std::size_t>(o.runs) * configs.size();
@@ -304,7 +304,7 @@ BenchReport computeBench(const BenchOptions& o) {
   }
   progress.finish();
   const std::filesystem::path dir(o.out_dir);
-  writeFileAtomic(dir / "runs.csv", runsCsv(report.runs));
+  writeOutput("--out-dir", [&] { writeFileAtomic(dir / "runs.csv", runsCsv(report.runs)); });
 
   std::vector<BoxPlotGroup> plot;
   for (const auto& pb : problems)
@@ -312,9 +312,11 @@ BenchReport computeBench(const BenchOptions& o) {
       report.summary.push_back(summarize(report.runs, pb.name, c));
       plot.push_back({pb.name, c.planner + " " + c.sampler, report.summary.back().times_s});
     }
-  writeFileAtomic(dir / "summary.md", summaryMarkdown(report.summary));
-  writeBoxPlotPng(dir / "time_to_solve.png", plot,
-                  "time to solve (s, log scale; unsolved runs at the time limit)");
+  writeOutput("--out-dir", [&] {
+    writeFileAtomic(dir / "summary.md", summaryMarkdown(report.summary));
+    writeBoxPlotPng(dir / "time_to_solve.png", plot,
+                    "time to solve (s, log scale; unsolved runs at the time limit)");
+  });
   return report;
 }
 

@@ -119,7 +119,7 @@ void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const 
     });
   }
   for (const Pose& x : r.path) path.push_back(x.p);
-  std::filesystem::create_directories(dir);
+  const OutputFolder folder("--slices", dir);
   const Vec3i at = map->grid()
                        .voxelContaining(pb.start.p)
                        .cwiseMax(0)
@@ -127,8 +127,9 @@ void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const 
   static constexpr const char* kAxis[] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     const auto file = dir / (pb.name + "_roadmap_" + kAxis[a] + ".png");
-    writeFileAtomic(file, renderSliceWithRoadmapPng(*map, static_cast<SliceAxis>(a), at[a], points,
-                                                    segments, path));
+    const std::string png =
+        renderSliceWithRoadmapPng(*map, static_cast<SliceAxis>(a), at[a], points, segments, path);
+    writeOutput("--slices", [&] { writeFileAtomic(file, png); });
   }
 }
 
@@ -204,15 +205,15 @@ PlanReport computePlan(const PlanOptions& o) {
   r.checks = checker.counters();
   r.stats = result.stats;
   if (result.solved() && !o.out.empty()) {
-    writePath(o.out, result.path);
+    writeOutput("--out", [&] { writePath(o.out, result.path); });
     r.out = o.out;
   }
   r.time_s = wall.seconds();
   if (!o.html.empty() || !o.glb.empty() || !o.ply.empty()) {
     const Scene scene = planScene(pb, result, *planner, prepared);
-    if (!o.html.empty()) writeHtmlViewer(o.html, scene);
-    if (!o.glb.empty()) writeGlb(o.glb, scene);
-    if (!o.ply.empty()) writePly(o.ply, scene);
+    if (!o.html.empty()) writeOutput("--html", [&] { writeHtmlViewer(o.html, scene); });
+    if (!o.glb.empty()) writeOutput("--glb", [&] { writeGlb(o.glb, scene); });
+    if (!o.ply.empty()) writeOutput("--ply", [&] { writePly(o.ply, scene); });
   }
   if (!o.slices.empty()) writePlanSlices(o.slices, pb, result, *planner, prepared);
   return r;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "command.h"
+#include "output_paths.h"
 #include "report_fields.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
@@ -127,6 +128,12 @@ std::vector<Query> queriesOf(const QueryOptions& o) {
     throw InputError("no query: give --start and --goal (7 numbers each) or --queries FILE");
   if (single && (o.start.size() != 7 || o.goal.size() != 7))
     throw InputError("--start and --goal: both are needed, 7 numbers each (x y z qx qy qz qw)");
+  if (single)
+    requireOutputFile("--out", o.out);
+  else
+    requireOutputFolder("--out", o.out);
+  // Saved again when it grows (a missing file is reported when it is read).
+  if (o.grow && std::filesystem::exists(o.file)) requireOutputFile("--grow", o.file);
   if (!single) return readQueries(o.queries);
   return {{poseFrom(o.start.data(), "--start"), poseFrom(o.goal.data(), "--goal"), 0}};
 }
@@ -148,7 +155,8 @@ QueryReport computeQuery(const QueryOptions& o) {
   RoadmapPlanner& planner = roadmap.planner();
   const std::uint64_t samples_before = planner.samplesDrawn();
 
-  if (!o.out.empty() && !single) std::filesystem::create_directories(o.out);
+  std::optional<OutputFolder> folder;
+  if (!o.out.empty() && !single) folder.emplace("--out", o.out);
   for (std::size_t i = 0; i < queries.size(); ++i) {
     QueryReport::Answer a{.line = queries[i].line,
                           .result = planner.query(queries[i].start, queries[i].goal,
@@ -161,14 +169,14 @@ QueryReport computeQuery(const QueryOptions& o) {
       a.out = single ? o.out
                      : (std::filesystem::path(o.out) / ("query_" + std::to_string(i + 1) + ".path"))
                            .string();
-      writePath(a.out, r.path);
+      writeOutput("--out", [&] { writePath(a.out, r.path); });
     }
     report.answers.push_back(std::move(a));
   }
   report.grew = planner.samplesDrawn() != samples_before;
   if (report.grew) {
     const Stopwatch saving;
-    roadmap.save(o.file);
+    writeOutput("--grow", [&] { roadmap.save(o.file); });
     report.save_s = saving.seconds();
   }
   report.roadmap_vertices = planner.roadmap().vertexCount();

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "command.h"
+#include "output_paths.h"
 #include "planner_options.h"
 #include "report_fields.h"
 #include "voxprm/core/checks.h"
@@ -72,6 +73,7 @@ void checkOptions(const BuildOptions& o) {
   requireKnown("--connect strategy", o.connect, {"all", "component"});
   requireRotationWeight(o.roadmap.neighbor_rotation_weight);
   requireKnown("sampler", o.roadmap.sampler.substr(0, o.roadmap.sampler.find(':')), samplerNames());
+  requireOutputFile("--out", o.out);
 }
 
 /// Grows the roadmap and writes its file.
@@ -106,7 +108,7 @@ BuildReport computeBuild(const BuildOptions& o) {
   r.components = roadmap.planner().componentCount();
   r.voxel_map = roadmap.sampler().voxel_map != nullptr;
   const Stopwatch saving;
-  roadmap.save(o.out);
+  writeOutput("--out", [&] { roadmap.save(o.out); });
   r.save_s = saving.seconds();
   r.file_bytes = std::filesystem::file_size(o.out);
   r.time_s = wall.seconds();

@@ -109,16 +109,19 @@ ViewReport computeView(const ViewOptions& o) {
   };
   const ExportOptions exports{.robot_poses = static_cast<std::size_t>(o.poses)};
   if (!o.html.empty()) {
-    writeHtmlViewer(o.html, scene,
-                    {.duration_s = o.duration_s, .ghost_poses = static_cast<std::size_t>(o.poses)});
+    writeOutput("--html", [&] {
+      writeHtmlViewer(
+          o.html, scene,
+          {.duration_s = o.duration_s, .ghost_poses = static_cast<std::size_t>(o.poses)});
+    });
     written(o.html, "HTML viewer");
   }
   if (!o.glb.empty()) {
-    writeGlb(o.glb, scene, exports);
+    writeOutput("--glb", [&] { writeGlb(o.glb, scene, exports); });
     written(o.glb, "glTF binary");
   }
   if (!o.ply.empty()) {
-    writePly(o.ply, scene, exports);
+    writeOutput("--ply", [&] { writePly(o.ply, scene, exports); });
     written(o.ply, "PLY");
   }
   return r;

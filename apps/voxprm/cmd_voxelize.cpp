@@ -160,44 +160,43 @@ std::vector<std::filesystem::path> writeFiles(const VoxelizeOptions& o, const In
                                             : std::filesystem::path(o.out_dir);
   std::optional<Vec3> at;
   if (o.slice_at.size() == 3) at = Vec3(o.slice_at[0], o.slice_at[1], o.slice_at[2]);
-  std::vector<std::filesystem::path> files;
-  if (o.slices.empty()) {
-    files = writeSlicePngs(map, out_dir, in.name, at);
-  } else {
-    // Every slice is checked before the first is written.
-    std::vector<std::pair<const SliceSpec*, int>> at_index;
-    const std::vector<SliceSpec> specs = parseSlices(o.slices);
-    for (const SliceSpec& spec : specs) {
-      const int a = static_cast<int>(spec.axis);
-      Vec3 p = g.bounds().center();
-      p[a] = spec.position;
-      const int index = g.voxelContaining(p)[a];
-      if (index < 0 || index >= g.dims()[a]) {
-        std::ostringstream m;
-        m << "--slice " << spec.text << ": outside the grid, which spans " << g.bounds().min[a]
-          << " .. " << g.bounds().max[a] << " along that axis";
-        throw InputError(m.str());
-      }
-      at_index.emplace_back(&spec, index);
+  // Every slice is checked before the first is written.
+  std::vector<std::pair<const SliceSpec*, int>> at_index;
+  const std::vector<SliceSpec> specs = parseSlices(o.slices);
+  for (const SliceSpec& spec : specs) {
+    const int a = static_cast<int>(spec.axis);
+    Vec3 p = g.bounds().center();
+    p[a] = spec.position;
+    const int index = g.voxelContaining(p)[a];
+    if (index < 0 || index >= g.dims()[a]) {
+      std::ostringstream m;
+      m << "--slice " << spec.text << ": outside the grid, which spans " << g.bounds().min[a]
+        << " .. " << g.bounds().max[a] << " along that axis";
+      throw InputError(m.str());
     }
-    std::filesystem::create_directories(out_dir);
+    at_index.emplace_back(&spec, index);
+  }
+  const OutputFolder folder("--out-dir", out_dir);
+  std::vector<std::filesystem::path> files;
+  writeOutput("--out-dir", [&] {
+    if (specs.empty()) files = writeSlicePngs(map, out_dir, in.name, at);
     for (const auto& [spec, index] : at_index) {
       files.push_back(out_dir / (in.name + "_slice_" + spec->text + ".png"));
       writeFileAtomic(files.back(), encodePng(renderSlice(map, spec->axis, index)));
     }
-  }
-  if (o.npy) {
-    files.push_back(out_dir / (in.name + "_occupancy.npy"));
-    writeOccupancyNpy(files.back(), map);
-    files.push_back(out_dir / (in.name + "_distance.npy"));
-    writeDistanceNpy(files.back(), map);
-    files.push_back(out_dir / (in.name + "_medial.npy"));
-    writeMedialNpy(files.back(), map);
-    if (medial_distance) {
-      files.push_back(out_dir / (in.name + "_medial_distance.npy"));
-      writeFileAtomic(files.back(), npyBytes(map.medialDistance(), npyShape(g)));
+    if (o.npy) {
+      files.push_back(out_dir / (in.name + "_occupancy.npy"));
+      writeOccupancyNpy(files.back(), map);
+      files.push_back(out_dir / (in.name + "_distance.npy"));
+      writeDistanceNpy(files.back(), map);
+      files.push_back(out_dir / (in.name + "_medial.npy"));
+      writeMedialNpy(files.back(), map);
+      if (medial_distance) {
+        files.push_back(out_dir / (in.name + "_medial_distance.npy"));
+        writeFileAtomic(files.back(), npyBytes(map.medialDistance(), npyShape(g)));
+      }
     }
-  }
+  });
   return files;
 }
 

@@ -329,7 +329,9 @@ TEST(RoadmapFile, ASaveKilledAtRandomMomentsLeavesTheOldOrTheNewFile) {
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     ASSERT_TRUE(WIFSIGNALED(status));
     // Killed while writing: its temporary file is there (a later save removes it).
-    mid_write += std::filesystem::exists(dir / ("map.vxr.tmp." + std::to_string(child))) ? 1 : 0;
+    const std::string own = "map.vxr.tmp." + std::to_string(child) + ".";
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      mid_write += entry.path().filename().string().rfind(own, 0) == 0 ? 1 : 0;
     const RoadmapFile now = readRoadmapFile(target);  // throws if broken
     const std::string bytes = slurp(target);
     ASSERT_TRUE(bytes == bytes_a || bytes == bytes_b) << "round " << round;

@@ -1,9 +1,12 @@
 #include "voxprm/core/file_io.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -31,37 +34,60 @@ std::string readFile(const std::filesystem::path& file, const std::string& what)
   return s.str();
 }
 
-void writeFileAtomic(const std::filesystem::path& file, const std::string& contents) {
-  const std::string name = file.string();
-  const std::string tmp = name + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError("cannot write '" + name + "': " + std::strerror(errno));
+namespace {
+
+std::atomic<std::uint64_t> g_writes{0};
+
+[[noreturn]] void cannotWrite(const std::string& name, int error) {
+  throw OutputError("cannot write '" + name + "': " + std::strerror(error));
+}
+
+/// Writes all of `contents` to `fd`; the errno of the failure, or 0.
+int writeAll(int fd, const std::string& contents) {
   const char* p = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError("cannot write '" + name + "': " + why);
-    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return errno;
+    if (n == 0) return EIO;  // a regular file takes at least one byte or fails
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  const bool synced = ::fsync(fd) == 0;
-  const int sync_errno = errno;
-  if (::close(fd) != 0 || !synced) {
-    const std::string why = std::strerror(synced ? errno : sync_errno);
-    ::unlink(tmp.c_str());
-    throw InputError("cannot write '" + name + "': " + why);
+  return 0;
+}
+
+}  // namespace
+
+void writeFileAtomic(const std::filesystem::path& file, const std::string& contents) {
+  const std::string name = file.string();
+  // A device or FIFO (/dev/null) is written in place: renaming over it would replace it.
+  struct stat st {};
+  if (::stat(name.c_str(), &st) == 0 && (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))) {
+    const int fd = ::open(name.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) cannotWrite(name, errno);
+    const int error = writeAll(fd, contents);
+    if (::close(fd) != 0 && error == 0) cannotWrite(name, errno);
+    if (error != 0) cannotWrite(name, error);
+    return;
   }
-  if (::rename(tmp.c_str(), name.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
+  // Unique per process and per call (threads, or one process writing one file twice), and
+  // O_EXCL: no two writers ever share a temporary file.
+  const std::string tmp = name + ".tmp." + std::to_string(::getpid()) + "." +
+                          std::to_string(g_writes.fetch_add(1, std::memory_order_relaxed));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) cannotWrite(name, errno);
+  auto fail = [&](int error, bool still_open) {
+    if (still_open) ::close(fd);
     ::unlink(tmp.c_str());
-    throw InputError("cannot write '" + name + "': " + why);
-  }
+    cannotWrite(name, error);
+  };
+  // A file-size limit (SIGXFSZ ignored) fails a write with EFBIG, a full disk with ENOSPC; a
+  // delayed allocation failure (NFS, quotas) may only show at fsync or close.
+  if (const int error = writeAll(fd, contents)) fail(error, true);
+  if (::fsync(fd) != 0) fail(errno, true);
+  if (::close(fd) != 0) fail(errno, false);
+  if (::rename(tmp.c_str(), name.c_str()) != 0) fail(errno, false);
   // The rename itself lasts through a power loss once the folder is flushed too. Best effort:
   // the file is complete and in place either way.
   const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
@@ -70,6 +96,28 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& conte
     (void)::fsync(dfd);
     ::close(dfd);
   }
+}
+
+std::filesystem::path createFolder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::path outermost;
+  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p, ec);
+       p = p.parent_path()) {
+    outermost = p;
+    if (p == p.parent_path()) break;
+  }
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    // Nothing half-made stays: the folders this call made are empty.
+    if (!outermost.empty())
+      for (std::filesystem::path p = dir;; p = p.parent_path()) {
+        std::error_code ignored;
+        std::filesystem::remove(p, ignored);
+        if (p == outermost || p == p.parent_path()) break;
+      }
+    throw OutputError("cannot create folder '" + dir.string() + "': " + ec.message());
+  }
+  return outermost;
 }
 
 }  // namespace voxprm

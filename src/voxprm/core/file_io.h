@@ -2,15 +2,35 @@
 #include <filesystem>
 #include <string>
 
+#include "voxprm/core/error.h"
+
 namespace voxprm {
+
+/// A file that could not be written or a folder that could not be created (a full disk, a
+/// file-size limit, a read-only folder). Its message is "cannot write '<file>': <reason>" or
+/// "cannot create folder '<dir>': <reason>", <reason> the system's (strerror); the CLI puts the
+/// option that named the file in front of it.
+class OutputError : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 /// Reads a whole file. @throws InputError "cannot read <what> '<file>': <reason>" when it is
 /// missing, a directory, not a regular file (a FIFO or device would block) or unreadable.
 [[nodiscard]] std::string readFile(const std::filesystem::path& file, const std::string& what);
 
-/// Writes `contents` to `file` through a temporary file in the same folder, flushed, then
-/// renamed over the target, so a reader never sees a partial file and a killed writer leaves
-/// the old file intact. @throws InputError when the file cannot be written.
+/// Writes `contents` to `file` through a temporary file in the same folder,
+/// `<file>.tmp.<pid>.<n>` (unique per process and per call), flushed to the disk, then renamed
+/// over the target: a reader never sees a partial file, a killed writer leaves the old file
+/// intact, and of two writers at once the last rename wins with a whole file. Every failure
+/// (open, write, fsync, close, rename) removes the temporary file. A device or FIFO that
+/// exists (/dev/null) is written in place instead: a rename would replace it.
+/// @throws OutputError "cannot write '<file>': <reason>".
 void writeFileAtomic(const std::filesystem::path& file, const std::string& contents);
+
+/// Creates `dir` and its missing parents. Returns the outermost folder it created (empty when
+/// `dir` already existed), for a caller that removes what a failed run made.
+/// @throws OutputError "cannot create folder '<dir>': <reason>".
+std::filesystem::path createFolder(const std::filesystem::path& dir);
 
 }  // namespace voxprm

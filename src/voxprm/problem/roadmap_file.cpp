@@ -184,7 +184,7 @@ std::string readWhole(const std::filesystem::path& file) {
   return bytes;
 }
 
-/// Removes `<file>.tmp.<pid>` files left by writers that were killed (writeFileAtomic's
+/// Removes `<file>.tmp.<pid>[.<n>]` files left by writers that were killed (writeFileAtomic's
 /// temporary names): only those whose process no longer exists, so a live writer's stays.
 void removeStaleTemporaries(const std::filesystem::path& file) {
   const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
@@ -193,8 +193,14 @@ void removeStaleTemporaries(const std::filesystem::path& file) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string digits = name.substr(prefix.size());
-    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::string digits = rest.substr(0, rest.find('.'));
+    const std::string call = digits.size() < rest.size() ? rest.substr(digits.size() + 1) : "0";
+    auto number = [](const std::string& t, std::size_t most) {
+      return !t.empty() && t.size() <= most &&
+             t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!number(digits, 9) || !number(call, 20)) continue;
     const auto pid = static_cast<pid_t>(std::stol(digits));
     if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(entry.path(), ec);
   }

@@ -177,9 +177,7 @@ std::vector<std::filesystem::path> writeSlicePngs(const VoxelMap& map,
                                                   const std::filesystem::path& dir,
                                                   const std::string& stem,
                                                   const std::optional<Vec3>& at_world) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create output folder '" + dir.string() + "': " + ec.message());
+  (void)createFolder(dir);
   Vec3i at = map.grid().dims() / 2;
   if (at_world) {
     const auto id = map.grid().linearAt(*at_world);
