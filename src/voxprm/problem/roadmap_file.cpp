@@ -32,11 +32,13 @@
 #include <cerrno>
 #include <cstring>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/problem/planning_setup.h"
 
@@ -170,6 +172,17 @@ std::string readWhole(const std::filesystem::path& file) {
   if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     if (fd >= 0) ::close(fd);
     return readFile(file, "roadmap file");  // its messages for missing files and folders
+  }
+  // The bytes, the contents decoded from them and the voxel map rebuilt from those: about three
+  // times the file while it loads. (Any size passes the memory limit: the file was written
+  // under it; an address-space limit may still refuse it.)
+  try {
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    requireMemory(3 * size, std::numeric_limits<std::uint64_t>::max(),
+                  "roadmap file '" + file.string() + "'", "three times its " + formatBytes(size));
+  } catch (...) {
+    ::close(fd);
+    throw;
   }
   std::string bytes(static_cast<std::size_t>(st.st_size), '\0');
   std::size_t got = 0;
@@ -591,6 +604,18 @@ RoadmapFile ProblemRoadmap::contents() const {
 }
 
 void ProblemRoadmap::save(const std::filesystem::path& file) const {
+  // The contents are gathered (a copy of the roadmap and of the voxel map), then encoded into
+  // one buffer of about the same size: both are checked before either is made.
+  const Roadmap& map = planner_->builder().roadmap();
+  const std::uint64_t vertices = map.vertexCount(), edges = map.edgeCount();
+  std::uint64_t voxel_bytes = 0;
+  if (prepared_.voxel_map)
+    voxel_bytes = 5 * static_cast<std::uint64_t>(prepared_.voxel_map->flags().size()) +
+                  4 * static_cast<std::uint64_t>(prepared_.voxel_map->medialDistance().size());
+  requireMemory(2 * (sizeof(Pose) * vertices + sizeof(RoadmapEdge) * edges + voxel_bytes),
+                kDefaultMemoryLimitBytes, "roadmap file",
+                std::to_string(vertices) + " vertices, " + std::to_string(edges) + " edges" +
+                    (prepared_.voxel_map ? " and the voxel map" : ""));
   writeRoadmapFile(file, contents());
 }
 

@@ -10,6 +10,7 @@
 
 #include "voxprm/collision/certified_checker.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/geometry/sphere_tree.h"
 #include "voxprm/sampling/baseline_samplers.h"
 #include "voxprm/sampling/uniform_sampler.h"
@@ -114,8 +115,11 @@ std::shared_ptr<const VoxelField> certifierMap(const VoxelGuide& guide, const Sa
   } catch (const InputError&) {
     return own;  // an axis too long for exact float distances: the sampler's map serves
   }
-  // Both maps stay resident.
-  if (voxelMapBytes(*grid, vc) + dense->stats().buffer_bytes > cfg.memory_limit_bytes) return own;
+  // Both maps stay resident; the sampler's map is already allocated (an address-space limit
+  // counts it as used).
+  if (voxelMapBytes(*grid, vc) + dense->stats().buffer_bytes > cfg.memory_limit_bytes ||
+      voxelMapBytes(*grid, vc) > memoryBudgetBytes(cfg.memory_limit_bytes))
+    return own;
   return std::make_shared<const VoxelMap>(buildVoxelMap(ctx.world, box, vc));
 }
 

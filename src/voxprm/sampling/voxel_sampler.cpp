@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <numbers>
 #include <type_traits>
 
@@ -261,12 +262,18 @@ std::shared_ptr<VoxelGuide> VoxelGuide::prepare(std::shared_ptr<const VoxelField
   else
     q.max_medial_distance_m = config.band_width_voxels * map.voxelSize();
   // The selection, the candidates and their prefix sums: 24 bytes a free voxel at most.
-  requireMemory(map.freeVoxelCount() * (2 * sizeof(std::size_t) + sizeof(double)),
-                config.memory_limit_bytes, "voxel candidate lists",
-                "up to " + std::to_string(map.freeVoxelCount()) + " free voxels");
-  std::vector<std::size_t> selected = map.select(q);
-  guide->candidates_.reserve(selected.size());
-  guide->prefix_.reserve(selected.size());
+  const std::uint64_t list_bytes =
+      map.freeVoxelCount() * (2 * sizeof(std::size_t) + sizeof(double));
+  const std::string list_detail = "up to " + std::to_string(map.freeVoxelCount()) + " free voxels";
+  requireMemory(list_bytes, config.memory_limit_bytes, "voxel candidate lists", list_detail);
+  std::vector<std::size_t> selected;
+  try {
+    selected = map.select(q);
+    guide->candidates_.reserve(selected.size());
+    guide->prefix_.reserve(selected.size());
+  } catch (const std::bad_alloc&) {
+    rethrowAllocationFailure(list_bytes, "voxel candidate lists", list_detail);
+  }
   double total = 0;
   for (std::size_t id : selected) {
     const double w = guide->weight(map.voxelDistance(id));

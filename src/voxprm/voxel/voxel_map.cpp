@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <optional>
 
 #include <Eigen/Eigenvalues>
 
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/core/parallel.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/voxel/medial.h"
@@ -72,9 +74,9 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
   const GridGeometry& grid = map.grid_;
   const std::size_t n = grid.voxelCount();
   const std::uint64_t bytes = voxelMapBytes(grid, cfg);
-  requireMemory(
-      bytes, cfg.memory_limit_bytes, "voxel map",
-      grid.dimsString() + " voxels at " + std::to_string(cfg.bytesPerVoxel()) + " B per voxel");
+  const std::string detail =
+      grid.dimsString() + " voxels at " + std::to_string(cfg.bytesPerVoxel()) + " B per voxel";
+  requireMemory(bytes, cfg.memory_limit_bytes, "voxel map", detail);
   if (cfg.nearest_obstacle && n >= kNoVoxel)
     throw InputError("voxel map: nearest_obstacle needs fewer than 2^32 voxels, the grid has " +
                      grid.dimsString());
@@ -91,52 +93,60 @@ VoxelMap buildVoxelMap(const TriangleMesh& world, const Aabb& box, const VoxelCo
   auto stageDone = [&] {
     if (cfg.progress != nullptr) cfg.progress->add(n);
   };
-  Stopwatch sw;
-  map.flags_.resize(n);  // zeros: see HugePageAllocator
-  st.surface_voxels = voxelizeSurface(world, grid, map.flags_, threads);
-  st.voxelize_s = sw.seconds();
-  stageDone();
-  sw.reset();
-  if (cfg.fill_solid) st.filled_voxels = fillSolid(grid, map.flags_, cfg.free_seeds_world, threads);
-  if (cfg.border_as_obstacle) st.border_voxels = markBorderOccupied(grid, map.flags_);
-  st.fill_s = sw.seconds();
-  stageDone();
-  st.occupied_voxels = st.surface_voxels + st.filled_voxels + st.border_voxels;
-  st.free_voxels = n - st.occupied_voxels;
-
-  sw.reset();
-  map.distance_m_.resize(n);
-  if (cfg.nearest_obstacle) map.nearest_.resize(n);
-  const DistanceOptions dopt{.metric = cfg.metric,
-                             .threads = threads,
-                             .squared = false,
-                             .scale = static_cast<float>(grid.voxelSize())};
-  distanceTransform(map.flags_, kVoxelOccupied, grid.dims(), dopt, map.distance_m_, map.nearest_);
-  st.distance_s = sw.seconds();
-  stageDone();
-
-  sw.reset();
-  st.medial_voxels = markMedial(map.distance_m_, grid.dims(), cfg.relaxation, map.flags_, threads);
-  // The largest clearance, as a parallel reduction.
-  std::vector<float> best(threads, 0.0f);
-  parallelBlocks(n, threads, [&](std::size_t b, std::size_t e, unsigned t) {
-    float m = 0.0f;
-    for (std::size_t v = b; v < e; ++v) m = std::max(m, map.distance_m_[v]);
-    best[t] = m;
-  });
-  st.max_clearance_m = *std::max_element(best.begin(), best.end());
-  st.medial_s = sw.seconds();
-  stageDone();
-
-  if (cfg.medial_distance) {
-    sw.reset();
-    map.medial_distance_m_.resize(n);
-    distanceTransform(map.flags_, kVoxelMedial, grid.dims(), dopt, map.medial_distance_m_);
-    st.medial_distance_s = sw.seconds();
+  try {
+    Stopwatch sw;
+    map.flags_.resize(n);  // zeros: see HugePageAllocator
+    st.surface_voxels = voxelizeSurface(world, grid, map.flags_, threads);
+    st.voxelize_s = sw.seconds();
     stageDone();
+    sw.reset();
+    if (cfg.fill_solid)
+      st.filled_voxels = fillSolid(grid, map.flags_, cfg.free_seeds_world, threads);
+    if (cfg.border_as_obstacle) st.border_voxels = markBorderOccupied(grid, map.flags_);
+    st.fill_s = sw.seconds();
+    stageDone();
+    st.occupied_voxels = st.surface_voxels + st.filled_voxels + st.border_voxels;
+    st.free_voxels = n - st.occupied_voxels;
+
+    sw.reset();
+    map.distance_m_.resize(n);
+    if (cfg.nearest_obstacle) map.nearest_.resize(n);
+    const DistanceOptions dopt{.metric = cfg.metric,
+                               .threads = threads,
+                               .squared = false,
+                               .scale = static_cast<float>(grid.voxelSize())};
+    distanceTransform(map.flags_, kVoxelOccupied, grid.dims(), dopt, map.distance_m_, map.nearest_);
+    st.distance_s = sw.seconds();
+    stageDone();
+
+    sw.reset();
+    st.medial_voxels =
+        markMedial(map.distance_m_, grid.dims(), cfg.relaxation, map.flags_, threads);
+    // The largest clearance, as a parallel reduction.
+    std::vector<float> best(threads, 0.0f);
+    parallelBlocks(n, threads, [&](std::size_t b, std::size_t e, unsigned t) {
+      float m = 0.0f;
+      for (std::size_t v = b; v < e; ++v) m = std::max(m, map.distance_m_[v]);
+      best[t] = m;
+    });
+    st.max_clearance_m = *std::max_element(best.begin(), best.end());
+    st.medial_s = sw.seconds();
+    stageDone();
+
+    if (cfg.medial_distance) {
+      sw.reset();
+      map.medial_distance_m_.resize(n);
+      distanceTransform(map.flags_, kVoxelMedial, grid.dims(), dopt, map.medial_distance_m_);
+      st.medial_distance_s = sw.seconds();
+      stageDone();
+    }
+    st.total_s = total.seconds();
+    return map;
+  } catch (const std::bad_alloc&) {
+    // Under an address-space limit the threads' stacks and arenas and the stages' scratch
+    // buffers, which the estimate leaves out, can tip a map that passed it.
+    rethrowAllocationFailure(bytes, "voxel map", detail);
   }
-  st.total_s = total.seconds();
-  return map;
 }
 
 PassageFrame VoxelMap::passageFrame(std::size_t id, int spacing) const {
