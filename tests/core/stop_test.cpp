@@ -50,17 +50,17 @@ fs::path scratch(const std::string& name) {
 
 TEST(OutputFolders, CreatesTheMissingParentsAndAcceptsAnExistingFolder) {
   const fs::path dir = scratch("create");
-  createOutputFolder(dir / "a" / "b" / "c");
+  (void)createFolder(dir / "a" / "b" / "c");
   EXPECT_TRUE(fs::is_directory(dir / "a" / "b" / "c"));
-  createOutputFolder(dir / "a" / "b");  // exists: nothing to do
+  (void)createFolder(dir / "a" / "b");  // exists: nothing to do
   std::ofstream(dir / "file") << "x";
-  EXPECT_THROW(createOutputFolder(dir / "file" / "sub"), InputError);
+  EXPECT_THROW((void)createFolder(dir / "file" / "sub"), OutputError);
   try {
-    createOutputFolder(dir / "file");
+    (void)createFolder(dir / "file");
     FAIL() << "a file is no folder";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "cannot create output folder '" + (dir / "file").string() + "': not a folder");
+              "cannot create folder '" + (dir / "file").string() + "': Not a directory");
   }
   fs::remove_all(dir.parent_path());
 }
@@ -75,8 +75,8 @@ TEST(OutputFolders, TheSignalCleanUpRemovesOnlyTheEmptyFoldersItMade) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     try {
-      createOutputFolder(dir / "existing" / "new" / "deeper");
-      createOutputFolder(dir / "kept");
+      (void)createFolder(dir / "existing" / "new" / "deeper");
+      (void)createFolder(dir / "kept");
       writeFileAtomic(dir / "kept" / "done.txt", "whole");
     } catch (...) {
       ::_exit(3);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -16,7 +17,29 @@
 #include "voxprm/core/error.h"
 
 namespace voxprm {
+
+std::string readFile(const std::filesystem::path& file, const std::string& what) {
+  const std::string name = file.string();
+  std::error_code ec;
+  const auto st = std::filesystem::status(file, ec);
+  if (!std::filesystem::exists(st))
+    throw InputError("cannot read " + what + " '" + name + "': no such file");
+  if (std::filesystem::is_directory(st))
+    throw InputError("cannot read " + what + " '" + name + "': it is a directory");
+  // A FIFO or a device (/dev/zero) would block or never end.
+  if (!std::filesystem::is_regular_file(st))
+    throw InputError("cannot read " + what + " '" + name + "': not a regular file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError("cannot read " + what + " '" + name + "': " + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError("cannot read " + what + " '" + name + "': read error");
+  return s.str();
+}
+
 namespace {
+
+std::atomic<std::uint64_t> g_writes{0};
 
 /// The temporary files and created folders of this process, for removePartialOutputBeforeExit.
 /// A temporary file is created (O_EXCL) and recorded under one lock, so that a signal's clean-up,
@@ -48,70 +71,60 @@ void forgetTemporary(const std::string& tmp) {
   std::erase(r.temporaries, tmp);
 }
 
-/// A unique temporary name beside `name`: the process id and a per-process counter, so that
-/// two processes or two threads writing the same file never share one.
-std::string temporaryName(const std::string& name) {
-  static std::atomic<std::uint64_t> counter{0};
-  return name + ".tmp." + std::to_string(::getpid()) + "." +
-         std::to_string(counter.fetch_add(1, std::memory_order_relaxed));
+[[noreturn]] void cannotWrite(const std::string& name, int error) {
+  throw OutputError("cannot write '" + name + "': " + std::strerror(error));
 }
 
-}  // namespace
-
-std::string readFile(const std::filesystem::path& file, const std::string& what) {
-  const std::string name = file.string();
-  std::error_code ec;
-  const auto st = std::filesystem::status(file, ec);
-  if (!std::filesystem::exists(st))
-    throw InputError("cannot read " + what + " '" + name + "': no such file");
-  if (std::filesystem::is_directory(st))
-    throw InputError("cannot read " + what + " '" + name + "': it is a directory");
-  // A FIFO or a device (/dev/zero) would block or never end.
-  if (!std::filesystem::is_regular_file(st))
-    throw InputError("cannot read " + what + " '" + name + "': not a regular file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError("cannot read " + what + " '" + name + "': " + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError("cannot read " + what + " '" + name + "': read error");
-  return s.str();
-}
-
-void writeFileAtomic(const std::filesystem::path& file, const std::string& contents) {
-  const std::string name = file.string();
-  const std::string tmp = temporaryName(name);
-  const int fd = openTemporary(tmp);
-  if (fd < 0) throw InputError("cannot write '" + name + "': " + std::strerror(errno));
-  struct Forget {  // on every way out: renamed into place, or removed after a failure
-    const std::string& tmp;
-    ~Forget() { forgetTemporary(tmp); }
-  } forget{tmp};
+/// Writes all of `contents` to `fd`; the errno of the failure, or 0.
+int writeAll(int fd, const std::string& contents) {
   const char* p = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError("cannot write '" + name + "': " + why);
-    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return errno;
+    if (n == 0) return EIO;  // a regular file takes at least one byte or fails
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  const bool synced = ::fsync(fd) == 0;
-  const int sync_errno = errno;
-  if (::close(fd) != 0 || !synced) {
-    const std::string why = std::strerror(synced ? errno : sync_errno);
-    ::unlink(tmp.c_str());
-    throw InputError("cannot write '" + name + "': " + why);
+  return 0;
+}
+
+}  // namespace
+
+void writeFileAtomic(const std::filesystem::path& file, const std::string& contents) {
+  const std::string name = file.string();
+  // A device or FIFO (/dev/null) is written in place: renaming over it would replace it.
+  struct stat st {};
+  if (::stat(name.c_str(), &st) == 0 && (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))) {
+    const int fd = ::open(name.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) cannotWrite(name, errno);
+    const int error = writeAll(fd, contents);
+    if (::close(fd) != 0 && error == 0) cannotWrite(name, errno);
+    if (error != 0) cannotWrite(name, error);
+    return;
   }
-  if (::rename(tmp.c_str(), name.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
+  // Unique per process and per call (threads, or one process writing one file twice), and
+  // O_EXCL: no two writers ever share a temporary file.
+  const std::string tmp = name + ".tmp." + std::to_string(::getpid()) + "." +
+                          std::to_string(g_writes.fetch_add(1, std::memory_order_relaxed));
+  const int fd = openTemporary(tmp);
+  if (fd < 0) cannotWrite(name, errno);
+  struct Forget {  // on every way out: renamed into place, or removed after a failure
+    const std::string& tmp;
+    ~Forget() { forgetTemporary(tmp); }
+  } forget{tmp};
+  auto fail = [&](int error, bool still_open) {
+    if (still_open) ::close(fd);
     ::unlink(tmp.c_str());
-    throw InputError("cannot write '" + name + "': " + why);
-  }
+    cannotWrite(name, error);
+  };
+  // A file-size limit (SIGXFSZ ignored) fails a write with EFBIG, a full disk with ENOSPC; a
+  // delayed allocation failure (NFS, quotas) may only show at fsync or close.
+  if (const int error = writeAll(fd, contents)) fail(error, true);
+  if (::fsync(fd) != 0) fail(errno, true);
+  if (::close(fd) != 0) fail(errno, false);
+  if (::rename(tmp.c_str(), name.c_str()) != 0) fail(errno, false);
   // The rename itself lasts through a power loss once the folder is flushed too. Best effort:
   // the file is complete and in place either way.
   const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
@@ -122,7 +135,7 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& conte
   }
 }
 
-void createOutputFolder(const std::filesystem::path& dir) {
+std::filesystem::path createFolder(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::vector<fs::path> missing;  // deepest first
   std::error_code ec;
@@ -131,17 +144,23 @@ void createOutputFolder(const std::filesystem::path& dir) {
     if (p == p.parent_path()) break;
   }
   OutputRegistry& r = registry();
+  std::vector<fs::path> made;  // outermost first
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
     const std::lock_guard lock(r.mutex);
     if (::mkdir(it->c_str(), 0755) == 0) {
       r.folders.push_back(*it);
+      made.push_back(*it);
     } else if (errno != EEXIST) {  // EEXIST: another process made it meanwhile
-      throw InputError("cannot create output folder '" + dir.string() +
-                       "': " + std::strerror(errno));
+      const int error = errno;
+      // Nothing half-made stays: the folders this call made are empty.
+      for (auto m = made.rbegin(); m != made.rend(); ++m) ::rmdir(m->c_str());
+      throw OutputError("cannot create folder '" + dir.string() + "': " + std::strerror(error));
     }
   }
+  const fs::path outermost = made.empty() ? fs::path() : made.front();
   if (!fs::is_directory(dir, ec))
-    throw InputError("cannot create output folder '" + dir.string() + "': not a folder");
+    throw OutputError("cannot create folder '" + dir.string() + "': " + std::strerror(ENOTDIR));
+  return outermost;
 }
 
 void removePartialOutputBeforeExit() noexcept {

@@ -2,29 +2,45 @@
 #include <filesystem>
 #include <string>
 
+#include "voxprm/core/error.h"
+
 namespace voxprm {
+
+/// A file that could not be written or a folder that could not be created (a full disk, a
+/// file-size limit, a read-only folder). Its message is "cannot write '<file>': <reason>" or
+/// "cannot create folder '<dir>': <reason>", <reason> the system's (strerror); the CLI puts the
+/// option that named the file in front of it.
+class OutputError : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 /// Reads a whole file. @throws InputError "cannot read <what> '<file>': <reason>" when it is
 /// missing, a directory, not a regular file (a FIFO or device would block) or unreadable.
 [[nodiscard]] std::string readFile(const std::filesystem::path& file, const std::string& what);
 
-/// Writes `contents` to `file` through a temporary file in the same folder, flushed, then
-/// renamed over the target, so a reader never sees a partial file and a killed writer leaves
-/// the old file intact. @throws InputError when the file cannot be written.
+/// Writes `contents` to `file` through a temporary file in the same folder,
+/// `<file>.tmp.<pid>.<n>` (unique per process and per call), flushed to the disk, then renamed
+/// over the target: a reader never sees a partial file, a killed writer leaves the old file
+/// intact, and of two writers at once the last rename wins with a whole file. Every failure
+/// (open, write, fsync, close, rename) removes the temporary file, and so does a signal's
+/// clean-up (removePartialOutputBeforeExit) while it is open. A device or FIFO that exists
+/// (/dev/null) is written in place instead: a rename would replace it.
+/// @throws OutputError "cannot write '<file>': <reason>".
 void writeFileAtomic(const std::filesystem::path& file, const std::string& contents);
 
-/// Creates `dir` and its missing parents (like std::filesystem::create_directories) and
-/// remembers the folders this process made, so that a run stopped by a signal can take them
-/// away again while they are still empty. @throws InputError "cannot create output folder
-/// '<dir>': <reason>".
-void createOutputFolder(const std::filesystem::path& dir);
+/// Creates `dir` and its missing parents, and remembers the folders it made so that a run
+/// stopped by a signal can take them away again while they are still empty. Returns the
+/// outermost folder it created (empty when `dir` already existed), for a caller that removes
+/// what a failed run made. @throws OutputError "cannot create folder '<dir>': <reason>".
+std::filesystem::path createFolder(const std::filesystem::path& dir);
 
 /// For a process that a signal is ending: removes every temporary file writeFileAtomic has open,
-/// then every folder createOutputFolder made that is empty (deepest first), and keeps the
-/// registry locked, so that no new temporary file can appear before the caller ends the process
-/// (with _exit). Finished outputs are whole and stay: writeFileAtomic renames only complete
-/// files. Never returns the lock: call it once, right before _exit, from a thread that holds
-/// no other lock a writer may wait on.
+/// then every folder createFolder made that is empty (deepest first), and keeps the registry
+/// locked, so that no new temporary file can appear before the caller ends the process (with
+/// _exit). Finished outputs are whole and stay: writeFileAtomic renames only complete files.
+/// Never returns the lock: call it once, right before _exit, from a thread that holds no other
+/// lock a writer may wait on.
 void removePartialOutputBeforeExit() noexcept;
 
 }  // namespace voxprm

@@ -35,11 +35,13 @@
 #include <cmath>
 #include <cstring>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/problem/planning_setup.h"
 
@@ -176,6 +178,17 @@ std::string readWhole(const std::filesystem::path& file) {
     if (fd >= 0) ::close(fd);
     return readFile(file, "roadmap file");  // its messages for missing files and folders
   }
+  // The bytes, the contents decoded from them and the voxel map rebuilt from those: about three
+  // times the file while it loads. (Any size passes the memory limit: the file was written
+  // under it; an address-space limit may still refuse it.)
+  try {
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    requireMemory(3 * size, std::numeric_limits<std::uint64_t>::max(),
+                  "roadmap file '" + file.string() + "'", "three times its " + formatBytes(size));
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
   std::string bytes(static_cast<std::size_t>(st.st_size), '\0');
   std::size_t got = 0;
   while (got < bytes.size()) {
@@ -189,7 +202,7 @@ std::string readWhole(const std::filesystem::path& file) {
   return bytes;
 }
 
-/// Removes `<file>.tmp.<pid>.<n>` files left by writers that were killed (writeFileAtomic's
+/// Removes `<file>.tmp.<pid>[.<n>]` files left by writers that were killed (writeFileAtomic's
 /// temporary names): only those whose process no longer exists, so a live writer's stays.
 void removeStaleTemporaries(const std::filesystem::path& file) {
   const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
@@ -198,14 +211,14 @@ void removeStaleTemporaries(const std::filesystem::path& file) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
-    std::string digits = name.substr(prefix.size());
-    const auto dot = digits.find('.');
-    if (dot != std::string::npos) {  // <pid>.<counter>
-      if (digits.find_first_not_of("0123456789", dot + 1) != std::string::npos) continue;
-      digits.resize(dot);
-    }
-    if (digits.empty()) continue;
-    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::string digits = rest.substr(0, rest.find('.'));
+    const std::string call = digits.size() < rest.size() ? rest.substr(digits.size() + 1) : "0";
+    auto number = [](const std::string& t, std::size_t most) {
+      return !t.empty() && t.size() <= most &&
+             t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!number(digits, 9) || !number(call, 20)) continue;
     const auto pid = static_cast<pid_t>(std::stol(digits));
     if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(entry.path(), ec);
   }
@@ -616,6 +629,18 @@ RoadmapFile ProblemRoadmap::contents() const {
 }
 
 void ProblemRoadmap::save(const std::filesystem::path& file) const {
+  // The contents are gathered (a copy of the roadmap and of the voxel map), then encoded into
+  // one buffer of about the same size: both are checked before either is made.
+  const Roadmap& map = planner_->builder().roadmap();
+  const std::uint64_t vertices = map.vertexCount(), edges = map.edgeCount();
+  std::uint64_t voxel_bytes = 0;
+  if (prepared_.voxel_map)
+    voxel_bytes = 5 * static_cast<std::uint64_t>(prepared_.voxel_map->flags().size()) +
+                  4 * static_cast<std::uint64_t>(prepared_.voxel_map->medialDistance().size());
+  requireMemory(2 * (sizeof(Pose) * vertices + sizeof(RoadmapEdge) * edges + voxel_bytes),
+                kDefaultMemoryLimitBytes, "roadmap file",
+                std::to_string(vertices) + " vertices, " + std::to_string(edges) + " edges" +
+                    (prepared_.voxel_map ? " and the voxel map" : ""));
   writeRoadmapFile(file, contents());
 }
 
