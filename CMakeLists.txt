@@ -54,7 +54,7 @@ function(voxprm_add_layer name)
 endfunction()
 
 # Layers from the ground up; each may link only the ones before it.
-set(VOXPRM_LAYERS core geometry voxel collision sampling planning problem viz scene)
+set(VOXPRM_LAYERS core geometry voxel sensor collision sampling planning problem viz scene)
 if(VOXPRM_HAVE_OMPL)
   list(APPEND VOXPRM_LAYERS ompl)
 endif()

@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libpng-dev libstb-dev python3 python3-numpy python3-scipy chromium
+  liboctomap-dev liblzf-dev  # sensor input: OctoMap prior maps, PCL's compressed PCD data
   python3-dev pybind11-dev python3-pytest python3-matplotlib  # the Python module and its tests
   clang libclang-rt-14-dev  # scripts/fuzz.sh: clang's libFuzzer and sanitizer runtimes
 )

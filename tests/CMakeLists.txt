@@ -22,3 +22,9 @@ foreach(layer IN LISTS VOXPRM_LAYERS ITEMS cli)
   endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
+
+# The sensor tests write their OctoMap files with OctoMap and their compressed PCD data with
+# liblzf (both found, GLOBAL, by src/voxprm/sensor).
+if(TARGET voxprm_sensor_test)
+  target_link_libraries(voxprm_sensor_test PRIVATE octomap liblzf::liblzf)
+endif()
