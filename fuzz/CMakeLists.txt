@@ -13,3 +13,10 @@ foreach(src IN LISTS fuzz_sources)
   # problem brings every layer the targets use (planning, voxel, geometry, core) transitively.
   target_link_libraries(${target} PRIVATE voxprm::problem voxprm_warnings)
 endforeach()
+# The sensor readers' targets (sensor_*.cpp) also link the sensor layer.
+foreach(src IN LISTS fuzz_sources)
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^sensor_")
+    target_link_libraries(voxprm_fuzz_${name} PRIVATE voxprm::sensor)
+  endif()
+endforeach()

@@ -6,7 +6,8 @@
 # that causes it rather than at random in a later run; coverage feedback from the threaded code
 # still varies a little: two runs kept 293 and 299 cfg_parse inputs). Fails on any crash, sanitizer report, oracle
 # mismatch (the targets abort), leak, timeout or out-of-memory.
-# Usage: scripts/fuzz.sh [target]...   (default: all of cfg_parse mesh_voxelize edt_oracle nn_oracle)
+# Usage: scripts/fuzz.sh [target]...   (default: all of cfg_parse mesh_voxelize edt_oracle nn_oracle
+# sensor_ply sensor_pcd sensor_kitti sensor_tum sensor_octomap)
 # Environment: VOXPRM_FUZZ_BUILD (default build-fuzz), VOXPRM_FUZZ_SEED (default 1),
 # VOXPRM_FUZZ_SECONDS (set: run each target for that long instead, with a random seed - for
 # exploring, not CI), VOXPRM_JOBS (build parallelism, default nproc).
@@ -19,9 +20,13 @@ seconds=${VOXPRM_FUZZ_SECONDS:-}
 seed=${VOXPRM_FUZZ_SEED:-1}
 # Inputs per target in CI: about 20-30 s each on this 2-core machine.
 declare -A runs_of=([cfg_parse]=100000 [mesh_voxelize]=800 [edt_oracle]=10000 [nn_oracle]=50000)
+# The sensor readers: about 15-20 s each (measured with the machine shared, load average 8-10).
+runs_of+=([sensor_ply]=280000 [sensor_pcd]=210000 [sensor_kitti]=270000 [sensor_tum]=320000
+  [sensor_octomap]=140000)
 jobs=${VOXPRM_JOBS:-$(nproc)}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(cfg_parse mesh_voxelize edt_oracle nn_oracle)
+[ ${#targets[@]} -gt 0 ] || targets=(cfg_parse mesh_voxelize edt_oracle nn_oracle
+  sensor_ply sensor_pcd sensor_kitti sensor_tum sensor_octomap)
 
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/setup.sh installs it)" >&2; exit 2; }
 t0=$SECONDS

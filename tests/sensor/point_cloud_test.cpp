@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -194,6 +195,23 @@ TEST(PointCloudKitti, RecordsOfFourFloats) {
   expectPoints(parse("", F::kitti), {}, {}, 0);
 }
 
+// An intensity is copied as the file has it, a signalling NaN's bits too (a conversion through
+// double would quiet it), so that writing the cloud back gives the file's bytes.
+TEST(PointCloudKitti, IntensityBitsAreKept) {
+  const std::uint32_t snan = 0xffbf0000u;
+  Bytes b;
+  b.le(1.f).le(2.f).le(3.f).le(snan);
+  const PointCloud c = parse(b.s, F::kitti);
+  ASSERT_EQ(c.intensity.size(), 1u);
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, c.intensity.data(), 4);
+  EXPECT_EQ(bits, snan);
+  EXPECT_EQ(encodePointCloud(c, F::kitti), b.s);
+  const PointCloud p = parse(encodePointCloud(c, F::ply), F::ply);
+  std::memcpy(&bits, p.intensity.data(), 4);
+  EXPECT_EQ(bits, snan);
+}
+
 // ---- writers -----------------------------------------------------------------------------
 
 PointCloud randomCloud(std::size_t n, bool intensity, unsigned seed) {
@@ -213,8 +231,11 @@ PointCloud randomCloud(std::size_t n, bool intensity, unsigned seed) {
 void expectSameBits(const PointCloud& a, const PointCloud& b) {
   ASSERT_EQ(a.points.size(), b.points.size());
   ASSERT_EQ(a.intensity.size(), b.intensity.size());
-  EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(Vec3f)), 0);
-  EXPECT_EQ(std::memcmp(a.intensity.data(), b.intensity.data(), a.intensity.size() * 4), 0);
+  // (memcmp must not see an empty vector's null data)
+  EXPECT_TRUE(a.points.empty() ||
+              std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(Vec3f)) == 0);
+  EXPECT_TRUE(a.intensity.empty() ||
+              std::memcmp(a.intensity.data(), b.intensity.data(), a.intensity.size() * 4) == 0);
   EXPECT_EQ(b.skipped_no_return, 0u);
 }
 

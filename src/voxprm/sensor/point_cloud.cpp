@@ -96,6 +96,12 @@ double decode(const char* p, Scalar t, bool swap) {
   return 0;
 }
 
+// An intensity as float: a float is copied as it is (a conversion through double could change a
+// NaN's bits), any other type converted.
+float decodeFloat(const char* p, Scalar t, bool swap) {
+  return t == Scalar::f32 ? load<float>(p, swap) : static_cast<float>(decode(p, t, swap));
+}
+
 // a * b + c for byte counts, saturating at UINT64_MAX instead of wrapping.
 std::uint64_t bytesFor(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0) {
   std::uint64_t v = 0;
@@ -122,7 +128,7 @@ class Collector {
   }
 
   template <class Where, class Value>
-  void add(const double (&c)[3], double intensity, std::uint64_t index, Where&& where,
+  void add(const double (&c)[3], float intensity, std::uint64_t index, Where&& where,
            Value&& value) {
     if (std::isnan(c[0]) || std::isnan(c[1]) || std::isnan(c[2])) {
       ++cloud_.skipped_no_return;
@@ -140,7 +146,7 @@ class Collector {
       }
     }
     cloud_.points.push_back(p);
-    if (has_intensity_) cloud_.intensity.push_back(static_cast<float>(intensity));
+    if (has_intensity_) cloud_.intensity.push_back(intensity);
   }
 
  private:
@@ -382,8 +388,9 @@ void readPlyBinary(std::string_view bytes, const PlyHeader& h, std::size_t v_ind
       bytes, pos, v, swap, name, [&](const char* row, const std::vector<std::size_t>& off) {
         double c[3];
         for (int a = 0; a < 3; ++a) c[a] = decode(row + off[f.of(a)], v.props[f.of(a)].type, swap);
-        const double in =
-            f.intensity < 0 ? 0.0 : decode(row + off[f.intensity], v.props[f.intensity].type, swap);
+        const float in = f.intensity < 0
+                             ? 0.0f
+                             : decodeFloat(row + off[f.intensity], v.props[f.intensity].type, swap);
         out.add(
             c, in, index, [&] { return quoted(name) + ": "; },
             [&](int a) { return numberText(c[a]); });
@@ -456,7 +463,8 @@ void readPlyAscii(std::string_view bytes, const PlyHeader& h, std::size_t v_inde
         throw InputError(where() + "vertex " + std::to_string(r) + " has a non-numeric " +
                          v.props[p].name + " '" + std::string(tok) + "'");
     }
-    out.add(c, in, r, where, [&](int a) { return std::string(w[token_of[f.of(a)]]); });
+    out.add(c, static_cast<float>(in), r, where,
+            [&](int a) { return std::string(w[token_of[f.of(a)]]); });
   }
 }
 
@@ -697,7 +705,8 @@ void readPcdAscii(std::string_view bytes, const PcdHeader& h, const std::string&
         throw InputError(where() + "point " + std::to_string(index) + " has a non-numeric " +
                          h.fields[fi].name + " '" + std::string(tok) + "'");
     }
-    out.add(c, in, index, where, [&](int a) { return std::string(w[first[h.of(a)]]); });
+    out.add(c, static_cast<float>(in), index, where,
+            [&](int a) { return std::string(w[first[h.of(a)]]); });
     ++index;
   }
   if (index < h.points)
@@ -727,9 +736,9 @@ void readPcdBinaryData(const char* base, const PcdHeader& h, bool soa, const std
     double c[3];
     for (int a = 0; a < 3; ++a)
       c[a] = decode(addr(h.of(a), i), pcdScalar(h.fields[h.of(a)]), false);
-    const double in = h.intensity < 0
-                          ? 0.0
-                          : decode(addr(h.intensity, i), pcdScalar(h.fields[h.intensity]), false);
+    const float in = h.intensity < 0 ? 0.0f
+                                     : decodeFloat(addr(h.intensity, i),
+                                                   pcdScalar(h.fields[h.intensity]), false);
     out.add(
         c, in, i, [&] { return quoted(name) + ": "; }, [&](int a) { return numberText(c[a]); });
   }
