@@ -45,7 +45,7 @@ namespace {
 /// A signal the parent set to be ignored (a background job of a script ignores SIGINT) stays
 /// ignored: an ignored signal is discarded, never pending.
 /// SIGPIPE keeps its default action: when the reader of stdout goes away (`| head -c 10`) the
-/// process ends quietly. Reports go to stdout only after the output files are written, so
+/// process ends quietly. SIGXFSZ is ignored. Reports go to stdout only after the output files are written, so
 /// those are whole too.
 void stopOnSignals() {
   sigset_t set;
@@ -53,6 +53,9 @@ void stopOnSignals() {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::signal(SIGPIPE, SIG_DFL);
+  // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which the writer reports
+  // in one line and cleans up after, instead of the process dying with its temporary file.
+  std::signal(SIGXFSZ, SIG_IGN);
   std::thread([set] {
     int sig = 0;
     while (sigwait(&set, &sig) != 0) {
