@@ -45,8 +45,8 @@ namespace {
 /// A signal the parent set to be ignored (a background job of a script ignores SIGINT) stays
 /// ignored: an ignored signal is discarded, never pending.
 /// SIGPIPE keeps its default action: when the reader of stdout goes away (`| head -c 10`) the
-/// process ends quietly. SIGXFSZ is ignored. Reports go to stdout only after the output files are written, so
-/// those are whole too.
+/// process ends quietly. SIGXFSZ is ignored. Reports go to stdout only after the output files are
+/// written, so those are whole too.
 void stopOnSignals() {
   sigset_t set;
   sigemptyset(&set);
