@@ -39,8 +39,8 @@ CLI_CASES = {
                       "--time-limit", "600", "--out", "q.path"]),
     "bench": (None, ["bench", str(DATA / "Easy.cfg"), "--no-ompl", "--runs", "1000",
                      "--out-dir", "bench"]),
-    "voxelize": (None, ["voxelize", str(DATA / "Apartment.cfg"), "--resolution", "400",
-                        "--out-dir", "vox"]),
+    "voxelize": (None, ["voxelize", str(DATA / "Apartment.cfg"), "--resolution", "800",
+                        "--medial-distance", "--threads", "1", "--out-dir", "vox"]),
 }
 
 PY_CHILD = r"""

@@ -130,10 +130,12 @@ std::vector<StopCase> stopCases() {
        {"bench"},
        {},
        {}},
-      // Apartment at 400 voxels along its longest side: the distance field and medial axis of
-      // about 14 million voxels, seconds of work.
+      // Apartment at 800 voxels along its longest side with the medial distance, on one thread:
+      // the distance fields and medial axis of about 117 million voxels, seconds of work even on
+      // an idle machine (5 s here).
       {"Voxelize",
-       {"voxelize", kData + "Apartment.cfg", "--resolution", "400", "--out-dir", "vox"},
+       {"voxelize", kData + "Apartment.cfg", "--resolution", "800", "--medial-distance",
+        "--threads", "1", "--out-dir", "vox"},
        {"vox"},
        {},
        {}},
