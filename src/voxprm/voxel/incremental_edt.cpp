@@ -79,6 +79,32 @@ namespace {
 
 constexpr std::uint32_t kInf = kNoSiteSquared;
 
+/// {q in [0, n) : h(q) < t} for h convex on the integers of [0, n), as [lo, hi) (empty: lo ==
+/// hi): from q0, walks downhill while h decreases (a convex sequence that stops decreasing never
+/// decreases again), then widens the interval both ways.
+template <class H>
+std::pair<int, int> sublevel(int n, int q0, H&& h, std::int64_t t) {
+  constexpr std::int64_t kOff = std::numeric_limits<std::int64_t>::max();
+  int q = q0;
+  std::int64_t hq = h(q0);
+  if (hq >= t) {
+    const std::int64_t hl = q0 > 0 ? h(q0 - 1) : kOff;
+    const std::int64_t hr = q0 + 1 < n ? h(q0 + 1) : kOff;
+    const int dir = hl < hr ? -1 : 1;
+    for (std::int64_t hn = dir < 0 ? hl : hr; hq >= t; hn = h(q + dir)) {
+      if (hn >= hq) return {0, 0};
+      q += dir;
+      hq = hn;
+      if (hq < t) break;
+      if (q + dir < 0 || q + dir >= n) return {0, 0};
+    }
+  }
+  int lo = q, hi = q + 1;
+  while (lo > 0 && h(lo - 1) < t) --lo;
+  while (hi < n && h(hi) < t) ++hi;
+  return {lo, hi};
+}
+
 /// Floor of a / b for b > 0.
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
   return a >= 0 ? a / b : -((-a + b - 1) / b);
@@ -370,32 +396,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         ++work_.partial_reads;
         return dst[at(q)];
       };
-      // {q: h(q) < t} for h convex on [0, n), searched from q0.
-      const auto sublevel = [&](int q0, auto&& h, std::int64_t t) -> std::pair<int, int> {
-        int q = q0;
-        std::int64_t hq = h(q0);
-        if (hq >= t) {
-          const std::int64_t hl = q0 > 0 ? h(q0 - 1) : std::numeric_limits<std::int64_t>::max();
-          const std::int64_t hr = q0 + 1 < n ? h(q0 + 1) : std::numeric_limits<std::int64_t>::max();
-          const int dir = hl < hr ? -1 : 1;
-          std::int64_t hn = dir < 0 ? hl : hr;
-          if (hn >= hq) return {0, 0};
-          q += dir;
-          hq = hn;
-          while (hq >= t) {
-            const int nq = q + dir;
-            if (nq < 0 || nq >= n) return {0, 0};
-            hn = h(nq);
-            if (hn >= hq) return {0, 0};
-            q = nq;
-            hq = hn;
-          }
-        }
-        int lo = q, hi = q + 1;
-        while (lo > 0 && h(lo - 1) < t) --lo;
-        while (hi < n && h(hi) < t) ++hi;
-        return {lo, hi};
-      };
       // A line whose partial updates read more than a few times its length is cheaper whole
       // (many changes, or wide intervals: a first scan of a region); recomputing it whole
       // after some partial writes is still exact, since it reads only the input.
@@ -411,7 +411,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
           const std::int64_t dq = q - q0;
           return dq * dq + old - out(q);
         };
-        const auto [lo, hi] = sublevel(q0, h, 1);  // h >= 0: its zeros, the old win region
+        const auto [lo, hi] = sublevel(n, q0, h, 1);  // h >= 0: its zeros, the old win region
         for (int q = lo; q < hi && !whole_line; ++q)
           if (out(q) < clip_) whole_line = true;
         if (work_.partial_reads > budget) whole_line = true;
@@ -435,7 +435,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
           const std::int64_t dq = q - q0;
           return dq * dq + v - out(q);
         };
-        const auto [lo, hi] = sublevel(q0, h, 0);
+        const auto [lo, hi] = sublevel(n, q0, h, 0);
         for (int q = lo; q < hi; ++q) {
           const std::int64_t dq = q - q0;
           const std::size_t p = at(q);

@@ -107,47 +107,58 @@ Vec3i RollingMap::moveTo(const Vec3& centre_world) {
   return by;
 }
 
-bool RollingMap::medialAt(const Vec3i& v) const {
-  const std::uint32_t d = edt_.squared(v);
-  if (d == 0 || d == kNoSiteSquared) return false;
+template <class F>
+void RollingMap::forEachNeighbour(const Vec3i& v, F&& f) const {
   const Vec3i& n = config_.dims;
-  int uphill = 0;
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
         if (di == 0 && dj == 0 && dk == 0) continue;
         const Vec3i u = v + Vec3i(di, dj, dk);
-        // Outside the window counts as an obstacle (distance 0), as markMedial's border.
-        if ((u.array() < 0).any() || (u.array() >= n.array()).any()) continue;
-        if (edt_.squared(u) >= d && ++uphill > config_.relaxation) return false;
+        if ((u.array() >= 0).all() && (u.array() < n.array()).all()) f(u);
       }
-  return true;
+}
+
+bool RollingMap::medialAt(const Vec3i& v) const {
+  const std::uint32_t d = edt_.squared(v);
+  if (d == 0 || d == kNoSiteSquared) return false;
+  // Outside the window counts as an obstacle (distance 0), as markMedial's border: skipped.
+  int uphill = 0;
+  forEachNeighbour(v, [&](const Vec3i& u) { uphill += edt_.squared(u) >= d ? 1 : 0; });
+  return uphill <= config_.relaxation;
 }
 
 const std::vector<std::uint32_t>& RollingMap::updateDistance() {
   const std::vector<std::uint32_t>& changed = edt_.update();
-  const Vec3i& n = config_.dims;
-  auto refresh = [&](std::uint32_t p) {
-    const Vec3i v = edt_.logical(p);
-    for (int dk = -1; dk <= 1; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const Vec3i u = v + Vec3i(di, dj, dk);
-          if ((u.array() < 0).any() || (u.array() >= n.array()).any()) continue;
-          const std::uint32_t q = edt_.physical(u);
-          const std::uint8_t m = medialAt(u) ? 1 : 0;
-          if (medial_[q] == m) continue;
-          medial_[q] = m;
-          if (m != 0)
-            ++medial_count_;
-          else
-            --medial_count_;
-          if (medial_edt_) medial_edt_->setSite(u, m != 0);
-        }
+  // Each voxel to look at once (mark_'s bit 4; its scan bits are 0 between scans).
+  constexpr std::uint8_t kTodo = 4;
+  std::vector<std::uint32_t> todo;
+  const auto add = [&](const Vec3i& u) {
+    const std::uint32_t q = edt_.physical(u);
+    if ((mark_[q] & kTodo) != 0) return;
+    mark_[q] |= kTodo;
+    todo.push_back(q);
   };
-  for (std::uint32_t p : changed) refresh(p);
-  for (std::uint32_t p : face_slots_) refresh(p);
+  const auto around = [&](std::uint32_t p) {
+    const Vec3i v = edt_.logical(p);
+    add(v);
+    forEachNeighbour(v, add);
+  };
+  for (std::uint32_t p : changed) around(p);
+  for (std::uint32_t p : face_slots_) around(p);
   face_slots_.clear();
+  for (std::uint32_t q : todo) {
+    mark_[q] &= static_cast<std::uint8_t>(~kTodo);
+    const Vec3i u = edt_.logical(q);
+    const std::uint8_t m = medialAt(u) ? 1 : 0;
+    if (medial_[q] == m) continue;
+    medial_[q] = m;
+    if (m != 0)
+      ++medial_count_;
+    else
+      --medial_count_;
+    if (medial_edt_) medial_edt_->setSite(u, m != 0);
+  }
   if (medial_edt_) (void)medial_edt_->update();
   return changed;
 }

@@ -157,6 +157,9 @@ class RollingMap final : public VoxelField {
     return std::isnan(odds) ? config_.unknown_is_occupied : odds > config_.occupied_above;
   }
 
+  /// f(u) for each of logical voxel v's 26 neighbours inside the window.
+  template <class F>
+  void forEachNeighbour(const Vec3i& v, F&& f) const;
   /// Whether logical voxel v is a relaxed local maximum of the distance field.
   [[nodiscard]] bool medialAt(const Vec3i& v) const;
 
@@ -169,7 +172,7 @@ class RollingMap final : public VoxelField {
   std::size_t medial_count_{0};
   std::vector<std::uint32_t> face_slots_;  // the window's new faces after moves (physical)
   std::vector<float> odds_;                // physical layout, NaN = unknown
-  std::vector<std::uint8_t> mark_;         // per scan: 1 passed, 2 hit
+  std::vector<std::uint8_t> mark_;         // per scan: 1 passed, 2 hit; 4 updateDistance's to-do
   std::vector<std::uint32_t> touched_;
 };
 
