@@ -25,3 +25,14 @@ if(VOXPRM_HAVE_OMPL)
     endif()
   endforeach()
 endif()
+
+# bench/edt/incremental_vs_dynamicedt3d.cpp: IncrementalEdt against DynamicEDT3D, built when
+# Debian's libdynamicedt3d-dev is installed (it is not a dependency of voxprm).
+find_package(dynamicEDT3D QUIET)
+if(dynamicEDT3D_FOUND)
+  add_executable(voxprm_bench_incremental_vs_dynamicedt3d edt/incremental_vs_dynamicedt3d.cpp)
+  target_include_directories(voxprm_bench_incremental_vs_dynamicedt3d SYSTEM PRIVATE
+                             ${DYNAMICEDT3D_INCLUDE_DIRS})
+  target_link_libraries(voxprm_bench_incremental_vs_dynamicedt3d PRIVATE voxprm::voxel
+                        ${DYNAMICEDT3D_LIBRARIES} voxprm_warnings)
+endif()
