@@ -28,3 +28,7 @@ endforeach()
 if(TARGET voxprm_sensor_test)
   target_link_libraries(voxprm_sensor_test PRIVATE octomap liblzf::liblzf)
 endif()
+# tests/cli/map_cli_test.cpp writes a prior map with OctoMap.
+if(TARGET voxprm_cli_test)
+  target_link_libraries(voxprm_cli_test PRIVATE octomap)
+endif()

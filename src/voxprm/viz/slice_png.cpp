@@ -82,8 +82,12 @@ std::string metres(double v) {
 
 }  // namespace
 
-SliceImage renderSlice(const VoxelMap& map, SliceAxis axis, int index) {
-  const GridGeometry& g = map.grid();
+namespace {
+
+/// renderSlice's drawing, with the colour of slice voxel id given by colour(id).
+template <class Colour>
+SliceImage drawSlice(const GridGeometry& g, SliceAxis axis, int index, double max_c,
+                     bool unknown_swatch, Colour&& colour) {
   const int a = static_cast<int>(axis);
   if (index < 0 || index >= g.dims()[a])
     throw InputError("slice index " + std::to_string(index) + " along " + std::string(1, "xyz"[a]) +
@@ -98,36 +102,27 @@ SliceImage renderSlice(const VoxelMap& map, SliceAxis axis, int index) {
   img.slice_x = margin;
   img.slice_y = margin;
   img.width = margin + slice_w + margin + bar_w + 6 + label_w;
-  const int bar_h = std::max(slice_h, 160);
+  const int legend_h = unknown_swatch ? 58 : 40;  // swatches under the bar
+  const int bar_h = std::max(slice_h, 120 + legend_h);
   img.height = margin + bar_h + margin;
   img.rgb.assign(static_cast<std::size_t>(img.width) * img.height * 3, 0);
   Canvas canvas(img);
 
-  const double max_c = map.stats().max_clearance_m;
   const bool finite = std::isfinite(max_c) && max_c > 0.0;
-  const auto dist = map.distance();
-  const auto flags = map.flags();
+  const double scale = finite ? 1.0 / max_c : 0.0;
   for (int v = 0; v < img.rows; ++v)
     for (int u = 0; u < img.columns; ++u) {
       Vec3i ijk;
       ijk[a] = index;
       ijk[ua] = u;
       ijk[va] = v;
-      const std::size_t id = g.linear(ijk);
-      Rgb c;
-      if (flags[id] & kVoxelOccupied)
-        c = kObstacleRgb;
-      else if (flags[id] & kVoxelMedial)
-        c = kMedialRgb;
-      else
-        c = heatColour(finite ? dist[id] / max_c : 1.0);
+      const Rgb c = colour(g.linear(ijk), finite, scale);
       canvas.fill(img.slice_x + u * img.voxel_px, img.slice_y + (img.rows - 1 - v) * img.voxel_px,
                   img.voxel_px, img.voxel_px, c);
     }
 
   // Colour bar: top is the largest clearance, bottom 0.
   const int bar_x = img.slice_x + slice_w + margin, bar_y = margin;
-  const int legend_h = 40;  // swatches under the bar
   const int grad_h = bar_h - legend_h;
   for (int y = 0; y < grad_h; ++y)
     canvas.fill(bar_x, bar_y + y, bar_w, 1, heatColour(1.0 - y / std::max(1.0, grad_h - 1.0)));
@@ -141,7 +136,38 @@ SliceImage renderSlice(const VoxelMap& map, SliceAxis axis, int index) {
   canvas.text(tx, sw_y + 1, "obstacle", white);
   canvas.fill(bar_x, sw_y + 18, bar_w, 12, kMedialRgb);
   canvas.text(tx, sw_y + 19, "medial", white);
+  if (unknown_swatch) {
+    canvas.fill(bar_x, sw_y + 36, bar_w, 12, kUnknownRgb);
+    // An outline, so that the dark swatch shows on the black background.
+    canvas.fill(bar_x, sw_y + 36, bar_w, 1, kObstacleRgb);
+    canvas.fill(bar_x, sw_y + 47, bar_w, 1, kObstacleRgb);
+    canvas.text(tx, sw_y + 37, "unknown", white);
+  }
   return img;
+}
+
+}  // namespace
+
+SliceImage renderSlice(const VoxelMap& map, SliceAxis axis, int index) {
+  const auto dist = map.distance();
+  const auto flags = map.flags();
+  return drawSlice(map.grid(), axis, index, map.stats().max_clearance_m, false,
+                   [&](std::size_t id, bool finite, double scale) {
+                     if (flags[id] & kVoxelOccupied) return kObstacleRgb;
+                     if (flags[id] & kVoxelMedial) return kMedialRgb;
+                     return heatColour(finite ? dist[id] * scale : 1.0);
+                   });
+}
+
+SliceImage renderSlice(const VoxelField& field, SliceAxis axis, int index, double max_clearance,
+                       const std::function<bool(std::size_t)>& unknown) {
+  return drawSlice(field.grid(), axis, index, max_clearance, static_cast<bool>(unknown),
+                   [&](std::size_t id, bool finite, double scale) {
+                     if (unknown && unknown(id)) return kUnknownRgb;
+                     if (field.occupied(id)) return kObstacleRgb;
+                     if (field.medial(id)) return kMedialRgb;
+                     return heatColour(finite ? field.voxelDistance(id) * scale : 1.0);
+                   });
 }
 
 std::string encodePng(const SliceImage& image) {

@@ -4,10 +4,12 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "voxprm/voxel/voxel_field.h"
 #include "voxprm/voxel/voxel_map.h"
 
 namespace voxprm {
@@ -19,6 +21,8 @@ using Rgb = std::array<std::uint8_t, 3>;
 inline constexpr Rgb kObstacleRgb{90, 90, 90};
 inline constexpr Rgb kMedialRgb{255, 255, 255};
 inline constexpr Rgb kBackgroundRgb{0, 0, 0};
+/// Never observed (a sensor map's unknown voxels).
+inline constexpr Rgb kUnknownRgb{40, 20, 50};
 
 /// Heat-map colour of t in [0, 1] (clamped): dark blue (0, next to obstacles) through
 /// blue, green, yellow to red (1, the largest clearance).
@@ -53,6 +57,14 @@ struct SliceImage {
 /// right labelled 0, half and the largest clearance in metres, and swatches for obstacles and
 /// medial voxels. @throws InputError when index is outside the grid along axis.
 [[nodiscard]] SliceImage renderSlice(const VoxelMap& map, SliceAxis axis, int index);
+
+/// The same for any voxel field (a sensor map's window): colours as above, the heat map over
+/// [0, max_clearance] (metres), and voxels for which `unknown` (when given) is true drawn
+/// kUnknownRgb, with a swatch for them under the colour bar. Unknown takes precedence over
+/// occupied, occupied over medial.
+[[nodiscard]] SliceImage renderSlice(const VoxelField& field, SliceAxis axis, int index,
+                                     double max_clearance,
+                                     const std::function<bool(std::size_t)>& unknown = {});
 
 /// The PNG file bytes of an image (8-bit RGB, no interlace).
 [[nodiscard]] std::string encodePng(const SliceImage& image);
