@@ -481,3 +481,73 @@ TEST(MapCli, BadInputIsOneLineWithExitTwoAndNothingWritten) {
 
 }  // namespace
 }  // namespace voxprm
+
+namespace voxprm {
+namespace {
+
+TEST(MapCli, ViewShowsAMapFolderWithItsScansAndTrajectory) {
+  const fs::path dir = scratchDir() / "view";
+  const TriangleMesh world = room();
+  writeStream(dir / "scans", std::vector<const TriangleMesh*>(6, &world));
+  auto r = runVoxprm("map --scans " + quoted(dir / "scans") + " --trajectory " +
+                     quoted(dir / "scans/traj.txt") + " --window 24 --voxel-size 2 --out-dir " +
+                     quoted(dir / "out"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::size_t medial = readPointCloud(dir / "out/medial.ply").points.size();
+  ASSERT_GT(medial, 0u);
+  std::size_t points = 0;
+  for (int i = 0; i < 6; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "scan_%03d.ply", i);
+    points += readPointCloud(dir / "scans" / name).points.size();
+  }
+  r = runVoxprm("view " + quoted(dir / "out") + " --glb " + quoted(dir / "v.glb") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["map"]["occupied_voxels"], readPointCloud(dir / "out/occupied.ply").points.size());
+  EXPECT_EQ(j["map"]["medial_voxels"], medial);
+  EXPECT_EQ(j["map"]["poses"], 6);
+  EXPECT_EQ(j["map"]["scans_shown"], 6);
+  EXPECT_EQ(j["map"]["scan_points"], points);
+  EXPECT_EQ(j["path_states"], 6);
+  EXPECT_GT(fs::file_size(dir / "v.glb"), 1000u);
+  // A point budget keeps whole scans, evenly spaced: 1 in 3 of 6 scans of similar size.
+  r = runVoxprm("view " + quoted(dir / "out") + " --glb " + quoted(dir / "w.glb") +
+                " --json --max-points " + std::to_string(points / 3 + 1));
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["map"]["scan_stride"], 3);
+  EXPECT_EQ(j["map"]["scans_shown"], 2);
+  // The scans moved: named, and --scans finds them.
+  fs::rename(dir / "scans", dir / "moved");
+  r = runVoxprm("view " + quoted(dir / "out") + " --glb " + quoted(dir / "x.glb"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "voxprm: error: view: scan '" + (dir / "scans/scan_000.ply").string() +
+                       "' of map folder '" + (dir / "out").string() +
+                       "' is missing (give the scans' folder with --scans, or --no-scans)\n");
+  EXPECT_FALSE(fs::exists(dir / "x.glb"));
+  r = runVoxprm("view " + quoted(dir / "out") + " --glb " + quoted(dir / "x.glb") + " --scans " +
+                quoted(dir / "moved"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  r = runVoxprm("view " + quoted(dir / "out") + " --glb " + quoted(dir / "y.glb") +
+                " --no-scans --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["map"]["scans_shown"], 0);
+  // Not a map folder; options of the other kind of input.
+  r = runVoxprm("view " + quoted(dir / "moved") + " --glb " + quoted(dir / "z.glb"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "voxprm: error: view: '" + (dir / "moved").string() +
+                       "' is neither a .cfg file nor a map folder (no map.json)\n");
+  r = runVoxprm("view " + quoted(dir / "out") + " --glb " + quoted(dir / "z.glb") + " --medial");
+  EXPECT_EQ(r.err,
+            "voxprm: error: --medial: only with a .cfg; a map folder has its medial voxels and "
+            "trajectory\n");
+  std::ofstream(dir / "out/map.json") << "{\"format\": \"voxprm-map\", \"version\": 2}";
+  r = runVoxprm("view " + quoted(dir / "out") + " --glb " + quoted(dir / "z.glb"));
+  EXPECT_EQ(r.err, "voxprm: error: " + (dir / "out/map.json").string() +
+                       ": key 'version': expected 1, got 2\n");
+  EXPECT_FALSE(fs::exists(dir / "z.glb"));
+}
+
+}  // namespace
+}  // namespace voxprm
