@@ -137,6 +137,8 @@ const std::vector<FullDiskCase> kFullDisk = {
      "--out-dir: cannot write 'b/runs.csv': File too large", "b"},
     {"RoadmapBuildOut", "roadmap build Easy.cfg -q --samples 50 --threads 1 --out m.vxr",
      "--out: cannot write 'm.vxr': File too large", "m.vxr"},
+    {"ScanOutDir", "scan Easy.cfg -q --beams 4 --horizontal 16 --out-dir sc",
+     "--out-dir: cannot write 'sc/scan_000000_0.000000.ply': File too large", "sc"},
 };
 
 class FullDiskTest : public ::testing::TestWithParam<FullDiskCase> {};
@@ -243,6 +245,8 @@ const std::vector<ReadOnlyCase> kReadOnly = {
      "--out-dir: cannot create folder 'ro/b': Permission denied", "ro/b"},
     {"RoadmapBuildOut", "roadmap build Easy.cfg -q --out ro/m.vxr",
      "--out: cannot write 'ro/m.vxr': Permission denied", "ro/m.vxr"},
+    {"ScanOutDir", "scan Easy.cfg -q --out-dir ro/sc",
+     "--out-dir: cannot create folder 'ro/sc': Permission denied", "ro/sc"},
 };
 
 class ReadOnlyFolderTest : public ::testing::TestWithParam<ReadOnlyCase> {};

@@ -96,6 +96,11 @@ void writeFixtures() {
     write(d / "binary.cfg", binary);
     write(d / "binary.path", binary);
     write(d / "short.path", "1 2 3 0 0 0\n");
+    write(d / "traj.txt", "0 270 160 -200 0 0 0 1\n0.1 270 160 -210 0 0 0 1\n");
+    write(d / "short_traj.txt", "0 270 160 -200 0 0 0 1\n0.1 270 160 -210 0 0 1\n");
+    write(d / "negative_traj.txt", "-1 270 160 -200 0 0 0 1\n");
+    fs::create_directories(d / "oldscans");
+    write(d / "oldscans" / "scan_000000_0.000000.ply", "x");
 
     writeCfg("noequals.cfg", "start.y = 160.0", "start.y 160.0");
     writeCfg("nokey.cfg", "goal.z = -400.0", "");
@@ -459,6 +464,67 @@ const std::vector<BadInput> kCatalogue = {
      "--ours: unknown sampler 'magic' (valid: " + kSamplers + ")", "b"},
     {"BenchCfgMissing", "bench nope.cfg --no-ompl --out-dir b",
      "cannot read problem file 'nope.cfg': no such file", "b"},
+    // scan's options.
+    {"ScanBeamsZero", "scan easy.cfg --beams 0 --out-dir sc", "--beams: must be in 1..4096, got 0",
+     "sc"},
+    {"ScanHorizontalTooMany", "scan easy.cfg --horizontal 1048577 --out-dir sc",
+     "--horizontal: must be in 1..1048576, got 1048577", "sc"},
+    {"ScanTooManyRays", "scan easy.cfg --beams 4096 --horizontal 1048576 --out-dir sc",
+     "--beams x --horizontal: must be at most 67108864 rays a scan, got 4096 x 1048576 = "
+     "4294967296",
+     "sc"},
+    {"ScanFovUpBelowFovDown", "scan easy.cfg --fov-up 10 --fov-down 20 --out-dir sc",
+     "--fov-up: must be at least --fov-down (20), got 10", "sc"},
+    {"ScanFovDownOutOfRange", "scan easy.cfg --fov-down -91 --out-dir sc",
+     "--fov-down: must be in [-90, 90], got -91", "sc"},
+    {"ScanRateZero", "scan easy.cfg --rate 0 --out-dir sc", "--rate: must be in (0, 10000], got 0",
+     "sc"},
+    {"ScanRangeZero", "scan easy.cfg --range 0 --out-dir sc",
+     "--range: must be a finite number > 0, got 0", "sc"},
+    {"ScanNoiseNegative", "scan easy.cfg --noise -0.5 --out-dir sc",
+     "--noise: must be a finite number >= 0, got -0.5", "sc"},
+    {"ScanSpeedZero", "scan easy.cfg --speed 0 --out-dir sc",
+     "--speed: must be a finite number > 0, got 0", "sc"},
+    {"ScanSeedNegative", "scan easy.cfg --seed -1 --out-dir sc", kSeedMessage + "-1", "sc"},
+    {"ScanThreadsZero", "scan easy.cfg --threads 0 --out-dir sc",
+     threadsMessage("--threads", 1, "0"), "sc"},
+    {"ScanMountFourNumbers", "scan easy.cfg --mount 1 2 3 4 --out-dir sc",
+     "--mount: expected 3 numbers (X Y Z) or 7 (X Y Z QX QY QZ QW), got 4", "sc"},
+    {"ScanMountNotUnit", "scan easy.cfg --mount 1 2 3 0 0 0 2 --out-dir sc",
+     "--mount: quaternion (qx qy qz qw) must have unit length, got norm 2", "sc"},
+    {"ScanUnknownFormat", "scan easy.cfg --format pcd --out-dir sc",
+     "unknown --format 'pcd' (valid: ply, bin)", "sc"},
+    {"ScanMaxOutputZero", "scan easy.cfg --max-output-mb 0 --out-dir sc",
+     "--max-output-mb: must be a positive number, got 0", "sc"},
+    {"ScanOutputOverTheLimit",
+     "scan easy.cfg --trajectory traj.txt --max-output-mb 0.5 --out-dir sc",
+     "scan output needs up to 776.0 KiB (2 scans of up to 32768 points at 12 B per point), more "
+     "than the output limit of 512.0 KiB (--max-output-mb)",
+     "sc"},
+    {"ScanTrajectoryWithSpeed", "scan easy.cfg --trajectory traj.txt --speed 3 --out-dir sc",
+     "--trajectory excludes --speed (see voxprm --help)", "sc"},
+    {"ScanTrajectoryMissing", "scan easy.cfg --trajectory nope.txt --out-dir sc",
+     "cannot read trajectory file 'nope.txt': no such file", "sc"},
+    {"ScanTrajectoryShortLine", "scan easy.cfg --trajectory short_traj.txt --out-dir sc",
+     "short_traj.txt:2: expected 8 numbers 'timestamp tx ty tz qx qy qz qw', got 7: '0.1 270 160 "
+     "-210 0 0 1'",
+     "sc"},
+    {"ScanTrajectoryNegativeTime", "scan easy.cfg --trajectory negative_traj.txt --out-dir sc",
+     "--trajectory: 'negative_traj.txt' pose 1 has timestamp -1; scan file names need timestamps "
+     "in [0, 1e12) s",
+     "sc"},
+    {"ScanOutDirHoldsScans", "scan easy.cfg --out-dir oldscans",
+     "--out-dir: folder 'oldscans' already holds 1 scan file (first: "
+     "'scan_000000_0.000000.ply'); give a new or empty folder: a scan folder is read whole",
+     "oldscans/trajectory.txt"},
+    {"ScanOutDirUnderAFile", "scan easy.cfg --out-dir afile/sc",
+     "--out-dir: cannot create folder 'afile/sc': 'afile' is a file", ""},
+    {"ScanCfgMissing", "scan nope.cfg --out-dir sc",
+     "cannot read problem file 'nope.cfg': no such file", "sc"},
+    {"ScanStartInContact", "scan startcontact.cfg --out-dir sc",
+     "startcontact.cfg: start pose (x, y, z = 270, 160, -315) is in contact with the world mesh "
+     "'Easy_env.dae'",
+     "sc"},
     // Usage.
     {"UnknownOption", "plan easy.cfg --colour red --out p.path",
      "The following arguments were not expected: red --colour (see voxprm --help)", "p.path"},
