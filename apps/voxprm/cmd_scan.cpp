@@ -224,7 +224,8 @@ struct ScanReport {
   std::uint32_t rays_per_scan{0};
   std::size_t points_min{0}, points_median{0}, points_max{0};
   std::uint64_t points{0}, returns{0}, rays_cast{0};
-  double scan_s{0.0};  // inside LidarSimulator::scan
+  double scan_s{0.0};   // inside LidarSimulator::scan
+  double write_s{0.0};  // writing the files (each fsync'ed and renamed)
   std::uint64_t estimate_bytes{0}, bytes_written{0};
   double time_s{0.0};  // everything after the problem is loaded
   std::string out_dir{}, trajectory_out{};
@@ -387,7 +388,9 @@ ScanReport computeScan(const ScanOptions& o) {
     r.points += cloud.points.size();
     r.returns += scan.returns;
     const fs::path file = dir / scanFileName(k, width, poses[k].time, o.format);
+    const Stopwatch writing;
     writeOutput("--out-dir", [&] { writePointCloud(file, cloud); });
+    r.write_s += writing.seconds();
     r.bytes_written += fs::file_size(file);
     r.files.push_back(file.string());
     progress.add();
@@ -458,6 +461,7 @@ void printJson(const ScanReport& r) {
   j["rays_cast"] = r.rays_cast;
   j["scan_s"] = r.scan_s;
   j["rays_per_s"] = r.raysPerSecond();
+  j["write_s"] = r.write_s;
   j["estimate_bytes"] = r.estimate_bytes;
   j["bytes_written"] = r.bytes_written;
   j["out_dir"] = r.out_dir;
@@ -498,8 +502,8 @@ void printText(const ScanReport& r) {
             << " rays cast" << (m.no_return_markers ? " (no-return markers: intensity 0)" : "")
             << "\n";
   std::cout << std::setprecision(3) << "time:    ray casting " << std::fixed << r.scan_s
-            << " s = " << std::defaultfloat << r.raysPerSecond() * 1e-6 << " M rays/s; total "
-            << std::fixed << r.time_s << " s\n"
+            << " s = " << std::defaultfloat << r.raysPerSecond() * 1e-6 << " M rays/s; writing "
+            << std::fixed << r.write_s << " s; total " << std::fixed << r.time_s << " s\n"
             << std::defaultfloat;
   std::cout << "wrote:   " << r.out_dir << ": " << r.scans
             << (r.format == "bin" ? " KITTI .bin" : " binary PLY")

@@ -100,47 +100,16 @@ TEST(ScanCli, PlannedPathScansLieOnTheWorld) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"problem",
-                          "cfg",
-                          "source",
-                          "seed",
-                          "threads",
-                          "beams",
-                          "fov_up_deg",
-                          "fov_down_deg",
-                          "horizontal",
-                          "rays_per_scan",
-                          "range",
-                          "range_default",
-                          "noise",
-                          "noise_default",
-                          "no_return_markers",
-                          "format",
-                          "robot_radius",
-                          "mount",
-                          "planner",
-                          "sampler",
-                          "time_limit_s",
-                          "plan_s",
-                          "status",
-                          "solved",
-                          "speed",
-                          "speed_default",
-                          "path_length",
-                          "time_s",
-                          "duration_s",
-                          "scans",
-                          "points_per_scan",
-                          "points",
-                          "returns",
-                          "rays_cast",
-                          "scan_s",
-                          "rays_per_s",
-                          "estimate_bytes",
-                          "bytes_written",
-                          "out_dir",
-                          "trajectory",
-                          "files"})
+  for (const char* key :
+       {"problem",         "cfg",           "source",         "seed",          "threads",
+        "beams",           "fov_up_deg",    "fov_down_deg",   "horizontal",    "rays_per_scan",
+        "range",           "range_default", "noise",          "noise_default", "no_return_markers",
+        "format",          "robot_radius",  "mount",          "planner",       "sampler",
+        "time_limit_s",    "plan_s",        "status",         "solved",        "speed",
+        "speed_default",   "path_length",   "time_s",         "duration_s",    "scans",
+        "points_per_scan", "points",        "returns",        "rays_cast",     "scan_s",
+        "rays_per_s",      "write_s",       "estimate_bytes", "bytes_written", "out_dir",
+        "trajectory",      "files"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["source"], "plan");
   EXPECT_EQ(j["solved"], true);
@@ -358,7 +327,7 @@ TEST(ScanCli, TextReport) {
   EXPECT_NE(r.out.find("(default: the world box's diagonal)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(default: range / 5000)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("points:  per scan min "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(" M rays/s; total "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" M rays/s; writing "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("wrote:   " + dir.string() +
                        ": 4 binary PLY scans (scan_000000_1305031102.175304.ply .. "
                        "scan_000003_1305031102.283106.ply) and trajectory.txt"),
