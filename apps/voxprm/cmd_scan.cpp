@@ -235,13 +235,13 @@ struct ScanReport {
   }
 };
 
-/// The scans' size on disk at most (every ray returning), each file rounded up to the file
-/// system's blocks, and the checks against --max-output-mb, the free space and the memory of a
-/// scan. @throws InputError naming the estimate and the limit.
+/// The scans' size on disk at most (every ray returning), each file rounded up to 4 KiB blocks,
+/// checked against --max-output-mb, the memory of a scan and of the poses, and the free space.
+/// @throws InputError naming the estimate and the limit.
 std::uint64_t checkOutputSize(const ScanOptions& o, std::size_t scans, std::uint64_t rays) {
   const std::uint64_t per_point = o.format == "bin" || o.no_return_markers ? 16 : 12;
   const std::uint64_t header = o.format == "bin" ? 0 : 160;  // PLY's, rounded up
-  // The nearest existing folder of the output: its file system's block size and free space.
+  // The nearest existing folder of the output: its file system's free space.
   fs::path at = fs::absolute(o.out_dir);
   std::error_code ec;
   while (!fs::exists(at, ec) && at != at.parent_path()) at = at.parent_path();
