@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <vector>
 
@@ -136,6 +137,85 @@ TEST(DistanceTransform, LargerGridThreadCountsAgree) {
   distanceTransform(g.flags, 1, g.dims, {.threads = 2}, b, fb);
   EXPECT_EQ(a, b);
   EXPECT_EQ(fa, fb);
+}
+
+// The kernels of the Euclidean passes (scalar; AVX-512 where the CPU has it, 16 x columns a
+// vector): each equals brute force, and they agree with each other bit for bit, nearest sites
+// included (both break ties towards the smaller index). Widths around and off the lane count,
+// lines with no site, and a lattice of sites for many ties.
+std::vector<detail::EdtKernel> availableKernels() {
+  std::vector<detail::EdtKernel> out{detail::EdtKernel::scalar};
+  if (detail::edtKernelAvailable(detail::EdtKernel::avx512))
+    out.push_back(detail::EdtKernel::avx512);
+  return out;
+}
+
+TEST(DistanceTransform, KernelsEqualBruteForceAndEachOther) {
+  if (!detail::edtKernelAvailable(detail::EdtKernel::avx512))
+    std::cout << "[ NOTE     ] no AVX-512 on this CPU: the scalar kernel only\n";
+  const Vec3i shapes[] = {{15, 4, 6},  {16, 9, 5},  {17, 6, 7}, {31, 3, 20}, {33, 17, 9},
+                          {47, 2, 13}, {1, 40, 21}, {64, 5, 3}, {70, 1, 1}};
+  const double densities[] = {0.0, 0.002, 0.03, 0.3, 1.0};
+  std::uint64_t seed = 500;
+  for (const Vec3i& dims : shapes)
+    for (double density : densities) {
+      const Grid g = randomGrid(dims, density, seed++);
+      const auto ref = bruteForce(g, false);
+      std::vector<float> d0, m0;
+      std::vector<std::uint32_t> f0;
+      for (const detail::EdtKernel kernel : availableKernels())
+        for (unsigned threads : {1u, 3u}) {
+          std::vector<float> d2(g.size()), m(g.size());
+          std::vector<std::uint32_t> nearest(g.size());
+          detail::distanceTransformWith(kernel, g.flags, 1, dims,
+                                        {.threads = threads, .squared = true}, d2, nearest);
+          detail::distanceTransformWith(kernel, g.flags, 1, dims,
+                                        {.threads = threads, .scale = 0.3f}, m);
+          for (std::size_t v = 0; v < g.size(); ++v) {
+            ASSERT_EQ(static_cast<double>(d2[v]), ref[v])
+                << "kernel " << static_cast<int>(kernel) << " dims " << dims.transpose()
+                << " density " << density << " voxel " << v;
+            if (ref[v] != std::numeric_limits<double>::infinity()) {
+              ASSERT_TRUE(g.flags[nearest[v]]);
+              ASSERT_EQ((g.ijk(v) - g.ijk(nearest[v])).squaredNorm(), ref[v]);
+            } else {
+              ASSERT_EQ(nearest[v], kNoVoxel);
+            }
+          }
+          if (d0.empty()) {
+            d0 = d2, m0 = m, f0 = nearest;
+          } else {
+            ASSERT_EQ(d2, d0);
+            ASSERT_EQ(m, m0);
+            ASSERT_EQ(nearest, f0) << "dims " << dims.transpose() << " density " << density;
+          }
+        }
+    }
+}
+
+TEST(DistanceTransform, KernelsAgreeOnLargerGridsWithTies) {
+  Grid lattice{{45, 38, 29}, {}};
+  lattice.flags.assign(static_cast<std::size_t>(lattice.dims.prod()), 0);
+  for (std::size_t v = 0; v < lattice.size(); ++v) {
+    const Vec3i p = lattice.ijk(v);
+    lattice.flags[v] = p.x() % 6 == 1 && p.y() % 4 == 2 && p.z() % 5 == 0;
+  }
+  for (const Grid& g :
+       {randomGrid({83, 50, 37}, 0.0004, 61), randomGrid({40, 90, 35}, 0.02, 62), lattice}) {
+    std::vector<float> d0;
+    std::vector<std::uint32_t> f0;
+    for (const detail::EdtKernel kernel : availableKernels()) {
+      std::vector<float> d(g.size());
+      std::vector<std::uint32_t> f(g.size());
+      detail::distanceTransformWith(kernel, g.flags, 1, g.dims, {.threads = 2}, d, f);
+      if (d0.empty()) {
+        d0 = d, f0 = f;
+      } else {
+        EXPECT_EQ(d, d0);
+        EXPECT_EQ(f, f0);
+      }
+    }
+  }
 }
 
 TEST(Metric, ParseAndName) {

@@ -16,6 +16,10 @@
 // float per row), run the 1D envelopes on the contiguous lines, and scatter back. The x and y
 // passes run fused per z slab (the slab stays in cache), the z pass per y row; both parallel,
 // each line's result independent of the partition. Time O(voxels).
+// Kernels: on a CPU with AVX-512 (F, BW, VL; checked at run time, the rest of the build is
+// baseline x86-64) the x pass runs 16 voxels of a row a vector and the y and z envelopes 16
+// adjacent columns a vector, in place with no transpose (blockPass16, rowPass16). They give the
+// same distances and nearest sites as the scalar kernel, bit for bit (distance_test.cpp).
 //
 // Chessboard: Rosenfeld & Pfaltz, "Sequential operations in digital picture processing", JACM
 // 13, 1966: a forward raster pass over the 13 already-visited neighbours and a backward pass over
@@ -32,6 +36,15 @@
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/parallel.h"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(VOXPRM_EDT_NO_SIMD)
+#include <immintrin.h>
+#define VOXPRM_EDT_AVX512 1
+// Only these functions use AVX-512 (F, BW, VL); they run after a runtime check of the CPU.
+#define VOXPRM_TARGET_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl")))
+#else
+#define VOXPRM_EDT_AVX512 0
+#endif
 
 namespace voxprm {
 
@@ -157,9 +170,218 @@ void blockPass(float* out, std::uint32_t* nearest, std::size_t base, std::size_t
   }
 }
 
+// The same lower envelope on 16 adjacent x columns at once, one per lane of an AVX-512 vector,
+// read and written in place in the grid (a row of the block is 16 contiguous floats: no
+// transpose). Meijster, Roerdink and Hesselink's form of the envelope ("A general algorithm for
+// computing distance transforms in linear time", 2000), all in exact int32: each stack entry is
+// a site s with the first q it wins, t; the new site u pops the top while it is strictly lower at
+// the top's t, (t - s)^2 + g(s) > (t - u)^2 + g(u) (values below 2^25), and is pushed with
+// t = 1 + floor(((u^2 - s^2) + g(u) - g(s)) / (2 (u - s))) when that is < n. The floor is a float
+// quotient corrected by one integer step either way (the quotient is in [0, n], its float error
+// below 2^-11). Ties go to the smaller site, as in the scalar envelope, so the two agree in
+// the nearest site too. Each lane's stack is a linked list kept in per-thread rows: pushing u
+// stores the entry below it (its site, t, g and nearest) in row u, a plain vector store; popping
+// the top s gathers row s. The top entry lives in registers. The second sweep walks the stack
+// from the top down as q decreases and writes the rows.
+struct Lanes16 {
+  explicit Lanes16(int n, bool feat)
+      : below_s(static_cast<std::size_t>(n) * 16),
+        below_t(static_cast<std::size_t>(n) * 16),
+        below_g(static_cast<std::size_t>(n) * 16),
+        below_f(feat ? static_cast<std::size_t>(n) * 16 : 0) {}
+  std::vector<std::int32_t> below_s;   // row u: the site below u on its lane's stack, -1 if none
+  std::vector<std::int32_t> below_t;   // that site's first winning q
+  std::vector<std::int32_t> below_g;   // its input g (squared distance of the passes before)
+  std::vector<std::uint32_t> below_f;  // its nearest site
+};
+
+#if VOXPRM_EDT_AVX512
+// Conversions, shifts, min and max are the maskz forms with all lanes on: GCC 12's plain forms
+// start from _mm512_undefined_*, which trips -Wmaybe-uninitialized (GCC bug 105593).
+constexpr __mmask16 kAll = 0xFFFF;
+constexpr int kPrefetchRows = 16;
+
+template <bool kFeat, bool kFinal>
+VOXPRM_TARGET_AVX512 void blockPass16(float* out, std::uint32_t* nearest, std::size_t base,
+                                      std::size_t step, int n, int w, Lanes16& s, Finish fin) {
+  const __mmask16 lanes = static_cast<__mmask16>(w >= 16 ? 0xFFFF : (1u << w) - 1u);
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512 inf = _mm512_set1_ps(kInf);
+  const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
+  std::int32_t* bs = s.below_s.data();
+  std::int32_t* bt = s.below_t.data();
+  std::int32_t* bg = s.below_g.data();
+  std::uint32_t* bf = s.below_f.data();
+  // The top of each lane's stack: site (-1: empty), first q, g, value at t, nearest.
+  __m512i S = _mm512_set1_epi32(-1), T = _mm512_set1_epi32(-1), G = zero, VT = zero, FT = zero;
+// The stack macro: pop the lanes in m (their top s: the entry below it is in row s).
+#define VOXPRM_POP16(m)                                                              \
+  do {                                                                               \
+    const __m512i idx = _mm512_add_epi32(_mm512_maskz_slli_epi32(kAll, S, 4), lane); \
+    const __m512i s2 = _mm512_mask_i32gather_epi32(S, m, idx, bs, 4);                \
+    T = _mm512_mask_i32gather_epi32(T, m, idx, bt, 4);                               \
+    G = _mm512_mask_i32gather_epi32(G, m, idx, bg, 4);                               \
+    if constexpr (kFeat) FT = _mm512_mask_i32gather_epi32(FT, m, idx, bf, 4);        \
+    S = s2;                                                                          \
+  } while (false)
+  for (int q = 0; q < n; ++q) {
+    const std::size_t row = base + static_cast<std::size_t>(q) * step;
+    // Rows are a grid row or slab apart: no hardware prefetcher follows that stride.
+    if (q + kPrefetchRows < n) {
+      _mm_prefetch(reinterpret_cast<const char*>(out + row + kPrefetchRows * step), _MM_HINT_T0);
+      if constexpr (kFeat)
+        _mm_prefetch(reinterpret_cast<const char*>(nearest + row + kPrefetchRows * step),
+                     _MM_HINT_T0);
+    }
+    const __m512 gf = _mm512_maskz_loadu_ps(lanes, out + row);
+    const __mmask16 act = _mm512_mask_cmp_ps_mask(lanes, gf, inf, _CMP_LT_OQ);
+    if (act == 0) continue;
+    const __m512i gq = _mm512_maskz_cvttps_epi32(kAll, gf);
+    const __m512i Q = _mm512_set1_epi32(q);
+    for (;;) {
+      const __m512i dt = _mm512_sub_epi32(T, Q);
+      const __m512i at = _mm512_add_epi32(_mm512_mullo_epi32(dt, dt), gq);
+      const __mmask16 has = _mm512_cmpge_epi32_mask(S, zero);
+      const __mmask16 m = _mm512_mask_cmpgt_epi32_mask(act & has, VT, at);
+      if (m == 0) break;
+      VOXPRM_POP16(m);
+      const __m512i d = _mm512_sub_epi32(T, S);
+      VT = _mm512_mask_add_epi32(VT, m, _mm512_mullo_epi32(d, d), G);
+    }
+    const __mmask16 has = _mm512_cmpge_epi32_mask(S, zero);
+    // 1 + floor(num / den) for the lanes with a stack.
+    const __m512i num0 =
+        _mm512_add_epi32(_mm512_sub_epi32(_mm512_mullo_epi32(Q, Q), _mm512_mullo_epi32(S, S)),
+                         _mm512_sub_epi32(gq, G));
+    const __m512i den = _mm512_maskz_slli_epi32(kAll, _mm512_sub_epi32(Q, S), 1);
+    const __m512i num = _mm512_maskz_max_epi32(
+        kAll, zero,
+        _mm512_maskz_min_epi32(kAll, num0, _mm512_mullo_epi32(_mm512_set1_epi32(n), den)));
+    const __m512 x =
+        _mm512_div_ps(_mm512_maskz_cvtepi32_ps(kAll, num), _mm512_maskz_cvtepi32_ps(kAll, den));
+    __m512i z = _mm512_maskz_cvttps_epi32(
+        kAll, _mm512_maskz_roundscale_ps(kAll, x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+    z = _mm512_mask_sub_epi32(z, _mm512_cmpgt_epi32_mask(_mm512_mullo_epi32(z, den), num), z, one);
+    z = _mm512_mask_add_epi32(
+        z, _mm512_cmple_epi32_mask(_mm512_mullo_epi32(_mm512_add_epi32(z, one), den), num), z, one);
+    const __m512i W = _mm512_add_epi32(z, one);
+    const __mmask16 fresh = act & ~has;
+    const __mmask16 push = fresh | _mm512_mask_cmplt_epi32_mask(act & has, W, _mm512_set1_epi32(n));
+    if (push == 0) continue;
+    const std::size_t r16 = static_cast<std::size_t>(q) * 16;
+    _mm512_storeu_si512(bs + r16, S);
+    _mm512_storeu_si512(bt + r16, T);
+    _mm512_storeu_si512(bg + r16, G);
+    const __m512i Wt = _mm512_mask_mov_epi32(W, fresh, zero);
+    if constexpr (kFeat) {
+      _mm512_storeu_si512(bf + r16, FT);
+      FT = _mm512_mask_loadu_epi32(FT, push, nearest + row);
+    }
+    S = _mm512_mask_mov_epi32(S, push, Q);
+    T = _mm512_mask_mov_epi32(T, push, Wt);
+    G = _mm512_mask_mov_epi32(G, push, gq);
+    const __m512i d = _mm512_sub_epi32(Wt, Q);
+    VT = _mm512_mask_add_epi32(VT, push, _mm512_mullo_epi32(d, d), gq);
+  }
+  // No site on any of the lines: they are all +inf (and kNoVoxel) already.
+  if (_mm512_cmpge_epi32_mask(S, zero) == 0) return;
+  // Second sweep, from the top entry down.
+  const __m512 scale = _mm512_set1_ps(fin.scale);
+  for (int q = n - 1; q >= 0; --q) {
+    const std::size_t row = base + static_cast<std::size_t>(q) * step;
+    const __m512i Q = _mm512_set1_epi32(q);
+    const __mmask16 has = _mm512_cmpge_epi32_mask(S, zero);
+    const __m512i d = _mm512_sub_epi32(Q, S);
+    __m512 v = _mm512_maskz_cvtepi32_ps(kAll, _mm512_add_epi32(_mm512_mullo_epi32(d, d), G));
+    if constexpr (kFinal) {
+      if (!fin.squared) v = _mm512_mul_ps(_mm512_maskz_sqrt_ps(kAll, v), scale);
+    }
+    _mm512_mask_storeu_ps(out + row, lanes, _mm512_mask_mov_ps(inf, has, v));
+    if constexpr (kFeat)
+      _mm512_mask_storeu_epi32(nearest + row, lanes,
+                               _mm512_mask_mov_epi32(_mm512_set1_epi32(-1), has, FT));
+    const __mmask16 m = _mm512_mask_cmpeq_epi32_mask(has, T, Q);
+    if (m != 0) VOXPRM_POP16(m);
+  }
+}
+#undef VOXPRM_POP16
+
+// The x pass on one row, 16 voxels a vector: the nearest site to the left of each voxel is a
+// running maximum of the site indices (a prefix maximum in 4 shifted steps, carried from vector
+// to vector), the nearest to the right a running minimum from the other end; ties go left, as
+// in the scalar pass. A row without a site (the common row of a sparse world) is one test per 64
+// flags and a fill.
+template <bool kFeat>
+VOXPRM_TARGET_AVX512 void rowPass16(const std::uint8_t* f, std::uint8_t site_bits, float* o,
+                                    std::uint32_t* feat, std::uint32_t row, int nx,
+                                    std::int32_t* left) {
+  constexpr int kFar = 1 << 29;
+  const __m512i bits64 = _mm512_set1_epi8(static_cast<char>(site_bits));
+  bool any = false;
+  for (int i = 0; i < nx && !any; i += 64) {
+    const __mmask64 m = nx - i >= 64 ? ~__mmask64{0} : (__mmask64{1} << (nx - i)) - 1;
+    any = _mm512_mask_test_epi8_mask(m, _mm512_maskz_loadu_epi8(m, f + i), bits64) != 0;
+  }
+  const __m512 inf = _mm512_set1_ps(kInf);
+  if (!any) {
+    for (int i = 0; i < nx; i += 16) {
+      const __mmask16 m = static_cast<__mmask16>(nx - i >= 16 ? 0xFFFF : (1u << (nx - i)) - 1u);
+      _mm512_mask_storeu_ps(o + i, m, inf);
+      if constexpr (kFeat) _mm512_mask_storeu_epi32(feat + i, m, _mm512_set1_epi32(-1));
+    }
+    return;
+  }
+  const __m128i bits16 = _mm_set1_epi8(static_cast<char>(site_bits));
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i lo = _mm512_set1_epi32(-kFar), hi = _mm512_set1_epi32(2 * kFar);
+  const __m512i last = _mm512_set1_epi32(15), first = _mm512_setzero_si512();
+  auto tail = [nx](int i) {
+    return static_cast<__mmask16>(nx - i >= 16 ? 0xFFFF : (1u << (nx - i)) - 1u);
+  };
+  __m512i carry = lo;
+  for (int i = 0; i < nx; i += 16) {
+    const __mmask16 m = tail(i);
+    const __mmask16 site = _mm_mask_test_epi8_mask(m, _mm_maskz_loadu_epi8(m, f + i), bits16);
+    __m512i x = _mm512_mask_add_epi32(lo, site, iota, _mm512_set1_epi32(i));
+    x = _mm512_maskz_max_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, x, lo, 15));
+    x = _mm512_maskz_max_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, x, lo, 14));
+    x = _mm512_maskz_max_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, x, lo, 12));
+    x = _mm512_maskz_max_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, x, lo, 8));
+    x = _mm512_maskz_max_epi32(kAll, x, carry);
+    carry = _mm512_maskz_permutexvar_epi32(kAll, last, x);
+    _mm512_storeu_si512(left + i, x);
+  }
+  carry = hi;
+  for (int i0 = (nx - 1) / 16 * 16; i0 >= 0; i0 -= 16) {
+    const __mmask16 m = tail(i0);
+    const __mmask16 site = _mm_mask_test_epi8_mask(m, _mm_maskz_loadu_epi8(m, f + i0), bits16);
+    const __m512i I = _mm512_add_epi32(iota, _mm512_set1_epi32(i0));
+    __m512i x = _mm512_mask_mov_epi32(hi, site, I);
+    x = _mm512_maskz_min_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, hi, x, 1));
+    x = _mm512_maskz_min_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, hi, x, 2));
+    x = _mm512_maskz_min_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, hi, x, 4));
+    x = _mm512_maskz_min_epi32(kAll, x, _mm512_maskz_alignr_epi32(kAll, hi, x, 8));
+    x = _mm512_maskz_min_epi32(kAll, x, carry);
+    carry = _mm512_maskz_permutexvar_epi32(kAll, first, x);
+    const __m512i L = _mm512_loadu_si512(left + i0);
+    const __m512i dl = _mm512_sub_epi32(I, L), dr = _mm512_sub_epi32(x, I);
+    const __m512i d = _mm512_maskz_min_epi32(kAll, dl, dr);
+    const __mmask16 found = _mm512_cmple_epi32_mask(d, _mm512_set1_epi32(nx));
+    const __m512 v = _mm512_maskz_cvtepi32_ps(kAll, _mm512_mullo_epi32(d, d));
+    _mm512_mask_storeu_ps(o + i0, m, _mm512_mask_mov_ps(inf, found, v));
+    if constexpr (kFeat) {
+      const __m512i near = _mm512_mask_mov_epi32(x, _mm512_cmple_epi32_mask(dl, dr), L);
+      const __m512i id = _mm512_add_epi32(near, _mm512_set1_epi32(static_cast<int>(row)));
+      _mm512_mask_storeu_epi32(feat + i0, m,
+                               _mm512_mask_mov_epi32(_mm512_set1_epi32(-1), found, id));
+    }
+  }
+}
+#endif
+
 template <bool kFeat>
 void euclidean(std::span<const std::uint8_t> flags, std::uint8_t site_bits, const Vec3i& dims,
-               const DistanceOptions& opt, float* out, std::uint32_t* nearest) {
+               const DistanceOptions& opt, float* out, std::uint32_t* nearest, bool simd) {
   const int nx = dims.x(), ny = dims.y(), nz = dims.z();
   const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * static_cast<std::size_t>(ny);
   const unsigned threads = resolveThreads(opt.threads);
@@ -169,13 +391,21 @@ void euclidean(std::span<const std::uint8_t> flags, std::uint8_t site_bits, cons
   // x then y, per z slab.
   parallelBlocks(
       static_cast<std::size_t>(nz), threads, [&](std::size_t k_begin, std::size_t k_end, unsigned) {
-        Scratch s(ny, kFeat);
-        std::vector<int> near_i(static_cast<std::size_t>(nx));
+        Scratch s(simd ? 0 : ny, kFeat);
+        Lanes16 lanes(simd ? ny : 0, kFeat);
+        std::vector<int> near_i(static_cast<std::size_t>(nx) + 16);
         for (std::size_t k = k_begin; k < k_end; ++k) {
           for (int j = 0; j < ny; ++j) {
             const std::size_t row = k * sz + static_cast<std::size_t>(j) * sy;
             const std::uint8_t* f = flags.data() + row;
             float* o = out + row;
+#if VOXPRM_EDT_AVX512
+            if (simd) {
+              rowPass16<kFeat>(f, site_bits, o, kFeat ? nearest + row : nullptr,
+                               static_cast<std::uint32_t>(row), nx, near_i.data());
+              continue;
+            }
+#endif
             int last = -kFar;
             for (int i = 0; i < nx; ++i) {
               if (f[i] & site_bits) last = i;
@@ -192,19 +422,36 @@ void euclidean(std::span<const std::uint8_t> flags, std::uint8_t site_bits, cons
                 nearest[row + i] = found ? static_cast<std::uint32_t>(row + near_i[i]) : kNoVoxel;
             }
           }
-          for (int x0 = 0; x0 < nx; x0 += kBlock)
+          for (int x0 = 0; x0 < nx; x0 += kBlock) {
+#if VOXPRM_EDT_AVX512
+            if (simd) {
+              blockPass16<kFeat, false>(out, nearest, k * sz + x0, sy, ny,
+                                        std::min(kBlock, nx - x0), lanes, fin);
+              continue;
+            }
+#endif
             blockPass<kFeat, false>(out, nearest, k * sz + x0, sy, ny, std::min(kBlock, nx - x0), s,
                                     fin);
+          }
         }
       });
   // z, per y row, finishing (sqrt and scale).
   parallelBlocks(static_cast<std::size_t>(ny), threads,
                  [&](std::size_t j_begin, std::size_t j_end, unsigned) {
-                   Scratch s(nz, kFeat);
+                   Scratch s(simd ? 0 : nz, kFeat);
+                   Lanes16 lanes(simd ? nz : 0, kFeat);
                    for (std::size_t j = j_begin; j < j_end; ++j)
-                     for (int x0 = 0; x0 < nx; x0 += kBlock)
+                     for (int x0 = 0; x0 < nx; x0 += kBlock) {
+#if VOXPRM_EDT_AVX512
+                       if (simd) {
+                         blockPass16<kFeat, true>(out, nearest, j * sy + x0, sz, nz,
+                                                  std::min(kBlock, nx - x0), lanes, fin);
+                         continue;
+                       }
+#endif
                        blockPass<kFeat, true>(out, nearest, j * sy + x0, sz, nz,
                                               std::min(kBlock, nx - x0), s, fin);
+                     }
                  });
 }
 
@@ -267,25 +514,53 @@ void chessboard(std::span<const std::uint8_t> flags, std::uint8_t site_bits, con
   for (std::size_t v = 0; v < n; ++v) out[v] = opt.squared ? out[v] * out[v] : out[v] * opt.scale;
 }
 
+bool cpuHasAvx512() {
+#if VOXPRM_EDT_AVX512
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512vl");
+  return has;
+#else
+  return false;
+#endif
+}
+
 }  // namespace
 
-void distanceTransform(std::span<const std::uint8_t> flags, std::uint8_t site_bits,
-                       const Vec3i& dims, const DistanceOptions& options, std::span<float> out,
-                       std::span<std::uint32_t> nearest) {
+namespace detail {
+
+bool edtKernelAvailable(EdtKernel kernel) { return kernel != EdtKernel::avx512 || cpuHasAvx512(); }
+
+void distanceTransformWith(EdtKernel kernel, std::span<const std::uint8_t> flags,
+                           std::uint8_t site_bits, const Vec3i& dims,
+                           const DistanceOptions& options, std::span<float> out,
+                           std::span<std::uint32_t> nearest) {
   const std::size_t n = static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()) *
                         static_cast<std::size_t>(dims.z());
   VOXPRM_DEMAND((dims.array() >= 1).all(), "grid dimensions must be positive");
   VOXPRM_DEMAND(flags.size() == n && out.size() == n, "one flag and one float per voxel");
   VOXPRM_DEMAND(nearest.empty() || (nearest.size() == n && n < kNoVoxel),
                 "nearest needs one entry per voxel and fewer than 2^32 voxels");
+  VOXPRM_DEMAND(edtKernelAvailable(kernel),
+                "the AVX-512 kernel needs a CPU with AVX-512 F, BW and VL");
+  const bool simd =
+      kernel == EdtKernel::avx512 || (kernel == EdtKernel::automatic && cpuHasAvx512());
   std::uint32_t* feat = nearest.empty() ? nullptr : nearest.data();
   if (options.metric == Metric::chessboard) {
     chessboard(flags, site_bits, dims, options, out.data(), feat);
   } else if (feat) {
-    euclidean<true>(flags, site_bits, dims, options, out.data(), feat);
+    euclidean<true>(flags, site_bits, dims, options, out.data(), feat, simd);
   } else {
-    euclidean<false>(flags, site_bits, dims, options, out.data(), nullptr);
+    euclidean<false>(flags, site_bits, dims, options, out.data(), nullptr, simd);
   }
+}
+
+}  // namespace detail
+
+void distanceTransform(std::span<const std::uint8_t> flags, std::uint8_t site_bits,
+                       const Vec3i& dims, const DistanceOptions& options, std::span<float> out,
+                       std::span<std::uint32_t> nearest) {
+  detail::distanceTransformWith(detail::EdtKernel::automatic, flags, site_bits, dims, options, out,
+                                nearest);
 }
 
 }  // namespace voxprm

@@ -54,4 +54,18 @@ void distanceTransform(std::span<const std::uint8_t> flags, std::uint8_t site_bi
                        const Vec3i& dims, const DistanceOptions& options, std::span<float> out,
                        std::span<std::uint32_t> nearest = {});
 
+namespace detail {
+/// The kernels of the Euclidean transform's passes, for tests and benchmarks; every one
+/// gives the same distances and nearest sites. automatic: avx512 where the CPU has AVX-512 F, BW
+/// and VL (checked at run time), else scalar.
+enum class EdtKernel { automatic, scalar, avx512 };
+/// Whether this build and CPU can run `kernel`.
+[[nodiscard]] bool edtKernelAvailable(EdtKernel kernel);
+/// distanceTransform with the given kernel, which must be available (InternalError if not).
+void distanceTransformWith(EdtKernel kernel, std::span<const std::uint8_t> flags,
+                           std::uint8_t site_bits, const Vec3i& dims,
+                           const DistanceOptions& options, std::span<float> out,
+                           std::span<std::uint32_t> nearest = {});
+}  // namespace detail
+
 }  // namespace voxprm
