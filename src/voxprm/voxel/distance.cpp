@@ -29,6 +29,7 @@
 #include "voxprm/voxel/distance.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -172,26 +173,29 @@ void blockPass(float* out, std::uint32_t* nearest, std::size_t base, std::size_t
 
 // The same lower envelope on 16 adjacent x columns at once, one per lane of an AVX-512 vector,
 // read and written in place in the grid (a row of the block is 16 contiguous floats: no
-// transpose). Meijster, Roerdink and Hesselink's form of the envelope ("A general algorithm for
+// transpose), and kGroup such blocks side by side, interleaved so that their dependency chains
+// overlap. Meijster, Roerdink and Hesselink's form of the envelope ("A general algorithm for
 // computing distance transforms in linear time", 2000), all in exact int32: each stack entry is
-// a site s with the first q it wins, t; the new site u pops the top while it is strictly lower at
-// the top's t, (t - s)^2 + g(s) > (t - u)^2 + g(u) (values below 2^25), and is pushed with
-// t = 1 + floor(((u^2 - s^2) + g(u) - g(s)) / (2 (u - s))) when that is < n. The floor is a float
-// quotient corrected by one integer step either way (the quotient is in [0, n], its float error
-// below 2^-11). Ties go to the smaller site, as in the scalar envelope, so the two agree in
+// a site s with the first q it wins, t; the new site u pops the top while it is strictly lower
+// at the top's t, (t - s)^2 + g(s) > (t - u)^2 + g(u) (values below 2^25), and is pushed with
+// t = 1 + floor(x), x = ((u^2 - s^2) + g(u) - g(s)) / (2 (u - s)), when that is < n. x is taken
+// as a float quotient of the numerator clamped to [0, n den]: for n <= 2048 both are exact
+// floats, the quotient's error is below x 2^-24 <= 2^-13 and a non-integer x is at least 1/den
+// >= 2^-12 from an integer, so floor() of it is exact; longer lines correct it by one integer
+// step either way. Ties go to the smaller site, as in the scalar envelope, so the two agree in
 // the nearest site too. Each lane's stack is a linked list kept in per-thread rows: pushing u
-// stores the entry below it (its site, t, g and nearest) in row u, a plain vector store; popping
-// the top s gathers row s. The top entry lives in registers. The second sweep walks the stack
-// from the top down as q decreases and writes the rows.
+// stores the entry below it (its site and t packed in one int32, its g and nearest) in row u, a
+// plain vector store; popping the top s gathers row s. The top entry lives in registers. The
+// second sweep walks the stack from the top down as q decreases and writes the rows.
+constexpr int kGroup = 2;  // blocks interleaved (1, 2 or 4; 4 was slower)
 struct Lanes16 {
   explicit Lanes16(int n, bool feat)
-      : below_s(static_cast<std::size_t>(n) * 16),
-        below_t(static_cast<std::size_t>(n) * 16),
-        below_g(static_cast<std::size_t>(n) * 16),
-        below_f(feat ? static_cast<std::size_t>(n) * 16 : 0) {}
-  std::vector<std::int32_t> below_s;   // row u: the site below u on its lane's stack, -1 if none
-  std::vector<std::int32_t> below_t;   // that site's first winning q
-  std::vector<std::int32_t> below_g;   // its input g (squared distance of the passes before)
+      : below_st(static_cast<std::size_t>(n) * 16 * kGroup),
+        below_g(static_cast<std::size_t>(n) * 16 * kGroup),
+        below_f(feat ? static_cast<std::size_t>(n) * 16 * kGroup : 0) {}
+  std::vector<std::int32_t>
+      below_st;                       // row u: (s + 1) | t << 16 of the entry below u, s = -1: none
+  std::vector<std::int32_t> below_g;  // its input g (squared distance of the passes before)
   std::vector<std::uint32_t> below_f;  // its nearest site
 };
 
@@ -201,110 +205,165 @@ struct Lanes16 {
 constexpr __mmask16 kAll = 0xFFFF;
 constexpr int kPrefetchRows = 16;
 
-template <bool kFeat, bool kFinal>
+// B blocks of 16 columns (B <= kGroup), w columns in all (16 (B - 1) < w <= 16 B).
+template <bool kFeat, bool kFinal, int B>
 VOXPRM_TARGET_AVX512 void blockPass16(float* out, std::uint32_t* nearest, std::size_t base,
                                       std::size_t step, int n, int w, Lanes16& s, Finish fin) {
-  const __mmask16 lanes = static_cast<__mmask16>(w >= 16 ? 0xFFFF : (1u << w) - 1u);
+  constexpr int kLd = 16 * kGroup;  // scratch row length
+  constexpr unsigned kShift = std::countr_zero(static_cast<unsigned>(kLd));
+  __mmask16 lanes[B];
+  for (int b = 0; b < B; ++b) {
+    const int wb = std::min(16, w - 16 * b);
+    lanes[b] = static_cast<__mmask16>(wb >= 16 ? 0xFFFF : (1u << wb) - 1u);
+  }
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  __m512i lane_b[B];
+  for (int b = 0; b < B; ++b) lane_b[b] = _mm512_add_epi32(lane, _mm512_set1_epi32(16 * b));
   const __m512 inf = _mm512_set1_ps(kInf);
   const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
-  std::int32_t* bs = s.below_s.data();
-  std::int32_t* bt = s.below_t.data();
+  const __m512i low16 = _mm512_set1_epi32(0xFFFF), N = _mm512_set1_epi32(n);
+  const bool correct = n > 2048;
+  std::int32_t* bst = s.below_st.data();
   std::int32_t* bg = s.below_g.data();
   std::uint32_t* bf = s.below_f.data();
   // The top of each lane's stack: site (-1: empty), first q, g, value at t, nearest.
-  __m512i S = _mm512_set1_epi32(-1), T = _mm512_set1_epi32(-1), G = zero, VT = zero, FT = zero;
-// The stack macro: pop the lanes in m (their top s: the entry below it is in row s).
-#define VOXPRM_POP16(m)                                                              \
-  do {                                                                               \
-    const __m512i idx = _mm512_add_epi32(_mm512_maskz_slli_epi32(kAll, S, 4), lane); \
-    const __m512i s2 = _mm512_mask_i32gather_epi32(S, m, idx, bs, 4);                \
-    T = _mm512_mask_i32gather_epi32(T, m, idx, bt, 4);                               \
-    G = _mm512_mask_i32gather_epi32(G, m, idx, bg, 4);                               \
-    if constexpr (kFeat) FT = _mm512_mask_i32gather_epi32(FT, m, idx, bf, 4);        \
-    S = s2;                                                                          \
+  __m512i S[B], T[B], G[B], VT[B], FT[B];
+  for (int b = 0; b < B; ++b) {
+    S[b] = T[b] = _mm512_set1_epi32(-1);
+    G[b] = VT[b] = FT[b] = zero;
+  }
+// Pops the lanes in m of block b (their top s: the entry below it is in row s).
+#define VOXPRM_POP16(b, m)                                                                        \
+  do {                                                                                            \
+    const __m512i idx = _mm512_add_epi32(_mm512_maskz_slli_epi32(kAll, S[b], kShift), lane_b[b]); \
+    const __m512i st = _mm512_mask_i32gather_epi32(zero, m, idx, bst, 4);                         \
+    G[b] = _mm512_mask_i32gather_epi32(G[b], m, idx, bg, 4);                                      \
+    if constexpr (kFeat) FT[b] = _mm512_mask_i32gather_epi32(FT[b], m, idx, bf, 4);               \
+    S[b] = _mm512_mask_sub_epi32(S[b], m, _mm512_and_si512(st, low16), one);                      \
+    T[b] = _mm512_mask_mov_epi32(T[b], m, _mm512_maskz_srai_epi32(kAll, st, 16));                 \
   } while (false)
   for (int q = 0; q < n; ++q) {
     const std::size_t row = base + static_cast<std::size_t>(q) * step;
     // Rows are a grid row or slab apart: no hardware prefetcher follows that stride.
     if (q + kPrefetchRows < n) {
-      _mm_prefetch(reinterpret_cast<const char*>(out + row + kPrefetchRows * step), _MM_HINT_T0);
-      if constexpr (kFeat)
-        _mm_prefetch(reinterpret_cast<const char*>(nearest + row + kPrefetchRows * step),
+      for (int b = 0; b < B; ++b) {
+        _mm_prefetch(reinterpret_cast<const char*>(out + row + 16 * b + kPrefetchRows * step),
                      _MM_HINT_T0);
+        if constexpr (kFeat)
+          _mm_prefetch(reinterpret_cast<const char*>(nearest + row + 16 * b + kPrefetchRows * step),
+                       _MM_HINT_T0);
+      }
     }
-    const __m512 gf = _mm512_maskz_loadu_ps(lanes, out + row);
-    const __mmask16 act = _mm512_mask_cmp_ps_mask(lanes, gf, inf, _CMP_LT_OQ);
-    if (act == 0) continue;
-    const __m512i gq = _mm512_maskz_cvttps_epi32(kAll, gf);
+    __m512i gq[B];
+    __mmask16 act[B];
+    unsigned any = 0;
+    for (int b = 0; b < B; ++b) {
+      const __m512 gf = _mm512_maskz_loadu_ps(lanes[b], out + row + 16 * b);
+      act[b] = _mm512_mask_cmp_ps_mask(lanes[b], gf, inf, _CMP_LT_OQ);
+      gq[b] = _mm512_maskz_cvttps_epi32(kAll, gf);
+      any |= act[b];
+    }
+    if (any == 0) continue;
     const __m512i Q = _mm512_set1_epi32(q);
     for (;;) {
-      const __m512i dt = _mm512_sub_epi32(T, Q);
-      const __m512i at = _mm512_add_epi32(_mm512_mullo_epi32(dt, dt), gq);
-      const __mmask16 has = _mm512_cmpge_epi32_mask(S, zero);
-      const __mmask16 m = _mm512_mask_cmpgt_epi32_mask(act & has, VT, at);
-      if (m == 0) break;
-      VOXPRM_POP16(m);
-      const __m512i d = _mm512_sub_epi32(T, S);
-      VT = _mm512_mask_add_epi32(VT, m, _mm512_mullo_epi32(d, d), G);
+      __mmask16 m[B];
+      unsigned pops = 0;
+      for (int b = 0; b < B; ++b) {
+        const __m512i dt = _mm512_sub_epi32(T[b], Q);
+        const __m512i at = _mm512_add_epi32(_mm512_mullo_epi32(dt, dt), gq[b]);
+        const __mmask16 has = _mm512_cmpge_epi32_mask(S[b], zero);
+        m[b] = _mm512_mask_cmpgt_epi32_mask(act[b] & has, VT[b], at);
+        pops |= m[b];
+      }
+      if (pops == 0) break;
+      for (int b = 0; b < B; ++b) {
+        VOXPRM_POP16(b, m[b]);
+        const __m512i d = _mm512_sub_epi32(T[b], S[b]);
+        VT[b] = _mm512_mask_add_epi32(VT[b], m[b], _mm512_mullo_epi32(d, d), G[b]);
+      }
     }
-    const __mmask16 has = _mm512_cmpge_epi32_mask(S, zero);
-    // 1 + floor(num / den) for the lanes with a stack.
-    const __m512i num0 =
-        _mm512_add_epi32(_mm512_sub_epi32(_mm512_mullo_epi32(Q, Q), _mm512_mullo_epi32(S, S)),
-                         _mm512_sub_epi32(gq, G));
-    const __m512i den = _mm512_maskz_slli_epi32(kAll, _mm512_sub_epi32(Q, S), 1);
-    const __m512i num = _mm512_maskz_max_epi32(
-        kAll, zero,
-        _mm512_maskz_min_epi32(kAll, num0, _mm512_mullo_epi32(_mm512_set1_epi32(n), den)));
-    const __m512 x =
-        _mm512_div_ps(_mm512_maskz_cvtepi32_ps(kAll, num), _mm512_maskz_cvtepi32_ps(kAll, den));
-    __m512i z = _mm512_maskz_cvttps_epi32(
-        kAll, _mm512_maskz_roundscale_ps(kAll, x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
-    z = _mm512_mask_sub_epi32(z, _mm512_cmpgt_epi32_mask(_mm512_mullo_epi32(z, den), num), z, one);
-    z = _mm512_mask_add_epi32(
-        z, _mm512_cmple_epi32_mask(_mm512_mullo_epi32(_mm512_add_epi32(z, one), den), num), z, one);
-    const __m512i W = _mm512_add_epi32(z, one);
-    const __mmask16 fresh = act & ~has;
-    const __mmask16 push = fresh | _mm512_mask_cmplt_epi32_mask(act & has, W, _mm512_set1_epi32(n));
-    if (push == 0) continue;
-    const std::size_t r16 = static_cast<std::size_t>(q) * 16;
-    _mm512_storeu_si512(bs + r16, S);
-    _mm512_storeu_si512(bt + r16, T);
-    _mm512_storeu_si512(bg + r16, G);
-    const __m512i Wt = _mm512_mask_mov_epi32(W, fresh, zero);
-    if constexpr (kFeat) {
-      _mm512_storeu_si512(bf + r16, FT);
-      FT = _mm512_mask_loadu_epi32(FT, push, nearest + row);
+    const std::size_t rs = static_cast<std::size_t>(q) * kLd;
+    for (int b = 0; b < B; ++b) {
+      const __mmask16 has = _mm512_cmpge_epi32_mask(S[b], zero);
+      // 1 + floor(num / den) for the lanes with a stack.
+      const __m512i num0 = _mm512_add_epi32(
+          _mm512_sub_epi32(_mm512_mullo_epi32(Q, Q), _mm512_mullo_epi32(S[b], S[b])),
+          _mm512_sub_epi32(gq[b], G[b]));
+      const __m512i den = _mm512_maskz_slli_epi32(kAll, _mm512_sub_epi32(Q, S[b]), 1);
+      const __m512i num = _mm512_maskz_max_epi32(
+          kAll, zero, _mm512_maskz_min_epi32(kAll, num0, _mm512_mullo_epi32(N, den)));
+      const __m512 x =
+          _mm512_div_ps(_mm512_maskz_cvtepi32_ps(kAll, num), _mm512_maskz_cvtepi32_ps(kAll, den));
+      __m512i z = _mm512_maskz_cvttps_epi32(
+          kAll, _mm512_maskz_roundscale_ps(kAll, x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+      if (correct) {
+        z = _mm512_mask_sub_epi32(z, _mm512_cmpgt_epi32_mask(_mm512_mullo_epi32(z, den), num), z,
+                                  one);
+        z = _mm512_mask_add_epi32(
+            z, _mm512_cmple_epi32_mask(_mm512_mullo_epi32(_mm512_add_epi32(z, one), den), num), z,
+            one);
+      }
+      const __m512i W = _mm512_add_epi32(z, one);
+      const __mmask16 fresh = act[b] & ~has;
+      const __mmask16 push = fresh | _mm512_mask_cmplt_epi32_mask(act[b] & has, W, N);
+      if (push == 0) continue;
+      const std::size_t r = rs + 16 * static_cast<std::size_t>(b);
+      _mm512_storeu_si512(bst + r, _mm512_or_si512(_mm512_add_epi32(S[b], one),
+                                                   _mm512_maskz_slli_epi32(kAll, T[b], 16)));
+      _mm512_storeu_si512(bg + r, G[b]);
+      const __m512i Wt = _mm512_mask_mov_epi32(W, fresh, zero);
+      if constexpr (kFeat) {
+        _mm512_storeu_si512(bf + r, FT[b]);
+        FT[b] = _mm512_mask_loadu_epi32(FT[b], push, nearest + row + 16 * b);
+      }
+      S[b] = _mm512_mask_mov_epi32(S[b], push, Q);
+      T[b] = _mm512_mask_mov_epi32(T[b], push, Wt);
+      G[b] = _mm512_mask_mov_epi32(G[b], push, gq[b]);
+      const __m512i d = _mm512_sub_epi32(Wt, Q);
+      VT[b] = _mm512_mask_add_epi32(VT[b], push, _mm512_mullo_epi32(d, d), gq[b]);
     }
-    S = _mm512_mask_mov_epi32(S, push, Q);
-    T = _mm512_mask_mov_epi32(T, push, Wt);
-    G = _mm512_mask_mov_epi32(G, push, gq);
-    const __m512i d = _mm512_sub_epi32(Wt, Q);
-    VT = _mm512_mask_add_epi32(VT, push, _mm512_mullo_epi32(d, d), gq);
   }
   // No site on any of the lines: they are all +inf (and kNoVoxel) already.
-  if (_mm512_cmpge_epi32_mask(S, zero) == 0) return;
-  // Second sweep, from the top entry down.
+  unsigned sites = 0;
+  for (int b = 0; b < B; ++b) sites |= _mm512_cmpge_epi32_mask(S[b], zero);
+  if (sites == 0) return;
+  // Second sweep, from the top entries down.
   const __m512 scale = _mm512_set1_ps(fin.scale);
   for (int q = n - 1; q >= 0; --q) {
     const std::size_t row = base + static_cast<std::size_t>(q) * step;
     const __m512i Q = _mm512_set1_epi32(q);
-    const __mmask16 has = _mm512_cmpge_epi32_mask(S, zero);
-    const __m512i d = _mm512_sub_epi32(Q, S);
-    __m512 v = _mm512_maskz_cvtepi32_ps(kAll, _mm512_add_epi32(_mm512_mullo_epi32(d, d), G));
-    if constexpr (kFinal) {
-      if (!fin.squared) v = _mm512_mul_ps(_mm512_maskz_sqrt_ps(kAll, v), scale);
+    for (int b = 0; b < B; ++b) {
+      const __mmask16 has = _mm512_cmpge_epi32_mask(S[b], zero);
+      const __m512i d = _mm512_sub_epi32(Q, S[b]);
+      __m512 v = _mm512_maskz_cvtepi32_ps(kAll, _mm512_add_epi32(_mm512_mullo_epi32(d, d), G[b]));
+      if constexpr (kFinal) {
+        if (!fin.squared) v = _mm512_mul_ps(_mm512_maskz_sqrt_ps(kAll, v), scale);
+      }
+      _mm512_mask_storeu_ps(out + row + 16 * b, lanes[b], _mm512_mask_mov_ps(inf, has, v));
+      if constexpr (kFeat)
+        _mm512_mask_storeu_epi32(nearest + row + 16 * b, lanes[b],
+                                 _mm512_mask_mov_epi32(_mm512_set1_epi32(-1), has, FT[b]));
+      const __mmask16 m = _mm512_mask_cmpeq_epi32_mask(has, T[b], Q);
+      if (m != 0) VOXPRM_POP16(b, m);
     }
-    _mm512_mask_storeu_ps(out + row, lanes, _mm512_mask_mov_ps(inf, has, v));
-    if constexpr (kFeat)
-      _mm512_mask_storeu_epi32(nearest + row, lanes,
-                               _mm512_mask_mov_epi32(_mm512_set1_epi32(-1), has, FT));
-    const __mmask16 m = _mm512_mask_cmpeq_epi32_mask(has, T, Q);
-    if (m != 0) VOXPRM_POP16(m);
   }
 }
 #undef VOXPRM_POP16
+
+// The next kGroup blocks of a row of blocks with `left` columns left (fewer at the end).
+template <bool kFeat, bool kFinal>
+void blockGroup(float* out, std::uint32_t* nearest, std::size_t base, std::size_t step, int n,
+                int left, Lanes16& s, Finish fin) {
+  if constexpr (kGroup >= 4) {
+    if (left > 48)
+      return blockPass16<kFeat, kFinal, 4>(out, nearest, base, step, n, std::min(left, 64), s, fin);
+    if (left > 32) return blockPass16<kFeat, kFinal, 3>(out, nearest, base, step, n, left, s, fin);
+  }
+  if (left > 16)
+    blockPass16<kFeat, kFinal, 2>(out, nearest, base, step, n, std::min(left, 32), s, fin);
+  else
+    blockPass16<kFeat, kFinal, 1>(out, nearest, base, step, n, left, s, fin);
+}
 
 // The x pass on one row, 16 voxels a vector: the nearest site to the left of each voxel is a
 // running maximum of the site indices (a prefix maximum in 4 shifted steps, carried from vector
@@ -425,8 +484,8 @@ void euclidean(std::span<const std::uint8_t> flags, std::uint8_t site_bits, cons
           for (int x0 = 0; x0 < nx; x0 += kBlock) {
 #if VOXPRM_EDT_AVX512
             if (simd) {
-              blockPass16<kFeat, false>(out, nearest, k * sz + x0, sy, ny,
-                                        std::min(kBlock, nx - x0), lanes, fin);
+              blockGroup<kFeat, false>(out, nearest, k * sz + x0, sy, ny, nx - x0, lanes, fin);
+              x0 += kBlock * (kGroup - 1);
               continue;
             }
 #endif
@@ -436,23 +495,23 @@ void euclidean(std::span<const std::uint8_t> flags, std::uint8_t site_bits, cons
         }
       });
   // z, per y row, finishing (sqrt and scale).
-  parallelBlocks(static_cast<std::size_t>(ny), threads,
-                 [&](std::size_t j_begin, std::size_t j_end, unsigned) {
-                   Scratch s(simd ? 0 : nz, kFeat);
-                   Lanes16 lanes(simd ? nz : 0, kFeat);
-                   for (std::size_t j = j_begin; j < j_end; ++j)
-                     for (int x0 = 0; x0 < nx; x0 += kBlock) {
+  parallelBlocks(
+      static_cast<std::size_t>(ny), threads, [&](std::size_t j_begin, std::size_t j_end, unsigned) {
+        Scratch s(simd ? 0 : nz, kFeat);
+        Lanes16 lanes(simd ? nz : 0, kFeat);
+        for (std::size_t j = j_begin; j < j_end; ++j)
+          for (int x0 = 0; x0 < nx; x0 += kBlock) {
 #if VOXPRM_EDT_AVX512
-                       if (simd) {
-                         blockPass16<kFeat, true>(out, nearest, j * sy + x0, sz, nz,
-                                                  std::min(kBlock, nx - x0), lanes, fin);
-                         continue;
-                       }
+            if (simd) {
+              blockGroup<kFeat, true>(out, nearest, j * sy + x0, sz, nz, nx - x0, lanes, fin);
+              x0 += kBlock * (kGroup - 1);
+              continue;
+            }
 #endif
-                       blockPass<kFeat, true>(out, nearest, j * sy + x0, sz, nz,
-                                              std::min(kBlock, nx - x0), s, fin);
-                     }
-                 });
+            blockPass<kFeat, true>(out, nearest, j * sy + x0, sz, nz, std::min(kBlock, nx - x0), s,
+                                   fin);
+          }
+      });
 }
 
 void chessboard(std::span<const std::uint8_t> flags, std::uint8_t site_bits, const Vec3i& dims,
