@@ -152,7 +152,7 @@ std::vector<detail::EdtKernel> availableKernels() {
 
 TEST(DistanceTransform, KernelsEqualBruteForceAndEachOther) {
   if (!detail::edtKernelAvailable(detail::EdtKernel::avx512))
-    std::cout << "[ NOTE     ] no AVX-512 on this CPU: the scalar kernel only\n";
+    std::cout << "[ NOTE     ] no AVX-512 kernel (CPU or build): the scalar kernel only\n";
   const Vec3i shapes[] = {{15, 4, 6},  {16, 9, 5},  {17, 6, 7}, {31, 3, 20}, {33, 17, 9},
                           {47, 2, 13}, {1, 40, 21}, {64, 5, 3}, {70, 1, 1}};
   const double densities[] = {0.0, 0.002, 0.03, 0.3, 1.0};
