@@ -1,21 +1,28 @@
 // voxprm bench: the head-to-head benchmark. For each problem, in one process and interleaved
 // run by run (so that machine noise hits every configuration alike): OMPL's PRM with OMPL's
-// samplers and with voxprm's voxel sampler, and voxprm's PRM with each of voxprm's samplers.
-// Same FCL checker, same motion resolution, fixed seeds, each cfg's own time limit (or
-// --time-limit). voxprm's preprocessing (voxel map) is part of its time. Every solved path is
-// re-checked at 10x finer resolution. Writes CSV (one row per run), a Markdown summary and a
-// PNG plot of time to solve.
+// samplers and with voxprm's voxel sampler (--ompl), OMPL's other geometric planners with their
+// default settings (--ompl-planners), and voxprm's PRM with each of voxprm's samplers at each
+// thread count (--ours, --threads). Same FCL checker, same motion resolution, fixed seeds, each
+// cfg's own time limit (or --time-limit). Each side's time runs from the start of its set-up to
+// the first path it returns: voxprm's voxel map, shortcut and fine re-validation are in it;
+// OMPL's SpaceInformation and planner set-up are, its path simplification (simplifyMax) is timed
+// beside. Every solved path (OMPL's simplified and its raw one) is re-checked at 10x finer
+// resolution. Writes CSV (one row per run), a Markdown summary (with, per problem, OMPL's best
+// configuration against voxprm's) and a PNG plot of time to solve.
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string_view>
+#include <tuple>
 
 #include "command.h"
 #include "output_paths.h"
@@ -28,6 +35,7 @@
 #include "voxprm/core/progress.h"
 #include "voxprm/core/stats.h"
 #include "voxprm/core/timer.h"
+#include "voxprm/planning/path_tools.h"
 #include "voxprm/planning/planner.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
@@ -41,15 +49,19 @@ namespace {
 
 struct BenchOptions {
   std::vector<std::string> cfgs;
-  std::int64_t runs{10};             // integers as std::int64_t (planner_options.h)
-  std::optional<double> time_limit;  // absent: each cfg's own
-  std::string seed{"1"};             // parseSeed
-  std::int64_t threads{2};
-  double rotation_weight{0.0};  // voxprm's PRM: PlannerConfig::neighbor_rotation_weight
+  std::int64_t runs{10};                 // integers as std::int64_t (planner_options.h)
+  std::optional<double> time_limit;      // absent: each cfg's own
+  std::string seed{"1"};                 // parseSeed
+  std::vector<std::int64_t> threads{2};  // a row of voxprm's planner per count
+  double rotation_weight{0.0};           // voxprm's PRM: PlannerConfig::neighbor_rotation_weight
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
                                 "maxclear", "medial",   "medial-band", "voxel"};
   std::vector<std::string> ompl{"uniform", "gaussian", "obstacle", "bridge", "voxel"};
+  bool ompl_given{false};  // --ompl on the command line (else its default runs only without
+                           // --ompl-planners)
+  std::vector<std::string> ompl_planners;
   bool no_ompl{false};
+  bool save_paths{false};
   std::string out_dir{"bench-out"};
   bool json{false};
 };
@@ -76,9 +88,58 @@ std::string csvField(const std::string& s) {
   return q;
 }
 
+/// What --help says of --ompl-planners, the threads, the time and the comparison.
+std::string omplPlannersHelp() {
+#ifdef VOXPRM_HAVE_OMPL
+  std::vector<std::string> optimizing;
+  for (const auto& p : omplPlannerNames())
+    if (omplPlannerOptimizes(p)) optimizing.push_back(p);
+  const std::string optimizing_names = joinNames(optimizing);
+#else
+  const std::string optimizing_names = "none: built without OMPL";
+#endif
+  return "\nOMPL's planners (--ompl-planners P...): each with OMPL 1.5's default settings (not "
+         "the cfg's [planner] section), rows 'ompl-<name>'. Feasibility planners return their "
+         "first path; the optimizing ones (" +
+         optimizing_names +
+         ") get OMPL's path-length objective "
+         "with an infinite cost threshold, so that they too return their first path. prm and "
+         "prmstar draw with OMPL's default uniform valid-state sampler (sampler column 'uniform'; "
+         "--ompl runs OMPL's PRM with each other sampler), the others their own way ('default'). "
+         "'all' runs every one. With --ompl-planners and no --ompl, --ompl's default samplers do "
+         "not run.\n"
+         "Threads: OMPL's planners are single-threaded (threads column 1; OMPL's PRM polls for a "
+         "solution from a second, mostly sleeping, thread), so voxprm's row at --threads 1 is the "
+         "like-for-like one; --threads 1 2 adds a row of voxprm's planner per count (the voxel "
+         "guide of --ompl voxel is built on the first count).\n"
+         "Time: from the start of each side's set-up to the first path it returns. voxprm: its "
+         "voxel map, the solve, and its shortcut and fine re-validation (it returns nothing before "
+         "them). OMPL: SpaceInformation, problem definition, planner set-up and solve; the path is "
+         "then simplified as OMPL's SimpleSetup does (PathSimplifier::simplifyMax), timed beside "
+         "(simplify_s), not in the time. Path length (OMPL's SE(3) metric) and turning (the sum of "
+         "the angles between consecutive segments of the position polyline, in radians; lower is "
+         "smoother) are of the path each side returns, for OMPL the simplified one (raw_* columns: "
+         "the planner's own path). Every solved path is re-checked by FCL at 10x OMPL's motion "
+         "resolution (fine_recheck_ok; raw_fine_recheck_ok for OMPL's raw path).\n"
+         "summary.md then names, per problem, OMPL's best configuration (lowest median time, "
+         "unsolved runs at the limit; OMPL's PRM with voxprm's voxel sampler is not OMPL's own and "
+         "is left out) and each voxprm row's median time over it, or 'OMPL unsolved in N of M' "
+         "when more than half of its runs did not solve (its median is then the limit), and the "
+         "path lengths against OMPL's best's simplified paths that pass the re-check.\n";
+}
+
 struct Config {
-  std::string planner;  // "voxprm-prm" or "ompl-prm"
-  std::string sampler;
+  std::string planner;  // "voxprm-prm", "ompl-prm" or "ompl-<planner>"
+  std::string sampler;  // "default": an OMPL planner's own sampling
+  unsigned threads{1};  // voxprm's planner's threads; OMPL's planners 1
+  [[nodiscard]] bool ompl() const { return planner.starts_with("ompl-"); }
+  /// OMPL's own: OMPL's planner with OMPL's sampling (not voxprm's sampler inside OMPL).
+  [[nodiscard]] bool omplOwn() const { return ompl() && sampler != "voxel"; }
+  [[nodiscard]] std::string omplPlanner() const { return planner.substr(5); }
+  [[nodiscard]] bool operator==(const Config&) const = default;
+  [[nodiscard]] std::string label() const {
+    return planner + " " + sampler + (ompl() ? "" : " t" + std::to_string(threads));
+  }
 };
 
 struct Run {
@@ -88,11 +149,22 @@ struct Run {
   std::uint64_t seed{0};
   bool solved{false};
   double time_s{0};
+  double limit_s{0};  // the run's time limit
   /// The checker's counts over the run (the sampler's preparation and the solve).
   CheckCounters checks;
   /// voxprm's planner's; an OMPL run fills the kOmplFields.
   PlanStats stats;
   bool fine_ok{true};  // solved path passes the 10x finer re-check (true when unsolved)
+  double turning_rad{std::numeric_limits<double>::quiet_NaN()};  // positionTurning of the path
+  // OMPL: the simplification, and the planner's own path (`path` is then the simplified one).
+  bool simplified{false};
+  double simplify_s{0};
+  std::uint64_t simplify_checks{0};
+  double raw_length{0};
+  std::size_t raw_states{0};
+  bool raw_fine_ok{true};
+  std::vector<Pose> path, raw_path;      // kept for --save-paths
+  std::string path_file, raw_path_file;  // relative to --out-dir, when saved
 };
 
 /// The PlanStats fields an OMPL run measures; its other PlanStats columns are left empty.
@@ -130,34 +202,49 @@ Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sa
   r.checks = bound.checker().counters() - checks0;
   r.stats = res.stats;
   // The re-check is FCL's alone, as for OMPL's paths.
-  if (r.solved) r.fine_ok = fineCheck(checker, res.path);
+  if (r.solved) {
+    r.fine_ok = fineCheck(checker, res.path);
+    r.turning_rad = positionTurning(res.path);
+    r.path = res.path;
+  }
   return r;
 }
 
 #ifdef VOXPRM_HAVE_OMPL
-Run runOmpl(const Problem& pb, const MeshChecker& checker, const std::string& sampler, double limit,
-            std::uint64_t seed, unsigned threads) {
+Run runOmpl(const Problem& pb, const MeshChecker& checker, const Config& c, double limit,
+            std::uint64_t seed) {
   Run r;
-  const CheckCounters checks0 = checker.counters();
   std::shared_ptr<const VoxelGuide> guide;
   Stopwatch watch;
-  if (sampler == "voxel") {
+  if (c.sampler == "voxel") {
     VoxelSamplerConfig vc = VoxelSamplerConfig::forMode(VoxelSamplerMode::kVoxel);
-    vc.threads = threads;
+    vc.threads = c.threads;
     vc.free_seeds_world = {pb.start.p, pb.goal.p};
     guide = VoxelGuide::build(pb.world, pb.robot, checker.space().bounds(), vc);
   }
   r.stats.preprocess_s = watch.seconds();
-  const OmplRun o =
-      runOmplPrm(checker, pb.start, pb.goal, sampler, limit - r.stats.preprocess_s, seed, guide);
-  r.time_s = watch.seconds();
+  const OmplRun o = runOmplPlanner(checker, pb.start, pb.goal, c.omplPlanner(),
+                                   c.sampler == "default" ? "" : c.sampler,
+                                   limit - r.stats.preprocess_s, seed, guide, /*simplify=*/true);
+  // To the first path: the simplification is timed beside.
+  r.time_s = r.stats.preprocess_s + o.solve_s;
   r.solved = o.solved;
-  r.checks = checker.counters() - checks0;
+  r.checks = o.checks;
   r.stats.roadmap_vertices = o.roadmap_vertices;
   r.stats.roadmap_edges = o.roadmap_edges;
-  r.stats.path_length = o.path_length;
-  r.stats.path_states = o.path.size();
-  if (r.solved) r.fine_ok = fineCheck(checker, o.path);
+  if (!r.solved) return r;
+  r.raw_path = o.path;
+  r.raw_length = o.path_length;
+  r.raw_states = o.path.size();
+  r.raw_fine_ok = fineCheck(checker, o.path);
+  r.simplified = o.simplified;
+  r.simplify_s = o.simplify_s;
+  r.simplify_checks = o.simplify_checks.state_checks;
+  r.path = o.simplified_path;
+  r.stats.path_length = o.simplified_length;
+  r.stats.path_states = r.path.size();
+  r.fine_ok = fineCheck(checker, r.path);
+  r.turning_rad = positionTurning(r.path);
   return r;
 }
 #endif
@@ -170,16 +257,21 @@ std::string fmt(double v, int prec = 3) {
 }
 
 /// runs.csv: one row per run; the counters' columns come from the tables (CheckCounters',
-/// PlanStats'), then collision_checks, state_checks' old name, for one release.
+/// PlanStats'), then bench's own (threads, the path's turning, OMPL's simplification and raw
+/// path, the saved paths' files), then collision_checks, state_checks' old name, for one
+/// release. An OMPL row's path_length, path_states and fine_recheck_ok are of its simplified
+/// path.
 std::string runsCsv(const std::vector<Run>& runs) {
   std::ostringstream csv;
   csv << std::setprecision(6) << "problem,planner,sampler,run,seed,solved,time_s";
   CheckCounters::forEachField([&](const char* name, auto) { csv << ',' << name; });
   const PlanStats names;
   PlanStats::forEachField(names, [&](const char* name, const auto&) { csv << ',' << name; });
-  csv << ",fine_recheck_ok,collision_checks\n";
+  csv << ",fine_recheck_ok,threads,path_turning_rad,simplify_s,simplify_state_checks,"
+         "raw_path_length,raw_path_states,raw_fine_recheck_ok,path_file,raw_path_file,"
+         "collision_checks\n";
   for (const auto& r : runs) {
-    const bool ours = r.config.planner == "voxprm-prm";
+    const bool ours = !r.config.ompl();
     csv << csvField(r.problem) << ',' << csvField(r.config.planner) << ','
         << csvField(r.config.sampler) << ',' << r.run << ',' << r.seed << ',' << r.solved << ','
         << r.time_s;
@@ -189,7 +281,20 @@ std::string runsCsv(const std::vector<Run>& runs) {
       if (ours || std::find(kOmplFields.begin(), kOmplFields.end(), name) != kOmplFields.end())
         csv << v;
     });
-    csv << ',' << (r.solved ? (r.fine_ok ? "1" : "0") : "") << ',' << r.checks.state_checks << '\n';
+    csv << ',' << (r.solved ? (r.fine_ok ? "1" : "0") : "") << ',' << r.config.threads << ',';
+    if (r.solved) csv << r.turning_rad;
+    csv << ',';
+    if (r.simplified)
+      csv << r.simplify_s << ',' << r.simplify_checks;
+    else
+      csv << ',';
+    csv << ',';
+    if (r.config.ompl() && r.solved)
+      csv << r.raw_length << ',' << r.raw_states << ',' << (r.raw_fine_ok ? "1" : "0");
+    else
+      csv << ",,";
+    csv << ',' << csvField(r.path_file) << ',' << csvField(r.raw_path_file) << ','
+        << r.checks.state_checks << '\n';
   }
   return csv.str();
 }
@@ -200,95 +305,260 @@ struct SummaryRow {
   std::string problem{};
   Config config{};
   int runs{0}, solved{0}, fine_failures{0};
+  int raw_fine_failures{0};       // OMPL: the planner's own paths failing the re-check
   std::vector<double> times_s{};  // every run's
   double time_q1_s{0}, time_median_s{0}, time_q3_s{0};
+  double time_mean_s{0};
+  // The median and mean with every unsolved run at exactly the limit (an unsolved run's own time
+  // overshoots it by noise): what OMPL's best configuration is chosen by.
+  double ranked_median_s{0}, ranked_mean_s{0};
   double state_checks_median{0}, fcl_calls_median{0}, roadmap_vertices_median{0};
   double path_length_median{0};  // over the solved runs (NaN when none solved)
+  double turning_median{0};      // over the solved runs
+  // Over the solved runs whose path passed the 10x re-check (NaN when none did).
+  double valid_path_length_median{0}, valid_turning_median{0};
+  double simplify_s_median{0};       // OMPL: over the solved runs (NaN otherwise)
+  double raw_path_length_median{0};  // OMPL: over the solved runs (NaN otherwise)
+  /// More than half the runs unsolved: the median is the limit, not a time to solve.
+  [[nodiscard]] bool censored() const { return 2 * (runs - solved) > runs; }
+};
+
+/// Per problem: OMPL's best configuration against each of voxprm's rows (indices into the
+/// summary's rows).
+struct Comparison {
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::string problem{};
+  std::size_t ompl_best{kNone};      // lowest median time among OMPL's own
+  std::size_t ompl_shortest{kNone};  // lowest median valid path length among them
+  std::vector<std::size_t> ours{};
 };
 
 /// What bench did: the runs, their summary and the files written.
 struct BenchReport {
   std::vector<Run> runs{};
   std::vector<SummaryRow> summary{};
+  std::vector<Comparison> comparisons{};
   std::string out_dir{};
+  bool saved_paths{false};
 };
 
 SummaryRow summarize(const std::vector<Run>& runs, const std::string& problem, const Config& c) {
   SummaryRow row{.problem = problem, .config = c};
-  std::vector<double> checks, fcl, verts, len;
+  std::vector<double> checks, fcl, verts, len, turn, valid_len, valid_turn, simplify, raw_len;
+  std::vector<double> ranked;
+  double time_sum = 0, ranked_sum = 0;
   for (const auto& r : runs) {
-    if (r.problem != problem || r.config.planner != c.planner || r.config.sampler != c.sampler)
-      continue;
+    if (r.problem != problem || r.config != c) continue;
     ++row.runs;
     row.times_s.push_back(r.time_s);
+    time_sum += r.time_s;
+    ranked.push_back(r.solved || !std::isfinite(r.limit_s) ? r.time_s : r.limit_s);
+    ranked_sum += ranked.back();
     checks.push_back(static_cast<double>(r.checks.state_checks));
     fcl.push_back(static_cast<double>(r.checks.fcl_calls));
     verts.push_back(static_cast<double>(r.stats.roadmap_vertices));
     if (r.solved) {
       ++row.solved;
       len.push_back(r.stats.path_length);
-      if (!r.fine_ok) ++row.fine_failures;
+      turn.push_back(r.turning_rad);
+      if (r.fine_ok) {
+        valid_len.push_back(r.stats.path_length);
+        valid_turn.push_back(r.turning_rad);
+      } else {
+        ++row.fine_failures;
+      }
+      if (r.simplified) simplify.push_back(r.simplify_s);
+      if (c.ompl()) {
+        raw_len.push_back(r.raw_length);
+        if (!r.raw_fine_ok) ++row.raw_fine_failures;
+      }
     }
   }
   row.time_q1_s = quantile(row.times_s, 0.25);
   row.time_median_s = quantile(row.times_s, 0.5);
   row.time_q3_s = quantile(row.times_s, 0.75);
+  row.time_mean_s = row.runs > 0 ? time_sum / row.runs : 0;
+  row.ranked_median_s = quantile(ranked, 0.5);
+  row.ranked_mean_s = row.runs > 0 ? ranked_sum / row.runs : 0;
   row.state_checks_median = quantile(checks, 0.5);
   row.fcl_calls_median = quantile(fcl, 0.5);
   row.roadmap_vertices_median = quantile(verts, 0.5);
   row.path_length_median = quantile(len, 0.5);
+  row.turning_median = quantile(turn, 0.5);
+  row.valid_path_length_median = quantile(valid_len, 0.5);
+  row.valid_turning_median = quantile(valid_turn, 0.5);
+  row.simplify_s_median = quantile(simplify, 0.5);
+  row.raw_path_length_median = quantile(raw_len, 0.5);
   return row;
 }
 
-/// summary.md: a row per (problem, planner, sampler).
-std::string summaryMarkdown(const std::vector<SummaryRow>& rows) {
+/// Per problem, OMPL's best configuration in this run: the lowest median time (unsolved runs
+/// at exactly the limit), then the most solved, then the lowest mean time; and its shortest (the
+/// lowest median length of simplified paths that passed the re-check). Only OMPL's own
+/// configurations; none when the run had no OMPL's own or no voxprm row.
+std::vector<Comparison> compare(const std::vector<SummaryRow>& rows) {
+  std::vector<Comparison> out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const SummaryRow& r = rows[i];
+    auto it = std::find_if(out.begin(), out.end(),
+                           [&](const Comparison& c) { return c.problem == r.problem; });
+    if (it == out.end()) it = out.insert(out.end(), Comparison{.problem = r.problem});
+    if (!r.config.ompl()) {
+      it->ours.push_back(i);
+      continue;
+    }
+    if (!r.config.omplOwn()) continue;
+    if (it->ompl_best == Comparison::kNone) {
+      it->ompl_best = i;
+    } else {
+      const SummaryRow& b = rows[it->ompl_best];
+      if (std::tuple(r.ranked_median_s, -r.solved, r.ranked_mean_s) <
+          std::tuple(b.ranked_median_s, -b.solved, b.ranked_mean_s))
+        it->ompl_best = i;
+    }
+    if (!std::isnan(r.valid_path_length_median) &&
+        (it->ompl_shortest == Comparison::kNone ||
+         r.valid_path_length_median < rows[it->ompl_shortest].valid_path_length_median))
+      it->ompl_shortest = i;
+  }
+  std::erase_if(
+      out, [](const Comparison& c) { return c.ompl_best == Comparison::kNone || c.ours.empty(); });
+  return out;
+}
+
+/// The time cell of voxprm's row against OMPL's best: the ratio of the medians, or why there
+/// is none.
+std::string timeVerdict(const SummaryRow& ours, const SummaryRow& best) {
+  auto unsolved = [](const char* who, const SummaryRow& r) {
+    return std::string(who) + " unsolved in " + std::to_string(r.runs - r.solved) + " of " +
+           std::to_string(r.runs);
+  };
+  if (best.censored()) return unsolved("OMPL", best);
+  if (ours.censored()) return unsolved("voxprm", ours);
+  return fmt(ours.time_median_s / best.time_median_s);
+}
+
+std::string ratioText(double ours, double theirs) {
+  if (std::isnan(ours) || std::isnan(theirs)) return "-";
+  return fmt(ours, 4) + " / " + fmt(theirs, 4) + " (" + fmt(ours / theirs) + ")";
+}
+
+/// summary.md: a row per (problem, planner, sampler, threads), then, when OMPL's own and
+/// voxprm's planners both ran, each problem's best OMPL configuration against voxprm's rows.
+std::string summaryMarkdown(const std::vector<SummaryRow>& rows,
+                            const std::vector<Comparison>& comparisons) {
   std::ostringstream md;
-  md << "| problem | planner | sampler | solved | time median [q1, q3] (s) | collision checks | "
-        "FCL calls | roadmap vertices | path length | fine re-check failures |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const SummaryRow& r : rows)
+  md << "| problem | planner | sampler | threads | solved | time median [q1, q3] (s) | "
+        "simplify median (s) | collision checks | FCL calls | roadmap vertices | path length | "
+        "turning (rad) | fine re-check failures |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const SummaryRow& r : rows) {
     md << "| " << r.problem << " | " << r.config.planner << " | " << r.config.sampler << " | "
-       << r.solved << "/" << r.runs << " | " << fmt(r.time_median_s) << " [" << fmt(r.time_q1_s)
-       << ", " << fmt(r.time_q3_s) << "] | " << fmt(r.state_checks_median, 6) << " | "
-       << fmt(r.fcl_calls_median, 6) << " | " << fmt(r.roadmap_vertices_median, 6) << " | "
-       << fmt(r.path_length_median, 4) << " | " << r.fine_failures << " |\n";
+       << r.config.threads << " | " << r.solved << "/" << r.runs << " | " << fmt(r.time_median_s)
+       << " [" << fmt(r.time_q1_s) << ", " << fmt(r.time_q3_s) << "] | " << fmt(r.simplify_s_median)
+       << " | " << fmt(r.state_checks_median, 6) << " | " << fmt(r.fcl_calls_median, 6) << " | "
+       << fmt(r.roadmap_vertices_median, 6) << " | " << fmt(r.path_length_median, 4) << " | "
+       << fmt(r.turning_median) << " | " << r.fine_failures;
+    if (r.config.ompl()) md << " (raw: " << r.raw_fine_failures << ")";
+    md << " |\n";
+  }
+  if (comparisons.empty()) return md.str();
+  md << "\nAgainst OMPL's best configuration: per problem, the OMPL configuration with the lowest "
+        "median time (unsolved runs at the limit; OMPL's PRM with voxprm's voxel sampler left "
+        "out); time: voxprm's median / OMPL's best's (below 1: voxprm faster), or how many runs "
+        "did not solve when more than half did not; path length and turning: medians over the "
+        "solved runs whose path passed the 10x re-check, voxprm's / OMPL's best's simplified "
+        "(ratio).\n\n"
+        "| problem | OMPL best | OMPL solved | OMPL median (s) | voxprm | voxprm solved | "
+        "voxprm median (s) | time voxprm / OMPL | path length voxprm / OMPL | turning (rad) "
+        "voxprm / OMPL | OMPL's shortest (median length) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Comparison& c : comparisons) {
+    const SummaryRow& b = rows[c.ompl_best];
+    const std::string shortest = c.ompl_shortest == Comparison::kNone
+                                     ? "-"
+                                     : rows[c.ompl_shortest].config.label() + " (" +
+                                           fmt(rows[c.ompl_shortest].valid_path_length_median, 4) +
+                                           ")";
+    for (const std::size_t i : c.ours) {
+      const SummaryRow& o = rows[i];
+      md << "| " << c.problem << " | " << b.config.label() << " | " << b.solved << "/" << b.runs
+         << " | " << fmt(b.time_median_s) << " | " << o.config.label() << " | " << o.solved << "/"
+         << o.runs << " | " << fmt(o.time_median_s) << " | " << timeVerdict(o, b) << " | "
+         << ratioText(o.valid_path_length_median, b.valid_path_length_median) << " | "
+         << ratioText(o.valid_turning_median, b.valid_turning_median) << " | " << shortest
+         << " |\n";
+    }
+  }
   return md.str();
 }
 
 std::vector<Config> configsOf(const BenchOptions& o) {
   requireInRange("--runs", o.runs, {1, INT32_MAX});
   (void)parseSeed("--seed", o.seed);
-  requireThreadCount("--threads", o.threads);
+  for (const std::int64_t t : o.threads) requireThreadCount("--threads", t);
   requireRotationWeight(o.rotation_weight);
   if (o.time_limit) requireTimeLimit("--time-limit", *o.time_limit);
   requireOutputFolder("--out-dir", o.out_dir);
   for (const auto& s : o.ours)
     requireKnown("sampler", s.substr(0, s.find(':')), samplerNames(), "--ours: ");
   std::vector<Config> configs;
+  auto add = [&](Config c) {
+    if (std::find(configs.begin(), configs.end(), c) == configs.end()) configs.push_back(c);
+  };
+  const auto first_threads = static_cast<unsigned>(o.threads.front());
 #ifdef VOXPRM_HAVE_OMPL
-  for (const auto& s : o.no_ompl ? std::vector<std::string>{} : o.ompl) {
-    requireKnown("OMPL sampler", s, omplSamplerNames(), "--ompl: ");
-    configs.push_back({"ompl-prm", s});
+  std::vector<std::string> planner_names = omplPlannerNames();
+  planner_names.emplace_back("all");
+  for (const auto& p : o.ompl_planners)
+    requireKnown("OMPL planner", p, planner_names, "--ompl-planners: ");
+  if (!o.no_ompl) {
+    if (o.ompl_given || o.ompl_planners.empty())
+      for (const auto& s : o.ompl) {
+        requireKnown("OMPL sampler", s, omplSamplerNames(), "--ompl: ");
+        add({"ompl-prm", s, s == "voxel" ? first_threads : 1u});
+      }
+    const bool all =
+        std::find(o.ompl_planners.begin(), o.ompl_planners.end(), "all") != o.ompl_planners.end();
+    for (const auto& p : all ? omplPlannerNames() : o.ompl_planners)
+      add({"ompl-" + p, p == "prm" || p == "prmstar" ? "uniform" : "default", 1});
   }
 #else
   if (!o.no_ompl)
     throw InputError(
         "voxprm was built without OMPL: install libompl-dev and rebuild, or pass --no-ompl");
 #endif
-  for (const auto& s : o.ours) configs.push_back({"voxprm-prm", s});
+  for (const auto& s : o.ours)
+    for (const std::int64_t t : o.threads) add({"voxprm-prm", s, static_cast<unsigned>(t)});
   return configs;
+}
+
+/// A file name's part: `s` with every byte outside [A-Za-z0-9.-] as %XX, so that distinct
+/// names stay distinct and '_' can separate the parts.
+std::string fileNamePart(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') {
+      out.push_back(c);
+    } else {
+      constexpr const char* kHex = "0123456789ABCDEF";
+      out.push_back('%');
+      out.push_back(kHex[static_cast<unsigned char>(c) >> 4]);
+      out.push_back(kHex[static_cast<unsigned char>(c) & 15]);
+    }
+  }
+  return out;
 }
 
 /// Runs every configuration on every problem and writes runs.csv, summary.md and the plot.
 BenchReport computeBench(const BenchOptions& o) {
   const std::vector<Config> configs = configsOf(o);
   const std::uint64_t first_seed = parseSeed("--seed", o.seed);
-  const auto threads = static_cast<unsigned>(o.threads);
   std::vector<Problem> problems;
   for (const auto& c : o.cfgs) problems.push_back(loadProblem(c));
   const OutputFolder folder("--out-dir", o.out_dir);
 
-  BenchReport report{.out_dir = o.out_dir};
+  BenchReport report{.out_dir = o.out_dir, .saved_paths = o.save_paths};
   const std::size_t total = problems.size() * static_cast<std::size_t>(o.runs) * configs.size();
   Progress progress("benchmark runs", total, !quiet() && !o.json);
   for (const auto& pb : problems) {
@@ -301,32 +571,51 @@ BenchReport computeBench(const BenchOptions& o) {
       for (const auto& c : configs) {
         Run r;
 #ifdef VOXPRM_HAVE_OMPL
-        if (c.planner == "ompl-prm")
-          r = runOmpl(pb, checker, c.sampler, limit, seed, threads);
+        if (c.ompl())
+          r = runOmpl(pb, checker, c, limit, seed);
         else
 #endif
-          r = runOurs(pb, checker, c.sampler, limit, seed, threads, o.rotation_weight);
+          r = runOurs(pb, checker, c.sampler, limit, seed, c.threads, o.rotation_weight);
         r.problem = pb.name;
+        r.limit_s = limit;
         r.config = c;
         r.run = run;
         r.seed = seed;
-        report.runs.push_back(r);
+        report.runs.push_back(std::move(r));
         progress.add();
       }
     }
   }
   progress.finish();
   const std::filesystem::path dir(o.out_dir);
+  if (o.save_paths)
+    writeOutput("--out-dir", [&] {
+      for (Run& r : report.runs) {
+        if (!r.solved) continue;
+        const std::filesystem::path sub = std::filesystem::path("paths") / fileNamePart(r.problem);
+        (void)createFolder(dir / sub);
+        const std::string stem = r.config.planner + "_" + fileNamePart(r.config.sampler) + "_t" +
+                                 std::to_string(r.config.threads) + "_" + std::to_string(r.run);
+        r.path_file = (sub / (stem + ".path")).string();
+        writePath(dir / r.path_file, r.path);
+        if (r.config.ompl()) {
+          r.raw_path_file = (sub / (stem + ".raw.path")).string();
+          writePath(dir / r.raw_path_file, r.raw_path);
+        }
+      }
+    });
   writeOutput("--out-dir", [&] { writeFileAtomic(dir / "runs.csv", runsCsv(report.runs)); });
 
   std::vector<BoxPlotGroup> plot;
   for (const auto& pb : problems)
     for (const auto& c : configs) {
       report.summary.push_back(summarize(report.runs, pb.name, c));
-      plot.push_back({pb.name, c.planner + " " + c.sampler, report.summary.back().times_s});
+      plot.push_back({pb.name, o.threads.size() > 1 ? c.label() : c.planner + " " + c.sampler,
+                      report.summary.back().times_s});
     }
+  report.comparisons = compare(report.summary);
   writeOutput("--out-dir", [&] {
-    writeFileAtomic(dir / "summary.md", summaryMarkdown(report.summary));
+    writeFileAtomic(dir / "summary.md", summaryMarkdown(report.summary, report.comparisons));
     writeBoxPlotPng(dir / "time_to_solve.png", plot,
                     "time to solve (s, log scale; unsolved runs at the time limit)");
   });
@@ -338,12 +627,17 @@ nlohmann::json number(double v) {
   return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
 }
 
+nlohmann::json configJson(const Config& c) {
+  return {{"planner", c.planner}, {"sampler", c.sampler}, {"threads", c.threads}};
+}
+
 void printJson(const BenchReport& r) {
   nlohmann::json rows = nlohmann::json::array();
   for (const SummaryRow& s : r.summary)
     rows.push_back({{"problem", s.problem},
                     {"planner", s.config.planner},
                     {"sampler", s.config.sampler},
+                    {"threads", s.config.threads},
                     {"runs", s.runs},
                     {"solved", s.solved},
                     {"time_q1_s", s.time_q1_s},
@@ -353,20 +647,66 @@ void printJson(const BenchReport& r) {
                     {"fcl_calls_median", number(s.fcl_calls_median)},
                     {"roadmap_vertices_median", number(s.roadmap_vertices_median)},
                     {"path_length_median", number(s.path_length_median)},
-                    {"fine_recheck_failures", s.fine_failures}});
+                    {"path_turning_rad_median", number(s.turning_median)},
+                    {"simplify_s_median", number(s.simplify_s_median)},
+                    {"raw_path_length_median", number(s.raw_path_length_median)},
+                    {"fine_recheck_failures", s.fine_failures},
+                    {"raw_fine_recheck_failures",
+                     s.config.ompl() ? nlohmann::json(s.raw_fine_failures) : nullptr}});
+  nlohmann::json against = nlohmann::json::array();
+  for (const Comparison& c : r.comparisons) {
+    const SummaryRow& b = r.summary[c.ompl_best];
+    nlohmann::json best = configJson(b.config);
+    best["runs"] = b.runs;
+    best["solved"] = b.solved;
+    best["time_median_s"] = b.time_median_s;
+    best["censored"] = b.censored();
+    best["valid_path_length_median"] = number(b.valid_path_length_median);
+    best["valid_path_turning_rad_median"] = number(b.valid_turning_median);
+    nlohmann::json shortest = nullptr;
+    if (c.ompl_shortest != Comparison::kNone) {
+      const SummaryRow& sh = r.summary[c.ompl_shortest];
+      shortest = configJson(sh.config);
+      shortest["valid_path_length_median"] = sh.valid_path_length_median;
+    }
+    nlohmann::json ours = nlohmann::json::array();
+    for (const std::size_t i : c.ours) {
+      const SummaryRow* o = &r.summary[i];
+      nlohmann::json j = configJson(o->config);
+      j["runs"] = o->runs;
+      j["solved"] = o->solved;
+      j["time_median_s"] = o->time_median_s;
+      j["censored"] = o->censored();
+      j["time_ratio"] = b.censored() || o->censored()
+                            ? nlohmann::json(nullptr)
+                            : nlohmann::json(o->time_median_s / b.time_median_s);
+      j["time_verdict"] = timeVerdict(*o, b);
+      j["valid_path_length_median"] = number(o->valid_path_length_median);
+      j["path_length_ratio"] = number(o->valid_path_length_median / b.valid_path_length_median);
+      j["valid_path_turning_rad_median"] = number(o->valid_turning_median);
+      ours.push_back(j);
+    }
+    against.push_back({{"problem", c.problem},
+                       {"ompl_best", best},
+                       {"ompl_shortest", shortest},
+                       {"voxprm", ours}});
+  }
   const std::filesystem::path dir(r.out_dir);
+  nlohmann::json files = {(dir / "runs.csv").string(), (dir / "summary.md").string(),
+                          (dir / "time_to_solve.png").string()};
+  if (r.saved_paths) files.push_back((dir / "paths").string());
   nlohmann::json j{{"out_dir", r.out_dir},
-                   {"files",
-                    {(dir / "runs.csv").string(), (dir / "summary.md").string(),
-                     (dir / "time_to_solve.png").string()}},
+                   {"files", files},
                    {"runs", r.runs.size()},
-                   {"summary", rows}};
+                   {"summary", rows},
+                   {"against_ompl_best", against}};
   std::cout << j.dump() << "\n";
 }
 
 void printText(const BenchReport& r) {
-  std::cout << summaryMarkdown(r.summary) << "\nwrote " << r.out_dir
-            << "/runs.csv, summary.md, time_to_solve.png\n";
+  std::cout << summaryMarkdown(r.summary, r.comparisons) << "\nwrote " << r.out_dir
+            << "/runs.csv, summary.md, time_to_solve.png" << (r.saved_paths ? ", paths/" : "")
+            << "\n";
 }
 
 int runBench(const BenchOptions& o) {
@@ -375,7 +715,7 @@ int runBench(const BenchOptions& o) {
 }
 
 const Registrar reg(
-    "bench", "Head-to-head benchmark: voxprm's PRM and OMPL's PRM across samplers", 50,
+    "bench", "Head-to-head benchmark: voxprm's PRM against OMPL's PRM and OMPL's planners", 50,
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<BenchOptions>();
       sub.add_option("problems", o->cfgs, "OMPL.app .cfg files")->required();
@@ -384,19 +724,40 @@ const Registrar reg(
       sub.add_option("--time-limit", o->time_limit,
                      timeLimitHelp("Seconds per run (default: each cfg's own)"));
       addSeedOption(sub, o->seed, "Seed of the first run: run i uses seed + i, modulo 2^64");
-      sub.add_option("--threads", o->threads, threadsHelp("Threads for voxprm's planner"))
+      sub.add_option("--threads", o->threads,
+                     threadsHelp("Threads of voxprm's planner, space-separated: a row of each "
+                                 "--ours sampler per count (1 is like-for-like with OMPL's "
+                                 "single-threaded planners)"))
           ->capture_default_str();
       sub.add_option(
           "--ours", o->ours,
           "voxprm samplers to run (space-separated; voxel settings as voxel:uniform=0.3,band=4)");
       addRotationWeightOption(sub, o->rotation_weight);
-      sub.footer(voxelSettingsFooter() + kOmplSeedHelp);
-      sub.add_option("--ompl", o->ompl, "OMPL samplers to run with OMPL's PRM (space-separated)");
+      sub.footer(voxelSettingsFooter() + kOmplSeedHelp + omplPlannersHelp());
+      CLI::Option* ompl = sub.add_option(
+          "--ompl", o->ompl,
+          "OMPL samplers to run with OMPL's PRM (space-separated; default: uniform gaussian "
+          "obstacle bridge voxel, none when --ompl-planners is given)");
+#ifdef VOXPRM_HAVE_OMPL
+      const std::string planners = joinNames(omplPlannerNames());
+#else
+      const std::string planners = "none: built without OMPL";
+#endif
+      sub.add_option("--ompl-planners", o->ompl_planners,
+                     "OMPL planners to run with their default settings (space-separated, or "
+                     "all; default none): " +
+                         planners);
       sub.add_flag("--no-ompl", o->no_ompl, "Run only voxprm's planner");
+      sub.add_flag("--save-paths", o->save_paths,
+                   "Write every solved run's path under OUT_DIR/paths/<problem>/ (OMPL: the "
+                   "simplified path, and the planner's own as .raw.path); runs.csv names them");
       sub.add_option("--out-dir", o->out_dir, "Where to write runs.csv, summary.md, the plot")
           ->capture_default_str();
       sub.add_flag("--json", o->json, "print the summary as one JSON object");
-      return [o] { return runBench(*o); };
+      return [o, ompl] {
+        o->ompl_given = ompl->count() > 0;
+        return runBench(*o);
+      };
     });
 
 }  // namespace

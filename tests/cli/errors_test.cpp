@@ -441,6 +441,8 @@ const std::vector<BadInput> kCatalogue = {
      threadsMessage("--threads", 1, "0"), "b"},
     {"BenchThreadsABillion", "bench easy.cfg --no-ompl --threads 1000000000 --out-dir b",
      threadsMessage("--threads", 1, "1000000000"), "b"},
+    {"BenchThreadsListWithZero", "bench easy.cfg --no-ompl --threads 1 2 0 --out-dir b",
+     threadsMessage("--threads", 1, "0"), "b"},
     {"BenchSeedNegative", "bench easy.cfg --no-ompl --seed -5 --out-dir b", kSeedMessage + "-5",
      "b"},
     {"BenchSeedTwoToThe64", "bench easy.cfg --no-ompl --seed 18446744073709551616 --out-dir b",
@@ -514,6 +516,22 @@ TEST(BadInput, UnknownOmplSamplerListsTheValidOnes) {
   EXPECT_EQ(r.err,
             "voxprm: error: --ompl: unknown OMPL sampler 'magic' (valid: uniform, gaussian, "
             "obstacle, bridge, maxclear, voxel)\n");
+  EXPECT_FALSE(fs::exists(testing::scratchDir() / "b"));
+}
+
+// An unknown --ompl-planners name: one line listing every valid one (and 'all'), exit 2, no
+// output folder.
+TEST(BadInput, UnknownOmplPlannerListsTheValidOnes) {
+  writeFixtures();
+  const testing::CliRun r =
+      testing::runVoxprm("bench easy.cfg --ompl-planners rrtconnect magic --out-dir b");
+  EXPECT_EQ(r.status, 2);
+  if (r.err.find("built without OMPL") != std::string::npos) GTEST_SKIP() << r.err;
+  EXPECT_EQ(r.err,
+            "voxprm: error: --ompl-planners: unknown OMPL planner 'magic' (valid: rrt, "
+            "rrtconnect, lazyrrt, trrt, bitrrt, rlrt, birlrt, est, biest, projest, sbl, kpiece, "
+            "bkpiece, lbkpiece, stride, pdst, prm, lazyprm, rrtstar, rrtsharp, rrtxstatic, "
+            "prmstar, lazyprmstar, fmt, bfmt, bitstar, abitstar, aitstar, sst, all)\n");
   EXPECT_FALSE(fs::exists(testing::scratchDir() / "b"));
 }
 

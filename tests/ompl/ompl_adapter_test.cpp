@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <string>
 
 #include <ompl/base/ScopedState.h>
 
@@ -129,6 +130,59 @@ TEST(OmplAdapter, UnknownOmplSamplerListsTheValidOnes) {
                  "unknown OMPL sampler 'magic' (valid: uniform, gaussian, obstacle, bridge, "
                  "maxclear, voxel)");
   }
+}
+
+// OMPL's other planners through the same harness: RRT-Connect and KPIECE solve the passage, and
+// the simplified path (simplifyMax) keeps the start and goal and is no longer than the raw one.
+TEST(OmplAdapter, OmplsPlannersSolveTheNarrowPassageAndSimplify) {
+  NarrowPassage w;
+  const MeshChecker checker(w.robot, w.world, Se3Space(w.bounds));
+  for (const char* planner : {"rrtconnect", "kpiece"}) {
+    const OmplRun run = runOmplPlanner(checker, w.start, w.goal, planner, "", 30.0, 7, nullptr,
+                                       /*simplify=*/true);
+    ASSERT_TRUE(run.solved) << planner;
+    EXPECT_GT(run.roadmap_vertices, 2u) << planner;
+    EXPECT_EQ(run.collision_checks, run.checks.state_checks);
+    ASSERT_TRUE(run.simplified) << planner;
+    ASSERT_GE(run.simplified_path.size(), 2u) << planner;
+    EXPECT_EQ(run.simplified_path.front().p, w.start.p) << planner;
+    EXPECT_EQ(run.simplified_path.back().p, w.goal.p) << planner;
+    EXPECT_LE(run.simplified_length, run.path_length + 1e-9) << planner;
+    EXPECT_GT(run.simplify_checks.state_checks, 0u) << planner;
+    for (std::size_t i = 1; i < run.path.size(); ++i)
+      ASSERT_TRUE(checker.checkMotion(run.path[i - 1], run.path[i])) << planner;
+  }
+}
+
+// The optimizing planners return their first path: with no time limit at all, RRT* and BIT*
+// would otherwise never return (a hang fails the test by ctest's timeout).
+TEST(OmplAdapter, OptimizingPlannersReturnTheirFirstPath) {
+  NarrowPassage w;
+  const MeshChecker checker(w.robot, w.world, Se3Space(w.bounds));
+  for (const char* planner : {"rrtstar", "bitstar"}) {
+    EXPECT_TRUE(omplPlannerOptimizes(planner));
+    EXPECT_TRUE(runOmplPlanner(checker, w.start, w.goal, planner, "",
+                               std::numeric_limits<double>::infinity(), 7)
+                    .solved)
+        << planner;
+  }
+  EXPECT_FALSE(omplPlannerOptimizes("rrtconnect"));
+}
+
+TEST(OmplAdapter, UnknownPlannerOrASamplerForAPlannerThatTakesNoneIsRefused) {
+  NarrowPassage w;
+  const MeshChecker checker(w.robot, w.world, Se3Space(w.bounds));
+  try {
+    (void)runOmplPlanner(checker, w.start, w.goal, "magic", "", 1.0, 1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(
+        std::string(e.what()).rfind("unknown OMPL planner 'magic' (valid: rrt, rrtconnect, ", 0),
+        0u)
+        << e.what();
+  }
+  EXPECT_THROW((void)runOmplPlanner(checker, w.start, w.goal, "rrtconnect", "gaussian", 1.0, 1),
+               InputError);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "synthetic_problems.h"
 #include "voxprm/collision/certified_checker.h"
 #include "voxprm/collision/clearance_certifier.h"
@@ -18,6 +20,23 @@ TEST(PathTools, LengthIsTheSumOfDistances) {
   const std::vector<Pose> path = {at(0, 0, 0), at(3, 4, 0), at(3, 4, 2)};
   EXPECT_DOUBLE_EQ(pathLength(space, path), 7.0);
   EXPECT_EQ(pathLength(space, {}), 0.0);
+}
+
+// The total turning of the position polyline: right angles add up, a subdivided segment and a
+// pure rotation in place add nothing, a reversal is pi.
+TEST(PathTools, PositionTurningSumsTheAnglesBetweenSegments) {
+  EXPECT_EQ(positionTurning({}), 0.0);
+  EXPECT_EQ(positionTurning({at(0, 0, 0), at(1, 0, 0)}), 0.0);
+  EXPECT_NEAR(positionTurning({at(0, 0, 0), at(1, 0, 0), at(2, 0, 0), at(3, 0, 0)}), 0.0, 1e-15);
+  const double right = std::acos(0.0);
+  EXPECT_NEAR(positionTurning({at(0, 0, 0), at(3, 0, 0), at(3, 4, 0), at(3, 4, 2)}), 2 * right,
+              1e-12);
+  // A rotation in place between the two segments (the same position twice) is skipped.
+  Pose turned = at(3, 0, 0);
+  turned.q = Quat(std::cos(0.5), std::sin(0.5), 0, 0);
+  EXPECT_NEAR(positionTurning({at(0, 0, 0), at(3, 0, 0), turned, at(3, 4, 0)}), right, 1e-12);
+  EXPECT_NEAR(positionTurning({at(0, 0, 0), at(1, 1, 0), at(2, 2, 0), at(2, 2, 5)}), right, 1e-12);
+  EXPECT_NEAR(positionTurning({at(0, 0, 0), at(2, 0, 0), at(1, 0, 0)}), 2 * right, 1e-12);
 }
 
 TEST(PathTools, ShortcutCollapsesAFreeZigZagAndKeepsEndpoints) {

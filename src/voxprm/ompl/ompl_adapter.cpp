@@ -1,18 +1,52 @@
 #include "voxprm/ompl/ompl_adapter.h"
 #include "voxprm/core/names.h"
 
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/samplers/BridgeTestValidStateSampler.h>
 #include <ompl/base/samplers/GaussianValidStateSampler.h>
 #include <ompl/base/samplers/MaximizeClearanceValidStateSampler.h>
 #include <ompl/base/samplers/ObstacleBasedValidStateSampler.h>
 #include <ompl/base/samplers/UniformValidStateSampler.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/est/BiEST.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/est/ProjEST.h>
+#include <ompl/geometric/planners/fmt/BFMT.h>
+#include <ompl/geometric/planners/fmt/FMT.h>
+#include <ompl/geometric/planners/informedtrees/ABITstar.h>
+#include <ompl/geometric/planners/informedtrees/AITstar.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
+#include <ompl/geometric/planners/pdst/PDST.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rlrt/BiRLRT.h>
+#include <ompl/geometric/planners/rlrt/RLRT.h>
+#include <ompl/geometric/planners/rrt/BiTRRT.h>
+#include <ompl/geometric/planners/rrt/LazyRRT.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTXstatic.h>
+#include <ompl/geometric/planners/rrt/RRTsharp.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/rrt/TRRT.h>
+#include <ompl/geometric/planners/sbl/SBL.h>
+#include <ompl/geometric/planners/sst/SST.h>
+#include <ompl/geometric/planners/stride/STRIDE.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <array>
 #include <atomic>
+#include <functional>
+#include <limits>
 #include <mutex>
 
 #include "voxprm/core/error.h"
@@ -181,21 +215,99 @@ ob::ValidStateSamplerAllocator omplAllocator(std::string_view name,
   VOXPRM_DEMAND(false, "requireKnown accepted an OMPL sampler without an allocator");
 }
 
+/// One planner of omplPlannerNames: its name, whether it optimizes, and its constructor.
+struct PlannerEntry {
+  const char* name;
+  bool optimizes;
+  ob::PlannerPtr (*make)(const ob::SpaceInformationPtr&);
+};
+
+template <class P>
+ob::PlannerPtr makeOf(const ob::SpaceInformationPtr& si) {
+  return std::make_shared<P>(si);
+}
+
+// Feasibility planners first, then the optimizing ones; each OMPL class with its defaults.
+constexpr std::array kPlanners = {
+    PlannerEntry{"rrt", false, makeOf<og::RRT>},
+    PlannerEntry{"rrtconnect", false, makeOf<og::RRTConnect>},
+    PlannerEntry{"lazyrrt", false, makeOf<og::LazyRRT>},
+    PlannerEntry{"trrt", false, makeOf<og::TRRT>},
+    PlannerEntry{"bitrrt", false, makeOf<og::BiTRRT>},
+    PlannerEntry{"rlrt", false, makeOf<og::RLRT>},
+    PlannerEntry{"birlrt", false, makeOf<og::BiRLRT>},
+    PlannerEntry{"est", false, makeOf<og::EST>},
+    PlannerEntry{"biest", false, makeOf<og::BiEST>},
+    PlannerEntry{"projest", false, makeOf<og::ProjEST>},
+    PlannerEntry{"sbl", false, makeOf<og::SBL>},
+    PlannerEntry{"kpiece", false, makeOf<og::KPIECE1>},
+    PlannerEntry{"bkpiece", false, makeOf<og::BKPIECE1>},
+    PlannerEntry{"lbkpiece", false, makeOf<og::LBKPIECE1>},
+    PlannerEntry{"stride", false, makeOf<og::STRIDE>},
+    PlannerEntry{"pdst", false, makeOf<og::PDST>},
+    PlannerEntry{"prm", false, makeOf<og::PRM>},
+    PlannerEntry{"lazyprm", false, makeOf<og::LazyPRM>},
+    PlannerEntry{"rrtstar", true, makeOf<og::RRTstar>},
+    PlannerEntry{"rrtsharp", true, makeOf<og::RRTsharp>},
+    PlannerEntry{"rrtxstatic", true, makeOf<og::RRTXstatic>},
+    PlannerEntry{"prmstar", true, makeOf<og::PRMstar>},
+    PlannerEntry{"lazyprmstar", true, makeOf<og::LazyPRMstar>},
+    PlannerEntry{"fmt", true, makeOf<og::FMT>},
+    PlannerEntry{"bfmt", true, makeOf<og::BFMT>},
+    PlannerEntry{"bitstar", true, makeOf<og::BITstar>},
+    PlannerEntry{"abitstar", true, makeOf<og::ABITstar>},
+    PlannerEntry{"aitstar", true, makeOf<og::AITstar>},
+    PlannerEntry{"sst", true, makeOf<og::SST>},
+};
+
+const PlannerEntry& plannerEntry(std::string_view name) {
+  for (const PlannerEntry& e : kPlanners)
+    if (name == e.name) return e;
+  requireKnown("OMPL planner", name, omplPlannerNames());
+  VOXPRM_DEMAND(false, "requireKnown accepted an OMPL planner without an entry");
+}
+
+std::vector<Pose> posesOf(const og::PathGeometric& path) {
+  std::vector<Pose> poses;
+  poses.reserve(path.getStateCount());
+  for (std::size_t i = 0; i < path.getStateCount(); ++i)
+    poses.push_back(poseFromOmpl(path.getState(i)));
+  return poses;
+}
+
 }  // namespace
 
-OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start, const Pose& goal,
-                   std::string_view sampler, double time_limit_s, std::uint64_t seed,
-                   std::shared_ptr<const VoxelGuide> guide) {
+const std::vector<std::string>& omplPlannerNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const PlannerEntry& e : kPlanners) v.emplace_back(e.name);
+    return v;
+  }();
+  return names;
+}
+
+bool omplPlannerOptimizes(std::string_view name) { return plannerEntry(name).optimizes; }
+
+OmplRun runOmplPlanner(const CollisionChecker& checker, const Pose& start, const Pose& goal,
+                       std::string_view planner, std::string_view sampler, double time_limit_s,
+                       std::uint64_t seed, std::shared_ptr<const VoxelGuide> guide, bool simplify) {
+  const PlannerEntry& entry = plannerEntry(planner);
+  const bool takes_sampler = planner == "prm" || planner == "prmstar";
+  if (!sampler.empty() && !takes_sampler)
+    throw InputError("OMPL planner '" + std::string(planner) +
+                     "' draws its own states: a valid-state sampler ('" + std::string(sampler) +
+                     "') applies to prm and prmstar only");
   seedOmplOnce(seed);
-  const auto allocator = omplAllocator(sampler, guide, seed);
-  const std::uint64_t checks0 = checker.counters().state_checks;
+  ob::ValidStateSamplerAllocator allocator;
+  if (!sampler.empty()) allocator = omplAllocator(sampler, guide, seed);
+  const CheckCounters checks0 = checker.counters();
   Stopwatch watch;
 
   auto space = makeOmplSe3Space(checker.space().bounds());
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<CheckerAdapter>(si, checker));
   si->setStateValidityCheckingResolution(checker.space().segmentFraction());
-  si->setValidStateSamplerAllocator(allocator);
+  if (allocator) si->setValidStateSamplerAllocator(allocator);
   si->setup();
 
   ob::ScopedState<ob::SE3StateSpace> s(space), g(space);
@@ -203,30 +315,61 @@ OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start, const Pos
   poseToOmpl(goal, g.get());
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g);
-  auto prm = std::make_shared<og::PRM>(si);
-  prm->setProblemDefinition(pdef);
-  prm->setup();
+  if (entry.optimizes) {
+    // Any path satisfies the objective: the planner returns its first one.
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(objective->infiniteCost());
+    pdef->setOptimizationObjective(objective);
+  }
+  const ob::PlannerPtr p = entry.make(si);
+  p->setProblemDefinition(pdef);
+  p->setup();
   // OMPL adds the limit to system_clock's nanoseconds through a (long) cast, which overflows (an
   // instant timeout) long before 1e308 s: a limit past kOmplLongestLimitS is no limit, as a
   // voxprm Deadline's past the clock's range.
   const ob::PlannerStatus status =
-      prm->solve(time_limit_s >= kOmplLongestLimitS
-                     ? ob::plannerNonTerminatingCondition()
-                     : ob::timedPlannerTerminationCondition(std::max(0.0, time_limit_s)));
+      p->solve(time_limit_s >= kOmplLongestLimitS
+                   ? ob::plannerNonTerminatingCondition()
+                   : ob::timedPlannerTerminationCondition(std::max(0.0, time_limit_s)));
 
   OmplRun run;
-  run.time_s = watch.seconds() + (sampler == "voxel" && guide ? guide->buildSeconds() : 0.0);
+  run.solve_s = watch.seconds();
+  run.time_s = run.solve_s + (sampler == "voxel" && guide ? guide->buildSeconds() : 0.0);
   run.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
-  run.collision_checks = checker.counters().state_checks - checks0;
-  run.roadmap_vertices = prm->milestoneCount();
-  run.roadmap_edges = prm->edgeCount();
-  if (run.solved) {
-    const auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-    for (std::size_t i = 0; i < path->getStateCount(); ++i)
-      run.path.push_back(poseFromOmpl(path->getState(i)));
-    run.path_length = path->length();
+  run.checks = checker.counters() - checks0;
+  run.collision_checks = run.checks.state_checks;
+  if (const auto* prm = dynamic_cast<const og::PRM*>(p.get())) {
+    run.roadmap_vertices = prm->milestoneCount();
+    run.roadmap_edges = prm->edgeCount();
+  } else {
+    ob::PlannerData data(si);
+    p->getPlannerData(data);
+    run.roadmap_vertices = data.numVertices();
+    run.roadmap_edges = data.numEdges();
+  }
+  if (!run.solved) return run;
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  run.path = posesOf(*path);
+  run.path_length = path->length();
+  if (simplify) {
+    og::PathGeometric copy(*path);
+    const CheckCounters checks1 = checker.counters();
+    Stopwatch simplify_watch;
+    og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
+    run.simplify_ok = simplifier.simplifyMax(copy);
+    run.simplify_s = simplify_watch.seconds();
+    run.simplify_checks = checker.counters() - checks1;
+    run.simplified = true;
+    run.simplified_path = posesOf(copy);
+    run.simplified_length = copy.length();
   }
   return run;
+}
+
+OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start, const Pose& goal,
+                   std::string_view sampler, double time_limit_s, std::uint64_t seed,
+                   std::shared_ptr<const VoxelGuide> guide) {
+  return runOmplPlanner(checker, start, goal, "prm", sampler, time_limit_s, seed, std::move(guide));
 }
 
 }  // namespace voxprm

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <utility>
 
@@ -18,6 +20,22 @@ double pathLength(const Se3Space& space, const std::vector<Pose>& path) {
   double length = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) length += space.distance(path[i - 1], path[i]);
   return length;
+}
+
+double positionTurning(const std::vector<Pose>& path) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i].p - path[i - 1].p).norm();
+  const double shortest = 1e-9 * length;
+  double turning = 0.0;
+  std::optional<Vec3> previous;  // direction of the last segment kept
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Vec3 d = path[i].p - path[i - 1].p;
+    if (!(d.norm() > shortest)) continue;
+    // atan2 of |u x v| and u . v: accurate for small and for near-reversal angles alike.
+    if (previous) turning += std::atan2(previous->cross(d).norm(), previous->dot(d));
+    previous = d;
+  }
+  return turning;
 }
 
 std::vector<Pose> shortcutPath(const CollisionChecker& checker, std::vector<Pose> path, Rng& rng,

@@ -11,6 +11,15 @@ namespace voxprm {
 /// Sum of the space's distances between consecutive states.
 [[nodiscard]] double pathLength(const Se3Space& space, const std::vector<Pose>& path);
 
+/// A path's smoothness as the total turning of its position polyline (the reference point's
+/// track): the sum over consecutive segments of the angle between their directions, each in
+/// [0, pi], in radians; 0 for a straight path. Lower is smoother. Segments along which the
+/// position moves less than 1e-9 of the polyline's length (pure rotations, repeated states)
+/// are skipped, so a turn across them counts once. The rotations' own turning is not counted.
+/// Subdividing a segment leaves it unchanged, so paths with few states (shortcut) and many
+/// (B-spline smoothed) compare.
+[[nodiscard]] double positionTurning(const std::vector<Pose>& path);
+
 /// Random shortcutting (Geraerts & Overmars 2007, "Creating high-quality paths for motion
 /// planning"): `attempts` times pick two non-adjacent states at random and, when the straight
 /// motion between them passes checker.checkEdge, drop the states in between; then one greedy
