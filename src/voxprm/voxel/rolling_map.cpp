@@ -39,6 +39,33 @@ bool clipSegment(Vec3& a, Vec3& b, const Vec3& lo, const Vec3& hi, bool& end_cli
   return true;
 }
 
+/// Logical voxel -> physical slot of IncrementalEdt's circular layout, by one table per axis
+/// (the same index as IncrementalEdt::physical, without its call and wraps in the inner loops).
+class SlotTable {
+ public:
+  SlotTable(const Vec3i& dims, const Vec3i& offset) {
+    std::uint32_t stride = 1;
+    for (int a = 0; a < 3; ++a) {
+      t_[a].resize(static_cast<std::size_t>(dims[a]));
+      for (int l = 0; l < dims[a]; ++l) {
+        const int p = l + offset[a] < dims[a] ? l + offset[a] : l + offset[a] - dims[a];
+        t_[a][static_cast<std::size_t>(l)] = static_cast<std::uint32_t>(p) * stride;
+      }
+      stride *= static_cast<std::uint32_t>(dims[a]);
+    }
+  }
+  [[nodiscard]] std::uint32_t operator()(int x, int y, int z) const {
+    return t_[0][static_cast<std::size_t>(x)] + t_[1][static_cast<std::size_t>(y)] +
+           t_[2][static_cast<std::size_t>(z)];
+  }
+  [[nodiscard]] std::uint32_t operator()(const Vec3i& v) const {
+    return (*this)(v.x(), v.y(), v.z());
+  }
+
+ private:
+  std::vector<std::uint32_t> t_[3];
+};
+
 }  // namespace
 
 RollingMap::RollingMap(const RollingMapConfig& config, const Vec3& centre_world)
@@ -130,27 +157,49 @@ bool RollingMap::medialAt(const Vec3i& v) const {
 
 const std::vector<std::uint32_t>& RollingMap::updateDistance() {
   const std::vector<std::uint32_t>& changed = edt_.update();
-  // Each voxel to look at once (mark_'s bit 4; its scan bits are 0 between scans).
+  // Each voxel to look at once (mark_'s bit 4; its scan bits are 0 between scans). The medial
+  // test is medialAt's, with the neighbours' slots from per-axis tables.
   constexpr std::uint8_t kTodo = 4;
+  const Vec3i& n = config_.dims;
+  const SlotTable slot_of(n, edt_.offset());
   std::vector<std::uint32_t> todo;
-  const auto add = [&](const Vec3i& u) {
-    const std::uint32_t q = edt_.physical(u);
-    if ((mark_[q] & kTodo) != 0) return;
-    mark_[q] |= kTodo;
-    todo.push_back(q);
-  };
+  std::vector<Vec3i> todo_at;
   const auto around = [&](std::uint32_t p) {
     const Vec3i v = edt_.logical(p);
-    add(v);
-    forEachNeighbour(v, add);
+    const int z0 = std::max(v.z() - 1, 0), z1 = std::min(v.z() + 1, n.z() - 1);
+    const int y0 = std::max(v.y() - 1, 0), y1 = std::min(v.y() + 1, n.y() - 1);
+    const int x0 = std::max(v.x() - 1, 0), x1 = std::min(v.x() + 1, n.x() - 1);
+    for (int z = z0; z <= z1; ++z)
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          const std::uint32_t q = slot_of(x, y, z);
+          if ((mark_[q] & kTodo) != 0) continue;
+          mark_[q] |= kTodo;
+          todo.push_back(q);
+          todo_at.emplace_back(x, y, z);
+        }
   };
   for (std::uint32_t p : changed) around(p);
   for (std::uint32_t p : face_slots_) around(p);
   face_slots_.clear();
-  for (std::uint32_t q : todo) {
+  for (std::size_t t = 0; t < todo.size(); ++t) {
+    const std::uint32_t q = todo[t];
+    const Vec3i& u = todo_at[t];
     mark_[q] &= static_cast<std::uint8_t>(~kTodo);
-    const Vec3i u = edt_.logical(q);
-    const std::uint8_t m = medialAt(u) ? 1 : 0;
+    // medialAt(u): a positive, finite distance with at most `relaxation` neighbours in the
+    // window at least as far (the outside counts as an obstacle).
+    std::uint8_t m = 0;
+    const std::uint32_t d = edt_.squaredAt(q);
+    if (d != 0 && d != kNoSiteSquared) {
+      int uphill = -1;  // the voxel itself is counted below
+      const int z0 = std::max(u.z() - 1, 0), z1 = std::min(u.z() + 1, n.z() - 1);
+      const int y0 = std::max(u.y() - 1, 0), y1 = std::min(u.y() + 1, n.y() - 1);
+      const int x0 = std::max(u.x() - 1, 0), x1 = std::min(u.x() + 1, n.x() - 1);
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y)
+          for (int x = x0; x <= x1; ++x) uphill += edt_.squaredAt(slot_of(x, y, z)) >= d ? 1 : 0;
+      m = uphill <= config_.relaxation ? 1 : 0;
+    }
     if (medial_[q] == m) continue;
     medial_[q] = m;
     if (m != 0)
@@ -222,6 +271,8 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
   const Vec3 lo = lo_.cast<double>(), hi = (lo_ + config_.dims).cast<double>();
   const Vec3 origin_index = (sensor.p - config_.lattice_origin) / h;
   touched_.clear();
+  const SlotTable slot_of(config_.dims, edt_.offset());
+  const Vec3i top = config_.dims - Vec3i::Ones();
   for (const Vec3& ps : points_sensor) {
     if (!ps.allFinite()) {
       ++st.dropped_invalid;
@@ -246,8 +297,7 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
     const Vec3i last(static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y())),
                      static_cast<int>(std::floor(b.z())));
     st.cells_walked += walkSegment(a, b, [&](const Vec3i& c) {
-      const Vec3i v = (c - lo_).cwiseMax(0).cwiseMin(config_.dims - Vec3i::Ones());
-      const std::uint32_t p = edt_.physical(v);
+      const std::uint32_t p = slot_of((c - lo_).cwiseMax(0).cwiseMin(top));
       const std::uint8_t m = (hit && c == last) ? 2 : 1;
       if (mark_[p] == 0) touched_.push_back(p);
       mark_[p] = std::max(mark_[p], m);
