@@ -36,3 +36,16 @@ if(dynamicEDT3D_FOUND)
   target_link_libraries(voxprm_bench_incremental_vs_dynamicedt3d PRIVATE voxprm::voxel
                         ${DYNAMICEDT3D_LIBRARIES} voxprm_warnings)
 endif()
+
+# bench/edt/sensor_stream.cpp: the rolling map on a simulated LIDAR stream against a full
+# recompute per scan, and against DynamicEDT3D when it is installed.
+add_executable(voxprm_bench_sensor_stream edt/sensor_stream.cpp)
+target_link_libraries(voxprm_bench_sensor_stream PRIVATE voxprm::voxel voxprm::sensor
+                      voxprm::problem voxprm_warnings)
+target_compile_definitions(voxprm_bench_sensor_stream PRIVATE
+                           VOXPRM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+if(dynamicEDT3D_FOUND)
+  target_include_directories(voxprm_bench_sensor_stream SYSTEM PRIVATE ${DYNAMICEDT3D_INCLUDE_DIRS})
+  target_link_libraries(voxprm_bench_sensor_stream PRIVATE ${DYNAMICEDT3D_LIBRARIES})
+  target_compile_definitions(voxprm_bench_sensor_stream PRIVATE VOXPRM_HAVE_DYNAMICEDT3D=1)
+endif()

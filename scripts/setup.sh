@@ -14,6 +14,7 @@ packages=(
   libpng-dev libstb-dev python3 python3-numpy python3-scipy chromium
   libembree-dev  # the LIDAR simulator (src/voxprm/sensor): Embree 3 and its TBB
   liboctomap-dev liblzf-dev  # sensor input: OctoMap prior maps, PCL's compressed PCD data
+  libdynamicedt3d-dev  # bench/edt: the incremental distance field against DynamicEDT3D
   python3-dev pybind11-dev python3-pytest python3-matplotlib  # the Python module and its tests
   clang libclang-rt-14-dev  # scripts/fuzz.sh: clang's libFuzzer and sanitizer runtimes
 )
