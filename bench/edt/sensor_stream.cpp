@@ -81,6 +81,10 @@ Usage: voxprm_bench_sensor_stream [options]
                       than K voxels from the window's centre on some axis (default 0: every
                       scan whose sensor voxel is not the centre)
   --full-every K      full recompute and check on every K-th scan (default 1; 0: never)
+  --check-every K     compare the bare IncrementalEdt and DynamicEDT3D with the map on every
+                      K-th scan (default 1)
+  --no-bare-edt       leave the bare IncrementalEdt out (only with --no-dynamicedt3d, which
+                      takes its site changes from it)
   --no-dynamicedt3d   leave DynamicEDT3D out
   --no-reinit         leave out DynamicEDT3D re-initialised at each move
   --only-first K      run only the first K scans of the stream (probes; the speed is kept)
@@ -170,6 +174,8 @@ struct Options {
   std::uint64_t seed{1};
   int only_first{0};
   int recentre{0};
+  int check_every{1};
+  bool bare{true};
   std::string csv;
 };
 
@@ -238,6 +244,10 @@ Options parse(int argc, char** argv) {
       o.dynamicedt3d = false;
     } else if (a == "--no-reinit") {
       o.reinit = false;
+    } else if (a == "--no-bare-edt") {
+      o.bare = false;
+    } else if (a == "--check-every") {
+      o.check_every = static_cast<int>(number(1, 1e6));
     } else if (a == "--recentre") {
       o.recentre = static_cast<int>(number(0, 1e6));
     } else if (a == "--only-first") {
@@ -254,6 +264,7 @@ Options parse(int argc, char** argv) {
       usageError("unknown option '" + std::string(a) + "'");
     }
   }
+  if (!o.bare && o.dynamicedt3d) o.dynamicedt3d = false;
   return o;
 }
 
@@ -387,7 +398,7 @@ int runWorld(const Options& o, const std::string& name, std::FILE* csv) {
   RollingMap rm(cfg, poses.front().second.p);
   const double rm_heap = heapInUse() - heap0, rm_rss = rss() - rss0;
   const double voxels = std::pow(static_cast<double>(n), 3);
-  IncrementalEdt mirror(cfg.dims, {.truncation = o.truncation});
+  IncrementalEdt mirror(o.bare ? cfg.dims : Vec3i::Ones(), {.truncation = o.truncation});
 
   // The fixed grid of DynamicEDT3D: the union of the stream's windows.
   Box fixed{Vec3i::Constant(std::numeric_limits<int>::max()),
@@ -489,19 +500,21 @@ int runWorld(const Options& o, const std::string& name, std::FILE* csv) {
     // it is in `changed`), found against the bare IncrementalEdt, which shifts with the window.
     const IncrementalEdt& field = rm.distanceField();
     changes.clear();
-    t0 = now();
-    if (row.moved) (void)mirror.shift(by, false);
-    t1 = now();
-    for (std::uint32_t p : changed) {
-      const Vec3i v = field.logical(p);
-      const bool site = field.siteAt(p);
-      if (mirror.site(v) != site) changes.push_back({lo + v, site});
+    if (o.bare) {
+      t0 = now();
+      if (row.moved) (void)mirror.shift(by, false);
+      t1 = now();
+      for (std::uint32_t p : changed) {
+        const Vec3i v = field.logical(p);
+        const bool site = field.siteAt(p);
+        if (mirror.site(v) != site) changes.push_back({lo + v, site});
+      }
+      t2 = now();
+      for (const SiteChange& c : changes) mirror.setSite(c.c - lo, c.site);
+      (void)mirror.update();
+      t3 = now();
+      row.edt_only = (t1 - t0) + (t3 - t2);
     }
-    t2 = now();
-    for (const SiteChange& c : changes) mirror.setSite(c.c - lo, c.site);
-    (void)mirror.update();
-    t3 = now();
-    row.edt_only = (t1 - t0) + (t3 - t2);
 
 #if VOXPRM_HAVE_DYNAMICEDT3D
     if (use_dyn) {
@@ -588,14 +601,14 @@ int runWorld(const Options& o, const std::string& name, std::FILE* csv) {
           diff_full_md += rm.voxelMedialDistance(id) != static_cast<double>(full_md[id]) ? 1 : 0;
       }
     }
-    {
+    if (s % static_cast<std::size_t>(o.check_every) == 0) {
       // The bare IncrementalEdt against the map's field; DynamicEDT3D against both.
       Vec3i v;
       for (v.z() = 0; v.z() < n; ++v.z())
         for (v.y() = 0; v.y() < n; ++v.y())
           for (v.x() = 0; v.x() < n; ++v.x()) {
             const std::uint32_t e = field.squared(v);
-            diff_mirror += mirror.squared(v) != e ? 1 : 0;
+            if (o.bare) diff_mirror += mirror.squared(v) != e ? 1 : 0;
 #if VOXPRM_HAVE_DYNAMICEDT3D
             if (!use_dyn || e == kNoSiteSquared) continue;
             const Vec3i f = lo + v - fixed.lo;
@@ -673,7 +686,7 @@ int runWorld(const Options& o, const std::string& name, std::FILE* csv) {
   printSummaryLine("ours: ray integration (integrate)", s_int, 1e3, "ms");
   printSummaryLine("ours: distance+medial (update)", s_upd, 1e3, "ms");
   printSummaryLine("ours: move+integrate+update", s_all, 1e3, "ms");
-  printSummaryLine("bare IncrementalEdt (shift+update)", s_edt, 1e3, "ms");
+  if (o.bare) printSummaryLine("bare IncrementalEdt (shift+update)", s_edt, 1e3, "ms");
   if (s_full.n > 0) printSummaryLine("full recompute (EDT+medial)", s_full, 1e3, "ms");
   if (s_df.n > 0) printSummaryLine("DynamicEDT3D fixed grid", s_df, 1e3, "ms");
   if (s_dr.n > 0) printSummaryLine("DynamicEDT3D re-init at moves", s_dr, 1e3, "ms");
@@ -699,8 +712,9 @@ int runWorld(const Options& o, const std::string& name, std::FILE* csv) {
       static_cast<unsigned long long>(checked_full), static_cast<unsigned long long>(diff_full_d),
       static_cast<unsigned long long>(diff_full_medial),
       o.medial_distance ? (", medial distance " + std::to_string(diff_full_md)).c_str() : "");
-  std::printf("    bare IncrementalEdt vs the map's field: %llu\n",
-              static_cast<unsigned long long>(diff_mirror));
+  if (o.bare)
+    std::printf("    bare IncrementalEdt vs the map's field: %llu\n",
+                static_cast<unsigned long long>(diff_mirror));
   if (use_dyn) {
     std::printf(
         "    DynamicEDT3D fixed grid vs ours over %llu scans: %llu voxels (%.4f%% of the "
