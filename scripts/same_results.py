@@ -19,7 +19,12 @@ import subprocess
 import sys
 
 HERE = pathlib.Path(__file__).resolve().parent.parent
-PROBLEMS = ["Easy", "Twistycool", "cubicles", "bugtrap", "alpha-1.5", "Apartment"]
+PROBLEMS = ["Easy", "Twistycool", "cubicles", "bugtrap", "alpha-1.5", "Apartment", "alpha-1.1",
+            "alpha-1.0"]
+# Not planned here: the PRM solves neither within the plan's limit, and a timed-out run's
+# counters depend on the clock (docs/design.md, "Determinism"). Their fixed-size roadmaps and
+# queries are compared.
+NO_PLAN = {"alpha-1.1", "alpha-1.0"}
 
 
 def cfg_pose(cfg, which):
@@ -69,8 +74,10 @@ def jobs(seeds, samples):
         goal = [f"{x:.17g}" for x in cfg_pose(data / f"{name}.cfg", "goal")]
         for seed in seeds:
             tag = f"{name}_{seed}"
-            yield tag + " plan", ["plan", cfg, "--seed", str(seed), "--threads", "2", "--json",
-                                  "-q", "--time-limit", "120", "--out", f"{tag}.path"], [f"{tag}.path"]
+            if name not in NO_PLAN:
+                yield tag + " plan", ["plan", cfg, "--seed", str(seed), "--threads", "2",
+                                      "--json", "-q", "--time-limit", "120", "--out",
+                                      f"{tag}.path"], [f"{tag}.path"]
             yield tag + " roadmap build", ["roadmap", "build", cfg, "--samples", str(samples),
                                            "--seed", str(seed), "--json", "-q", "--out",
                                            f"{tag}.vxr"], [f"{tag}.vxr"]

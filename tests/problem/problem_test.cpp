@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <utility>
 
 #include "../support/input_error.h"
 #include "voxprm/core/error.h"
@@ -53,7 +54,8 @@ TEST(Cfg, ParsesSectionsKeysAndLines) {
 }
 
 TEST(Cfg, EveryBundledProblemLoads) {
-  for (const char* name : {"Easy", "Twistycool", "bugtrap", "cubicles", "alpha-1.5", "Apartment"}) {
+  for (const char* name : {"Easy", "Twistycool", "bugtrap", "cubicles", "alpha-1.5", "Apartment",
+                           "alpha-1.1", "alpha-1.0"}) {
     SCOPED_TRACE(name);
     const Problem p = loadProblem(kData / (std::string(name) + ".cfg"));
     EXPECT_FALSE(p.robot.empty());
@@ -78,6 +80,22 @@ TEST(Cfg, ReadsAlphaSamplerHintAndPlanners) {
   EXPECT_EQ(p.time_limit_s, 30.0);
   EXPECT_EQ(p.run_count, 30);
   EXPECT_GE(p.planners.size(), 4u);
+}
+
+// The alpha puzzle at 1.1 and 1.0: the same robot as at 1.5, OMPL.app's long time limits.
+TEST(Cfg, ReadsTheTighterAlphaPuzzles) {
+  const Problem a15 = loadProblem(kData / "alpha-1.5.cfg");
+  for (const auto& [name, limit] :
+       {std::pair{"alpha-1.1", 7200.0}, std::pair{"alpha-1.0", 36000.0}}) {
+    SCOPED_TRACE(name);
+    const Problem p = loadProblem(kData / (std::string(name) + ".cfg"));
+    EXPECT_EQ(p.name, name);
+    EXPECT_EQ(p.time_limit_s, limit);
+    EXPECT_EQ(p.robot.size(), a15.robot.size());
+    EXPECT_TRUE(p.bounds.min == a15.bounds.min);
+    EXPECT_TRUE(p.bounds.max == a15.bounds.max);
+    EXPECT_EQ(p.start.p.z(), a15.start.p.z());
+  }
 }
 
 TEST(Cfg, AxisAngleMatchesOmpl) {
