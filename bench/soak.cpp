@@ -265,7 +265,7 @@ int main(int argc, char** argv) try {
   const std::string easy_cfg = std::string(VOXPRM_DATA_DIR) + "/omplapp/Easy.cfg";
   const std::vector<std::string> samplers{"uniform", "voxel",  "gaussian",
                                           "bridge",  "medial", "obstacle"};
-  const std::vector<std::string> planners = plannerNames();
+  const std::vector<std::string> planners = roadmapPlannerNames();
   Rng rng(args.seed);
   const Stopwatch wall;
   int solved = 0, invalid = 0;

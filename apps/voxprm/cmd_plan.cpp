@@ -271,7 +271,7 @@ int runPlan(const PlanOptions& o) {
 }
 
 const Registrar reg(
-    "plan", "Solve a problem with PRM, LazyPRM or PRM* and write the path", 20,
+    "plan", "Solve a problem with PRM, LazyPRM, PRM* or RRT-Connect and write the path", 20,
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<PlanOptions>();
       sub.add_option("cfg", o->cfg, "OMPL.app problem (.cfg)")->required();

@@ -74,7 +74,7 @@ void checkOptions(const BuildOptions& o) {
   requireInRange("--neighbors", o.neighbors, {0, UINT32_MAX});
   if (o.resolution != 0) requireInRange("--resolution", o.resolution, kResolutionRange);
   if (o.relaxation != -1) requireInRange("--relaxation", o.relaxation, kRelaxationRange);
-  requireKnown("planner", o.roadmap.planner, plannerNames());
+  requireKnown("planner", o.roadmap.planner, roadmapPlannerNames());
   requireKnown("--connect strategy", o.connect, {"all", "component"});
   requireRotationWeight(o.roadmap.neighbor_rotation_weight);
   requireKnown("sampler", o.roadmap.sampler.substr(0, o.roadmap.sampler.find(':')), samplerNames());
@@ -248,7 +248,9 @@ const Registrar reg(
       build->add_option(
           "--time-limit", o->time_limit_s,
           timeLimitHelp("seconds for everything after loading; alone, grow for that long"));
-      build->add_option("--planner", o->roadmap.planner, "planner: " + joinNames(plannerNames()))
+      build
+          ->add_option("--planner", o->roadmap.planner,
+                       "planner: " + joinNames(roadmapPlannerNames()))
           ->capture_default_str();
       build
           ->add_option("--sampler", o->roadmap.sampler,

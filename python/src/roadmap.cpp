@@ -73,7 +73,7 @@ PyRoadmap buildRoadmap(std::shared_ptr<const Problem> pb, std::optional<std::int
   std::optional<std::uint64_t> samples;
   if (samples_arg) samples = static_cast<std::uint64_t>(*samples_arg);
   requireTimeLimitArg(time_limit_s);
-  requireKnown("planner", options.planner, plannerNames());
+  requireKnown("planner", options.planner, roadmapPlannerNames());
   requireKnown("sampler", options.sampler.substr(0, options.sampler.find(':')), samplerNames());
   std::unique_ptr<ProblemRoadmap> rm;
   PlanStats stats;

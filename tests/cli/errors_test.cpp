@@ -280,7 +280,7 @@ const std::vector<BadInput> kCatalogue = {
     {"PlanUnknownSampler", "plan easy.cfg --sampler magic --out p.path",
      "unknown sampler 'magic' (valid: " + kSamplers + ")", "p.path"},
     {"PlanUnknownPlanner", "plan easy.cfg --planner rrt --out p.path",
-     "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)", "p.path"},
+     "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)", "p.path"},
     {"PlanUnknownSamplerSetting", "plan easy.cfg --sampler voxel:colour=1 --out p.path",
      "unknown voxel sampler setting 'colour' (valid: resolution, relaxation, band, alpha, "
      "uniform, gaussian, refine, dither, aligned, bridge, late_bridge, late_after, "

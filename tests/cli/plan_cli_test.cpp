@@ -167,6 +167,36 @@ TEST(PlanCli, NoSolutionExitsOneAndWritesNoPath) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// The second planner through the CLI: RRT-Connect with voxel-guided targets solves Easy with a
+// path valid under plain FCL at 10x finer resolution, the same for 1 and 2 threads, and on the
+// enclosed goal it times out with exit 1 and no path file.
+TEST(PlanCli, RrtConnectSolvesEasyAndExitsOneWithoutASolution) {
+  const auto a = scratch() / "rrt_a.path", b = scratch() / "rrt_b.path";
+  const std::string common = kEasy + " --planner rrtconnect --seed 2 --time-limit 60 --out ";
+  const PlanRun ra = plan(common + quoted(a) + " --threads 1 --json");
+  ASSERT_EQ(ra.status, 0) << ra.err << ra.out;
+  const auto j = nlohmann::json::parse(ra.out);
+  EXPECT_EQ(j["planner"], "rrtconnect");
+  EXPECT_EQ(j["solved"], true);
+  ASSERT_EQ(plan(common + quoted(b) + " --threads 2").status, 0);
+  EXPECT_EQ(readFile(a, "path"), readFile(b, "path"));
+  const Problem pb = loadProblem(kData / "Easy.cfg");
+  const std::vector<Pose> path = readPath(a);
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_EQ(path.front().p, pb.start.p);
+  EXPECT_EQ(path.back().p, pb.goal.p);
+  const MeshChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
+  for (std::size_t i = 1; i < path.size(); ++i)
+    EXPECT_TRUE(checker.checkMotion(path[i - 1], path[i], 0.1)) << "motion " << i;
+
+  const auto none = scratch() / "rrt_none.path";
+  const PlanRun rn = plan(quoted(enclosedGoalCfg()) + " --planner rrtconnect --time-limit " +
+                          testing::scaledSeconds(0.5) + " --json --out " + quoted(none));
+  ASSERT_EQ(rn.status, 1) << rn.err << rn.out;
+  EXPECT_EQ(nlohmann::json::parse(rn.out)["status"], "timeout");
+  EXPECT_FALSE(std::filesystem::exists(none));
+}
+
 // A time limit past the clock's range is no limit: the run solves instead of timing out at once
 // (Deadline once overflowed into the past). No duration is asserted.
 TEST(PlanCli, ATimeLimitTooLargeForTheClockIsNoLimit) {
@@ -210,7 +240,8 @@ TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
       {kEasy + " --rotation-weight -1", "--rotation-weight: must be a finite number >= 0, got -1"},
       {kEasy + " --rotation-weight inf",
        "--rotation-weight: must be a finite number >= 0, got inf"},
-      {kEasy + " --planner rrt", "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)"},
+      {kEasy + " --planner rrt",
+       "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)"},
       {kEasy + " --sampler magic", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
       {kEasy + " --sampler magic:band=2", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
       {kEasy + " --sampler uniform:band=2",

@@ -28,7 +28,12 @@ std::unique_ptr<Planner> plannerFor(const std::string& name, const SyntheticProb
   return makePlanner(name, std::move(ctx), config);
 }
 
-void expectValidSolution(const PlanResult& r, const SyntheticProblem& p) {
+// The tree planners (RRT-Connect) draw one target an iteration, not batches of samples.
+bool isTree(const std::string& name) { return name == "rrtconnect"; }
+
+// `checked`: the call checked something (a tree planner's second call returns the solution its
+// trees hold without a check).
+void expectValidSolution(const PlanResult& r, const SyntheticProblem& p, bool checked = true) {
   ASSERT_EQ(r.status, PlanStatus::kSolved) << toString(r.status);
   ASSERT_GE(r.path.size(), 2u);
   EXPECT_EQ(r.path.front().p, p.start.p);
@@ -39,7 +44,9 @@ void expectValidSolution(const PlanResult& r, const SyntheticProblem& p) {
   EXPECT_EQ(r.stats.path_states, r.path.size());
   EXPECT_DOUBLE_EQ(r.stats.path_length, pathLength(p.checker->space(), r.path));
   EXPECT_GE(r.stats.roadmap_vertices, 2u);
-  EXPECT_GT(r.stats.checks.state_checks, 0u);
+  if (checked) {
+    EXPECT_GT(r.stats.checks.state_checks, 0u);
+  }
 }
 
 bool samePath(const std::vector<Pose>& a, const std::vector<Pose>& b) {
@@ -57,14 +64,22 @@ TEST_P(PlannerContract, SolveSolveAgainClearSolve) {
   EXPECT_EQ(planner->name(), GetParam());
   const PlanResult first = planner->solve(Deadline(kGenerous));
   expectValidSolution(first, p);
-  EXPECT_GE(first.stats.batches, 1u);  // the wall blocks the straight line
-  EXPECT_EQ(first.stats.samples_drawn, first.stats.batches * PlannerConfig{}.batch_size);
-  EXPECT_EQ(first.stats.sampler.calls, first.stats.samples_drawn);
+  EXPECT_GE(first.stats.samples_drawn, 1u);  // the wall blocks the straight line
+  if (isTree(GetParam())) {
+    // Targets: the sampler's valid poses and unchecked uniform ones, one an iteration.
+    EXPECT_LE(first.stats.sampler.calls, first.stats.samples_drawn);
+    EXPECT_EQ(first.stats.samples_drawn / PlannerConfig{}.batch_size, first.stats.batches);
+    EXPECT_EQ(first.stats.roadmap_edges + 2, first.stats.roadmap_vertices);  // two trees
+  } else {
+    EXPECT_GE(first.stats.batches, 1u);
+    EXPECT_EQ(first.stats.samples_drawn, first.stats.batches * PlannerConfig{}.batch_size);
+    EXPECT_EQ(first.stats.sampler.calls, first.stats.samples_drawn);
+  }
   EXPECT_EQ(first.stats.sampler.calls - first.stats.sampler.successes, first.stats.samples_failed);
   EXPECT_GE(first.stats.sampler.attempts, first.stats.sampler.calls);
 
   const PlanResult again = planner->solve(Deadline(kGenerous));  // continues the roadmap
-  expectValidSolution(again, p);
+  expectValidSolution(again, p, !isTree(GetParam()));
   EXPECT_EQ(again.stats.batches, 0u);
   EXPECT_GE(again.stats.roadmap_vertices, first.stats.roadmap_vertices);
 
@@ -189,7 +204,7 @@ TEST_P(PlannerContract, NeverReturnsAPathThatFailsTheFineCheck) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract,
-                         ::testing::Values("prm", "lazyprm", "prmstar"),
+                         ::testing::Values("prm", "lazyprm", "prmstar", "rrtconnect"),
                          [](const auto& info) { return info.param; });
 
 TEST(LazyPrm, ChecksOnlyTheEdgesOfCandidatePaths) {
@@ -207,13 +222,14 @@ TEST(LazyPrm, ChecksOnlyTheEdgesOfCandidatePaths) {
 }
 
 TEST(PlannerFactory, NamesAndErrors) {
-  EXPECT_EQ(plannerNames(), (std::vector<std::string>{"prm", "lazyprm", "prmstar"}));
+  EXPECT_EQ(plannerNames(), (std::vector<std::string>{"prm", "lazyprm", "prmstar", "rrtconnect"}));
+  EXPECT_EQ(roadmapPlannerNames(), (std::vector<std::string>{"prm", "lazyprm", "prmstar"}));
   const auto p = testing::wallWithHole();
   try {
     (void)plannerFor("rrt", p);
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "unknown planner 'rrt' (valid: prm, lazyprm, prmstar)");
+    EXPECT_STREQ(e.what(), "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)");
   }
   // Threads: 1..maxThreads(), in the words of core/checks.h (checks_test has them).
   for (const auto threads : {0u, static_cast<unsigned>(maxThreads() + 1)}) {

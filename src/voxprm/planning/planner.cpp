@@ -4,6 +4,7 @@
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
 #include "voxprm/planning/prm.h"
+#include "voxprm/planning/rrt_connect.h"
 
 namespace voxprm {
 
@@ -21,7 +22,9 @@ std::string_view toString(PlanStatus status) {
   return "unknown";
 }
 
-std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar"}; }
+std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar", "rrtconnect"}; }
+
+std::vector<std::string> roadmapPlannerNames() { return {"prm", "lazyprm", "prmstar"}; }
 
 void validatePlannerConfig(const PlannerConfig& config) {
   requireThreadCount("planner threads", config.threads);
@@ -37,6 +40,7 @@ std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext cont
   VOXPRM_DEMAND(context.checker != nullptr, "a planner needs a collision checker");
   VOXPRM_DEMAND(context.sampler != nullptr, "a planner needs a sampler allocator");
   requireKnown("planner", name, plannerNames());
+  if (name == "rrtconnect") return std::make_unique<RrtConnect>(std::move(context), config);
   PrmVariant variant = PrmVariant::kPrm;
   if (name == "prm") {
     variant = PrmVariant::kPrm;

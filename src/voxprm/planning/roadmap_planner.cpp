@@ -54,7 +54,7 @@ std::string_view toString(QueryStatus status) {
 }
 
 PrmVariant prmVariant(std::string_view name) {
-  requireKnown("planner", name, plannerNames());
+  requireKnown("planner", name, roadmapPlannerNames());
   if (name == "lazyprm") return PrmVariant::kLazyPrm;
   if (name == "prmstar") return PrmVariant::kPrmStar;
   return PrmVariant::kPrm;
