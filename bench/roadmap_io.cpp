@@ -8,10 +8,18 @@
 //                           [--threads 2] [--revalidate-scale 0.1] [--problems Easy,cubicles,...]
 //                           [--io-only]
 //                           [--queries-only] [--dir /tmp]
+//   voxprm_bench_roadmap_io --load a.vxr,b.vxr [--queries 200] [--threads 2]
+//
+// --load queries saved roadmaps (each for the cfg stored in it) instead of growing them: the
+// way to measure roadmaps of 10^5 and more vertices, built once by `voxprm roadmap build`.
+// Per query: total, connect and graph search (A*, PlanStats::graph_search_s) times, median and
+// p99, the graph search's share of all query time, and the roadmap path's length against the
+// straight line (before shortcutting). --csv FILE appends one row per query.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -41,6 +49,8 @@ struct Args {
                                     "Apartment", "alpha-1.5", "bugtrap"};
   bool io{true};
   bool query{true};
+  std::vector<std::string> load;  // saved roadmaps to query instead of growing
+  std::string csv;                // per-query rows written here when set
   std::filesystem::path dir{std::filesystem::temp_directory_path()};
 };
 
@@ -130,80 +140,118 @@ Pose randomValid(const CollisionChecker& checker, Rng& rng) {
   }
 }
 
+/// One row of the query latency table: `queries` random valid pairs (Rng(1)) and the cfg's own
+/// start/goal, answered on `planner` as it stands.
+void queryRow(const Args& a, const std::string& name, const Problem& pb,
+              const CollisionChecker& checker, RoadmapPlanner& planner) {
+  Rng rng(1);
+  std::vector<std::pair<Pose, Pose>> queries{{pb.start, pb.goal}};
+  for (int i = 0; i < a.queries; ++i) {
+    const Pose s = randomValid(checker, rng);
+    queries.push_back({s, randomValid(checker, rng)});
+  }
+  const std::size_t vertices = planner.roadmap().vertexCount();
+  const std::size_t edges = planner.roadmap().edgeCount();
+  const std::size_t components = planner.componentCount();
+  std::vector<double> all, solved, connect, graph, rest, reval, states, detour, searches;
+  double total_ms = 0, graph_ms = 0, cfg_ms = 0;
+  bool cfg_solved = false;
+  const Se3Space& space = checker.space();
+  std::ofstream csv;
+  if (!a.csv.empty()) {
+    const bool fresh = !std::filesystem::exists(a.csv);
+    csv.open(a.csv, std::ios::app);
+    if (fresh)
+      csv << "roadmap,query,status,total_ms,connect_ms,search_ms,graph_search_ms,searches,"
+             "rejected_paths,roadmap_path_length,path_length,straight_line\n";
+  }
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const auto& [s, g] = queries[i];
+    const QueryResult r = planner.query(s, g, Deadline(10.0));
+    if (csv.is_open())
+      csv << name << "," << i << "," << toString(r.status) << "," << ms(r.stats.total_s) << ","
+          << ms(r.stats.connect_s) << "," << ms(r.stats.search_s) << ","
+          << ms(r.stats.search.graph_search_s) << "," << r.stats.search.queries << ","
+          << r.stats.search.rejected_paths << "," << r.stats.search.roadmap_path_length << ","
+          << r.stats.path_length << "," << space.distance(s, g) << "\n";
+    all.push_back(ms(r.stats.total_s));
+    connect.push_back(ms(r.stats.connect_s));
+    total_ms += ms(r.stats.total_s);
+    graph_ms += ms(r.stats.search.graph_search_s);
+    if (i == 0) {
+      cfg_ms = ms(r.stats.total_s);
+      cfg_solved = r.solved();
+    }
+    if (!r.solved()) continue;
+    solved.push_back(ms(r.stats.total_s));
+    graph.push_back(ms(r.stats.search.graph_search_s));
+    searches.push_back(static_cast<double>(r.stats.search.queries));
+    // The final fine check of the path returned, measured apart; the rest of the search is the
+    // shortcut (and rejected candidates' checks).
+    Stopwatch w;
+    (void)invalidSegments(checker, r.path, planner.config().revalidate_scale, a.threads);
+    reval.push_back(ms(w.seconds()));
+    rest.push_back(std::max(0.0, ms(r.stats.search_s) - reval.back() - graph.back()));
+    states.push_back(static_cast<double>(r.path.size()));
+    const double straight = space.distance(s, g);
+    if (straight > 0) detour.push_back(r.stats.search.roadmap_path_length / straight);
+  }
+  auto q = [](const std::vector<double>& v, double at, int digits = 2) {
+    return v.empty() ? std::string("-") : fmt(quantile(v, at), digits);
+  };
+  std::cout << "| " << name << " | " << vertices << " | " << edges << " | " << components << " | "
+            << solved.size() << " / " << queries.size() << " | " << q(all, 0.5) << " / "
+            << q(all, 0.99) << " | " << q(solved, 0.5) << " / " << q(solved, 0.99) << " | "
+            << q(connect, 0.5) << " | " << q(graph, 0.5) << " / " << q(graph, 0.99) << " | "
+            << fmt(total_ms > 0 ? 100.0 * graph_ms / total_ms : 0.0, 0) << " % | " << q(rest, 0.5)
+            << " | " << q(reval, 0.5) << " | " << q(searches, 0.5, 0) << " | " << q(detour, 0.5)
+            << " / " << q(detour, 0.9) << " | " << q(states, 0.5, 0) << " | " << fmt(cfg_ms, 2)
+            << (cfg_solved ? "" : " (unsolved)") << " |\n"
+            << std::flush;
+}
+
+void tableHead() {
+  std::cout << "| problem | vertices | edges | components | solved | all: median / p99 (ms) | "
+               "solved: median / p99 (ms) | connect (ms) | graph search: median / p99 (ms) | "
+               "graph search share of all | shortcut (ms) | re-validation (ms) | searches | "
+               "roadmap path / straight line: median / p90 | path states | cfg query (ms) |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+}
+
 void queryBenchmark(const Args& a) {
   std::cout << "### Query latency (" << a.queries
             << " random valid start/goal pairs + the cfg's own, seed 1; roadmaps grown for "
             << fmt(a.build_s, 0) << " s with the voxel sampler, PRM, " << a.threads
-            << " threads, re-validation scale " << a.revalidate_scale << ")\n\n"
-            << "| problem | vertices | edges | components | solved | all: median / p90 (ms) | "
-               "solved: median / p90 (ms) | connect (ms) | A* (ms) | shortcut (ms) | "
-               "re-validation (ms) | of it, end segments (ms) | path states | cfg query (ms) |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+            << " threads, re-validation scale " << a.revalidate_scale << ")\n\n";
+  tableHead();
   for (const std::string& name : a.problems) {
     const Problem pb = loadProblem(kData / (name + ".cfg"));
     RoadmapOptions o;
     o.threads = a.threads;
     o.revalidate_scale = a.revalidate_scale;
     ProblemRoadmap roadmap(pb, o);
-    RoadmapPlanner& planner = roadmap.planner();
     PlanStats grow;
-    planner.growFor(Deadline(a.build_s), grow);
-    const CollisionChecker& checker = roadmap.checker();
-    Rng rng(1);
-    std::vector<std::pair<Pose, Pose>> queries{{pb.start, pb.goal}};
-    for (int i = 0; i < a.queries; ++i) {
-      const Pose s = randomValid(checker, rng);
-      queries.push_back({s, randomValid(checker, rng)});
-    }
-    std::vector<double> all, solved, connect, search, astar, reval, shortcut, ends, states;
-    double cfg_ms = 0;
-    bool cfg_solved = false;
-    for (std::size_t i = 0; i < queries.size(); ++i) {
-      const auto& [s, g] = queries[i];
-      const QueryResult r = planner.query(s, g, Deadline(10.0));
-      all.push_back(ms(r.stats.total_s));
-      connect.push_back(ms(r.stats.connect_s));
-      if (i == 0) {
-        cfg_ms = ms(r.stats.total_s);
-        cfg_solved = r.solved();
-      }
-      if (!r.solved()) continue;
-      solved.push_back(ms(r.stats.total_s));
-      search.push_back(ms(r.stats.search_s));
-      // The search's parts, measured apart: the final fine check of the path returned, and A*
-      // between the roadmap vertices nearest to start and goal.
-      Stopwatch w;
-      (void)invalidSegments(checker, r.path, planner.config().revalidate_scale, a.threads);
-      reval.push_back(ms(w.seconds()));
-      // The share of the first and last segments (those leaving the query poses).
-      w.reset();
-      const double scale = planner.config().revalidate_scale;
-      (void)checker.checkMotion(r.path[0], r.path[1], scale);
-      if (r.path.size() > 2)
-        (void)checker.checkMotion(r.path[r.path.size() - 2], r.path.back(), scale);
-      ends.push_back(ms(w.seconds()));
-      states.push_back(static_cast<double>(r.path.size()));
-      const auto ns = planner.builder().neighbors().nearest(s, 1);
-      const auto ng = planner.builder().neighbors().nearest(g, 1);
-      w.reset();
-      (void)planner.roadmap().shortestPath(ns[0].index, ng[0].index);
-      astar.push_back(ms(w.seconds()));
-      shortcut.push_back(std::max(0.0, search.back() - reval.back() - astar.back()));
-    }
-    auto med = [](const std::vector<double>& v) {
-      return v.empty() ? std::string("-") : fmt(quantile(v, 0.5), 2);
-    };
-    auto p90 = [](const std::vector<double>& v) {
-      return v.empty() ? std::string("-") : fmt(quantile(v, 0.9), 2);
-    };
-    std::cout << "| " << name << " | " << planner.roadmap().vertexCount() << " | "
-              << planner.roadmap().edgeCount() << " | " << planner.componentCount() << " | "
-              << solved.size() << " / " << queries.size() << " | " << med(all) << " / " << p90(all)
-              << " | " << med(solved) << " / " << p90(solved) << " | " << med(connect) << " | "
-              << med(astar) << " | " << med(shortcut) << " | " << med(reval) << " | " << med(ends)
-              << " | " << med(states) << " | " << fmt(cfg_ms, 2)
-              << (cfg_solved ? "" : " (unsolved)") << " |\n"
-              << std::flush;
+    roadmap.planner().growFor(Deadline(a.build_s), grow);
+    queryRow(a, name, pb, roadmap.checker(), roadmap.planner());
+  }
+  std::cout << "\n";
+}
+
+/// Query latency on saved roadmaps (`voxprm roadmap build ... --out file.vxr`), each loaded for
+/// the cfg stored in it.
+void loadedBenchmark(const Args& a) {
+  std::cout << "### Query latency on saved roadmaps (" << a.queries
+            << " random valid start/goal pairs + the cfg's own, seed 1; " << a.threads
+            << " threads)\n\n";
+  tableHead();
+  for (const std::string& file : a.load) {
+    Stopwatch w;
+    RoadmapFile contents = readRoadmapFile(file);
+    const Problem pb = loadProblem(contents.cfg_path);
+    ProblemRoadmap roadmap(pb, std::move(contents), file, a.threads);
+    std::cerr << file << ": loaded in " << fmt(w.seconds(), 2) << " s\n";
+    queryRow(a, pb.name + " (" + std::filesystem::path(file).filename().string() + ")", pb,
+             roadmap.checker(), roadmap.planner());
   }
   std::cout << "\n";
 }
@@ -247,12 +295,20 @@ int main(int argc, char** argv) {
       a.query = false;
     else if (k == "--queries-only")
       a.io = false;
+    else if (k == "--csv")
+      a.csv = value();
+    else if (k == "--load")
+      a.load = split(value());
     else if (k == "--dir")
       a.dir = value();
     else {
       std::cerr << "unknown option " << k << "\n";
       return 2;
     }
+  }
+  if (!a.load.empty()) {
+    loadedBenchmark(a);
+    return 0;
   }
   if (a.io) ioBenchmark(a);
   if (a.query) queryBenchmark(a);

@@ -44,7 +44,8 @@ TEST(PlanStats, TheTableReadsAndWritesTheFields) {
   EXPECT_EQ(s.roadmap_vertices, 1u);
   EXPECT_EQ(s.samples_drawn, 5u);
   EXPECT_EQ(s.sampler.validity_checks, 10u);
-  EXPECT_EQ(s.path_states, v - 1);
+  EXPECT_EQ(s.path_states, v - 2);
+  EXPECT_EQ(s.roadmap_path_length, v - 1);
   const PlanStats& c = s;
   double sum = 0;
   PlanStats::forEachField(

@@ -42,10 +42,14 @@ struct PlanStats {
   /// that checks a batch's edges and draws the next batch is split between them by busy time.
   double sampling_s{0.0};
   double connect_s{0.0};
-  double query_s{0.0};      ///< wall time in A*, lazy edge checks, shortcutting, re-validation
-  double solve_s{0.0};      ///< wall time of the whole call
-  double path_length{0.0};  ///< sum of Se3Space distances along the path (0 when unsolved)
+  double query_s{0.0};         ///< wall time in A*, lazy edge checks, shortcutting, re-validation
+  double graph_search_s{0.0};  ///< of query_s, wall time in the graph searches (A*) alone
+  double solve_s{0.0};         ///< wall time of the whole call
+  double path_length{0.0};     ///< sum of Se3Space distances along the path (0 when unsolved)
   std::size_t path_states{0};
+  /// Length of the roadmap path the returned path was shortcut from (0 when unsolved): the
+  /// graph's detour before smoothing, against the straight line.
+  double roadmap_path_length{0.0};
 
   /// Applies `f(name, value)` to every field but `checks`, in a fixed order: the one table that
   /// output writers (JSON, CSV, Python) iterate together with CheckCounters::forEachField, so
@@ -70,9 +74,11 @@ struct PlanStats {
     f("sampling_s", s.sampling_s);
     f("connect_s", s.connect_s);
     f("query_s", s.query_s);
+    f("graph_search_s", s.graph_search_s);
     f("solve_s", s.solve_s);
     f("path_length", s.path_length);
     f("path_states", s.path_states);
+    f("roadmap_path_length", s.roadmap_path_length);
   }
 };
 

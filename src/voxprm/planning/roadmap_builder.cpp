@@ -446,7 +446,9 @@ RoadmapBuilder::QueryOutcome RoadmapBuilder::findPath(std::uint32_t from, std::u
   for (bool first = true;; first = false) {
     if (!first && deadline.expired()) return QueryOutcome::kAborted;
     ++stats.queries;
+    const Stopwatch searching;
     const auto vertices = roadmap_.shortestPath(from, to);
+    stats.graph_search_s += searching.seconds();
     if (!vertices) {
       roadmap_.rebuildComponents();
       return QueryOutcome::kDisconnected;
@@ -486,12 +488,14 @@ RoadmapBuilder::QueryOutcome RoadmapBuilder::findPath(std::uint32_t from, std::u
     Rng rng = query_root_.fork(next_query_++);
     std::vector<Pose> smooth = shortcutPath(checker_, raw, rng, config_.shortcut_attempts);
     if (invalidSegments(checker_, smooth, config_.revalidate_scale, config_.threads).empty()) {
+      stats.roadmap_path_length = pathLength(checker_.space(), raw);
       path = std::move(smooth);
       return QueryOutcome::kFound;
     }
     ++stats.rejected_paths;
     const auto bad = invalidSegments(checker_, raw, config_.revalidate_scale, config_.threads);
     if (bad.empty()) {
+      stats.roadmap_path_length = pathLength(checker_.space(), raw);
       path = std::move(raw);
       return QueryOutcome::kFound;
     }
