@@ -8,7 +8,7 @@
 //                           [--threads 2] [--revalidate-scale 0.1] [--problems Easy,cubicles,...]
 //                           [--io-only]
 //                           [--queries-only] [--dir /tmp]
-//   voxprm_bench_roadmap_io --load a.vxr,b.vxr [--queries 200] [--threads 2]
+//   voxprm_bench_roadmap_io --load a.vxr,b.vxr [--queries 200] [--threads 2] [--landmarks 8]
 //
 // --load queries saved roadmaps (each for the cfg stored in it) instead of growing them: the
 // way to measure roadmaps of 10^5 and more vertices, built once by `voxprm roadmap build`.
@@ -51,6 +51,7 @@ struct Args {
   bool query{true};
   std::vector<std::string> load;  // saved roadmaps to query instead of growing
   std::string csv;                // per-query rows written here when set
+  unsigned landmarks{RoadmapPlanner::kDefaultLandmarks};
   std::filesystem::path dir{std::filesystem::temp_directory_path()};
 };
 
@@ -232,6 +233,8 @@ void queryBenchmark(const Args& a) {
     ProblemRoadmap roadmap(pb, o);
     PlanStats grow;
     roadmap.planner().growFor(Deadline(a.build_s), grow);
+    roadmap.planner().setLandmarks(a.landmarks);
+    roadmap.planner().prepareQueries();
     queryRow(a, name, pb, roadmap.checker(), roadmap.planner());
   }
   std::cout << "\n";
@@ -249,7 +252,12 @@ void loadedBenchmark(const Args& a) {
     RoadmapFile contents = readRoadmapFile(file);
     const Problem pb = loadProblem(contents.cfg_path);
     ProblemRoadmap roadmap(pb, std::move(contents), file, a.threads);
-    std::cerr << file << ": loaded in " << fmt(w.seconds(), 2) << " s\n";
+    const double load_s = w.seconds();
+    w.reset();
+    roadmap.planner().setLandmarks(a.landmarks);
+    roadmap.planner().prepareQueries();
+    std::cerr << file << ": loaded in " << fmt(load_s, 2) << " s, " << a.landmarks
+              << " landmarks in " << fmt(w.seconds(), 2) << " s\n";
     queryRow(a, pb.name + " (" + std::filesystem::path(file).filename().string() + ")", pb,
              roadmap.checker(), roadmap.planner());
   }
@@ -295,6 +303,8 @@ int main(int argc, char** argv) {
       a.query = false;
     else if (k == "--queries-only")
       a.io = false;
+    else if (k == "--landmarks")
+      a.landmarks = static_cast<unsigned>(std::stoul(value()));
     else if (k == "--csv")
       a.csv = value();
     else if (k == "--load")

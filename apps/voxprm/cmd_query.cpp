@@ -47,6 +47,7 @@ struct QueryReport {
   std::string roadmap{}, cfg{};
   std::string problem{};  // the problem's name
   double load_s{0.0}, save_s{0.0};
+  double landmarks_s{0.0};  // of load_s: the graph search's landmark distances
   std::size_t roadmap_vertices{0}, roadmap_edges{0};  // after the queries
   bool grew{false};                                   // and was saved again
   struct Answer {
@@ -93,8 +94,13 @@ QueryReport computeQuery(const QueryOptions& o) {
   const Problem pb = loadProblem(report.cfg);
   report.problem = pb.name;
   ProblemRoadmap roadmap(pb, std::move(contents), o.file, static_cast<unsigned>(o.threads));
-  report.load_s = loading.seconds();
   RoadmapPlanner& planner = roadmap.planner();
+  {
+    const Stopwatch preparing;
+    planner.prepareQueries();  // landmark distances for the graph search
+    report.landmarks_s = preparing.seconds();
+  }
+  report.load_s = loading.seconds();
   const std::uint64_t samples_before = planner.samplesDrawn();
 
   std::optional<OutputFolder> folder;
@@ -140,6 +146,7 @@ void printJson(const QueryReport& report) {
   j["cfg"] = report.cfg;
   j["problem"] = report.problem;
   j["load_s"] = report.load_s;
+  j["landmarks_s"] = report.landmarks_s;
   j["roadmap_vertices"] = report.roadmap_vertices;
   j["roadmap_edges"] = report.roadmap_edges;
   putRoadmapAliases(j);

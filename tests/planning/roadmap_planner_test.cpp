@@ -39,9 +39,9 @@ StateSamplerAllocator uniform(const SyntheticProblem& p) {
 
 bool samePose(const Pose& a, const Pose& b) { return a.p == b.p && a.q.coeffs() == b.q.coeffs(); }
 
-// ---- Roadmap::truncate and components -------------------------------------------------------
+// ---- Roadmap::checkpoint, rollback, truncate and components ---------------------------------
 
-TEST(RoadmapTruncate, RemovesTemporaryVerticesAndRestoresComponents) {
+TEST(RoadmapCheckpoint, RollbackRemovesTemporaryVerticesAndRestoresComponents) {
   const Se3Space space(testing::cube(0, 10));
   Roadmap map(space);
   Rng rng(7);
@@ -53,7 +53,7 @@ TEST(RoadmapTruncate, RemovesTemporaryVerticesAndRestoresComponents) {
   const EdgeSet before = edgeSet(map);
   const auto labels_before = map.componentLabels();
   const std::size_t edges_before = map.edgeCount();
-  const auto saved = map.componentState();
+  map.checkpoint();
 
   // Two temporary vertices that bridge every component, and an edge between them.
   const auto s = map.addVertex(at(1, 1, 1)), g = map.addVertex(at(2, 2, 2));
@@ -63,7 +63,8 @@ TEST(RoadmapTruncate, RemovesTemporaryVerticesAndRestoresComponents) {
   ASSERT_EQ(map.componentCount(), 1u);
   ASSERT_TRUE(map.maybeConnected(0, 1));
 
-  map.truncate(40, &saved);
+  map.rollback();
+  EXPECT_FALSE(map.checkpointActive());
   EXPECT_EQ(map.vertexCount(), 40u);
   EXPECT_EQ(map.edgeCount(), edges_before);
   EXPECT_EQ(edgeSet(map), before);
@@ -73,6 +74,35 @@ TEST(RoadmapTruncate, RemovesTemporaryVerticesAndRestoresComponents) {
       EXPECT_EQ(map.maybeConnected(u, v), labels_before[u] == labels_before[v]) << u << " " << v;
   // The shortest path between two chains goes nowhere now.
   EXPECT_FALSE(map.shortestPath(0, 1).has_value());
+}
+
+TEST(RoadmapCheckpoint, RollbackAfterARebuildRebuildsWithoutTheTemporaryVertices) {
+  const Se3Space space(testing::cube(0, 10));
+  Roadmap map(space);
+  for (int i = 0; i < 6; ++i) map.addVertex(at(i, 0, 0));
+  map.addEdge(0, 1, EdgeState::kValid);
+  map.addEdge(2, 3, EdgeState::kValid);
+  map.addEdge(4, 5, EdgeState::kValid);
+  const auto labels_before = map.componentLabels();
+  map.checkpoint();
+  EXPECT_THROW(map.checkpoint(), InternalError);
+  EXPECT_THROW(map.truncate(6), InternalError);
+  const auto s = map.addVertex(at(1, 1, 1));
+  map.addEdge(s, 1, EdgeState::kValid);
+  map.addEdge(s, 2, EdgeState::kValid);
+  map.addEdge(s, 4, EdgeState::kValid);
+  map.removeEdge(0, 1);
+  map.rebuildComponents();  // as findPath does when it finds no path
+  EXPECT_FALSE(map.maybeConnected(0, 1));
+  EXPECT_TRUE(map.maybeConnected(1, 5));
+  map.rollback();
+  EXPECT_THROW(map.rollback(), InternalError);
+  EXPECT_EQ(map.vertexCount(), 6u);
+  EXPECT_EQ(map.edgeCount(), 2u);
+  for (std::uint32_t u = 0; u < 6; ++u)
+    for (std::uint32_t v = 0; v < 6; ++v)
+      EXPECT_EQ(map.maybeConnected(u, v), map.componentLabels()[u] == map.componentLabels()[v]);
+  EXPECT_NE(map.componentLabels(), labels_before);  // 0-1 went
 }
 
 TEST(RoadmapTruncate, WithoutSavedStateRebuildsExactComponents) {
@@ -171,6 +201,49 @@ TEST_P(RoadmapPlannerVariants, QueriesLeaveTheRoadmapAsItWas) {
 INSTANTIATE_TEST_SUITE_P(All, RoadmapPlannerVariants,
                          ::testing::Values("prm", "lazyprm", "prmstar"),
                          [](const auto& info) { return info.param; });
+
+// The landmarks only speed the graph search up: with or without them (or after growth left
+// too many vertices uncovered for them), every query gives the same answer, path and counters.
+TEST(RoadmapPlanner, LandmarksChangeNoAnswer) {
+  const auto p = testing::wallWithHole();
+  PlannerConfig config;
+  config.seed = 5;
+  RoadmapPlanner with(PrmVariant::kPrm, *p.checker, uniform(p), config);
+  RoadmapPlanner without(PrmVariant::kPrm, *p.checker, uniform(p), config);
+  without.setLandmarks(0);
+  PlanStats stats;
+  with.growTo(640, Deadline(kGenerous), stats);
+  without.growTo(640, Deadline(kGenerous), stats);
+  with.prepareQueries();
+  EXPECT_EQ(with.roadmap().landmarkCount(), RoadmapPlanner::kDefaultLandmarks);
+  EXPECT_EQ(without.roadmap().landmarkCount(), 0u);
+  Rng rng(9);
+  auto validPose = [&] {
+    for (;;) {
+      const Pose x{rng.inBox(p.checker->space().bounds()), rng.rotation()};
+      if (p.checker->isValid(x)) return x;
+    }
+  };
+  for (int q = 0; q < 40; ++q) {
+    if (q == 20) {  // grown past what the landmarks cover: the search ignores them, then
+      with.growTo(640 + 32 * 10, Deadline(kGenerous), stats);  // the next query recomputes
+      without.growTo(640 + 32 * 10, Deadline(kGenerous), stats);
+      ASSERT_GT(with.roadmap().vertexCount() - with.roadmap().landmarkCoverage(),
+                Roadmap::kLandmarkMaxUncovered);
+    }
+    const Pose s = validPose(), g = validPose();
+    const QueryResult a = with.query(s, g, Deadline(kGenerous));
+    const QueryResult b = without.query(s, g, Deadline(kGenerous));
+    ASSERT_EQ(a.status, b.status) << q;
+    ASSERT_EQ(a.path.size(), b.path.size()) << q;
+    for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_TRUE(samePose(a.path[i], b.path[i]));
+    EXPECT_EQ(a.stats.search.roadmap_path_length, b.stats.search.roadmap_path_length);
+    EXPECT_EQ(a.stats.search.checks, b.stats.search.checks) << q;
+    EXPECT_EQ(a.stats.search.queries, b.stats.search.queries) << q;
+    EXPECT_EQ(edgeSet(with.roadmap()), edgeSet(without.roadmap())) << q;
+  }
+  EXPECT_EQ(with.roadmap().landmarkCoverage(), with.roadmap().vertexCount());
+}
 
 TEST(RoadmapPlanner, AStartTouchingTwoComponentsDoesNotMergeThem) {
   // Open space, two clusters of vertices without an edge between them; the query's start and

@@ -1,6 +1,7 @@
 #pragma once
 // The roadmap graph shared by the PRM variants: poses, undirected weighted edges that may be
-// unchecked (LazyPRM) or checked, union-find components, and A*.
+// unchecked (LazyPRM) or checked, union-find components, and shortest paths (bidirectional A*,
+// with landmark lower bounds once computed). See roadmap.cpp for the search and its bounds.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -32,6 +33,10 @@ class Roadmap {
   [[nodiscard]] std::size_t vertexCount() const { return poses_.size(); }
   [[nodiscard]] std::size_t edgeCount() const { return edge_count_; }
   [[nodiscard]] const Pose& pose(std::uint32_t v) const { return poses_[v]; }
+  /// The edge weight of u-v as stored: the space's distance between the poses.
+  [[nodiscard]] double weight(std::uint32_t u, std::uint32_t v) const {
+    return space_.distance(poses_[u], poses_[v]);
+  }
 
   /// Union-find connectivity. Exact while no edge was removed since the last rebuild;
   /// afterwards it may say "connected" for vertices that no longer are (never the reverse).
@@ -39,29 +44,55 @@ class Roadmap {
   /// Recomputes the components from the current edges (O(V + E)).
   void rebuildComponents();
 
-  /// The union-find state, to undo temporary vertices with truncate().
-  struct ComponentState {
-    std::vector<std::uint32_t> parent;
-    std::vector<std::uint32_t> rank;
-  };
-  /// A copy of the union-find state (O(V)).
-  [[nodiscard]] ComponentState componentState() const { return {parent_, rank_}; }
-  /// Removes the vertices n.. and every edge that touches them. The components are restored
-  /// from `saved` (taken when the roadmap had n vertices: O(n + edges removed)), or rebuilt
-  /// without it (O(V + E)). Either way they are never less exact than before the vertices were
-  /// added. @pre n <= vertexCount(), saved (when given) has n entries (else InternalError)
-  void truncate(std::size_t n, const ComponentState* saved = nullptr);
+  /// Starts a temporary extension (a query's start and goal): the vertices added from now on
+  /// and the union-find's changes are recorded, so that rollback() undoes them in time
+  /// proportional to what was added (not O(V), as a copy of the union-find would cost).
+  /// @pre no checkpoint active (else InternalError)
+  void checkpoint();
+  /// Removes the vertices added since checkpoint() and every edge that touches them, and
+  /// restores the union-find as it was at checkpoint() (rebuilt, O(V + E), when
+  /// rebuildComponents() ran since). Either way it is never less exact than at checkpoint().
+  /// @pre a checkpoint is active (else InternalError)
+  void rollback();
+  [[nodiscard]] bool checkpointActive() const { return checkpoint_active_; }
+  /// Removes the vertices n.. and every edge that touches them, and rebuilds the components
+  /// (O(V + E)). @pre n <= vertexCount() and no checkpoint active (else InternalError)
+  void truncate(std::size_t n);
   /// Exact component labels from the current edges: each vertex gets the smallest vertex index
   /// of its component (O(V + E)).
   [[nodiscard]] std::vector<std::uint32_t> componentLabels() const;
   /// The number of connected components of the current edges (O(V + E)).
   [[nodiscard]] std::size_t componentCount() const;
 
-  /// A* from `from` to `to` with the SE(3) distance as heuristic (admissible and consistent:
-  /// it is a metric and the edge weights are that metric). Ties broken by vertex index, so the
-  /// result is deterministic. @return the vertex sequence, or nullopt when unreachable.
+  /// A shortest path from `from` to `to` (edge weights: the space's distance): bidirectional
+  /// A* with an average potential, whose lower bounds are the SE(3) distance and, once
+  /// computeLandmarks() ran, landmark bounds (see roadmap.cpp). Exact: the path's length is
+  /// the graph's shortest (up to rounding); deterministic (heap ties broken by vertex index).
+  /// Not const: it reuses scratch space held by the roadmap, so one search at a time.
+  /// @return the vertex sequence, or nullopt when unreachable.
   [[nodiscard]] std::optional<std::vector<std::uint32_t>> shortestPath(std::uint32_t from,
-                                                                       std::uint32_t to) const;
+                                                                       std::uint32_t to);
+  /// Vertices the last shortestPath() expanded (both directions).
+  [[nodiscard]] std::size_t lastSearchExpansions() const { return search_.expanded; }
+
+  /// Computes landmark distances for shortestPath's bounds (ALT: Goldberg & Harrelson 2005):
+  /// `count` landmarks in each component, chosen farthest-first, and every vertex's graph
+  /// distance to each (count + 1 passes of Dijkstra over the whole graph; count doubles a
+  /// vertex). They stay valid as edges are removed and as vertices are added (the search
+  /// bounds paths through the new ones by the SE(3) distance); adding an edge between two
+  /// vertices both older than the landmarks drops them. count == 0 drops them.
+  void computeLandmarks(unsigned count);
+  [[nodiscard]] unsigned landmarkCount() const { return landmarks_.count; }
+  /// Vertices added since the landmarks beyond which shortestPath ignores them (a search
+  /// bounds paths through them by a small graph of their own: roadmap.cpp).
+  static constexpr std::size_t kLandmarkMaxUncovered = 128;
+  /// Vertices that have landmark distances (those that existed when they were computed).
+  [[nodiscard]] std::size_t landmarkCoverage() const { return landmarks_.covered; }
+  /// Graph distance from vertex v to its component's landmark l, as computed (may be stale:
+  /// larger distances since edges were removed). @pre l < landmarkCount(), v covered
+  [[nodiscard]] double landmarkDistance(std::uint32_t v, unsigned l) const {
+    return landmarks_.dist[static_cast<std::size_t>(v) * landmarks_.count + l];
+  }
 
   /// Calls f(u, v, state) once per edge (u < v), in vertex order.
   template <class F>
@@ -70,15 +101,76 @@ class Roadmap {
       for (const Arc& a : adjacency_[u])
         if (u < a.to) f(u, a.to, a.state);
   }
+  /// Calls f(v, weight, state) for each edge of u (in the order they were added).
+  template <class F>
+  void forEachNeighbor(std::uint32_t u, F&& f) const {
+    for (const Arc& a : adjacency_[u]) f(a.to, a.weight, a.state);
+  }
 
  private:
   struct Arc {
-    std::uint32_t to;
     double weight;
+    std::uint32_t to;
     EdgeState state;
   };
+  struct Landmarks {
+    unsigned count{0};
+    std::size_t covered{0};                // vertices 0..covered-1 have rows
+    std::vector<double> dist;              // covered x count, by vertex
+    std::vector<std::uint32_t> component;  // each covered vertex's component when computed
+  };
+  /// A search's lower bounds to one target (see roadmap.cpp): the covered vertices with an
+  /// edge to an uncovered one (portals; the target too when covered), each with a lower
+  /// bound on its distance to the target, and one for each uncovered vertex.
+  struct Portal {
+    std::uint32_t vertex;
+    std::uint32_t component;  // its component when the landmarks were computed
+    double rest;              // lower bound on its distance to the target
+  };
+  struct Target {
+    std::uint32_t vertex{0};
+    std::vector<Portal> portals;
+    std::vector<double> uncovered;  // lower bounds of vertices covered.., by index - covered
+  };
+  struct Label {
+    double g[2];
+    double potential;  // (h_to - h_from) / 2
+    std::uint32_t came[2];
+    std::uint32_t vertex;
+    bool closed[2];
+    bool pruned;  // a bound says it reaches neither end
+  };
+  /// Per-search state, kept to reuse its storage: labels of the vertices seen (an open-
+  /// addressing map vertex -> label), the two heaps and the targets.
+  struct Slot {
+    std::uint32_t vertex;
+    std::uint32_t label;
+    std::uint32_t generation;  // the slot is empty unless it is the search's
+  };
+  struct Search {
+    std::vector<Label> labels;
+    std::vector<Slot> slots;  // a power of two, at least twice the labels
+    int slot_shift{64};       // 64 - log2(slots)
+    std::uint32_t generation{0};
+    std::vector<std::pair<double, std::uint32_t>> heap[2];
+    Target to, from;
+    bool landmarks{false};
+    std::size_t expanded{0};
+  };
+
   [[nodiscard]] std::uint32_t find(std::uint32_t v);
+  void unite(std::uint32_t u, std::uint32_t v);
+  void setParent(std::uint32_t v, std::uint32_t p);
+  void bumpRank(std::uint32_t v);
   Arc* arc(std::uint32_t u, std::uint32_t v);
+  void removeFrom(std::size_t n);
+  void dropLandmarksFrom(std::size_t n);
+  /// The target's bounds; false when its bound graph is too large for them.
+  bool prepareTarget(Target& t, std::uint32_t vertex);
+  [[nodiscard]] double bound(std::uint32_t v, const Target& t) const;
+  std::uint32_t labelOf(std::uint32_t v);
+  /// Multi-source Dijkstra over the whole graph: distances from the nearest source.
+  [[nodiscard]] std::vector<double> distancesFrom(const std::vector<std::uint32_t>& sources) const;
 
   Se3Space space_;
   std::vector<Pose> poses_;
@@ -86,6 +178,17 @@ class Roadmap {
   std::vector<std::uint32_t> parent_;  // union-find
   std::vector<std::uint32_t> rank_;
   std::size_t edge_count_{0};
+  // checkpoint(): the vertex count then, and the union-find entries changed since (index,
+  // parent, rank before), unless a rebuild made them moot.
+  struct UnionFindChange {
+    std::uint32_t v, parent, rank;
+  };
+  bool checkpoint_active_{false};
+  bool journal_valid_{false};
+  std::size_t checkpoint_n_{0};
+  std::vector<UnionFindChange> journal_;
+  Landmarks landmarks_;
+  Search search_;
 };
 
 }  // namespace voxprm

@@ -11,11 +11,11 @@
 // other when g is among s's k nearest. When union-find
 // says they may be connected, RoadmapBuilder::findPath runs A*, checks LazyPRM edges, shortcuts
 // and re-validates at the fine resolution (removing edges that fail). Then the roadmap is
-// truncated back to n vertices and the union-find state saved before the query is restored, so
-// the temporary edges cannot merge components. If findPath removed roadmap edges, the
-// components are rebuilt (exact again). With grow, a disconnected query adds one batch and
-// reconnects s and g (a new vertex may be among their nearest), until connected or the
-// deadline.
+// rolled back to n vertices and the union-find as it was before the query (Roadmap::checkpoint
+// records what the query changed), so the temporary edges cannot merge components. If findPath
+// removed roadmap edges, the components are rebuilt (exact again). With grow, a disconnected query
+// adds one batch and reconnects s and g (a new vertex may be among their nearest), until connected
+// or the deadline.
 //
 // Correctness: a reported path passed findPath's fine re-validation; its end vertices are s
 // and g, whose poses are the query's, so it starts and ends exactly there. The union-find
@@ -23,10 +23,16 @@
 // state (taken before the query, or rebuilt) is as exact as before. Truncation leaves the
 // roadmap's vertices all sampler draws, so samplesDrawn() still resumes the sample streams.
 //
+// Landmarks: before a query, prepareQueries() computes the roadmap's landmark distances
+// (Roadmap::computeLandmarks: setLandmarks() of them per component) when it has none or more
+// than kLandmarksStaleAfter vertices were added since (grown batches; the search ignores them
+// beyond that). They make the graph search explore about what the path needs rather than a
+// share of the roadmap (docs/benchmarks.md, "Query latency"); they cost count + 1 Dijkstra
+// passes over the roadmap, once per load.
+//
 // Cost per query: 2 k-NN searches (sub-linear), at most 2k + 1 motion checks (about one per
-// component met among the k nearest when the motions are free), an O(V) copy of the
-// union-find state (twice), and findPath (A* is O(E log V) in the worst case, usually far
-// less with the SE(3) heuristic).
+// component met among the k nearest when the motions are free), the union-find changes undone,
+// and findPath (bidirectional A*: what it explores, not O(V) - see roadmap.cpp).
 #include "voxprm/planning/roadmap_planner.h"
 
 #include <algorithm>
@@ -200,9 +206,10 @@ QueryResult RoadmapPlanner::query(const Pose& start, const Pose& goal, const Dea
   Roadmap& map = builder_.roadmap();
   for (;;) {
     if (deadline.expired()) return finish(QueryStatus::kTimeout);
+    prepareQueries();
     const std::size_t n = map.vertexCount();
     const std::size_t edges_before = map.edgeCount();
-    const Roadmap::ComponentState saved = map.componentState();
+    map.checkpoint();
     const auto [se, ge] = connect(start, goal, st);
     st.start_edges = se;
     st.goal_edges = ge;
@@ -213,7 +220,7 @@ QueryResult RoadmapPlanner::query(const Pose& start, const Pose& goal, const Dea
       outcome = builder_.findPath(s, g, deadline, st.search, result.path);
       st.search_s += watch.seconds();
     }
-    map.truncate(n, &saved);
+    map.rollback();
     if (map.edgeCount() != edges_before) map.rebuildComponents();  // findPath removed edges
     if (outcome == RoadmapBuilder::QueryOutcome::kFound) return finish(QueryStatus::kSolved);
     if (outcome == RoadmapBuilder::QueryOutcome::kAborted) return finish(QueryStatus::kTimeout);
@@ -245,6 +252,23 @@ void RoadmapPlanner::restore(std::span<const Pose> poses, std::span<const Roadma
   for (const RoadmapEdge& e : edges) map.addNewEdge(e.u, e.v, e.state);
   builder_.setSamplesDrawn(samples_drawn);
   builder_.setQueriesRun(queries_run);
+}
+
+void RoadmapPlanner::prepareQueries() {
+  Roadmap& map = builder_.roadmap();
+  if (landmarks_ == 0) {
+    if (map.landmarkCount() > 0) map.computeLandmarks(0);
+    return;
+  }
+  if (map.landmarkCount() == landmarks_ &&
+      map.vertexCount() - map.landmarkCoverage() <= kLandmarksStaleAfter)
+    return;
+  map.computeLandmarks(landmarks_);
+}
+
+void RoadmapPlanner::setLandmarks(unsigned count) {
+  landmarks_ = count;
+  if (count == 0) builder_.roadmap().computeLandmarks(0);
 }
 
 std::vector<RoadmapEdge> RoadmapPlanner::edges() const {

@@ -115,6 +115,18 @@ class RoadmapPlanner {
   [[nodiscard]] QueryResult query(const Pose& start, const Pose& goal, const Deadline& deadline,
                                   bool grow = false);
 
+  /// Computes the roadmap's landmark distances for the graph search (Roadmap::computeLandmarks,
+  /// landmarks() per component) unless it has them and at most kLandmarksStaleAfter vertices
+  /// were added since. query() calls it first; call it after loading or growing to keep that
+  /// time out of the next query. O(landmarks() x (V + E) log V).
+  void prepareQueries();
+  /// Landmarks per component for the graph search (default kDefaultLandmarks; 0: SE(3)
+  /// bounds alone). Query results do not depend on it, only their times.
+  void setLandmarks(unsigned count);
+  [[nodiscard]] unsigned landmarks() const { return landmarks_; }
+  static constexpr unsigned kDefaultLandmarks = 8;
+  static constexpr std::size_t kLandmarksStaleAfter = Roadmap::kLandmarkMaxUncovered;
+
   /// Replaces the roadmap with stored vertices and edges and resumes the random streams.
   /// @pre every edge has u < v < poses.size() (else InternalError)
   void restore(std::span<const Pose> poses, std::span<const RoadmapEdge> edges,
@@ -141,6 +153,7 @@ class RoadmapPlanner {
                                               QueryStats& stats);
 
   RoadmapBuilder builder_;
+  unsigned landmarks_{kDefaultLandmarks};
 };
 
 /// "prm", "lazyprm", "prmstar" -> the variant.
