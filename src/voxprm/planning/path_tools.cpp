@@ -7,11 +7,19 @@
 #include <utility>
 
 #include "voxprm/core/parallel.h"
+#include "voxprm/core/timer.h"
 
 namespace voxprm {
 
 namespace {
 constexpr std::size_t kStateChunk = 16;
+// invalidSegments checks its first states on the calling thread, then the rest there too when
+// they should take less than kSerialSeconds at that pace: a state costs from a voxel lookup to
+// an FCL call (a microsecond to a few hundred), and starting and joining a thread costs about
+// 0.05 ms on an idle machine but milliseconds on a busy one (docs/benchmarks.md, "Query
+// latency"), so a short or well-certified path is checked faster alone.
+constexpr std::size_t kProbeStates = 64;
+constexpr double kSerialSeconds = 1e-3;
 }  // namespace
 
 double pathLength(const Se3Space& space, const std::vector<Pose>& path) {
@@ -64,9 +72,7 @@ std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
                                    ? 0
                                    : checker.segmentCount(path[i], path[i + 1], segment_scale));
   std::vector<char> bad(segments, 0);
-  // States near obstacles cost FCL calls and far ones a lookup, and they cluster along the
-  // path: chunks handed out as threads free up keep both busy.
-  parallelChunks(first.back(), threads, kStateChunk, [&](std::size_t b, std::size_t e, unsigned) {
+  auto check = [&](std::size_t b, std::size_t e, unsigned) {
     auto seg = static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) -
                                         first.begin() - 1);
     for (std::size_t k = b; k < e; ++k) {
@@ -79,7 +85,18 @@ std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
       // but still a race to the memory model): use an atomic_ref.
       if (!checker.isValid(x)) std::atomic_ref<char>(bad[seg]).store(1, std::memory_order_relaxed);
     }
-  });
+  };
+  // Every state is checked whatever the threads (no early exit), so the split changes no answer
+  // and no count: the first states alone, to see what the rest will cost.
+  const std::size_t states = first.back(), probe = std::min(states, kProbeStates);
+  const Stopwatch probing;
+  check(0, probe, 0);
+  const double per_state = probing.seconds() / static_cast<double>(std::max<std::size_t>(probe, 1));
+  const bool alone = static_cast<double>(states - probe) * per_state < kSerialSeconds;
+  // States near obstacles cost FCL calls and far ones a lookup, and they cluster along the
+  // path: chunks handed out as threads free up keep both busy.
+  parallelChunks(states - probe, alone ? 1 : threads, kStateChunk,
+                 [&](std::size_t b, std::size_t e, unsigned t) { check(probe + b, probe + e, t); });
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < segments; ++i)
     if (bad[i]) out.push_back(i);

@@ -28,7 +28,9 @@ namespace voxprm {
 /// itself) is checked, split evenly over `threads` threads by state rather than by segment: a
 /// shortcut path is a few long segments, and the fine re-check of one is most of the work. No
 /// early exit within a segment, so the answer and the check counts do not depend on the
-/// threads (a rejected path costs its whole fine check, which is rare).
+/// threads (a rejected path costs its whole fine check, which is rare). The first 64 states are
+/// checked on the calling thread, and the rest there too when at that pace they take under a
+/// millisecond (a thread would cost about as much to start on a busy machine).
 [[nodiscard]] std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
                                                        const std::vector<Pose>& path,
                                                        double segment_scale, unsigned threads);
