@@ -164,7 +164,8 @@ void queryRow(const Args& a, const std::string& name, const Problem& pb,
     csv.open(a.csv, std::ios::app);
     if (fresh)
       csv << "roadmap,query,status,total_ms,connect_ms,search_ms,graph_search_ms,searches,"
-             "rejected_paths,roadmap_path_length,path_length,straight_line\n";
+             "rejected_paths,roadmap_path_length,path_length,straight_line,path_states,"
+             "state_checks,fcl_calls,revalidation_ms\n";
   }
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const auto& [s, g] = queries[i];
@@ -174,7 +175,14 @@ void queryRow(const Args& a, const std::string& name, const Problem& pb,
           << ms(r.stats.connect_s) << "," << ms(r.stats.search_s) << ","
           << ms(r.stats.search.graph_search_s) << "," << r.stats.search.queries << ","
           << r.stats.search.rejected_paths << "," << r.stats.search.roadmap_path_length << ","
-          << r.stats.path_length << "," << space.distance(s, g) << "\n";
+          << r.stats.path_length << "," << space.distance(s, g) << "," << r.path.size() << ","
+          << r.stats.search.checks.state_checks << "," << r.stats.search.checks.fcl_calls << ",";
+    if (csv.is_open() && r.solved()) {
+      Stopwatch w;
+      (void)invalidSegments(checker, r.path, planner.config().revalidate_scale, a.threads);
+      csv << ms(w.seconds());
+    }
+    if (csv.is_open()) csv << "\n";
     all.push_back(ms(r.stats.total_s));
     connect.push_back(ms(r.stats.connect_s));
     total_ms += ms(r.stats.total_s);

@@ -41,6 +41,7 @@ struct BuildOptions {
   std::int64_t neighbors{0};
   std::int64_t resolution{0};
   std::int64_t relaxation{-1};
+  std::int64_t cycle_checks{RoadmapOptions::kDefaultCycleChecks};
   RoadmapOptions roadmap;  // its seed, threads, neighbors, resolution and relaxation: the above
   std::string connect{"component"};
   bool json{false};
@@ -56,6 +57,7 @@ std::string megabytes(std::uintmax_t bytes) {
 struct BuildReport {
   PlannerRun run{};
   std::string out{}, connect{};
+  double cycle_stretch{0.0};
   std::size_t components{0};
   /// The checker's counts over preparation (start and goal checks, the sampler) and growth.
   CheckCounters checks{};
@@ -77,6 +79,8 @@ void checkOptions(const BuildOptions& o) {
   requireKnown("planner", o.roadmap.planner, plannerNames());
   requireKnown("--connect strategy", o.connect, {"all", "component"});
   requireRotationWeight(o.roadmap.neighbor_rotation_weight);
+  requireZeroOrAtLeast("--cycles", o.roadmap.cycle_stretch, 1.0);
+  requireInRange("--cycle-checks", o.cycle_checks, {1, 1000});
   requireKnown("sampler", o.roadmap.sampler.substr(0, o.roadmap.sampler.find(':')), samplerNames());
   requireOutputFile("--out", o.out);
 }
@@ -90,6 +94,7 @@ BuildReport computeBuild(const BuildOptions& o) {
   options.neighbors = static_cast<unsigned>(o.neighbors);
   options.resolution = static_cast<int>(o.resolution);
   options.relaxation = static_cast<int>(o.relaxation);
+  options.cycle_checks = static_cast<unsigned>(o.cycle_checks);
   options.connection =
       o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   const Problem pb = loadProblem(o.cfg);
@@ -104,7 +109,8 @@ BuildReport computeBuild(const BuildOptions& o) {
   BuildReport r{
       .run = {pb.name, o.cfg, options.planner, options.sampler, options.seed, options.threads},
       .out = o.out,
-      .connect = o.connect};
+      .connect = o.connect,
+      .cycle_stretch = options.cycle_stretch};
   const double preprocess_s = wall.seconds();
   const Deadline deadline(o.time_limit_s ? *o.time_limit_s - preprocess_s
                                          : std::numeric_limits<double>::infinity());
@@ -131,6 +137,7 @@ void printJson(const BuildReport& r) {
   putFields(j, r.run);
   j["out"] = r.out;
   j["connect"] = r.connect;
+  j["cycles"] = r.cycle_stretch;
   j["components"] = r.components;
   putFields(j, r.checks);
   putFields(j, r.stats);
@@ -164,6 +171,9 @@ struct InfoReport {
   std::string cfg{}, planner{}, sampler{};
   std::uint64_t seed{0};
   double neighbor_rotation_weight{0.0};
+  double cycle_stretch{0.0};
+  unsigned landmarks{0};
+  std::uint32_t version{0};
   std::uint64_t samples{0}, queries{0};
   std::size_t roadmap_vertices{0}, roadmap_edges{0};
   ProblemSignature signature{};
@@ -179,6 +189,9 @@ InfoReport computeInfo(const std::string& file) {
                .sampler = c.options.sampler,
                .seed = c.options.seed,
                .neighbor_rotation_weight = c.options.neighbor_rotation_weight,
+               .cycle_stretch = c.options.cycle_stretch,
+               .landmarks = c.landmark_count,
+               .version = c.version,
                .samples = c.samples_drawn,
                .queries = c.queries_run,
                .roadmap_vertices = c.poses.size(),
@@ -200,12 +213,14 @@ std::string hex(std::uint64_t h) {
 void printJson(const InfoReport& r) {
   nlohmann::json j;
   j["file"] = r.file;
-  j["version"] = kRoadmapFileVersion;
+  j["version"] = r.version;
   j["cfg"] = r.cfg;
   j["planner"] = r.planner;
   j["sampler"] = r.sampler;
   j["seed"] = r.seed;
   j["neighbor_rotation_weight"] = r.neighbor_rotation_weight;
+  j["cycles"] = r.cycle_stretch;
+  j["landmarks"] = r.landmarks;
   j["samples"] = r.samples;
   j["queries"] = r.queries;
   j["roadmap_vertices"] = r.roadmap_vertices;
@@ -218,12 +233,18 @@ void printJson(const InfoReport& r) {
 }
 
 void printText(const InfoReport& r) {
-  std::cout << r.file << ": voxprm roadmap, version " << kRoadmapFileVersion << "\n"
+  std::cout << r.file << ": voxprm roadmap, version " << r.version << "\n"
             << "problem: " << (r.cfg.empty() ? "(built in code)" : r.cfg) << ", world "
             << hex(r.signature.world_hash) << ", robot " << hex(r.signature.robot_hash) << "\n"
             << r.planner << " with the " << r.sampler << " sampler, seed " << r.seed << ": "
             << r.roadmap_vertices << " vertices, " << r.roadmap_edges << " edges from " << r.samples
             << " samples, " << r.queries << " queries answered\n";
+  std::cout << "useful cycles: ";
+  if (r.cycle_stretch > 0)
+    std::cout << "roadmap paths over " << r.cycle_stretch << " x the direct motion";
+  else
+    std::cout << "none";
+  std::cout << "; graph search landmarks: " << r.landmarks << " per component\n";
   if (r.voxel_dims)
     std::cout << "voxel map " << r.voxel_dims->x() << " x " << r.voxel_dims->y() << " x "
               << r.voxel_dims->z() << " at " << r.voxel_size_m << " m\n";
@@ -267,6 +288,18 @@ const Registrar reg(
                        "(component)")
           ->capture_default_str();
       addRotationWeightOption(*build, o->roadmap.neighbor_rotation_weight);
+      build
+          ->add_option("--cycles", o->roadmap.cycle_stretch,
+                       "PRM per component: also join a new vertex to a neighbour of its own "
+                       "component when the roadmap path between them is over this many times "
+                       "the direct motion (useful cycles: shorter roadmap paths, faster "
+                       "queries); 0 = none, a near-tree")
+          ->capture_default_str();
+      build
+          ->add_option("--cycle-checks", o->cycle_checks,
+                       "motions checked at most per new vertex and component by --cycles "
+                       "(1..1000)")
+          ->capture_default_str();
       build->add_option("--resolution", o->resolution,
                         "voxel samplers: grid cells along the bounds' longest axis (2..2048; "
                         "default: the sampler's own)");

@@ -163,6 +163,7 @@ py::dict optionsDict(const ProblemRoadmap& r) {
   d["seed"] = o.seed;
   d["neighbors"] = o.neighbors;
   d["neighbor_rotation_weight"] = o.neighbor_rotation_weight;
+  d["cycles"] = o.cycle_stretch;
   d["batch_size"] = o.batch_size;
   d["threads"] = o.threads;
   return d;
@@ -253,7 +254,7 @@ void bindRoadmap(py::module_& m) {
       [](std::shared_ptr<const Problem> pb, std::optional<std::int64_t> samples,
          std::optional<double> time_limit, const std::string& planner, const std::string& sampler,
          const py::object& seed, std::int64_t threads, std::int64_t resolution,
-         std::int64_t relaxation) {
+         std::int64_t relaxation, double cycles) {
         // Integers as std::int64_t, the seed as any Python integer (plan.cpp's rule).
         RoadmapOptions o;
         o.planner = planner;
@@ -265,16 +266,19 @@ void bindRoadmap(py::module_& m) {
         o.threads = static_cast<unsigned>(threads);
         o.resolution = static_cast<int>(resolution);
         o.relaxation = static_cast<int>(relaxation);
+        requireZeroOrAtLeast("cycles", cycles, 1.0);
+        o.cycle_stretch = cycles;
         return buildRoadmap(std::move(pb), samples, time_limit, o);
       },
       py::arg("problem"), py::kw_only(), py::arg("samples") = py::none(),
       py::arg("time_limit") = py::none(), py::arg("planner") = "prm", py::arg("sampler") = "voxel",
       py::arg("seed") = 1, py::arg("threads") = 2, py::arg("resolution") = 0,
-      py::arg("relaxation") = -1,
+      py::arg("relaxation") = -1, py::arg("cycles") = RoadmapOptions::kDefaultCycleStretch,
       "Grows a multi-query roadmap (no start or goal) in whole batches until `samples` samples "
       "(1..2^32 - 1) were drawn or `time_limit` seconds passed, whichever comes first (give one "
       "or both; a time_limit too large for the clock, such as 1e308 or inf, is no limit). seed, "
-      "threads, resolution and relaxation as voxprm.plan's. Ctrl-C (KeyboardInterrupt) stops "
+      "threads, resolution and relaxation as voxprm.plan's; cycles as `voxprm roadmap build "
+      "--cycles` (0 = none). Ctrl-C (KeyboardInterrupt) stops "
       "it; other Python threads run while it grows.");
 
   m.def("load_roadmap", &loadRoadmap, py::arg("path"), py::arg("problem"), py::kw_only(),

@@ -107,6 +107,11 @@ TEST(RoadmapCli, BuildReportsTheRoadmapAndTheSameSeedWritesTheSameFile) {
   EXPECT_EQ(ji["roadmap_edges"].get<std::size_t>(), c.edges.size());
   EXPECT_EQ(ji["vertices"], ji["roadmap_vertices"]);
   EXPECT_EQ(ji["samples"], 320);
+  EXPECT_EQ(ji["version"], kRoadmapFileVersion);
+  EXPECT_EQ(ji["cycles"], RoadmapOptions::kDefaultCycleStretch);  // the default
+  EXPECT_EQ(ji["landmarks"], RoadmapPlanner::kDefaultLandmarks);
+  EXPECT_EQ(j["cycles"], RoadmapOptions::kDefaultCycleStretch);
+  EXPECT_GT(j["cycle_edges"].get<std::size_t>(), 0u);
 }
 
 TEST(RoadmapCli, QueryTheCfgsStartAndGoalWritesAValidPath) {
@@ -232,6 +237,12 @@ TEST(RoadmapCli, BadInputExitsTwoWithItsMessage) {
   EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
                           "--rotation-weight -3")),
             "voxprm: error: --rotation-weight: must be a finite number >= 0, got -3\n");
+  EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
+                          "--cycles 0.5")),
+            "voxprm: error: --cycles: must be 0 or a finite number >= 1, got 0.5\n");
+  EXPECT_EQ(err(runVoxprm("roadmap build " + quoted(kData / "Easy.cfg") + " --out x.vxr " +
+                          "--cycle-checks 0")),
+            "voxprm: error: --cycle-checks: must be in 1..1000, got 0\n");
   const auto missing = scratch() / "missing.vxr";
   EXPECT_EQ(err(runVoxprm("query " + quoted(missing) + " --start " + poseArgs(pb.start) +
                           " --goal " + poseArgs(pb.goal))),

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <set>
 
 #include "synthetic_problems.h"
@@ -60,6 +62,120 @@ TEST(RoadmapBuilder, PerComponentKeepsTheConnectivityOfAllNearestWithFewerChecks
     }
     EXPECT_LT(checks_per * 2, checks_all) << "hole " << hole;
   }
+}
+
+/// Graph distance from `from` to every vertex (Dijkstra, O(V^2): small test graphs).
+std::vector<double> distancesFrom(const Roadmap& map, std::uint32_t from) {
+  const std::size_t n = map.vertexCount();
+  std::vector<double> d(n, std::numeric_limits<double>::infinity());
+  std::vector<char> done(n, 0);
+  d[from] = 0;
+  for (;;) {
+    std::uint32_t u = UINT32_MAX;
+    for (std::uint32_t v = 0; v < n; ++v)
+      if (!done[v] && std::isfinite(d[v]) && (u == UINT32_MAX || d[v] < d[u])) u = v;
+    if (u == UINT32_MAX) return d;
+    done[u] = 1;
+    map.forEachNeighbor(
+        u, [&](std::uint32_t v, double w, EdgeState) { d[v] = std::min(d[v], d[u] + w); });
+  }
+}
+
+using EdgeKeys = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+EdgeKeys edgeKeys(const Roadmap& map) {
+  EdgeKeys e;
+  map.forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState) { e.insert({u, v}); });
+  return e;
+}
+
+// Useful cycles (PlannerConfig::cycle_stretch): the same samples give the same vertices, tree
+// edges and components as without them; each extra edge is a valid motion at the motion
+// resolution and, when added, shortened the roadmap path between its ends by more than the
+// stretch (measured in the roadmap before its batch plus the new vertex's tree edges); at most
+// cycle_checks were checked per new vertex and component; and roadmap paths get shorter.
+TEST(RoadmapBuilder, UsefulCyclesShortenRoadmapPathsByTheStretchAndKeepComponents) {
+  for (const double hole : {1.4, 3.0}) {
+    SyntheticProblem p = testing::wallWithHole(hole);
+    PlannerConfig tree;
+    tree.seed = 7;
+    PlannerConfig cyclic = tree;
+    cyclic.cycle_stretch = 1.5;
+    cyclic.cycle_checks = 2;
+    RoadmapBuilder a(PrmVariant::kPrm, *p.checker, uniformFor(p), tree);
+    RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), cyclic);
+    PlanStats stats_a, stats_b;
+    const Deadline forever(1e9);
+    std::size_t cycle_edges = 0;
+    for (int batch = 0; batch < 12; ++batch) {
+      const Roadmap before = b.roadmap();
+      const std::size_t base = before.vertexCount();
+      const EdgeKeys tree_before = edgeKeys(a.roadmap());
+      ASSERT_TRUE(a.addBatch(forever, stats_a));
+      ASSERT_TRUE(b.addBatch(forever, stats_b));
+      ASSERT_EQ(a.roadmap().vertexCount(), b.roadmap().vertexCount());
+      EXPECT_EQ(a.roadmap().componentLabels(), b.roadmap().componentLabels()) << batch;
+      const EdgeKeys ea = edgeKeys(a.roadmap()), eb = edgeKeys(b.roadmap());
+      EdgeKeys tree_new;
+      for (const auto& e : ea) {
+        EXPECT_TRUE(eb.contains(e)) << "tree edge " << e.first << "-" << e.second;
+        if (!tree_before.contains(e)) tree_new.insert(e);
+      }
+      // Per new vertex and component, the cycle edges of this batch.
+      std::map<std::pair<std::uint32_t, std::uint32_t>, int> per_component;
+      const auto labels = before.componentLabels();
+      for (const auto& [u, x] : eb) {
+        if (ea.contains({u, x}) || x < base) continue;
+        ++cycle_edges;
+        ASSERT_LT(u, base) << "a cycle edge joins the new vertex to an older one";
+        const Pose& pu = b.roadmap().pose(u);
+        const Pose& px = b.roadmap().pose(x);
+        EXPECT_TRUE(p.checker->checkMotion(pu, px)) << u << "-" << x;
+        ++per_component[{x, labels[u]}];
+        // The roadmap before the batch, the new vertex and its tree edges into old vertices.
+        Roadmap h = before;
+        for (std::uint32_t v = static_cast<std::uint32_t>(base); v <= x; ++v)
+          (void)h.addVertex(b.roadmap().pose(v));
+        for (const auto& [t, y] : tree_new)
+          if (y == x && t < base) h.addEdge(t, x, EdgeState::kValid);
+        const double direct = b.roadmap().weight(u, x);
+        EXPECT_GT(distancesFrom(h, x)[u], cyclic.cycle_stretch * direct) << u << "-" << x;
+      }
+      for (const auto& [key, n] : per_component)
+        EXPECT_LE(n, static_cast<int>(cyclic.cycle_checks));
+    }
+    EXPECT_GT(cycle_edges, 0u) << "hole " << hole;
+    EXPECT_EQ(stats_b.cycle_edges, cycle_edges);
+    EXPECT_EQ(stats_a.cycle_edges, 0u);
+    // Shorter roadmap paths: the mean over vertex pairs of one component.
+    const auto labels = b.roadmap().componentLabels();
+    double sum_a = 0, sum_b = 0;
+    for (std::uint32_t s = 0; s < b.roadmap().vertexCount(); s += 17) {
+      const auto da = distancesFrom(a.roadmap(), s), db = distancesFrom(b.roadmap(), s);
+      for (std::uint32_t v = 0; v < b.roadmap().vertexCount(); ++v) {
+        if (labels[v] != labels[s]) continue;
+        EXPECT_LE(db[v], da[v] * (1 + 1e-12));
+        sum_a += da[v];
+        sum_b += db[v];
+      }
+    }
+    EXPECT_LT(sum_b, 0.9 * sum_a) << "hole " << hole;
+  }
+}
+
+TEST(RoadmapBuilder, UsefulCyclesAreTheSameForAnyThreadCount) {
+  SyntheticProblem p = testing::wallWithHole(1.4);
+  std::vector<EdgeKeys> edges;
+  for (unsigned threads : {1u, 2u, 3u}) {
+    PlannerConfig config;
+    config.seed = 13;
+    config.threads = threads;
+    config.cycle_stretch = 2.0;
+    RoadmapBuilder b(PrmVariant::kPrm, *p.checker, uniformFor(p), config);
+    grow(b, 8);
+    edges.push_back(edgeKeys(b.roadmap()));
+  }
+  EXPECT_EQ(edges[0], edges[1]);
+  EXPECT_EQ(edges[0], edges[2]);
 }
 
 TEST(RoadmapBuilder, ExpansionAddsOnlyValidEdgesAndVerticesInBounds) {

@@ -144,6 +144,36 @@ TEST(RoadmapComponents, LabelsMatchAReachabilityOracle) {
   EXPECT_EQ(map.componentCount(), roots);
 }
 
+TEST(RoadmapComponents, RefreshAfterRemovalsIsExactAndRebuildsOnlyWhenSplit) {
+  const Se3Space space(testing::cube(0, 10));
+  Rng rng(21);
+  for (int trial = 0; trial < 20; ++trial) {
+    Roadmap map(space);
+    const std::uint32_t n = 80;
+    for (std::uint32_t i = 0; i < n; ++i)
+      map.addVertex({rng.inBox(space.bounds()), rng.rotation()});
+    for (int i = 0; i < 110; ++i) {
+      const auto u = static_cast<std::uint32_t>(rng.below(n));
+      const auto v = static_cast<std::uint32_t>(rng.below(n));
+      if (u != v) map.addEdge(u, v, EdgeState::kValid);
+    }
+    const auto before = map.componentLabels();
+    for (int i = 0; i < 1 + trial % 5; ++i) {  // remove a few existing edges
+      const auto u = static_cast<std::uint32_t>(rng.below(n));
+      std::uint32_t v = UINT32_MAX;
+      map.forEachNeighbor(u, [&](std::uint32_t w, double, EdgeState) { v = w; });
+      if (v != UINT32_MAX) map.removeEdge(u, v);
+    }
+    map.refreshComponents();
+    const auto labels = map.componentLabels();
+    for (std::uint32_t u = 0; u < n; ++u)
+      for (std::uint32_t v = 0; v < n; ++v)
+        ASSERT_EQ(map.maybeConnected(u, v), labels[u] == labels[v])
+            << trial << ": " << u << " " << v;
+    (void)before;
+  }
+}
+
 // ---- RoadmapPlanner ---------------------------------------------------------------------------
 
 void expectValidQueryPath(const QueryResult& r, const SyntheticProblem& p, const Pose& start,

@@ -120,6 +120,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   EXPECT_EQ(c.options.seed, 3u);
   EXPECT_EQ(c.options.connection, ConnectionStrategy::kAllNearest);
   EXPECT_EQ(c.options.neighbor_rotation_weight, 2.5);
+  EXPECT_EQ(c.options.cycle_stretch, RoadmapOptions::kDefaultCycleStretch);
   EXPECT_EQ(c.samples_drawn, 320u);
   EXPECT_EQ(c.queries_run, built.planner().builder().queriesRun());
   EXPECT_EQ(c.cfg_path, "");
@@ -241,6 +242,47 @@ TEST(RoadmapFile, RefusesAnotherProblemNamingWhatDiffers) {
             "<no InputError>");
 }
 
+// Version 3 stores the cycle settings and the graph search's landmark distances; a version 2
+// file (built before either existed) still loads: without cycles, its landmarks computed anew,
+// and it grows on as it would have.
+TEST(RoadmapFile, VersionTwoFilesLoadWithoutCyclesAndLandmarks) {
+  const Problem pb = wallProblem();
+  RoadmapOptions o = uniformOptions();
+  o.cycle_stretch = 0.0;  // as version 2 files were built
+  ProblemRoadmap built(pb, o);
+  PlanStats stats;
+  built.planner().growTo(320, Deadline(kGenerous), stats);
+  const auto v3 = scratch() / "v3.vxr", v2 = scratch() / "v2.vxr";
+  built.save(v3);
+  writeRoadmapFile(v2, built.contents(), 2);
+  const RoadmapFile c3 = readRoadmapFile(v3), c2 = readRoadmapFile(v2);
+  EXPECT_EQ(c3.version, 3u);
+  EXPECT_EQ(c2.version, 2u);
+  EXPECT_EQ(c3.landmark_count, RoadmapPlanner::kDefaultLandmarks);
+  EXPECT_EQ(c3.landmark_distances, built.planner().roadmap().landmarkDistances());
+  EXPECT_EQ(c2.landmark_count, 0u);
+  EXPECT_EQ(c2.options.cycle_stretch, 0.0);
+  EXPECT_EQ(c2.edges, c3.edges);
+  EXPECT_LT(std::filesystem::file_size(v2), std::filesystem::file_size(v3));
+  const auto a = ProblemRoadmap::load(v2, pb, 1);
+  const auto b = ProblemRoadmap::load(v3, pb, 1);
+  EXPECT_EQ(a->planner().roadmap().landmarkCount(), 0u);
+  EXPECT_EQ(b->planner().roadmap().landmarkCount(), RoadmapPlanner::kDefaultLandmarks);
+  const QueryResult qa = a->planner().query(pb.start, pb.goal, Deadline(kGenerous));
+  const QueryResult qb = b->planner().query(pb.start, pb.goal, Deadline(kGenerous));
+  EXPECT_EQ(a->planner().roadmap().landmarkDistances(), c3.landmark_distances);  // computed
+  ASSERT_EQ(qa.path.size(), qb.path.size());
+  for (std::size_t i = 0; i < qa.path.size(); ++i) EXPECT_TRUE(samePose(qa.path[i], qb.path[i]));
+  (void)built.planner().query(pb.start, pb.goal, Deadline(kGenerous));  // as a's
+  built.planner().growTo(640, Deadline(kGenerous), stats);
+  a->planner().growTo(640, Deadline(kGenerous), stats);
+  expectSameRoadmap(built.planner(), a->planner());
+  // With cycles, version 2 cannot hold the roadmap's settings.
+  RoadmapFile cyclic = built.contents();
+  cyclic.options.cycle_stretch = 2.0;
+  EXPECT_THROW(writeRoadmapFile(v2, cyclic, 2), InternalError);
+}
+
 TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
   const Problem pb = wallProblem();
   ProblemRoadmap built(pb, uniformOptions());
@@ -276,12 +318,30 @@ TEST(RoadmapFile, RefusesDamagedFilesWithOneLine) {
   writeRoadmapFile(bad, odd);
   EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
             b + ": corrupt roadmap file (neighbour rotation weight -1)");
-  for (const char version : {1, 3}) {
+  for (const char version : {1, 4}) {
     std::string other = bytes;
     other[8] = version;
     EXPECT_EQ(refused(other), b + ": roadmap file version " + std::to_string(version) +
-                                  " is not supported (this voxprm reads version 2)");
+                                  " is not supported (this voxprm reads versions 2 and 3)");
   }
+  // Landmark distances that would break the graph search's bounds: refused at load.
+  odd = readRoadmapFile(good);
+  ASSERT_GT(odd.landmark_count, 0u);
+  ASSERT_FALSE(odd.edges.empty());
+  odd.landmark_distances[odd.edges.front().u * odd.landmark_count] += 100.0;  // jumps away
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)ProblemRoadmap::load(bad, pb, 1); }),
+            b + ": corrupt roadmap file (landmark distances that do not fit its edges)");
+  odd.landmark_count = 70;
+  odd.landmark_distances.assign(70 * odd.poses.size(), 0.0);
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (landmark count 70)");
+  odd = readRoadmapFile(good);
+  odd.options.cycle_stretch = 0.5;
+  writeRoadmapFile(bad, odd);
+  EXPECT_EQ(messageOf([&] { (void)readRoadmapFile(bad); }),
+            b + ": corrupt roadmap file (cycle stretch 0.5)");
   // Poses that no roadmap holds: a NaN coordinate, a quaternion that is not unit.
   odd = readRoadmapFile(good);
   odd.poses[3].p.y() = std::nan("");

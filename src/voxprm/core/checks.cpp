@@ -72,6 +72,11 @@ void requireNonNegative(std::string_view name, double v) {
   if (!(v >= 0.0 && std::isfinite(v))) refuse(name, "a finite number >= 0, got ", v);
 }
 
+void requireZeroOrAtLeast(std::string_view name, double v, double lo) {
+  if (!(v == 0.0 || (v >= lo && std::isfinite(v))))
+    refuse(name, "0 or a finite number >= ", lo, ", got ", v);
+}
+
 void requireInInterval(std::string_view name, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi)) refuse(name, "in [", lo, ", ", hi, "], got ", v);
 }

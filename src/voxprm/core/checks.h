@@ -59,6 +59,8 @@ void requireThreadCount(std::string_view name, std::int64_t v, std::int64_t lo =
 [[nodiscard]] std::uint64_t parseSeed(std::string_view name, std::string_view text);
 /// @throws InputError "<name>: must be a finite number >= 0, got <v>"
 void requireNonNegative(std::string_view name, double v);
+/// @throws InputError "<name>: must be 0 or a finite number >= <lo>, got <v>"
+void requireZeroOrAtLeast(std::string_view name, double v, double lo);
 /// @throws InputError "<name>: must be in [<lo>, <hi>], got <v>" (NaN refused)
 void requireInInterval(std::string_view name, double v, double lo, double hi);
 /// @throws InputError "<name>: must be in (<lo>, <hi>], got <v>" (NaN refused)

@@ -29,6 +29,7 @@ void validatePlannerConfig(const PlannerConfig& config) {
   // validNeighborRotationWeight's rule, with the shared message.
   requireNonNegative("planner neighbour rotation weight", config.neighbor_rotation_weight);
   requireInHalfOpenInterval("planner re-validation scale", config.revalidate_scale, 0.0, 1.0);
+  requireZeroOrAtLeast("planner cycle stretch", config.cycle_stretch, 1.0);
 }
 
 std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,

@@ -35,6 +35,7 @@ struct PlanStats {
   std::uint64_t samples_failed{0};  ///< sampler calls that found no valid pose
   /// The samplers' own counters, summed over threads (includes samples of discarded batches).
   SamplerStats sampler;
+  std::size_t cycle_edges{0};     ///< edges added by the useful-cycle test (cycle_stretch)
   std::size_t queries{0};         ///< A* searches on the roadmap
   std::size_t rejected_paths{0};  ///< candidate paths that failed the fine re-validation
   double preprocess_s{0.0};       ///< as handed in by the caller (sampler preparation)
@@ -68,6 +69,7 @@ struct PlanStats {
     f("sampler_successes", s.sampler.successes);
     f("sampler_attempts", s.sampler.attempts);
     f("sampler_validity_checks", s.sampler.validity_checks);
+    f("cycle_edges", s.cycle_edges);
     f("queries", s.queries);
     f("rejected_paths", s.rejected_paths);
     f("preprocess_s", s.preprocess_s);
@@ -151,6 +153,15 @@ struct PlannerConfig {
   /// bundled problems; docs/benchmarks.md, "Roadmap expansion (OMPL's expandRoadmap), measured
   /// and left off").
   unsigned expand_every{0};
+  /// PRM with per-component connection: also join a new vertex to a neighbour of its own
+  /// component when the roadmap path between them is over `cycle_stretch` times the direct
+  /// edge (a useful cycle: Nieuwenhuisen & Overmars 2004; SPARS's stretch test), so that the
+  /// roadmap is no near-tree whose paths wander. At most `cycle_checks` such motions are
+  /// checked per new vertex and component. 0 = none (the default for single queries: they
+  /// add checks, and a single query's path is shortcut anyway; roadmaps kept for many
+  /// queries use RoadmapOptions' default). @pre 0 or >= 1, finite
+  double cycle_stretch{0.0};
+  unsigned cycle_checks{1};
   std::size_t batch_size{32};       ///< samples drawn per batch (the unit of determinism)
   unsigned shortcut_attempts{100};  ///< random shortcut tries per candidate path
   double revalidate_scale{0.1};     ///< segment scale of the final path check (0.1 = 10x finer)
@@ -165,7 +176,8 @@ struct PlannerConfig {
 }
 
 /// @throws InputError for threads outside 1..maxThreads() (core/checks.h), batch_size == 0, a
-///         neighbour rotation weight below 0 or not finite, or revalidate_scale outside (0, 1]:
+///         neighbour rotation weight below 0 or not finite, a cycle stretch neither 0 nor a
+///         finite number >= 1, or revalidate_scale outside (0, 1]:
 ///         one line in the shared form of core/checks.h naming the setting ("planner threads:
 ///         must be in 1..16 (8 x the 2 hardware threads), got 0").
 void validatePlannerConfig(const PlannerConfig& config);

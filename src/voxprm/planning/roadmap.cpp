@@ -110,6 +110,7 @@ void Roadmap::removeEdge(std::uint32_t u, std::uint32_t v) {
   if (drop(adjacency_[u], v)) {
     drop(adjacency_[v], u);
     --edge_count_;
+    removed_.emplace_back(u, v);
   }
 }
 
@@ -135,6 +136,7 @@ void Roadmap::clear() {
   edge_count_ = 0;
   checkpoint_active_ = false;
   journal_.clear();
+  removed_.clear();
   landmarks_ = Landmarks{};
 }
 
@@ -171,7 +173,38 @@ void Roadmap::unite(std::uint32_t u, std::uint32_t v) {
 
 bool Roadmap::maybeConnected(std::uint32_t u, std::uint32_t v) { return find(u) == find(v); }
 
+bool Roadmap::stillConnected(std::uint32_t u, std::uint32_t v) const {
+  // Breadth-first from both ends, one vertex at a time from the side with the smaller frontier,
+  // until they meet, one side runs out (disconnected) or the budget does (treated as
+  // disconnected: the caller rebuilds, which is exact either way).
+  constexpr std::size_t kBudget = std::size_t{1} << 16;
+  std::unordered_set<std::uint32_t> seen[2] = {{u}, {v}};
+  std::vector<std::uint32_t> queue[2] = {{u}, {v}};
+  std::size_t head[2] = {0, 0};
+  while (head[0] < queue[0].size() && head[1] < queue[1].size()) {
+    if (seen[0].size() + seen[1].size() > kBudget) return false;
+    const int side = queue[0].size() - head[0] <= queue[1].size() - head[1] ? 0 : 1;
+    const std::uint32_t x = queue[side][head[side]++];
+    for (const Arc& a : adjacency_[x]) {
+      if (seen[1 - side].contains(a.to)) return true;
+      if (seen[side].insert(a.to).second) queue[side].push_back(a.to);
+    }
+  }
+  return false;
+}
+
+void Roadmap::refreshComponents() {
+  for (const auto& [u, v] : removed_) {
+    if (!stillConnected(u, v)) {
+      rebuildComponents();
+      return;
+    }
+  }
+  removed_.clear();
+}
+
 void Roadmap::rebuildComponents() {
+  removed_.clear();
   journal_valid_ = false;  // a rollback rebuilds instead
   for (std::uint32_t v = 0; v < parent_.size(); ++v) {
     parent_[v] = v;
@@ -200,6 +233,7 @@ void Roadmap::removeFrom(std::size_t n) {
     }
   poses_.resize(n);
   adjacency_.resize(n);
+  std::erase_if(removed_, [n](const auto& e) { return e.first >= n || e.second >= n; });
   dropLandmarksFrom(n);
 }
 
@@ -273,6 +307,33 @@ std::size_t Roadmap::componentCount() const {
   return count;
 }
 
+void Roadmap::distancesWithin(const std::vector<std::pair<std::uint32_t, double>>& sources,
+                              double radius, std::size_t max_settled, LocalSearch& scratch) const {
+  scratch.settled.clear();
+  scratch.tentative.clear();
+  scratch.heap.clear();
+  for (const auto& [v, d] : sources) {
+    auto [it, fresh] = scratch.tentative.try_emplace(v, d);
+    if (!fresh && d >= it->second) continue;
+    it->second = d;
+    heapPush(scratch.heap, d, v);
+  }
+  while (!scratch.heap.empty() && scratch.settled.size() < max_settled) {
+    const auto [du, u] = scratch.heap.front();
+    heapPop(scratch.heap);
+    if (du > radius) break;
+    if (!scratch.settled.try_emplace(u, du).second) continue;
+    for (const Arc& a : adjacency_[u]) {
+      const double nd = du + a.weight;
+      if (nd > radius || scratch.settled.contains(a.to)) continue;
+      auto [it, fresh] = scratch.tentative.try_emplace(a.to, nd);
+      if (!fresh && nd >= it->second) continue;
+      it->second = nd;
+      heapPush(scratch.heap, nd, a.to);
+    }
+  }
+}
+
 // ---- landmarks ------------------------------------------------------------------------------
 
 std::vector<double> Roadmap::distancesFrom(const std::vector<std::uint32_t>& sources) const {
@@ -334,6 +395,29 @@ void Roadmap::computeLandmarks(unsigned count) {
   landmarks_.covered = n;
   landmarks_.dist = std::move(dist);
   landmarks_.component = std::move(component);
+}
+
+bool Roadmap::setLandmarks(unsigned count, std::vector<double> dist) {
+  const std::size_t n = poses_.size();
+  if (count == 0 || dist.size() != n * count) return false;
+  for (const double d : dist)
+    if (!(d >= 0.0 && d < kInf)) return false;
+  // Consistency: |D(u) - D(v)| <= w(u, v) on every edge, to the rounding a Dijkstra leaves
+  // (a sum of up to V weights, each rounded: relative 2^-52 per addition).
+  constexpr double kRounding = 1e-12;
+  for (std::uint32_t u = 0; u < n; ++u)
+    for (const Arc& a : adjacency_[u]) {
+      if (a.to < u) continue;
+      const double* du = &dist[static_cast<std::size_t>(u) * count];
+      const double* dv = &dist[static_cast<std::size_t>(a.to) * count];
+      for (unsigned l = 0; l < count; ++l)
+        if (std::abs(du[l] - dv[l]) > a.weight + kRounding * std::max(du[l], dv[l])) return false;
+    }
+  landmarks_.count = count;
+  landmarks_.covered = n;
+  landmarks_.dist = std::move(dist);
+  landmarks_.component = componentLabels();
+  return true;
 }
 
 // ---- search ---------------------------------------------------------------------------------

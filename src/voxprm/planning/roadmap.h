@@ -4,6 +4,9 @@
 // with landmark lower bounds once computed). See roadmap.cpp for the search and its bounds.
 #include <cstdint>
 #include <optional>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "voxprm/core/se3.h"
@@ -43,6 +46,11 @@ class Roadmap {
   [[nodiscard]] bool maybeConnected(std::uint32_t u, std::uint32_t v);
   /// Recomputes the components from the current edges (O(V + E)).
   void rebuildComponents();
+  /// Makes the components exact again after edges were removed: when the ends of every edge
+  /// removed since the last rebuild are still connected (a bidirectional search from the two,
+  /// which in a roadmap with cycles meets after a few steps), nothing changed; otherwise
+  /// rebuildComponents(). @pre the components were exact before those removals
+  void refreshComponents();
 
   /// Starts a temporary extension (a query's start and goal): the vertices added from now on
   /// and the union-find's changes are recorded, so that rollback() undoes them in time
@@ -82,6 +90,13 @@ class Roadmap {
   /// bounds paths through the new ones by the SE(3) distance); adding an edge between two
   /// vertices both older than the landmarks drops them. count == 0 drops them.
   void computeLandmarks(unsigned count);
+  /// Adopts stored landmark distances (`count` per vertex, by vertex, covering every vertex)
+  /// after checking what the search's bounds need of them: finite, >= 0, and moving by at most
+  /// the edge's weight (to rounding) along every edge. @return false (adopting nothing) when
+  /// they fail that or have another size.
+  [[nodiscard]] bool setLandmarks(unsigned count, std::vector<double> dist);
+  /// The landmark distances, landmarkCount() per covered vertex, by vertex.
+  [[nodiscard]] const std::vector<double>& landmarkDistances() const { return landmarks_.dist; }
   [[nodiscard]] unsigned landmarkCount() const { return landmarks_.count; }
   /// Vertices added since the landmarks beyond which shortestPath ignores them (a search
   /// bounds paths through them by a small graph of their own: roadmap.cpp).
@@ -93,6 +108,19 @@ class Roadmap {
   [[nodiscard]] double landmarkDistance(std::uint32_t v, unsigned l) const {
     return landmarks_.dist[static_cast<std::size_t>(v) * landmarks_.count + l];
   }
+
+  /// Scratch space of distancesWithin (one per thread).
+  struct LocalSearch {
+    std::unordered_map<std::uint32_t, double> settled;  // exact distances found
+    std::unordered_map<std::uint32_t, double> tentative;
+    std::vector<std::pair<double, std::uint32_t>> heap;
+  };
+  /// Dijkstra from `sources` (vertex, distance to start with) that settles only vertices within
+  /// `radius` and at most `max_settled` of them; `scratch.settled` then holds their exact
+  /// graph distances (a vertex not in it is farther than radius, or was not reached in time).
+  /// Const and thread-safe for distinct scratch (the roadmap must not change meanwhile).
+  void distancesWithin(const std::vector<std::pair<std::uint32_t, double>>& sources, double radius,
+                       std::size_t max_settled, LocalSearch& scratch) const;
 
   /// Calls f(u, v, state) once per edge (u < v), in vertex order.
   template <class F>
@@ -183,6 +211,8 @@ class Roadmap {
   struct UnionFindChange {
     std::uint32_t v, parent, rank;
   };
+  [[nodiscard]] bool stillConnected(std::uint32_t u, std::uint32_t v) const;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> removed_;  // since the last rebuild
   bool checkpoint_active_{false};
   bool journal_valid_{false};
   std::size_t checkpoint_n_{0};

@@ -71,6 +71,9 @@ constexpr unsigned kPrmNeighbors = 10;     // OMPL PRM's magic::DEFAULT_NEAREST_
 constexpr unsigned kLazyPrmNeighbors = 5;  // OMPL LazyPRM's DEFAULT_NEAREST_NEIGHBORS_LAZY
 constexpr double kSe3Dimension = 6.0;
 constexpr unsigned kMaxBounceSteps = 5;  // OMPL's magic::MAX_RANDOM_BOUNCE_STEPS
+// Vertices the useful-cycle test's bounded search settles at most (beyond, a member counts as
+// far: the test may then add an edge a longer search would have found needless).
+constexpr std::size_t kCycleSearchVertices = 4096;
 }  // namespace
 
 RoadmapBuilder::RoadmapBuilder(PrmVariant variant, const CollisionChecker& checker,
@@ -309,6 +312,12 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
   const std::size_t sample_items = next != nullptr ? next->drawn.size() : 0;
   if (next != nullptr)
     for (auto& s : samplers_) s->beginBatch(next->first);
+  // PRM per component: useful cycles inside a new vertex's component groups (addCycles).
+  const bool cycles = variant_ == PrmVariant::kPrm &&
+                      config_.connection == ConnectionStrategy::kPerComponent &&
+                      config_.cycle_stretch > 0.0 && config_.cycle_checks > 0;
+  if (cycle_scratch_.size() < threads) cycle_scratch_.resize(threads);
+  std::vector<std::size_t> cycle_added(threads, 0);
   // Busy time per kind, to split the pass's wall time between connect_s and sampling_s.
   std::vector<double> sampling_busy(threads, 0.0), edge_busy(threads, 0.0);
   const SamplerStats sampler0 = rawSamplerTotals();
@@ -327,15 +336,25 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
             if (!done) return;
             continue;
           }
-          for (const std::size_t c : groups[item]) {
+          const std::vector<std::size_t>& group = groups[item];
+          std::size_t first_valid = group.size();
+          for (std::size_t i = 0; i < group.size(); ++i) {
+            const std::size_t c = group[i];
             if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
               aborted = true;
               return;
             }
             valid[c] =
                 checker_.checkEdge(poseOf(candidates[c].from), poseOf(candidates[c].to)) ? 1 : 0;
-            if (valid[c]) break;
+            if (valid[c]) {
+              first_valid = i;
+              break;
+            }
           }
+          if (cycles && first_valid + 1 < group.size() && candidates[group[0]].from < base &&
+              !addCycles(group, first_valid, candidates, poseOf(candidates[group[0]].to), valid,
+                         cycle_scratch_[t], cycle_added[t], deadline, aborted))
+            return;
           edge_busy[t] += busy.seconds();
         }
       });
@@ -351,9 +370,58 @@ bool RoadmapBuilder::connectFresh(const std::vector<Pose>& fresh, const Deadline
     next->sampler -= sampler0;
     next->complete = !aborted && !next_aborted;
   }
-  if (!aborted) commitBatch(fresh, candidates, groups, valid);
+  if (!aborted) {
+    commitBatch(fresh, candidates, groups, valid);
+    for (const std::size_t n : cycle_added) stats.cycle_edges += n;
+  }
   stats.connect_s += connecting.seconds() - sampling_share;
   return !aborted;
+}
+
+bool RoadmapBuilder::addCycles(const std::vector<std::size_t>& group, std::size_t first_valid,
+                               const std::vector<Candidate>& candidates, const Pose& x,
+                               std::vector<char>& valid, Roadmap::LocalSearch& scratch,
+                               std::size_t& added, const Deadline& deadline,
+                               std::atomic<bool>& aborted) const {
+  // The new vertex x joined this component through its edge to group[first_valid]; each later
+  // member w (nearest first) is a candidate when the roadmap path from x to w, through x's
+  // edges into the component so far, is longer than cycle_stretch x the direct motion (or
+  // farther than the bounded search looks). All distances are in the roadmap before the batch
+  // (edge weights: the space's metric), so what is checked depends only on that roadmap and
+  // the batch, never on threads.
+  const Se3Space& space = checker_.space();
+  const double stretch = config_.cycle_stretch;
+  std::vector<std::pair<std::uint32_t, double>> sources;
+  const std::uint32_t tree = candidates[group[first_valid]].from;
+  sources.emplace_back(tree, space.distance(x, roadmap_.pose(tree)));
+  double radius = 0.0;
+  for (std::size_t i = first_valid + 1; i < group.size(); ++i)
+    radius =
+        std::max(radius, stretch * space.distance(x, roadmap_.pose(candidates[group[i]].from)));
+  bool searched = false;
+  unsigned checks = 0;
+  for (std::size_t i = first_valid + 1; i < group.size() && checks < config_.cycle_checks; ++i) {
+    const std::size_t c = group[i];
+    const std::uint32_t w = candidates[c].from;
+    const double direct = space.distance(x, roadmap_.pose(w));
+    if (!searched) {
+      roadmap_.distancesWithin(sources, radius, kCycleSearchVertices, scratch);
+      searched = true;
+    }
+    const auto it = scratch.settled.find(w);
+    if (it != scratch.settled.end() && it->second <= stretch * direct) continue;
+    if (aborted.load(std::memory_order_relaxed) || deadline.expired()) {
+      aborted = true;
+      return false;
+    }
+    ++checks;
+    if (!checker_.checkEdge(roadmap_.pose(w), x)) continue;
+    valid[c] = 1;
+    ++added;
+    sources.emplace_back(w, direct);
+    searched = false;
+  }
+  return true;
 }
 
 bool RoadmapBuilder::grow(const Deadline& deadline, PlanStats& stats) {

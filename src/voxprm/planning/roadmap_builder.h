@@ -127,6 +127,16 @@ class RoadmapBuilder {
                    const std::vector<std::vector<std::size_t>>& groups,
                    const std::vector<char>& valid);
 
+  /// The useful-cycle test (PlannerConfig::cycle_stretch) on one per-component group whose
+  /// member first_valid joined the new vertex x: checks later members whose roadmap path from
+  /// x is too long, at most config.cycle_checks, setting valid[] for those joined. False when
+  /// the deadline passed (or `aborted` was set). Const: the roadmap is only read.
+  [[nodiscard]] bool addCycles(const std::vector<std::size_t>& group, std::size_t first_valid,
+                               const std::vector<Candidate>& candidates, const Pose& x,
+                               std::vector<char>& valid, Roadmap::LocalSearch& scratch,
+                               std::size_t& added, const Deadline& deadline,
+                               std::atomic<bool>& aborted) const;
+
   PrmVariant variant_;
   const CollisionChecker& checker_;
   PlannerConfig config_;
@@ -138,6 +148,7 @@ class RoadmapBuilder {
   Rng query_root_;
   Rng expand_root_;
   std::vector<std::uint32_t> attempts_, successes_;  // connection attempts per vertex
+  std::vector<Roadmap::LocalSearch> cycle_scratch_;  // one per thread
   // A whole batch of samples not yet added: the next one, drawn while the last batch's edges
   // were checked, or one a deadline stopped before its edges were. Used when its first sample is
   // next_sample_.

@@ -13,7 +13,8 @@
 // and re-validates at the fine resolution (removing edges that fail). Then the roadmap is
 // rolled back to n vertices and the union-find as it was before the query (Roadmap::checkpoint
 // records what the query changed), so the temporary edges cannot merge components. If findPath
-// removed roadmap edges, the components are rebuilt (exact again). With grow, a disconnected query
+// removed roadmap edges, the components are made exact again (Roadmap::refreshComponents: a
+// rebuild only when a removal may have split one). With grow, a disconnected query
 // adds one batch and reconnects s and g (a new vertex may be among their nearest), until connected
 // or the deadline.
 //
@@ -221,7 +222,7 @@ QueryResult RoadmapPlanner::query(const Pose& start, const Pose& goal, const Dea
       st.search_s += watch.seconds();
     }
     map.rollback();
-    if (map.edgeCount() != edges_before) map.rebuildComponents();  // findPath removed edges
+    if (map.edgeCount() != edges_before) map.refreshComponents();  // findPath removed edges
     if (outcome == RoadmapBuilder::QueryOutcome::kFound) return finish(QueryStatus::kSolved);
     if (outcome == RoadmapBuilder::QueryOutcome::kAborted) return finish(QueryStatus::kTimeout);
     if (!grow) return finish(QueryStatus::kDisconnected);
@@ -264,6 +265,20 @@ void RoadmapPlanner::prepareQueries() {
       map.vertexCount() - map.landmarkCoverage() <= kLandmarksStaleAfter)
     return;
   map.computeLandmarks(landmarks_);
+}
+
+bool RoadmapPlanner::adoptLandmarks(unsigned count, std::vector<double> dist) {
+  if (!builder_.roadmap().setLandmarks(count, std::move(dist))) return false;
+  landmarks_ = count;
+  return true;
+}
+
+void RoadmapPlanner::completeLandmarks() {
+  const Roadmap& map = builder_.roadmap();
+  if (landmarks_ == 0 ||
+      (map.landmarkCount() == landmarks_ && map.landmarkCoverage() == map.vertexCount()))
+    return;
+  builder_.roadmap().computeLandmarks(landmarks_);
 }
 
 void RoadmapPlanner::setLandmarks(unsigned count) {

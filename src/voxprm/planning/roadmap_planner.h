@@ -124,6 +124,11 @@ class RoadmapPlanner {
   /// bounds alone). Query results do not depend on it, only their times.
   void setLandmarks(unsigned count);
   [[nodiscard]] unsigned landmarks() const { return landmarks_; }
+  /// Adopts stored landmark distances (Roadmap::setLandmarks), and their count as landmarks().
+  /// @return false (adopting nothing) when they do not fit the roadmap
+  [[nodiscard]] bool adoptLandmarks(unsigned count, std::vector<double> dist);
+  /// Computes landmarks() landmarks unless the roadmap has them for every vertex (to save).
+  void completeLandmarks();
   static constexpr unsigned kDefaultLandmarks = 8;
   static constexpr std::size_t kLandmarksStaleAfter = Roadmap::kLandmarkMaxUncovered;
 

@@ -1,7 +1,7 @@
 // The .vxr roadmap file and a problem's roadmap.
 //
-// Byte layout (version 2; version 1 had no neighbour rotation weight), all integers and floats
-// little-endian, no padding:
+// Byte layout (version 3; version 2 had no cycle settings and no landmark section, version 1
+// no neighbour rotation weight either), all integers and floats little-endian, no padding:
 //   header (32 bytes): magic "VOXPRMRM" | u32 version | u32 0 | u64 payload bytes |
 //                      u64 contentHash64(payload)
 //   payload:
@@ -10,17 +10,22 @@
 //     options:   str planner | str sampler | i32 resolution | i32 relaxation | u64 seed |
 //                u32 neighbors | u8 connection (0 all nearest, 1 per component) |
 //                u64 batch size | u32 shortcut attempts | f64 revalidate scale |
-//                f64 neighbour rotation weight (0 = the robot's)
+//                f64 neighbour rotation weight (0 = the robot's) |
+//                f64 cycle stretch | u32 cycle checks                          (version 3)
 //     str cfg path | u64 samples drawn | u64 queries run
 //     u64 V | f64[7 V] poses (x y z qx qy qz qw per vertex)
 //     u64 E | u32[E] u | u32[E] v | u8[E] edge state (0 unchecked, 1 valid)
+//     u32 L | f64[L V] landmark distances, L per vertex (version 3; L = 0: none)
 //     u8 has voxel map; when 1: f64[3] origin | f64 voxel size | i32[3] dims | u8 metric |
 //        i32 relaxation | u8 has medial distance | u8[N] flags | f32[N] distance |
 //        f32[N] medial distance (when present), N = dims product
 //   (str = u32 length | bytes)
 // Arrays are raw blocks, so saving and loading are a few memcpy's; the checksum covers every
 // payload byte, so truncation and corruption are refused before anything is parsed, and the
-// parse itself checks every length against the bytes left.
+// parse itself checks every length against the bytes left. Landmark distances are only a
+// bound for the graph search, but a wrong bound would make it miss shortest paths: loading
+// checks that each moves by at most the edge's length along every edge (Roadmap::
+// setLandmarks), which is what the search needs of them.
 #include "voxprm/problem/roadmap_file.h"
 
 #include <fcntl.h>
@@ -56,6 +61,8 @@ constexpr char kMagic[8] = {'V', 'O', 'X', 'P', 'R', 'M', 'R', 'M'};
 constexpr std::size_t kHeaderBytes = 32;
 // Stored quaternions were unit when written (to rounding); a larger deviation is damage.
 constexpr double kStoredUnitTolerance = 1e-6;
+// More landmarks than any setting uses is damage (and a count that the bytes left might hold).
+constexpr std::uint32_t kMaxStoredLandmarks = 64;
 
 // xxHash64's round and avalanche constants and structure (Collet), written here from the
 // published description.
@@ -314,12 +321,19 @@ void requireSameProblem(const std::filesystem::path& file, const ProblemSignatur
                      num(problem.rotation_weight) + ")");
 }
 
-void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
+void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c,
+                      std::uint32_t version) {
+  VOXPRM_DEMAND(version == kRoadmapFileVersion ||
+                    (version == kOldestRoadmapFileVersion && c.options.cycle_stretch == 0.0),
+                "roadmap file version not writable");
+  VOXPRM_DEMAND(c.landmark_distances.size() == std::size_t{c.landmark_count} * c.poses.size(),
+                "landmark distances of another size");
+  const bool v3 = version >= 3;
   const std::size_t voxels = c.voxel_map ? c.voxel_map->flags.size() : 0;
   Writer w(kHeaderBytes + 512 + c.cfg_path.size() + c.options.sampler.size() + c.poses.size() * 56 +
-           c.edges.size() * 9 + voxels * 9);
+           c.edges.size() * 9 + voxels * 9 + (v3 ? c.landmark_distances.size() * 8 : 0));
   w.putArray(std::span<const char>(kMagic, 8));
-  w.put(kRoadmapFileVersion);
+  w.put(version);
   w.put(std::uint32_t{0});
   w.put(std::uint64_t{0});  // payload bytes, set below
   w.put(std::uint64_t{0});  // checksum, set below
@@ -345,6 +359,10 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
   w.put(static_cast<std::uint32_t>(o.shortcut_attempts));
   w.put(o.revalidate_scale);
   w.put(o.neighbor_rotation_weight);
+  if (v3) {
+    w.put(o.cycle_stretch);
+    w.put(static_cast<std::uint32_t>(o.cycle_checks));
+  }
   w.putString(c.cfg_path);
   w.put(c.samples_drawn);
   w.put(c.queries_run);
@@ -366,6 +384,10 @@ void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& c) {
   for (const RoadmapEdge& edge : c.edges) vs = static_cast<char*>(std::memcpy(vs, &edge.v, 4)) + 4;
   char* states = w.extend(e);
   for (const RoadmapEdge& edge : c.edges) *states++ = static_cast<char>(edge.state);
+  if (v3) {
+    w.put(static_cast<std::uint32_t>(c.landmark_count));
+    w.putArray(std::span<const double>(c.landmark_distances));
+  }
 
   w.put(static_cast<std::uint8_t>(c.voxel_map ? 1 : 0));
   if (c.voxel_map) {
@@ -404,9 +426,10 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
   std::memcpy(&version, bytes.data() + 8, 4);
   std::memcpy(&payload, bytes.data() + 16, 8);
   std::memcpy(&checksum, bytes.data() + 24, 8);
-  if (version != kRoadmapFileVersion)
+  if (version < kOldestRoadmapFileVersion || version > kRoadmapFileVersion)
     throw InputError(name + ": roadmap file version " + std::to_string(version) +
-                     " is not supported (this voxprm reads version " +
+                     " is not supported (this voxprm reads versions " +
+                     std::to_string(kOldestRoadmapFileVersion) + " and " +
                      std::to_string(kRoadmapFileVersion) + ")");
   const std::uint64_t have = bytes.size() - kHeaderBytes;
   if (have != payload) {
@@ -420,6 +443,8 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
 
   Reader r(data, static_cast<std::size_t>(payload), name);
   RoadmapFile c;
+  c.version = version;
+  const bool v3 = version >= 3;
   ProblemSignature& s = c.signature;
   s.robot_hash = r.get<std::uint64_t>("signature");
   s.world_hash = r.get<std::uint64_t>("signature");
@@ -448,6 +473,14 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
     std::ostringstream m;
     m << "neighbour rotation weight " << o.neighbor_rotation_weight;
     r.corrupt(m.str());
+  }
+  if (v3) {
+    o.cycle_stretch = r.get<double>("options");
+    o.cycle_checks = r.get<std::uint32_t>("options");
+    if (!(o.cycle_stretch == 0.0 || (o.cycle_stretch >= 1.0 && std::isfinite(o.cycle_stretch))))
+      r.corrupt("cycle stretch " + num(o.cycle_stretch));
+  } else {
+    o.cycle_stretch = 0.0;  // built without
   }
   c.cfg_path = r.getString("cfg path");
   c.samples_drawn = r.get<std::uint64_t>("counters");
@@ -494,6 +527,14 @@ RoadmapFile readRoadmapFile(const std::filesystem::path& file) {
     if (rep != keys.end())
       r.corrupt("edge " + std::to_string(*rep >> 32) + "-" + std::to_string(*rep & 0xFFFFFFFFu) +
                 " repeated");
+  }
+  if (v3) {
+    const auto count = r.get<std::uint32_t>("landmarks");
+    if (count > 0) {
+      if (count > kMaxStoredLandmarks) r.corrupt("landmark count " + std::to_string(count));
+      c.landmark_count = count;
+      c.landmark_distances = r.getArray<double>(std::uint64_t{count} * vertices, "landmarks");
+    }
   }
 
   if (r.get<std::uint8_t>("voxel map") != 0) {
@@ -567,6 +608,9 @@ ProblemRoadmap::ProblemRoadmap(const Problem& problem, RoadmapFile contents,
     throw InputError(corrupt + "stored settings: " + e.what() + ")");
   }
   planner_->restore(contents.poses, contents.edges, contents.samples_drawn, contents.queries_run);
+  if (contents.landmark_count > 0 &&
+      !planner_->adoptLandmarks(contents.landmark_count, std::move(contents.landmark_distances)))
+    throw InputError(corrupt + "landmark distances that do not fit its edges)");
   preprocess_s_ = watch.seconds();
 }
 
@@ -591,6 +635,8 @@ void ProblemRoadmap::prepare(const std::shared_ptr<const VoxelMap>& prebuilt) {
   config.shortcut_attempts = o.shortcut_attempts;
   config.revalidate_scale = o.revalidate_scale;
   config.neighbor_rotation_weight = o.neighbor_rotation_weight;
+  config.cycle_stretch = o.cycle_stretch;
+  config.cycle_checks = o.cycle_checks;
   config.progress = o.progress;
   planner_ =
       std::make_unique<RoadmapPlanner>(variant, bound_->checker(), bound_->allocator(), config);
@@ -612,6 +658,10 @@ RoadmapFile ProblemRoadmap::contents() const {
   c.poses.reserve(map.vertexCount());
   for (std::uint32_t v = 0; v < map.vertexCount(); ++v) c.poses.push_back(map.pose(v));
   c.edges = planner_->edges();
+  if (map.landmarkCount() > 0 && map.landmarkCoverage() == map.vertexCount()) {
+    c.landmark_count = map.landmarkCount();
+    c.landmark_distances = map.landmarkDistances();
+  }
   if (prepared_.voxel_map) {
     const VoxelMap& vm = *prepared_.voxel_map;
     StoredVoxelMap m;
@@ -629,6 +679,9 @@ RoadmapFile ProblemRoadmap::contents() const {
 }
 
 void ProblemRoadmap::save(const std::filesystem::path& file) const {
+  // The file carries the graph search's landmarks, so that loading needs no Dijkstra passes:
+  // computed now unless they cover every vertex (a cache of the roadmap's, hence const).
+  planner_->completeLandmarks();
   // The contents are gathered (a copy of the roadmap and of the voxel map), then encoded into
   // one buffer of about the same size: both are checked before either is made.
   const Roadmap& map = planner_->builder().roadmap();
@@ -637,10 +690,12 @@ void ProblemRoadmap::save(const std::filesystem::path& file) const {
   if (prepared_.voxel_map)
     voxel_bytes = 5 * static_cast<std::uint64_t>(prepared_.voxel_map->flags().size()) +
                   4 * static_cast<std::uint64_t>(prepared_.voxel_map->medialDistance().size());
-  requireMemory(2 * (sizeof(Pose) * vertices + sizeof(RoadmapEdge) * edges + voxel_bytes),
-                kDefaultMemoryLimitBytes, "roadmap file",
-                std::to_string(vertices) + " vertices, " + std::to_string(edges) + " edges" +
-                    (prepared_.voxel_map ? " and the voxel map" : ""));
+  const std::uint64_t landmark_bytes = 8 * std::uint64_t{map.landmarkCount()} * vertices;
+  requireMemory(
+      2 * (sizeof(Pose) * vertices + sizeof(RoadmapEdge) * edges + voxel_bytes + landmark_bytes),
+      kDefaultMemoryLimitBytes, "roadmap file",
+      std::to_string(vertices) + " vertices, " + std::to_string(edges) + " edges" +
+          (prepared_.voxel_map ? " and the voxel map" : ""));
   writeRoadmapFile(file, contents());
 }
 

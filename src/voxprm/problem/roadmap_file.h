@@ -61,6 +61,13 @@ struct RoadmapOptions {
   double revalidate_scale{0.1};     ///< fine re-validation scale of query paths
   /// PlannerConfig::neighbor_rotation_weight as given (0 = the robot's).
   double neighbor_rotation_weight{0.0};
+  /// PlannerConfig::cycle_stretch and cycle_checks: a roadmap kept for many queries gets
+  /// useful cycles by default (docs/benchmarks.md, "Query latency"). Files of version 2 were
+  /// built without (read back as 0).
+  double cycle_stretch{kDefaultCycleStretch};
+  unsigned cycle_checks{kDefaultCycleChecks};
+  static constexpr double kDefaultCycleStretch = 2.0;
+  static constexpr unsigned kDefaultCycleChecks = 1;
   /// Not stored: results do not depend on it. 1..maxThreads() (core/checks.h).
   unsigned threads{2};
   /// Not stored: counts samples as the roadmap grows (a progress bar); not owned, may be null.
@@ -88,20 +95,29 @@ struct RoadmapFile {
   std::uint64_t queries_run{0};    ///< RoadmapBuilder::queriesRun
   std::vector<Pose> poses;
   std::vector<RoadmapEdge> edges;  ///< u < v
+  /// The graph search's landmark distances (Roadmap::computeLandmarks), landmark_count per
+  /// vertex, by vertex; empty when not stored (version 2, or none computed).
+  unsigned landmark_count{0};
+  std::vector<double> landmark_distances;
   std::optional<StoredVoxelMap> voxel_map;
+  std::uint32_t version{0};  ///< as read (readRoadmapFile); ignored by writeRoadmapFile
 };
 
-/// The file format version this build writes and reads.
-inline constexpr std::uint32_t kRoadmapFileVersion = 2;
+/// The file format version this build writes.
+inline constexpr std::uint32_t kRoadmapFileVersion = 3;
+/// The oldest version this build reads (version 2: no cycle settings, no landmarks).
+inline constexpr std::uint32_t kOldestRoadmapFileVersion = 2;
 
 /// Writes the file atomically (temporary name in the same folder, fsync, rename): a reader or a
 /// killed writer never leaves a partial file at `file`. Temporary files of earlier writers of
-/// `file` that were killed (their process is gone) are removed afterwards.
+/// `file` that were killed (their process is gone) are removed afterwards. `version` 2 writes
+/// what older voxprm reads: no landmarks, no cycle settings (@pre cycle_stretch 0).
 /// @throws InputError "cannot write '<file>': <reason>"
-void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& contents);
-/// Reads and checks a file. @throws InputError with one line naming the file:
+void writeRoadmapFile(const std::filesystem::path& file, const RoadmapFile& contents,
+                      std::uint32_t version = kRoadmapFileVersion);
+/// Reads and checks a file of version 2 or 3. @throws InputError with one line naming the file:
 ///   "<file>: not a voxprm roadmap file (bad magic)",
-///   "<file>: roadmap file version <v> is not supported (this voxprm reads version 2)",
+///   "<file>: roadmap file version <v> is not supported (this voxprm reads versions 2 and 3)",
 ///   "<file>: truncated roadmap file (<n> bytes, expected <m>)",
 ///   "<file>: corrupt roadmap file (checksum mismatch)",
 ///   "<file>: corrupt roadmap file (<what>)" for inconsistent contents; or readFile's message.
