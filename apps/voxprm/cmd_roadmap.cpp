@@ -292,8 +292,8 @@ const Registrar reg(
           ->add_option("--cycles", o->roadmap.cycle_stretch,
                        "PRM per component: also join a new vertex to a neighbour of its own "
                        "component when the roadmap path between them is over this many times "
-                       "the direct motion (useful cycles: shorter roadmap paths, faster "
-                       "queries); 0 = none, a near-tree")
+                       "the direct motion (useful cycles, e.g. 2: shorter paths, slower builds "
+                       "and queries); 0 = none, a near-tree")
           ->capture_default_str();
       build
           ->add_option("--cycle-checks", o->cycle_checks,

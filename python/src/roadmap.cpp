@@ -278,7 +278,7 @@ void bindRoadmap(py::module_& m) {
       "(1..2^32 - 1) were drawn or `time_limit` seconds passed, whichever comes first (give one "
       "or both; a time_limit too large for the clock, such as 1e308 or inf, is no limit). seed, "
       "threads, resolution and relaxation as voxprm.plan's; cycles as `voxprm roadmap build "
-      "--cycles` (0 = none). Ctrl-C (KeyboardInterrupt) stops "
+      "--cycles` (0, the default, = none). Ctrl-C (KeyboardInterrupt) stops "
       "it; other Python threads run while it grows.");
 
   m.def("load_roadmap", &loadRoadmap, py::arg("path"), py::arg("problem"), py::kw_only(),

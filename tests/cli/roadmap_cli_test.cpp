@@ -72,8 +72,8 @@ void expectValidPath(const std::filesystem::path& file, const Pose& start, const
 
 TEST(RoadmapCli, BuildReportsTheRoadmapAndTheSameSeedWritesTheSameFile) {
   const auto a = scratch() / "a.vxr", b = scratch() / "b.vxr";
-  const std::string common =
-      "roadmap build " + quoted(kData / "Easy.cfg") + " --samples 320 --resolution 48 --seed 5 ";
+  const std::string common = "roadmap build " + quoted(kData / "Easy.cfg") +
+                             " --samples 320 --resolution 48 --seed 5 --cycles 2 ";
   const CliRun ra = runVoxprm(common + "--threads 2 --json --out " + quoted(a));
   const CliRun rb = runVoxprm(common + "--threads 1 --out " + quoted(b));
   ASSERT_EQ(ra.status, 0) << ra.err;
@@ -108,10 +108,10 @@ TEST(RoadmapCli, BuildReportsTheRoadmapAndTheSameSeedWritesTheSameFile) {
   EXPECT_EQ(ji["vertices"], ji["roadmap_vertices"]);
   EXPECT_EQ(ji["samples"], 320);
   EXPECT_EQ(ji["version"], kRoadmapFileVersion);
-  EXPECT_EQ(ji["cycles"], RoadmapOptions::kDefaultCycleStretch);  // the default
+  EXPECT_EQ(ji["cycles"], 2.0);
   EXPECT_EQ(ji["landmarks"], RoadmapPlanner::kDefaultLandmarks);
-  EXPECT_EQ(j["cycles"], RoadmapOptions::kDefaultCycleStretch);
-  EXPECT_GT(j["cycle_edges"].get<std::size_t>(), 0u);
+  EXPECT_EQ(j["cycles"], 2.0);
+  EXPECT_GT(j["cycle_edges"].get<std::size_t>(), 0u);  // and the same file with 1 or 2 threads
 }
 
 TEST(RoadmapCli, QueryTheCfgsStartAndGoalWritesAValidPath) {

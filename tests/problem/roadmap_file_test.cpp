@@ -106,6 +106,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   RoadmapOptions o = uniformOptions();
   o.connection = ConnectionStrategy::kAllNearest;  // not the default: stored and used again
   o.neighbor_rotation_weight = 2.5;                // so is this
+  o.cycle_stretch = 1.5;                           // and this
   ProblemRoadmap built(pb, o);
   PlanStats stats;
   built.planner().growTo(320, Deadline(kGenerous), stats);
@@ -120,7 +121,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   EXPECT_EQ(c.options.seed, 3u);
   EXPECT_EQ(c.options.connection, ConnectionStrategy::kAllNearest);
   EXPECT_EQ(c.options.neighbor_rotation_weight, 2.5);
-  EXPECT_EQ(c.options.cycle_stretch, RoadmapOptions::kDefaultCycleStretch);
+  EXPECT_EQ(c.options.cycle_stretch, 1.5);
   EXPECT_EQ(c.samples_drawn, 320u);
   EXPECT_EQ(c.queries_run, built.planner().builder().queriesRun());
   EXPECT_EQ(c.cfg_path, "");
@@ -130,6 +131,7 @@ TEST(RoadmapFile, RoundTripKeepsVerticesEdgesComponentsAndGrowsOnAsTheOriginal) 
   const auto loaded = ProblemRoadmap::load(file, pb, 1);
   EXPECT_EQ(loaded->planner().config().connection, ConnectionStrategy::kAllNearest);
   EXPECT_EQ(loaded->planner().builder().neighborSpace().weights().rotation, 2.5);
+  EXPECT_EQ(loaded->planner().config().cycle_stretch, 1.5);
   expectSameRoadmap(built.planner(), loaded->planner());
   EXPECT_EQ(loaded->planner().componentCount(), built.planner().componentCount());
   // Saved again, the same bytes.

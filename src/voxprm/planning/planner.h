@@ -157,9 +157,10 @@ struct PlannerConfig {
   /// component when the roadmap path between them is over `cycle_stretch` times the direct
   /// edge (a useful cycle: Nieuwenhuisen & Overmars 2004; SPARS's stretch test), so that the
   /// roadmap is no near-tree whose paths wander. At most `cycle_checks` such motions are
-  /// checked per new vertex and component. 0 = none (the default for single queries: they
-  /// add checks, and a single query's path is shortcut anyway; roadmaps kept for many
-  /// queries use RoadmapOptions' default). @pre 0 or >= 1, finite
+  /// checked per new vertex and component. 0 = none (the default: on the bundled problems
+  /// they shorten paths by 10-25 % but cost build time, and the shorter paths, closer to the
+  /// walls, cost more to re-validate; docs/benchmarks.md, "Big roadmaps"). @pre 0 or >= 1,
+  /// finite
   double cycle_stretch{0.0};
   unsigned cycle_checks{1};
   std::size_t batch_size{32};       ///< samples drawn per batch (the unit of determinism)

@@ -61,12 +61,13 @@ struct RoadmapOptions {
   double revalidate_scale{0.1};     ///< fine re-validation scale of query paths
   /// PlannerConfig::neighbor_rotation_weight as given (0 = the robot's).
   double neighbor_rotation_weight{0.0};
-  /// PlannerConfig::cycle_stretch and cycle_checks: a roadmap kept for many queries gets
-  /// useful cycles by default (docs/benchmarks.md, "Query latency"). Files of version 2 were
-  /// built without (read back as 0).
+  /// PlannerConfig::cycle_stretch and cycle_checks (`roadmap build --cycles 2`): shorter
+  /// roadmap and final paths, but slower queries and builds on the bundled problems, so off by
+  /// default (docs/benchmarks.md, "Big roadmaps"). Files of version 2 were built without (read
+  /// back as 0).
   double cycle_stretch{kDefaultCycleStretch};
   unsigned cycle_checks{kDefaultCycleChecks};
-  static constexpr double kDefaultCycleStretch = 2.0;
+  static constexpr double kDefaultCycleStretch = 0.0;
   static constexpr unsigned kDefaultCycleChecks = 1;
   /// Not stored: results do not depend on it. 1..maxThreads() (core/checks.h).
   unsigned threads{2};
