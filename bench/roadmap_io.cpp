@@ -89,6 +89,11 @@ void ioBenchmark(const Args& a) {
   std::vector<RoadmapEdge> edges;
   syntheticRoadmap(pb, a.vertices, poses, edges);
   roadmap.planner().restore(poses, edges, a.vertices, 0);
+  // The graph search's landmark distances are saved with the roadmap (computed once here; a
+  // save computes them only when the roadmap has none for some vertex).
+  Stopwatch landmarks_w;
+  roadmap.planner().completeLandmarks();
+  const double landmarks_s = landmarks_w.seconds();
   const auto file = a.dir / "voxprm_bench_roadmap.vxr";
   const auto bare = a.dir / "voxprm_bench_roadmap_nomap.vxr";
   RoadmapFile without_map = roadmap.contents();
@@ -110,6 +115,8 @@ void ioBenchmark(const Args& a) {
     read_bare_s.push_back(w.seconds());
     w.reset();
     roadmap.planner().restore(c.poses, c.edges, c.samples_drawn, c.queries_run);
+    if (!roadmap.planner().adoptLandmarks(c.landmark_count, std::move(c.landmark_distances)))
+      std::abort();
     restore_s.push_back(w.seconds());
     w.reset();
     const auto loaded = ProblemRoadmap::load(file, pb, a.threads);
@@ -119,8 +126,9 @@ void ioBenchmark(const Args& a) {
   const auto size = std::filesystem::file_size(file), size_bare = std::filesystem::file_size(bare);
   const VoxelMap& map = *roadmap.sampler().voxel_map;
   std::cout << "### Save and load: " << a.vertices << " vertices, " << edges.size()
-            << " edges (Easy's bounds; medians of " << a.runs << " runs, " << a.dir.string()
-            << ")\n\n"
+            << " edges (Easy's bounds; medians of " << a.runs << " runs, " << a.dir.string() << "; "
+            << roadmap.planner().landmarks() << " landmarks computed once in "
+            << fmt(ms(landmarks_s)) << " ms)\n\n"
             << "| file | size | save (ms) | read + check (ms) | roadmap + k-d tree (ms) | "
                "load for the problem (ms) |\n|---|---|---|---|---|---|\n";
   std::cout << "| roadmap + voxel map " << map.grid().dimsString() << " | "

@@ -205,9 +205,11 @@ QueryResult RoadmapPlanner::query(const Pose& start, const Pose& goal, const Dea
   }
 
   Roadmap& map = builder_.roadmap();
+  // Once a query: batches it grows are searched with the landmarks while few (and with the
+  // SE(3) bound beyond), not recomputed every few batches.
+  prepareQueries();
   for (;;) {
     if (deadline.expired()) return finish(QueryStatus::kTimeout);
-    prepareQueries();
     const std::size_t n = map.vertexCount();
     const std::size_t edges_before = map.edgeCount();
     map.checkpoint();
