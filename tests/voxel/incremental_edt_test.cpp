@@ -107,7 +107,7 @@ struct Case {
 
 void PrintTo(const Case& c, std::ostream* os) {
   *os << c.dims.transpose() << " truncation " << c.options.truncation
-      << (c.options.outside_is_site ? " outside sites" : "");
+      << (c.options.outside_is_site ? " outside sites" : "") << (c.options.simd ? "" : " scalar");
 }
 
 class IncrementalEdtOracle : public ::testing::TestWithParam<Case> {};
@@ -172,12 +172,15 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{{12, 9, 7}, {.truncation = 3}, true, 150}, Case{{1, 6, 5}, {}, true, 60},
                       Case{{40, 33, 29}, {}, false, 120},
                       Case{{40, 33, 29}, {.truncation = 5, .outside_is_site = true}, false, 120},
-                      Case{{64, 16, 48}, {.truncation = 8}, false, 80}),
+                      Case{{64, 16, 48}, {.truncation = 8}, false, 80},
+                      // The scalar envelope for whole lines where the AVX-512 one would run.
+                      Case{{40, 33, 29}, {.simd = false}, false, 120},
+                      Case{{64, 16, 48}, {.truncation = 8, .simd = false}, false, 80}),
     [](const auto& info) {
       const Case& c = info.param;
       return std::to_string(c.dims.x()) + "x" + std::to_string(c.dims.y()) + "x" +
              std::to_string(c.dims.z()) + "T" + std::to_string(c.options.truncation) +
-             (c.options.outside_is_site ? "Outside" : "");
+             (c.options.outside_is_site ? "Outside" : "") + (c.options.simd ? "" : "Scalar");
     });
 
 // A world voxel keeps its physical slot while it stays in the box, and shifting by +n then -n

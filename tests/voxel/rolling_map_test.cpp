@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -82,6 +83,54 @@ TEST(RollingMap, AnObstacleThatMovesAwayIsClearedAfterTheScansThatSeeThroughIt) 
   EXPECT_GT(map.squaredDistance(face), 100U);  // the nearest site is the wall at x = 60 now
 }
 
+// One scan from unknown, against a brute-force oracle: a voxel is hit when a point lies in it,
+// else free when a segment from the sensor to a point (clipped to the window) crosses its box,
+// else unknown. Random rays (some ending outside the window), a window moved first so that the
+// circular layout wraps, and a rotated sensor.
+TEST(RollingMap, OneScanMarksExactlyTheVoxelsItsRaysCross) {
+  RollingMapConfig c;
+  c.dims = {24, 20, 16};
+  c.voxel_size = 0.5;
+  c.lattice_origin = Vec3(0.3, -0.7, 0.1);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RollingMap map(c, Vec3(4.0, 3.0, 2.0));
+  const Vec3 at(5.3, 4.1, 2.6);
+  ASSERT_NE(map.moveTo(at), Vec3i::Zero());
+  const Pose sensor{at, Quat(Eigen::AngleAxisd(0.7, Vec3(0.2, 0.3, 1.0).normalized()))};
+  std::vector<Vec3> pts;
+  for (int p = 0; p < 400; ++p) pts.push_back(Vec3(u(rng), u(rng), 0.6 * u(rng)) * 9.0);
+  const ScanStats st = map.integrate(sensor, pts);
+  std::vector<Vec3> ends;
+  for (const Vec3& p : pts) ends.push_back(sensor.apply(p));
+  std::uint64_t hits = 0, frees = 0;
+  for (int k = 0; k < c.dims.z(); ++k)
+    for (int j = 0; j < c.dims.y(); ++j)
+      for (int i = 0; i < c.dims.x(); ++i) {
+        const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
+        const Vec3 lo = c.lattice_origin + cell.cast<double>() * c.voxel_size;
+        const Vec3 hi = lo + Vec3::Constant(c.voxel_size);
+        bool hit = false, crossed = false;
+        for (const Vec3& e : ends) {
+          hit = hit || ((e.array() >= lo.array()).all() && (e.array() < hi.array()).all());
+          const Vec3 d = e - at;
+          if (const auto t = rayBox(at, d, lo, hi)) crossed = crossed || *t <= 1.0;
+        }
+        const float want = hit ? c.hit : crossed ? c.miss : std::numeric_limits<float>::quiet_NaN();
+        hits += hit ? 1 : 0;
+        frees += !hit && crossed ? 1 : 0;
+        const float got = map.logOddsAt(cell);
+        if (std::isnan(want))
+          ASSERT_TRUE(std::isnan(got)) << "voxel " << i << " " << j << " " << k;
+        else
+          ASSERT_EQ(got, want) << "voxel " << i << " " << j << " " << k;
+      }
+  EXPECT_EQ(st.hit_voxels, hits);
+  EXPECT_EQ(st.free_voxels, frees);
+  EXPECT_GT(hits, 100U);
+  EXPECT_GT(frees, 1000U);
+}
+
 TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
   for (const bool unknown_occupied : {false, true}) {
     RollingMapConfig c;
@@ -97,11 +146,17 @@ TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
     RollingMap map(c, at);
     std::size_t max_medial = 0;
     for (int s = 0; s < 40; ++s) {
-      at += Vec3(u(rng), u(rng), 0.3 * u(rng));
-      (void)map.moveTo(at);
+      // Every third scan stays put with a few points: a small update, which re-tests the
+      // medial voxels from a list instead of a sweep of the window.
+      const bool quiet = s % 3 == 2;
+      if (!quiet) {
+        at += Vec3(u(rng), u(rng), 0.3 * u(rng));
+        (void)map.moveTo(at);
+      }
       const Pose sensor{at, Quat(Eigen::AngleAxisd(3.0 * u(rng), Vec3::UnitZ()))};
       std::vector<Vec3> pts;
-      for (int p = 0; p < 300; ++p) pts.push_back(Vec3(u(rng), u(rng), 0.5 * u(rng)) * 14.0);
+      for (int p = 0; p < (quiet ? 3 : 300); ++p)
+        pts.push_back(Vec3(u(rng), u(rng), 0.5 * u(rng)) * 14.0);
       (void)map.integrate(sensor, pts);
       (void)map.updateDistance();
       // The oracle: the window's sites in logical order, padded by a layer of sites when the

@@ -589,6 +589,29 @@ namespace detail {
 
 bool edtKernelAvailable(EdtKernel kernel) { return kernel != EdtKernel::avx512 || cpuHasAvx512(); }
 
+struct LineEnvelopes::Impl {
+  explicit Impl(int n) : lanes(n, false) {}
+  Lanes16 lanes;
+};
+
+LineEnvelopes::LineEnvelopes(int n) : n_(n) {
+#if VOXPRM_EDT_AVX512
+  if (cpuHasAvx512()) impl_ = std::make_unique<Impl>(n);
+#endif
+}
+LineEnvelopes::~LineEnvelopes() = default;
+
+void LineEnvelopes::run(float* block, std::size_t step, int n, int w) {
+  VOXPRM_DEMAND(impl_ != nullptr, "LineEnvelopes: no AVX-512 kernel on this CPU or build");
+  VOXPRM_DEMAND(n >= 1 && n <= n_ && w >= 1 && w <= kLines && step >= kLines,
+                "LineEnvelopes: 1 <= n <= its length, 1 <= w <= 32 lines, step >= 32");
+#if VOXPRM_EDT_AVX512
+  blockGroup<false, false>(block, nullptr, 0, step, n, w, impl_->lanes, Finish{true, 1.0f});
+#else
+  (void)block;
+#endif
+}
+
 void distanceTransformWith(EdtKernel kernel, std::span<const std::uint8_t> flags,
                            std::uint8_t site_bits, const Vec3i& dims,
                            const DistanceOptions& options, std::span<float> out,

@@ -1,7 +1,9 @@
 #pragma once
 // Distance transforms of voxel grids: exact Euclidean (Felzenszwalb-Huttenlocher) and exact
 // chessboard (26-neighbour) distances, with the nearest-site index (feature transform).
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -66,6 +68,30 @@ void distanceTransformWith(EdtKernel kernel, std::span<const std::uint8_t> flags
                            std::uint8_t site_bits, const Vec3i& dims,
                            const DistanceOptions& options, std::span<float> out,
                            std::span<std::uint32_t> nearest = {});
+
+/// The y and z passes' lower envelope on up to 32 adjacent lines at once, with the AVX-512
+/// kernel: line b's value q is block[q * step + b], a squared distance (an integer below 2^24
+/// in float) or +inf (no site); each is replaced, in place, by min over q' of (q - q')^2 +
+/// value(q'), exactly (+inf where the line has no finite value), the same as the transform's
+/// passes. For callers that keep their own passes (IncrementalEdt). Only where
+/// `available()`: an AVX-512 build and CPU.
+class LineEnvelopes {
+ public:
+  static constexpr int kLines = 32;
+  /// Scratch for lines of up to n values.
+  explicit LineEnvelopes(int n);
+  ~LineEnvelopes();
+  LineEnvelopes(const LineEnvelopes&) = delete;
+  LineEnvelopes& operator=(const LineEnvelopes&) = delete;
+  [[nodiscard]] bool available() const { return impl_ != nullptr; }
+  /// @pre available(), 1 <= n <= the constructor's n, 1 <= w <= kLines, step >= kLines
+  void run(float* block, std::size_t step, int n, int w);
+
+ private:
+  struct Impl;
+  int n_;
+  std::unique_ptr<Impl> impl_;
+};
 }  // namespace detail
 
 }  // namespace voxprm

@@ -73,6 +73,7 @@
 #include <utility>
 
 #include "voxprm/core/error.h"
+#include "voxprm/voxel/distance.h"
 
 namespace voxprm {
 namespace {
@@ -246,7 +247,7 @@ void IncrementalEdt::setSite(const Vec3i& v, bool site) {
 
 std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
   const std::uint8_t s = entering_site ? 1 : 0;
-  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  const int nx = dims_.x(), ny = dims_.y();
   std::vector<std::uint32_t> entered;
   for (int a = 0; a < 3; ++a) {
     if (by[a] == 0) continue;
@@ -255,17 +256,17 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
     // The slots of the slabs that leave: logical [0, count) for a positive shift, [n - count, n)
     // for a negative one; they become the entering slabs under the new offset.
     const int first_logical = by[a] > 0 ? 0 : n - count;
-    std::vector<std::uint8_t> slab(static_cast<std::size_t>(n), 0);  // physical coordinate a
-    for (int t = 0; t < count; ++t) {
-      const int phys = (first_logical + t + offset_[a]) % n;
-      slab[static_cast<std::size_t>(phys)] = 1;
-    }
+    std::vector<int> slab;  // physical coordinates along a, each once
+    for (int t = 0; t < count; ++t) slab.push_back((first_logical + t + offset_[a]) % n);
     offset_[a] = static_cast<int>(((offset_[a] + by[a]) % n + n) % n);
-    for (int pz = 0; pz < nz; ++pz)
-      for (int py = 0; py < ny; ++py)
-        for (int px = 0; px < nx; ++px) {
-          const int c[3] = {px, py, pz};
-          if (slab[static_cast<std::size_t>(c[a])] == 0) continue;
+    // Only the slab's voxels: the two other axes in full, axis a over the slab.
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    int at[3];
+    for (const int pa : slab) {
+      at[a] = pa;
+      for (at[c] = 0; at[c] < dims_[c]; ++at[c])
+        for (at[b] = 0; at[b] < dims_[b]; ++at[b]) {
+          const int px = at[0], py = at[1], pz = at[2];
           const std::uint32_t p = static_cast<std::uint32_t>(px + nx * (py + ny * pz));
           site_count_ = site_count_ - sites_[p] + s;
           sites_[p] = s;
@@ -275,6 +276,7 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
           mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
           mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
         }
+    }
     // The logical order along a changed for every line along a.
     markAll(a == 0 ? xmark_ : a == 1 ? ymark_ : zmark_, a == 0 ? xlist_ : a == 1 ? ylist_ : zlist_);
   }
@@ -292,6 +294,21 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * ny;
   const bool border = options_.outside_is_site;
   Scratch sc(std::max({nx, ny, nz}));
+  // The y and z passes' whole lines by the AVX-512 envelope where the CPU has it, when every
+  // value is an exact float integer below 2^24 and there is no border of sites (the kernel has
+  // no border parabolas).
+  const std::uint64_t largest = std::uint64_t(nx - 1) * (nx - 1) +
+                                std::uint64_t(ny - 1) * (ny - 1) + std::uint64_t(nz - 1) * (nz - 1);
+  if (!simd_env_ && options_.simd && !options_.outside_is_site &&
+      largest < (std::uint64_t{1} << 24))
+    simd_env_ = std::make_unique<detail::LineEnvelopes>(std::max({nx, ny, nz}));
+  detail::LineEnvelopes* simd_env =
+      simd_env_ && simd_env_->available() && !options_.outside_is_site ? simd_env_.get() : nullptr;
+  const bool simd = simd_env != nullptr;
+  if (simd && simd_block_.empty())
+    simd_block_.resize(static_cast<std::size_t>(std::max({nx, ny, nz})) *
+                       detail::LineEnvelopes::kLines);
+  std::vector<float>& simd_block = simd_block_;
   // Logical q along an axis of n voxels with offset o is physical q + o, wrapped once.
   const auto phys = [](int q, int o, int n) { return q + o < n ? q + o : q + o - n; };
 
@@ -312,8 +329,23 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     const std::uint32_t pz = row / static_cast<std::uint32_t>(ny);
     const std::uint32_t qy =
         static_cast<std::uint32_t>(logi(static_cast<int>(py), offset_.y(), ny));
-    for (int q = 0; q < nx; ++q) sc.in[q] = sites_[base + phys(q, offset_.x(), nx)] != 0 ? 0 : kInf;
-    sc.envelope(sc.in.data(), sc.out.data(), nx, border, clip_);
+    // The row's input is 0 at sites and +inf elsewhere, so its envelope is the squared distance
+    // to the nearest site along the row: one sweep each way (the border's sites at -1 and nx).
+    {
+      constexpr std::int64_t kFar = std::int64_t{1} << 40;
+      std::int64_t last = border ? -1 : -kFar;
+      for (int q = 0; q < nx; ++q) {
+        if (sites_[base + phys(q, offset_.x(), nx)] != 0) last = q;
+        sc.v[q] = q - last;
+      }
+      last = border ? nx : kFar;
+      for (int q = nx - 1; q >= 0; --q) {
+        if (sc.v[q] == 0) last = q;
+        const std::int64_t d = std::min<std::int64_t>(sc.v[q], last - q);
+        const std::int64_t d2 = d >= 65536 ? kFar : d * d;
+        sc.out[q] = d2 >= clip_ ? clip_ : static_cast<std::uint32_t>(d2);
+      }
+    }
     for (int q = 0; q < nx; ++q) {
       const int px = phys(q, offset_.x(), nx);
       std::uint32_t& g = g1_[base + px];
@@ -340,12 +372,42 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
                          const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
                          auto&& base_of, auto&& on_change) {
     std::sort(list.begin(), list.end());
+    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
     for (std::size_t i = 0; i < list.size();) {
       const std::size_t b0 = base_of(list[i]);
       int w = 1;
-      while (i + w < list.size() && w < Scratch::kBlock && list[i + w] == list[i] + w &&
+      while (i + w < list.size() && w < kMax && list[i + w] == list[i] + w &&
              base_of(list[i + w]) == b0 + w)
         ++w;
+      if (simd) {
+        // The AVX-512 envelope on the block gathered in logical order, value q of line b at
+        // q * 32 + b; its squared distances are exact integers in float, clipped here.
+        constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
+        float* blk = simd_block.data();
+        for (int q = 0; q < n; ++q) {
+          const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+          float* to = blk + static_cast<std::size_t>(q) * kLd;
+          for (int b = 0; b < w; ++b)
+            to[b] = row[b] == kInf ? std::numeric_limits<float>::infinity()
+                                   : static_cast<float>(row[b]);
+        }
+        simd_env->run(blk, kLd, n, w);
+        const float clip = static_cast<float>(clip_);
+        for (int q = 0; q < n; ++q) {
+          const int pq = phys(q, offset, n);
+          std::uint32_t* row = dst.data() + b0 + pq * step;
+          const float* from = blk + static_cast<std::size_t>(q) * kLd;
+          for (int b = 0; b < w; ++b) {
+            const std::uint32_t value =
+                from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
+            if (row[b] == value) continue;
+            on_change(list[i + b], q, b0 + b + pq * step, row[b]);
+            row[b] = value;
+          }
+        }
+        i += static_cast<std::size_t>(w);
+        continue;
+      }
       for (int q = 0; q < n; ++q) {
         const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
         for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + q] = row[b];
@@ -377,9 +439,24 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks, int n, int offset,
           std::size_t step, const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
           auto&& base_of, auto&& on_change, std::vector<std::uint32_t>& refull) -> std::uint64_t {
-    std::stable_sort(changes.begin(), changes.end(), [](const Change& x, const Change& y) {
-      return x.line != y.line ? x.line < y.line : x.q < y.q;
-    });
+    // Sorted by (line, q), equal ones in the order recorded: a counting sort by line into a
+    // kept buffer (no allocation per update, unlike a stable sort's), then an insertion sort by
+    // q of each line's run that will be updated in part (a longer run is recomputed whole).
+    bucket_.assign(marks.size() + 1, 0);
+    for (const Change& c : changes) ++bucket_[c.line + 1];
+    for (std::size_t l = 1; l < bucket_.size(); ++l) bucket_[l] += bucket_[l - 1];
+    sorted_.resize(changes.size());
+    for (const Change& c : changes) sorted_[bucket_[c.line]++] = c;
+    changes.swap(sorted_);
+    for (std::size_t i = 0; i < changes.size();) {
+      std::size_t j = i;
+      while (j < changes.size() && changes[j].line == changes[i].line) ++j;
+      if (j - i <= static_cast<std::size_t>(n) / 8)
+        for (std::size_t a = i + 1; a < j; ++a)
+          for (std::size_t b = a; b > i && changes[b - 1].q > changes[b].q; --b)
+            std::swap(changes[b - 1], changes[b]);
+      i = j;
+    }
     std::uint64_t lines = 0;
     for (std::size_t i = 0; i < changes.size();) {
       std::size_t j = i;

@@ -7,10 +7,12 @@
 // its proof open incremental_edt.cpp.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "voxprm/core/types.h"
+#include "voxprm/voxel/distance.h"
 
 namespace voxprm {
 
@@ -24,6 +26,10 @@ struct IncrementalEdtOptions {
   /// Whether everything outside the box counts as a site (an unknown outside treated as
   /// occupied); otherwise the outside is empty space.
   bool outside_is_site{false};
+  /// Whole lines of the y and z passes by the AVX-512 envelope (LineEnvelopes) where the CPU
+  /// has it and there is no outside of sites: the same values; false keeps the scalar envelope
+  /// (tests compare the two).
+  bool simd{true};
 };
 
 /// The field lives in physical storage: voxel (i, j, k) of the box's logical coordinates
@@ -106,10 +112,14 @@ class IncrementalEdt {
     std::uint32_t old;   ///< the input value before this update
   };
   std::vector<Change> ychanges_, zchanges_;
+  std::vector<Change> sorted_;         // the counting sort's output, kept
+  std::vector<std::uint32_t> bucket_;  // its per-line counts
   std::vector<std::uint8_t> changed_mark_;
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> entered_;  // physical slots that entered since the last update
   Work work_;
+  std::unique_ptr<detail::LineEnvelopes> simd_env_;  // the AVX-512 envelope, where usable
+  std::vector<float> simd_block_;
 };
 
 }  // namespace voxprm

@@ -4,6 +4,7 @@
 #include "voxprm/voxel/rolling_map.h"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 
 #include "voxprm/core/error.h"
@@ -15,7 +16,7 @@ namespace {
 constexpr float kUnknown = std::numeric_limits<float>::quiet_NaN();
 
 /// Clips the segment a -> b (index space) to the box [lo, hi) shrunk by a hair, so that the
-/// clipped end's floor stays inside: Liang-Barsky. @return false when it misses the box
+/// clipped ends' floors stay inside: Liang-Barsky. @return false when it misses the box
 bool clipSegment(Vec3& a, Vec3& b, const Vec3& lo, const Vec3& hi, bool& end_clipped) {
   constexpr double kHair = 1e-9;
   double t0 = 0.0, t1 = 1.0;
@@ -36,6 +37,13 @@ bool clipSegment(Vec3& a, Vec3& b, const Vec3& lo, const Vec3& hi, bool& end_cli
   const Vec3 a0 = a;
   a = a0 + t0 * d;
   b = a0 + t1 * d;
+  // Rounding can leave an end a hair outside: both ends' cells must be in the box, and a walk
+  // between them stays in the box of their cells.
+  for (int i = 0; i < 3; ++i) {
+    const double l = lo[i], h = hi[i] - kHair * std::max(1.0, std::abs(hi[i]));
+    a[i] = std::clamp(a[i], l, h);
+    b[i] = std::clamp(b[i], l, h);
+  }
   return true;
 }
 
@@ -65,6 +73,78 @@ class SlotTable {
  private:
   std::vector<std::uint32_t> t_[3];
 };
+
+/// Amanatides and Woo's walk from a's cell to b's (index space, both cells in the window of
+/// lattice voxels lo + [0, n)), as walkSegment: the same t_max arithmetic, the same tie order
+/// (x, y, z), so the same cells; visit(slot) gets each cell's physical slot of the circular
+/// layout (phys_of: logical -> physical coordinate per axis). @return the cells visited
+template <class Visit>
+std::uint64_t walkSlots(const Vec3& a, const Vec3& b, const Vec3i& lo, const Vec3i& n,
+                        const std::vector<int> (&phys_of)[3], Visit&& visit,
+                        std::uint32_t& last_slot) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  int cell[3], remaining[3], pc[3];
+  double t_max[3], t_delta[3];
+  bool up[3];
+  for (int i = 0; i < 3; ++i) {
+    cell[i] = static_cast<int>(std::floor(a[i]));
+    const int last = static_cast<int>(std::floor(b[i]));
+    const double d = b[i] - a[i];
+    up[i] = d > 0;
+    if (d > 0) {
+      t_delta[i] = 1.0 / d;
+      t_max[i] = (cell[i] + 1 - a[i]) / d;
+    } else if (d < 0) {
+      t_delta[i] = -1.0 / d;
+      t_max[i] = (cell[i] - a[i]) / d;
+    } else {
+      t_delta[i] = kInf;
+      t_max[i] = kInf;
+    }
+    remaining[i] = std::abs(last - cell[i]);
+    if (remaining[i] == 0) t_max[i] = kInf;
+    pc[i] = phys_of[i][static_cast<std::size_t>(cell[i] - lo[i])];
+  }
+  const std::int64_t unit[3] = {1, n.x(), std::int64_t{n.x()} * n.y()};
+  std::int64_t slot = pc[0] + unit[1] * pc[1] + unit[2] * pc[2];
+  visit(static_cast<std::uint32_t>(slot));
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  int rx = remaining[0], ry = remaining[1], rz = remaining[2];
+  const std::uint64_t cells = 1 + static_cast<std::uint64_t>(rx + ry + rz);
+  // One axis's step: the coordinate and the slot move by one, wrapping at the physical end.
+  const auto step = [&](int i) {
+    if (up[i]) {
+      if (++pc[i] == n[i]) {
+        pc[i] = 0;
+        slot -= (n[i] - 1) * unit[i];
+      } else {
+        slot += unit[i];
+      }
+    } else {
+      if (--pc[i] < 0) {
+        pc[i] = n[i] - 1;
+        slot += (n[i] - 1) * unit[i];
+      } else {
+        slot -= unit[i];
+      }
+    }
+  };
+  for (std::uint64_t left = cells - 1; left > 0; --left) {
+    if (!(ty < tx) && !(tz < tx)) {
+      step(0);
+      tx = --rx == 0 ? kInf : tx + t_delta[0];
+    } else if (!(tz < ty)) {
+      step(1);
+      ty = --ry == 0 ? kInf : ty + t_delta[1];
+    } else {
+      step(2);
+      tz = --rz == 0 ? kInf : tz + t_delta[2];
+    }
+    visit(static_cast<std::uint32_t>(slot));
+  }
+  last_slot = static_cast<std::uint32_t>(slot);
+  return cells;
+}
 
 }  // namespace
 
@@ -157,35 +237,13 @@ bool RollingMap::medialAt(const Vec3i& v) const {
 
 const std::vector<std::uint32_t>& RollingMap::updateDistance() {
   const std::vector<std::uint32_t>& changed = edt_.update();
-  // Each voxel to look at once (mark_'s bit 4; its scan bits are 0 between scans). The medial
-  // test is medialAt's, with the neighbours' slots from per-axis tables.
-  constexpr std::uint8_t kTodo = 4;
+  // The medial flag is re-tested for the voxels whose distance changed, the faces the window
+  // left, and their 26 neighbours, once each. mark_'s scan bits are 0 between scans, so its
+  // upper bits hold the to-do marks. The test is medialAt's, with the neighbours' slots from
+  // per-axis tables.
   const Vec3i& n = config_.dims;
   const SlotTable slot_of(n, edt_.offset());
-  std::vector<std::uint32_t> todo;
-  std::vector<Vec3i> todo_at;
-  const auto around = [&](std::uint32_t p) {
-    const Vec3i v = edt_.logical(p);
-    const int z0 = std::max(v.z() - 1, 0), z1 = std::min(v.z() + 1, n.z() - 1);
-    const int y0 = std::max(v.y() - 1, 0), y1 = std::min(v.y() + 1, n.y() - 1);
-    const int x0 = std::max(v.x() - 1, 0), x1 = std::min(v.x() + 1, n.x() - 1);
-    for (int z = z0; z <= z1; ++z)
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          const std::uint32_t q = slot_of(x, y, z);
-          if ((mark_[q] & kTodo) != 0) continue;
-          mark_[q] |= kTodo;
-          todo.push_back(q);
-          todo_at.emplace_back(x, y, z);
-        }
-  };
-  for (std::uint32_t p : changed) around(p);
-  for (std::uint32_t p : face_slots_) around(p);
-  face_slots_.clear();
-  for (std::size_t t = 0; t < todo.size(); ++t) {
-    const std::uint32_t q = todo[t];
-    const Vec3i& u = todo_at[t];
-    mark_[q] &= static_cast<std::uint8_t>(~kTodo);
+  const auto retest = [&](std::uint32_t q, const Vec3i& u) {
     // medialAt(u): a positive, finite distance with at most `relaxation` neighbours in the
     // window at least as far (the outside counts as an obstacle).
     std::uint8_t m = 0;
@@ -200,14 +258,99 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
           for (int x = x0; x <= x1; ++x) uphill += edt_.squaredAt(slot_of(x, y, z)) >= d ? 1 : 0;
       m = uphill <= config_.relaxation ? 1 : 0;
     }
-    if (medial_[q] == m) continue;
+    if (medial_[q] == m) return;
     medial_[q] = m;
     if (m != 0)
       ++medial_count_;
     else
       --medial_count_;
     if (medial_edt_) medial_edt_->setSite(u, m != 0);
+  };
+  const std::size_t voxels = mark_.size();
+  if ((changed.size() + face_slots_.size()) * 64 < voxels) {
+    // Few changes: a list of the voxels to re-test, built from each change's 3 x 3 x 3 block.
+    constexpr std::uint8_t kTodo = 4;
+    todo_.clear();
+    todo_at_.clear();
+    const auto around = [&](std::uint32_t p) {
+      const Vec3i v = edt_.logical(p);
+      const int z0 = std::max(v.z() - 1, 0), z1 = std::min(v.z() + 1, n.z() - 1);
+      const int y0 = std::max(v.y() - 1, 0), y1 = std::min(v.y() + 1, n.y() - 1);
+      const int x0 = std::max(v.x() - 1, 0), x1 = std::min(v.x() + 1, n.x() - 1);
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y)
+          for (int x = x0; x <= x1; ++x) {
+            const std::uint32_t q = slot_of(x, y, z);
+            if ((mark_[q] & kTodo) != 0) continue;
+            mark_[q] |= kTodo;
+            todo_.push_back(q);
+            todo_at_.emplace_back(x, y, z);
+          }
+    };
+    for (std::uint32_t p : changed) around(p);
+    for (std::uint32_t p : face_slots_) around(p);
+    for (std::size_t t = 0; t < todo_.size(); ++t) {
+      mark_[todo_[t]] = 0;
+      retest(todo_[t], todo_at_[t]);
+    }
+  } else {
+    // Many changes (a move, a first scan): mark them, dilate the marks by one voxel along each
+    // axis in the physical layout, and sweep. The dilation wraps around the physical ends, so
+    // it also marks across the window's seam (logical 0 next to n - 1): a superset of the
+    // blocks, and re-testing a voxel whose inputs did not change leaves its flag as it is.
+    constexpr std::uint8_t kChanged = 8, kX = 16, kXY = 32, kXYZ = 64;
+    for (std::uint32_t p : changed) mark_[p] = kChanged;
+    for (std::uint32_t p : face_slots_) mark_[p] = kChanged;
+    const std::size_t nx = static_cast<std::size_t>(n.x()), ny = static_cast<std::size_t>(n.y());
+    const std::size_t nz = static_cast<std::size_t>(n.z()), sz = nx * ny;
+    std::uint8_t* m = mark_.data();
+    // Sets bit `out` of m[i] when bit `in` is set in m[i - s], m[i] or m[i + s], for the cells
+    // of `count` consecutive lines of `len` elements `s` apart, cyclic along the line.
+    const auto dilate = [&](std::size_t len, std::size_t s, std::size_t line_step,
+                            std::size_t lines, std::size_t inner, std::uint8_t in,
+                            std::uint8_t out) {
+      const int shift = std::countr_zero(static_cast<unsigned>(out)) -
+                        std::countr_zero(static_cast<unsigned>(in));
+      for (std::size_t l = 0; l < lines; ++l) {
+        std::uint8_t* base = m + l * line_step;
+        for (std::size_t q = 0; q < len; ++q) {
+          std::uint8_t* c = base + q * s;
+          const std::uint8_t* lo = base + (q == 0 ? len - 1 : q - 1) * s;
+          const std::uint8_t* hi = base + (q + 1 == len ? 0 : q + 1) * s;
+          for (std::size_t i = 0; i < inner; ++i)
+            c[i] |= static_cast<std::uint8_t>(((lo[i] | c[i] | hi[i]) & in) << shift);
+        }
+      }
+    };
+    {  // rows, from a copy of each so that the loop vectorises
+      std::vector<std::uint8_t> r(nx + 2);
+      for (std::size_t l = 0; l < ny * nz; ++l) {
+        std::uint8_t* row = m + l * nx;
+        std::copy(row, row + nx, r.begin() + 1);
+        r[0] = row[nx - 1];
+        r[nx + 1] = row[0];
+        for (std::size_t q = 0; q < nx; ++q)
+          row[q] |= static_cast<std::uint8_t>(((r[q] | r[q + 1] | r[q + 2]) & kChanged) << 1);
+      }
+    }
+    dilate(ny, nx, sz, nz, nx, kX, kXY);  // columns, a row of x at a time
+    dilate(nz, sz, 0, 1, sz, kXY, kXYZ);  // lines, a slab at a time
+    // Logical coordinate of each physical one, per axis.
+    std::vector<int> lx(nx), ly(ny), lz(nz);
+    const Vec3i& o = edt_.offset();
+    for (std::size_t i = 0; i < nx; ++i) lx[i] = static_cast<int>((i + nx - o.x()) % nx);
+    for (std::size_t i = 0; i < ny; ++i) ly[i] = static_cast<int>((i + ny - o.y()) % ny);
+    for (std::size_t i = 0; i < nz; ++i) lz[i] = static_cast<int>((i + nz - o.z()) % nz);
+    for (std::size_t pz = 0; pz < nz; ++pz)
+      for (std::size_t py = 0; py < ny; ++py) {
+        const std::size_t row = nx * (py + ny * pz);
+        for (std::size_t px = 0; px < nx; ++px)
+          if ((m[row + px] & kXYZ) != 0)
+            retest(static_cast<std::uint32_t>(row + px), Vec3i(lx[px], ly[py], lz[pz]));
+      }
+    std::fill(mark_.begin(), mark_.end(), 0);
   }
+  face_slots_.clear();
   if (medial_edt_) (void)medial_edt_->update();
   return changed;
 }
@@ -271,8 +414,13 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
   const Vec3 lo = lo_.cast<double>(), hi = (lo_ + config_.dims).cast<double>();
   const Vec3 origin_index = (sensor.p - config_.lattice_origin) / h;
   touched_.clear();
-  const SlotTable slot_of(config_.dims, edt_.offset());
-  const Vec3i top = config_.dims - Vec3i::Ones();
+  // Per axis: the physical coordinate of each logical one, the slot step of one voxel, and the
+  // slot step from the physical end back to 0 (negated: from 0 to the end).
+  const Vec3i& n = config_.dims;
+  std::vector<int> phys_of[3];
+  for (int i = 0; i < 3; ++i)
+    for (int l = 0; l < n[i]; ++l) phys_of[i].push_back((l + edt_.offset()[i]) % n[i]);
+  std::uint32_t last_slot = 0;
   for (const Vec3& ps : points_sensor) {
     if (!ps.allFinite()) {
       ++st.dropped_invalid;
@@ -294,15 +442,21 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
     bool end_clipped = false;
     if (!clipSegment(a, b, lo, hi, end_clipped)) continue;
     if (end_clipped) hit = false;  // the hit lies outside the window
-    const Vec3i last(static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y())),
-                     static_cast<int>(std::floor(b.z())));
-    st.cells_walked += walkSegment(a, b, [&](const Vec3i& c) {
-      const std::uint32_t p = slot_of((c - lo_).cwiseMax(0).cwiseMin(top));
-      const std::uint8_t m = (hit && c == last) ? 2 : 1;
-      if (mark_[p] == 0) touched_.push_back(p);
-      mark_[p] = std::max(mark_[p], m);
-      return true;
-    });
+    // walkSegment's walk (ray_walk.h: the same arithmetic, so the same cells), with the cell's
+    // physical slot kept by steps of +-1 voxel along the axis stepped, wrapping at the physical
+    // ends, and t_max in registers. The clipped ends' cells are in the window (clipSegment), and
+    // a walk stays in the box of its two end cells.
+    st.cells_walked += walkSlots(
+        a, b, lo_, n, phys_of,
+        [&](std::uint32_t slot) {
+          std::uint8_t& m = mark_[slot];
+          if (m == 0) {
+            touched_.push_back(slot);
+            m = 1;
+          }
+        },
+        last_slot);
+    if (hit) mark_[last_slot] = 2;
   }
   for (std::uint32_t p : touched_) {
     const bool was_site = siteOf(odds_[p]);
