@@ -1,5 +1,5 @@
-// writeFileAtomic and createFolder under failures and concurrent writers, and requireMemory
-// under an address-space limit (the CLI's end-to-end cases: tests/cli/disk_test.cpp).
+// writeFileAtomic, AppendFile and createFolder under failures and concurrent writers, and
+// requireMemory under an address-space limit (the CLI's end-to-end cases: tests/cli/disk_test.cpp).
 #include "voxprm/core/file_io.h"
 
 #include <gtest/gtest.h>
@@ -122,6 +122,44 @@ TEST(FileIo, AWriteBeyondTheFileSizeLimitFailsAndLeavesNothing) {
   }
   EXPECT_EQ(slurp(file), "old");
   EXPECT_EQ(entries(d), std::vector<std::string>{"big.bin"});
+}
+
+// AppendFile: each piece is on the disk when append returns (another reader sees it at once);
+// opening keeps the first keep_bytes bytes; a piece cut short by the file-size limit goes whole,
+// the file as it was before the call, and the next piece that fits is appended after it.
+TEST(FileIo, AppendFileKeepsWholePiecesOnly) {
+  const fs::path d = scratch("append");
+  const fs::path file = d / "rows.csv";
+  {
+    AppendFile rows(file, 0);
+    rows.append("a,b\n");
+    EXPECT_EQ(slurp(file), "a,b\n");
+    rows.append("1,2\n");
+    EXPECT_EQ(slurp(file), "a,b\n1,2\n");
+    EXPECT_EQ(rows.size(), 8u);
+  }
+  {
+    AppendFile rows(file, 8);  // as it is
+    rows.append("3,4\n");
+  }
+  EXPECT_EQ(slurp(file), "a,b\n1,2\n3,4\n");
+  {
+    std::ofstream(file, std::ios::app) << "5,";  // a row cut short
+    AppendFile rows(file, 12);
+    EXPECT_EQ(slurp(file), "a,b\n1,2\n3,4\n");
+    const SoftLimit limit(RLIMIT_FSIZE, 20);
+    ASSERT_TRUE(limit.ok());
+    EXPECT_EQ(messageOf([&] { rows.append(std::string(10, 'x') + "\n"); }),
+              "cannot write '" + file.string() + "': File too large");
+    EXPECT_EQ(slurp(file), "a,b\n1,2\n3,4\n");
+    rows.append("6,7\n");
+    EXPECT_EQ(rows.size(), 16u);
+  }
+  EXPECT_EQ(slurp(file), "a,b\n1,2\n3,4\n6,7\n");
+  EXPECT_EQ(entries(d), std::vector<std::string>{"rows.csv"});
+  // Keeping nothing empties an old file.
+  { AppendFile rows(file, 0); }
+  EXPECT_EQ(slurp(file), "");
 }
 
 TEST(FileIo, AFifoIsWrittenInPlaceNotReplaced) {

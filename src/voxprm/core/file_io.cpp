@@ -135,6 +135,34 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& conte
   }
 }
 
+AppendFile::AppendFile(const std::filesystem::path& file, std::uintmax_t keep_bytes)
+    : name_(file.string()) {
+  fd_ = ::open(name_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) cannotWrite(name_, errno);
+  if (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0) {
+    const int error = errno;
+    ::close(fd_);
+    cannotWrite(name_, error);
+  }
+  size_ = keep_bytes;
+}
+
+AppendFile::~AppendFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void AppendFile::append(const std::string& text) {
+  OutputRegistry& r = registry();
+  const std::lock_guard lock(r.mutex);
+  if (const int error = writeAll(fd_, text)) {
+    // Whole pieces only: what part of this one was written goes again.
+    (void)::ftruncate(fd_, static_cast<off_t>(size_));
+    (void)::lseek(fd_, 0, SEEK_END);
+    cannotWrite(name_, error);
+  }
+  size_ += text.size();
+}
+
 std::filesystem::path createFolder(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::vector<fs::path> missing;  // deepest first

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -28,6 +29,33 @@ class OutputError : public InputError {
 /// (/dev/null) is written in place instead: a rename would replace it.
 /// @throws OutputError "cannot write '<file>': <reason>".
 void writeFileAtomic(const std::filesystem::path& file, const std::string& contents);
+
+/// A file written a piece at a time, each piece whole on the disk before the next: a table
+/// whose rows are appended as they are made (a killed writer leaves every finished row). Each
+/// append is one write under the lock of removePartialOutputBeforeExit, so a signal's clean-up
+/// ends the process before or after a piece, never within it; a failed write (a full disk, a
+/// file-size limit) is cut back to the file's length before it.
+class AppendFile {
+ public:
+  /// Opens `file`, creating it when missing, and cuts it to its first `keep_bytes` bytes (0: an
+  /// empty file). @throws OutputError "cannot write '<file>': <reason>".
+  AppendFile(const std::filesystem::path& file, std::uintmax_t keep_bytes);
+  ~AppendFile();
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+
+  /// Adds `text` at the end. @throws OutputError "cannot write '<file>': <reason>", the file
+  /// then as it was before the call.
+  void append(const std::string& text);
+
+  /// The file's length: what the appends so far have made of it.
+  [[nodiscard]] std::uintmax_t size() const { return size_; }
+
+ private:
+  std::string name_;
+  int fd_{-1};
+  std::uintmax_t size_{0};
+};
 
 /// Creates `dir` and its missing parents, and remembers the folders it made so that a run
 /// stopped by a signal can take them away again while they are still empty. Returns the
