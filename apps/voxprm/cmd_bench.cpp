@@ -7,11 +7,14 @@
 // the first path it returns: voxprm's voxel map, shortcut and fine re-validation are in it;
 // OMPL's SpaceInformation and planner set-up are, its path simplification (simplifyMax) is timed
 // beside. Every solved path (OMPL's simplified and its raw one) is re-checked at 10x finer
-// resolution. Writes CSV (one row per run), a Markdown summary (with, per problem, OMPL's best
-// configuration against voxprm's) and a PNG plot of time to solve.
+// resolution. Writes CSV (one row per run, appended as each run ends; --resume runs only the rows
+// it lacks), a Markdown summary (with, per problem, OMPL's best configuration against voxprm's), a
+// PNG plot of time to solve and, per problem, OMPL's benchmark log of the same runs.
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -20,17 +23,21 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string_view>
 #include <tuple>
+#include <type_traits>
 
 #include "command.h"
 #include "output_paths.h"
 #include "planner_options.h"
 #include "voxprm/collision/mesh_checker.h"
+#include "voxprm/core/benchmark_log.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/core/names.h"
 #include "voxprm/core/progress.h"
 #include "voxprm/core/stats.h"
@@ -63,6 +70,7 @@ struct BenchOptions {
   bool no_ompl{false};
   bool save_paths{false};
   std::string out_dir{"bench-out"};
+  bool resume{false};
   bool json{false};
 };
 
@@ -87,6 +95,22 @@ std::string csvField(const std::string& s) {
   q.push_back('"');
   return q;
 }
+
+// What --help says of the outputs, the OMPL logs and --resume.
+constexpr const char* kOutputHelp =
+    "\nOutputs: runs.csv gets each run's row as the run ends, so a bench that is stopped keeps "
+    "every finished run. OUT_DIR/<problem>.log is OMPL's benchmark log of the problem's runs "
+    "(ompl::tools::Benchmark's format: ompl_benchmark_statistics.py <problem>.log -d "
+    "bench.db makes Planner Arena's database): a planner per row of summary.md, named as its "
+    "rows there, with OMPL's run properties where voxprm measures them (time and solved as in "
+    "runs.csv, memory: resident set growth in MiB, status, graph states and motions, solution "
+    "length and segments of the planner's own path, and for OMPL's planners the "
+    "simplification's) and every numeric column of runs.csv under its own name.\n"
+    "--resume: runs.csv's rows must be this bench's (same problems, configurations, --seed and "
+    "time limit; a larger --runs adds runs) under this voxprm's header; the runs they hold are "
+    "not run again, a last line cut short is dropped, and without a runs.csv the bench starts "
+    "afresh. OMPL seeds its generator once per process, so OMPL's runs after a resume are not "
+    "those an uninterrupted bench would have made; voxprm's are.\n";
 
 /// What --help says of --ompl-planners, the threads, the time and the comparison.
 std::string omplPlannersHelp() {
@@ -165,6 +189,12 @@ struct Run {
   bool raw_fine_ok{true};
   std::vector<Pose> path, raw_path;      // kept for --save-paths
   std::string path_file, raw_path_file;  // relative to --out-dir, when saved
+  /// voxprm's PlanStatus ("solved", "timeout", "invalid start", "invalid goal"), or OMPL's
+  /// PlannerStatus in those words and OMPL's others (OmplRun::status).
+  std::string status{"unknown"};
+  std::uint64_t rss_bytes{0};  // resident set size right after the solve
+  double memory_mb{0};         // rss_bytes less the problem's first, in MiB (0 when below)
+  std::string started_at;      // localTimeString of the run's start
 };
 
 /// The PlanStats fields an OMPL run measures; its other PlanStats columns are left empty.
@@ -198,7 +228,9 @@ Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sa
       pc);
   const PlanResult res = planner->solve(Deadline(limit - preprocess_s));
   r.time_s = watch.seconds();
+  r.rss_bytes = currentRssBytes();  // the roadmap still held
   r.solved = res.solved();
+  r.status = std::string(toString(res.status));
   r.checks = bound.checker().counters() - checks0;
   r.stats = res.stats;
   // The re-check is FCL's alone, as for OMPL's paths.
@@ -229,6 +261,8 @@ Run runOmpl(const Problem& pb, const MeshChecker& checker, const Config& c, doub
   // To the first path: the simplification is timed beside.
   r.time_s = r.stats.preprocess_s + o.solve_s;
   r.solved = o.solved;
+  r.status = o.status;
+  r.rss_bytes = o.rss_bytes;
   r.checks = o.checks;
   r.stats.roadmap_vertices = o.roadmap_vertices;
   r.stats.roadmap_edges = o.roadmap_edges;
@@ -256,47 +290,216 @@ std::string fmt(double v, int prec = 3) {
   return s.str();
 }
 
-/// runs.csv: one row per run; the counters' columns come from the tables (CheckCounters',
-/// PlanStats'), then bench's own (threads, the path's turning, OMPL's simplification and raw
-/// path, the saved paths' files), then collision_checks, state_checks' old name, for one
-/// release. An OMPL row's path_length, path_states and fine_recheck_ok are of its simplified
-/// path.
-std::string runsCsv(const std::vector<Run>& runs) {
-  std::ostringstream csv;
-  csv << std::setprecision(6) << "problem,planner,sampler,run,seed,solved,time_s";
-  CheckCounters::forEachField([&](const char* name, auto) { csv << ',' << name; });
-  const PlanStats names;
-  PlanStats::forEachField(names, [&](const char* name, const auto&) { csv << ',' << name; });
-  csv << ",fine_recheck_ok,threads,path_turning_rad,simplify_s,simplify_state_checks,"
-         "raw_path_length,raw_path_states,raw_fine_recheck_ok,path_file,raw_path_file,"
-         "collision_checks\n";
-  for (const auto& r : runs) {
-    const bool ours = !r.config.ompl();
-    csv << csvField(r.problem) << ',' << csvField(r.config.planner) << ','
-        << csvField(r.config.sampler) << ',' << r.run << ',' << r.seed << ',' << r.solved << ','
-        << r.time_s;
-    CheckCounters::forEachField([&](const char*, auto m) { csv << ',' << r.checks.*m; });
-    PlanStats::forEachField(r.stats, [&](std::string_view name, const auto& v) {
-      csv << ',';
-      if (ours || std::find(kOmplFields.begin(), kOmplFields.end(), name) != kOmplFields.end())
-        csv << v;
-    });
-    csv << ',' << (r.solved ? (r.fine_ok ? "1" : "0") : "") << ',' << r.config.threads << ',';
-    if (r.solved) csv << r.turning_rad;
-    csv << ',';
-    if (r.simplified)
-      csv << r.simplify_s << ',' << r.simplify_checks;
-    else
-      csv << ',';
-    csv << ',';
-    if (r.config.ompl() && r.solved)
-      csv << r.raw_length << ',' << r.raw_states << ',' << (r.raw_fine_ok ? "1" : "0");
-    else
-      csv << ",,";
-    csv << ',' << csvField(r.path_file) << ',' << csvField(r.raw_path_file) << ','
-        << r.checks.state_checks << '\n';
+/// A number as runs.csv writes it (6 significant digits; integers whole).
+template <class T>
+std::string csvNumber(T v) {
+  if constexpr (std::is_integral_v<T>) {
+    return std::to_string(v);
+  } else {
+    std::ostringstream s;
+    s << std::setprecision(6) << v;
+    return s.str();
   }
-  return csv.str();
+}
+
+/// One runs.csv field of a run: its column, the column's type in OMPL's benchmark log (REAL,
+/// INTEGER, BOOLEAN; null: text, or a column the log leaves out), and the value ("" for none).
+struct Cell {
+  std::string name;
+  const char* type;
+  std::string value;
+};
+
+/// runs.csv's row of a run, column by column; the counters' columns come from the tables
+/// (CheckCounters', PlanStats'), then bench's own (threads, the path's turning, OMPL's
+/// simplification and raw path, the status, time limit, memory and start, the saved paths'
+/// files), then collision_checks, state_checks' old name, for one release. An OMPL row's
+/// path_length, path_states and fine_recheck_ok are of its simplified path.
+std::vector<Cell> cellsOf(const Run& r) {
+  std::vector<Cell> c;
+  const bool ours = !r.config.ompl();
+  auto add = [&](std::string name, const char* type, std::string value) {
+    c.push_back({std::move(name), type, std::move(value)});
+  };
+  auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
+  add("problem", nullptr, r.problem);
+  add("planner", nullptr, r.config.planner);
+  add("sampler", nullptr, r.config.sampler);
+  add("run", "INTEGER", csvNumber(r.run));
+  add("seed", "INTEGER", csvNumber(r.seed));
+  add("solved", "BOOLEAN", flag(r.solved));
+  add("time_s", "REAL", csvNumber(r.time_s));
+  CheckCounters::forEachField(
+      [&](const char* name, auto m) { add(name, "INTEGER", csvNumber(r.checks.*m)); });
+  PlanStats::forEachField(r.stats, [&](std::string_view name, const auto& v) {
+    const bool kept =
+        ours || std::find(kOmplFields.begin(), kOmplFields.end(), name) != kOmplFields.end();
+    const char* type = std::is_floating_point_v<std::decay_t<decltype(v)>> ? "REAL" : "INTEGER";
+    add(std::string(name), type, kept ? csvNumber(v) : "");
+  });
+  add("fine_recheck_ok", "BOOLEAN", r.solved ? flag(r.fine_ok) : "");
+  add("threads", "INTEGER", csvNumber(r.config.threads));
+  add("path_turning_rad", "REAL", r.solved ? csvNumber(r.turning_rad) : "");
+  add("simplify_s", "REAL", r.simplified ? csvNumber(r.simplify_s) : "");
+  add("simplify_state_checks", "INTEGER", r.simplified ? csvNumber(r.simplify_checks) : "");
+  const bool raw = r.config.ompl() && r.solved;
+  add("raw_path_length", "REAL", raw ? csvNumber(r.raw_length) : "");
+  add("raw_path_states", "INTEGER", raw ? csvNumber(r.raw_states) : "");
+  add("raw_fine_recheck_ok", "BOOLEAN", raw ? flag(r.raw_fine_ok) : "");
+  add("status", nullptr, r.status);
+  add("time_limit_s", "REAL", csvNumber(r.limit_s));
+  add("memory_mb", "REAL", csvNumber(r.memory_mb));
+  add("started_at", nullptr, r.started_at);
+  add("path_file", nullptr, r.path_file);
+  add("raw_path_file", nullptr, r.raw_path_file);
+  add("collision_checks", nullptr, csvNumber(r.checks.state_checks));
+  return c;
+}
+
+/// runs.csv's header line.
+std::string csvHeader() {
+  std::string line;
+  for (const Cell& c : cellsOf(Run{})) line += (line.empty() ? "" : ",") + c.name;
+  return line + '\n';
+}
+
+/// runs.csv's line of a run.
+std::string csvLine(const Run& r) {
+  std::string line;
+  for (const Cell& c : cellsOf(r)) {
+    if (!line.empty()) line.push_back(',');
+    line += csvField(c.value);
+  }
+  return line + '\n';
+}
+
+/// A CSV record and the line it starts on (1 = the file's first).
+struct CsvRecord {
+  std::size_t line{0};
+  std::vector<std::string> fields;
+};
+
+/// The RFC 4180 records of `text` that a line break ends; a last record without one (a run
+/// that was being written when its bench was killed) is left out. `whole_bytes`: where the
+/// records read end.
+std::vector<CsvRecord> readCsvRecords(const std::string& text, std::size_t& whole_bytes) {
+  std::vector<CsvRecord> records;
+  CsvRecord cur{.line = 1, .fields = {std::string()}};
+  std::size_t line = 1;
+  bool quoted = false;
+  whole_bytes = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') ++line;
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cur.fields.back().push_back('"');
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur.fields.back().push_back(c);
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cur.fields.emplace_back();
+    } else if (c == '\n') {
+      if (!cur.fields.back().empty() && cur.fields.back().back() == '\r')
+        cur.fields.back().pop_back();
+      records.push_back(std::move(cur));
+      cur = CsvRecord{.line = line, .fields = {std::string()}};
+      whole_bytes = i + 1;
+    } else {
+      cur.fields.back().push_back(c);
+    }
+  }
+  return records;
+}
+
+/// A runs.csv row read back, for --resume: its fields by column, and where it is for messages.
+class CsvRow {
+ public:
+  CsvRow(const std::vector<std::string>& header, const CsvRecord& record, std::string where)
+      : where_(std::move(where)) {
+    if (record.fields.size() != header.size())
+      throw InputError(where_ + " has " + std::to_string(record.fields.size()) +
+                       " fields, the header " + std::to_string(header.size()));
+    for (std::size_t i = 0; i < header.size(); ++i) fields_[header[i]] = record.fields[i];
+  }
+  [[nodiscard]] const std::string& where() const { return where_; }
+  [[nodiscard]] const std::string& text(const std::string& name) const { return fields_.at(name); }
+  [[nodiscard]] bool has(const std::string& name) const { return !text(name).empty(); }
+  [[nodiscard]] double real(const std::string& name) const {
+    const std::string& v = text(name);
+    char* end = nullptr;
+    const double d = v.empty() ? 0.0 : std::strtod(v.c_str(), &end);
+    if (v.empty() || end != v.c_str() + v.size()) bad(name, "a number");
+    return d;
+  }
+  template <class T>
+  [[nodiscard]] T integer(const std::string& name) const {
+    const std::string& v = text(name);
+    T out{};
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+    if (v.empty() || ec != std::errc() || end != v.data() + v.size()) bad(name, "a whole number");
+    return out;
+  }
+  [[nodiscard]] bool flag(const std::string& name) const {
+    const std::string& v = text(name);
+    if (v != "0" && v != "1") bad(name, "0 or 1");
+    return v == "1";
+  }
+
+ private:
+  [[noreturn]] void bad(const std::string& name, const char* what) const {
+    throw InputError(where_ + ": " + name + " '" + text(name) + "' is not " + what);
+  }
+  std::string where_;
+  std::map<std::string, std::string> fields_;
+};
+
+/// The run of a runs.csv row (cellsOf's inverse, as far as the summary and the logs need it).
+Run runOf(const CsvRow& row) {
+  Run r;
+  r.problem = row.text("problem");
+  r.config.planner = row.text("planner");
+  r.config.sampler = row.text("sampler");
+  r.config.threads = row.integer<unsigned>("threads");
+  r.run = row.integer<int>("run");
+  r.seed = row.integer<std::uint64_t>("seed");
+  r.solved = row.flag("solved");
+  r.time_s = row.real("time_s");
+  CheckCounters::forEachField(
+      [&](const char* name, auto m) { r.checks.*m = row.integer<std::uint64_t>(name); });
+  PlanStats::forEachField(r.stats, [&](const char* name, auto& v) {
+    if (!row.has(name)) return;
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
+      v = row.real(name);
+    else
+      v = row.integer<std::decay_t<decltype(v)>>(name);
+  });
+  if (r.solved) {
+    r.fine_ok = row.flag("fine_recheck_ok");
+    r.turning_rad = row.real("path_turning_rad");
+  }
+  r.simplified = row.has("simplify_s");
+  if (r.simplified) {
+    r.simplify_s = row.real("simplify_s");
+    r.simplify_checks = row.integer<std::uint64_t>("simplify_state_checks");
+  }
+  if (row.has("raw_path_length")) {
+    r.raw_length = row.real("raw_path_length");
+    r.raw_states = row.integer<std::size_t>("raw_path_states");
+    r.raw_fine_ok = row.flag("raw_fine_recheck_ok");
+  }
+  r.status = row.text("status");
+  r.limit_s = row.real("time_limit_s");
+  r.memory_mb = row.real("memory_mb");
+  r.started_at = row.text("started_at");
+  r.path_file = row.text("path_file");
+  r.raw_path_file = row.text("raw_path_file");
+  return r;
 }
 
 /// One configuration's runs on one problem. Unsolved runs count at the time limit in the time
@@ -340,6 +543,8 @@ struct BenchReport {
   std::vector<Comparison> comparisons{};
   std::string out_dir{};
   bool saved_paths{false};
+  std::size_t resumed{0};           // rows --resume kept from runs.csv (not run again)
+  std::vector<std::string> logs{};  // OMPL benchmark logs, under out_dir
 };
 
 SummaryRow summarize(const std::vector<Run>& runs, const std::string& problem, const Config& c) {
@@ -550,25 +755,254 @@ std::string fileNamePart(const std::string& s) {
   return out;
 }
 
-/// Runs every configuration on every problem and writes runs.csv, summary.md and the plot.
+/// A run's identity in runs.csv: what --resume skips when a row has it.
+using RunKey = std::tuple<std::string, std::string, std::string, unsigned, int, std::uint64_t>;
+
+RunKey keyOf(const Run& r) {
+  return {r.problem, r.config.planner, r.config.sampler, r.config.threads, r.run, r.seed};
+}
+
+std::string describe(const RunKey& k) {
+  return "run " + std::to_string(std::get<4>(k)) + " (seed " + std::to_string(std::get<5>(k)) +
+         ") of " + std::get<1>(k) + " " + std::get<2>(k) + " t" + std::to_string(std::get<3>(k)) +
+         " on " + std::get<0>(k);
+}
+
+double limitOf(const BenchOptions& o, const Problem& pb) {
+  return o.time_limit ? *o.time_limit : (pb.time_limit_s > 0 ? pb.time_limit_s : 60);
+}
+
+/// --resume: the runs of the rows of an existing runs.csv, every one a run of this bench at its
+/// time limit, none twice; `whole_bytes` is where its last whole line ends (0 and no runs when
+/// there is no such file, or no whole line in it). @throws InputError, naming the file and line,
+/// for a header other than this voxprm's, a row it cannot read, a row that is not one of
+/// `planned` (with its time limit) or a row that appears twice.
+std::vector<Run> resumedRuns(const std::filesystem::path& csv,
+                             const std::map<RunKey, double>& planned, std::uintmax_t& whole_bytes) {
+  whole_bytes = 0;
+  std::error_code ec;
+  if (!std::filesystem::exists(csv, ec)) return {};
+  const std::string where = "--resume: '" + csv.string() + "'";
+  std::size_t whole = 0;
+  const std::vector<CsvRecord> records = readCsvRecords(readFile(csv, "runs"), whole);
+  if (records.empty()) return {};
+  std::vector<std::string> header;
+  for (const Cell& c : cellsOf(Run{})) header.push_back(c.name);
+  const std::vector<std::string>& theirs = records.front().fields;
+  if (theirs != header) {
+    std::size_t i = 0;
+    while (i < theirs.size() && i < header.size() && theirs[i] == header[i]) ++i;
+    const std::string found = i < theirs.size() ? "'" + theirs[i] + "'" : "nothing";
+    const std::string wanted = i < header.size() ? "'" + header[i] + "'" : "nothing";
+    throw InputError(where + " line 1: column " + std::to_string(i + 1) + " is " + found +
+                     ", this voxprm writes " + wanted +
+                     " there; bench into another --out-dir, or drop --resume to start afresh");
+  }
+  std::vector<Run> runs;
+  std::set<RunKey> seen;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const CsvRow row(header, records[i], where + " line " + std::to_string(records[i].line));
+    Run r = runOf(row);
+    const RunKey key = keyOf(r);
+    const auto it = planned.find(key);
+    if (it == planned.end())
+      throw InputError(row.where() + ": " + describe(key) +
+                       " is not a run of this bench; resume with the options that wrote it");
+    if (csvNumber(it->second) != row.text("time_limit_s"))
+      throw InputError(row.where() + ": " + describe(key) + " ran with a time limit of " +
+                       row.text("time_limit_s") + " s, this bench's is " + csvNumber(it->second) +
+                       " s; resume with the --time-limit that wrote it");
+    if (!seen.insert(key).second)
+      throw InputError(row.where() + ": " + describe(key) + " appears twice");
+    runs.push_back(std::move(r));
+  }
+  whole_bytes = whole;
+  return runs;
+}
+
+/// The run's paths under OUT_DIR/paths/<problem>/, named in the run's row.
+void savePaths(const std::filesystem::path& dir, Run& r) {
+  if (!r.solved) return;
+  const std::filesystem::path sub = std::filesystem::path("paths") / fileNamePart(r.problem);
+  (void)createFolder(dir / sub);
+  const std::string stem = r.config.planner + "_" + fileNamePart(r.config.sampler) + "_t" +
+                           std::to_string(r.config.threads) + "_" + std::to_string(r.run);
+  r.path_file = (sub / (stem + ".path")).string();
+  writePath(dir / r.path_file, r.path);
+  if (r.config.ompl()) {
+    r.raw_path_file = (sub / (stem + ".raw.path")).string();
+    writePath(dir / r.raw_path_file, r.raw_path);
+  }
+}
+
+std::string vecText(const Vec3& v) {
+  std::ostringstream s;
+  s << std::setprecision(9) << v.x() << ' ' << v.y() << ' ' << v.z();
+  return s.str();
+}
+
+std::string poseText(const Pose& x) {
+  std::ostringstream s;
+  s << std::setprecision(9) << vecText(x.p) << ", quaternion " << x.q.x() << ' ' << x.q.y() << ' '
+    << x.q.z() << ' ' << x.q.w();
+  return s.str();
+}
+
+/// The problem's OMPL benchmark log: one experiment, a planner per configuration with its runs
+/// (in run order), OMPL's run properties where voxprm measures them, and every runs.csv column
+/// but the text ones under its own name.
+BenchmarkLog benchmarkLog(const BenchOptions& o, const Problem& pb, const MeshChecker& checker,
+                          const std::vector<Config>& configs, const std::vector<Run>& runs) {
+  BenchmarkLog log;
+  log.version = VOXPRM_VERSION;
+  log.experiment = pb.name;
+  log.host = hostName();
+  log.cpu_info = cpuInfo();
+  log.seed = std::to_string(parseSeed("--seed", o.seed));
+  log.time_limit_s = limitOf(o, pb);
+  const auto as_limit = addressSpaceLimit();
+  log.memory_limit_mb = as_limit ? static_cast<double>(as_limit->limit_bytes) / (1 << 20)
+                                 : std::numeric_limits<double>::infinity();
+  log.run_count = static_cast<std::uint64_t>(o.runs);
+  std::ostringstream setup;
+  setup << "voxprm bench, problem " << pb.name << "\ncfg: " << pb.cfg_path.string()
+        << "\nrobot: " << pb.robot_path.string() << "\nworld: " << pb.world_path.string()
+        << "\nbounds: " << vecText(pb.bounds.min) << " to " << vecText(pb.bounds.max)
+        << "\nstart: " << poseText(pb.start) << "\ngoal: " << poseText(pb.goal)
+        << "\nmotion resolution (longest valid segment fraction): "
+        << checker.space().segmentFraction()
+        << "\ntime: from the start of each side's set-up to the first path it returns "
+           "(voxprm's voxel map, shortcut and fine re-validation in it; OMPL's path "
+           "simplification beside it, as simplification time)"
+        << "\nre-check: every solved path at 10x finer motion resolution (fine_recheck_ok)\n";
+  log.setup = setup.str();
+  for (const Run& r : runs) {
+    if (r.problem != pb.name) continue;
+    log.total_time_s += r.time_s + r.simplify_s;
+    if (log.start_time.empty() || (!r.started_at.empty() && r.started_at < log.start_time))
+      log.start_time = r.started_at;
+  }
+  // OMPL's status enum, by the words runs.csv holds (OmplRun::status, voxprm's PlanStatus).
+  static const std::map<std::string, int> kStatus = {{"invalid start", 1},
+                                                     {"invalid goal", 2},
+                                                     {"unrecognized goal type", 3},
+                                                     {"timeout", 4},
+                                                     {"approximate solution", 5},
+                                                     {"solved", 6},
+                                                     {"crash", 7},
+                                                     {"abort", 8}};
+  for (const Config& c : configs) {
+    BenchmarkLogPlanner p{.name = c.label()};
+#ifdef VOXPRM_HAVE_OMPL
+    if (c.ompl())
+      p.common = omplPlannerSettings(checker, pb.start, pb.goal, c.omplPlanner(),
+                                     parseSeed("--seed", o.seed));
+#endif
+    if (!c.ompl()) {
+      const PlannerConfig pc;
+      p.common["name"] = "voxprm PRM";
+      p.common["batch_size"] = std::to_string(pc.batch_size);
+      p.common["shortcut_attempts"] = std::to_string(pc.shortcut_attempts);
+      p.common["revalidate_scale"] = csvNumber(pc.revalidate_scale);
+      p.common["neighbor_rotation_weight"] = csvNumber(o.rotation_weight);
+      p.common["longest_valid_segment_fraction"] = csvNumber(checker.space().segmentFraction());
+    }
+    p.common["sampler"] = c.sampler;
+    p.common["threads"] = std::to_string(c.threads);
+    std::vector<const Run*> mine;
+    for (const Run& r : runs)
+      if (r.problem == pb.name && r.config == c) mine.push_back(&r);
+    std::stable_sort(mine.begin(), mine.end(),
+                     [](const Run* a, const Run* b) { return a->run < b->run; });
+    for (const Run* r : mine) {
+      std::map<std::string, std::string> props;
+      std::map<std::string, std::string> cell;
+      for (const Cell& x : cellsOf(*r)) {
+        cell[x.name] = x.value;
+        if (x.type != nullptr && x.name != "collision_checks" && !x.value.empty())
+          props[x.name + " " + x.type] = x.value;
+      }
+      props["time REAL"] = cell["time_s"];
+      props["memory REAL"] = cell["memory_mb"];
+      const auto status = kStatus.find(r->status);
+      props["status ENUM"] = std::to_string(status == kStatus.end() ? 0 : status->second);
+      props["solved BOOLEAN"] = cell["solved"];
+      props["graph states INTEGER"] = cell["roadmap_vertices"];
+      props["graph motions INTEGER"] = cell["roadmap_edges"];
+      if (r->solved) {
+        // The planner's own path: OMPL's raw one, voxprm's as it returns it.
+        const bool raw = c.ompl();
+        const std::size_t states = raw ? r->raw_states : r->stats.path_states;
+        props["approximate solution BOOLEAN"] = "0";
+        props["solution length REAL"] = cell[raw ? "raw_path_length" : "path_length"];
+        props["solution segments INTEGER"] = csvNumber(states > 0 ? states - 1 : 0);
+        if (r->simplified) {
+          props["simplification time REAL"] = cell["simplify_s"];
+          props["simplified solution length REAL"] = cell["path_length"];
+          props["simplified solution segments INTEGER"] =
+              csvNumber(r->stats.path_states > 0 ? r->stats.path_states - 1 : 0);
+        }
+      }
+      p.runs.push_back(std::move(props));
+    }
+    log.planners.push_back(std::move(p));
+  }
+  return log;
+}
+
+/// Runs every configuration on every problem (with --resume, those runs.csv lacks), appending
+/// each run's row to runs.csv as it ends, then writes summary.md, the plot and the logs.
 BenchReport computeBench(const BenchOptions& o) {
   const std::vector<Config> configs = configsOf(o);
   const std::uint64_t first_seed = parseSeed("--seed", o.seed);
   std::vector<Problem> problems;
   for (const auto& c : o.cfgs) problems.push_back(loadProblem(c));
   const OutputFolder folder("--out-dir", o.out_dir);
+  const std::filesystem::path dir(o.out_dir);
+  const std::filesystem::path csv_path = dir / "runs.csv";
+
+  // Modulo 2^64: the seeds after 2^64 - 1 are 0, 1, ...
+  auto seedOf = [&](int run) { return first_seed + static_cast<std::uint64_t>(run); };
+  std::map<RunKey, double> planned;
+  for (const auto& pb : problems)
+    for (int run = 0; run < o.runs; ++run)
+      for (const auto& c : configs)
+        planned[{pb.name, c.planner, c.sampler, c.threads, run, seedOf(run)}] = limitOf(o, pb);
 
   BenchReport report{.out_dir = o.out_dir, .saved_paths = o.save_paths};
-  const std::size_t total = problems.size() * static_cast<std::size_t>(o.runs) * configs.size();
+  std::uintmax_t keep_bytes = 0;
+  if (o.resume) report.runs = resumedRuns(csv_path, planned, keep_bytes);
+  report.resumed = report.runs.size();
+  std::set<RunKey> done;
+  for (const Run& r : report.runs) done.insert(keyOf(r));
+
+  std::error_code ec;
+  const bool fresh = keep_bytes == 0;
+  const bool existed = std::filesystem::exists(csv_path, ec);
+  std::optional<AppendFile> csv;
+  writeOutput("--out-dir", [&] {
+    csv.emplace(csv_path, keep_bytes);
+    if (!fresh) return;
+    try {
+      csv->append(csvHeader());
+    } catch (const OutputError&) {
+      csv.reset();
+      if (!existed) std::filesystem::remove(csv_path, ec);  // a failed bench leaves no file
+      throw;
+    }
+  });
+
+  const std::size_t total = planned.size() - done.size();
   Progress progress("benchmark runs", total, !quiet() && !o.json);
   for (const auto& pb : problems) {
-    const double limit =
-        o.time_limit ? *o.time_limit : (pb.time_limit_s > 0 ? pb.time_limit_s : 60);
+    const double limit = limitOf(o, pb);
     const MeshChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
+    const std::uint64_t rss0 = currentRssBytes();
     for (int run = 0; run < o.runs; ++run) {
-      // Modulo 2^64: the seeds after 2^64 - 1 are 0, 1, ...
-      const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(run);
+      const std::uint64_t seed = seedOf(run);
       for (const auto& c : configs) {
+        if (done.contains({pb.name, c.planner, c.sampler, c.threads, run, seed})) continue;
+        const std::string started_at = localTimeString(std::chrono::system_clock::now());
         Run r;
 #ifdef VOXPRM_HAVE_OMPL
         if (c.ompl())
@@ -581,30 +1015,21 @@ BenchReport computeBench(const BenchOptions& o) {
         r.config = c;
         r.run = run;
         r.seed = seed;
+        r.started_at = started_at;
+        r.memory_mb = r.rss_bytes > rss0 ? static_cast<double>(r.rss_bytes - rss0) / (1 << 20) : 0;
+        writeOutput("--out-dir", [&] {
+          if (o.save_paths) savePaths(dir, r);
+          csv->append(csvLine(r));
+        });
+        r.path.clear();  // written (or not wanted): the summary needs none
+        r.raw_path.clear();
         report.runs.push_back(std::move(r));
         progress.add();
       }
     }
   }
   progress.finish();
-  const std::filesystem::path dir(o.out_dir);
-  if (o.save_paths)
-    writeOutput("--out-dir", [&] {
-      for (Run& r : report.runs) {
-        if (!r.solved) continue;
-        const std::filesystem::path sub = std::filesystem::path("paths") / fileNamePart(r.problem);
-        (void)createFolder(dir / sub);
-        const std::string stem = r.config.planner + "_" + fileNamePart(r.config.sampler) + "_t" +
-                                 std::to_string(r.config.threads) + "_" + std::to_string(r.run);
-        r.path_file = (sub / (stem + ".path")).string();
-        writePath(dir / r.path_file, r.path);
-        if (r.config.ompl()) {
-          r.raw_path_file = (sub / (stem + ".raw.path")).string();
-          writePath(dir / r.raw_path_file, r.raw_path);
-        }
-      }
-    });
-  writeOutput("--out-dir", [&] { writeFileAtomic(dir / "runs.csv", runsCsv(report.runs)); });
+  csv.reset();
 
   std::vector<BoxPlotGroup> plot;
   for (const auto& pb : problems)
@@ -614,10 +1039,20 @@ BenchReport computeBench(const BenchOptions& o) {
                       report.summary.back().times_s});
     }
   report.comparisons = compare(report.summary);
+  std::vector<std::pair<std::string, std::string>> logs;  // file name, text
+  for (const auto& pb : problems) {
+    const MeshChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
+    logs.emplace_back(fileNamePart(pb.name) + ".log",
+                      benchmarkLogText(benchmarkLog(o, pb, checker, configs, report.runs)));
+  }
   writeOutput("--out-dir", [&] {
     writeFileAtomic(dir / "summary.md", summaryMarkdown(report.summary, report.comparisons));
     writeBoxPlotPng(dir / "time_to_solve.png", plot,
                     "time to solve (s, log scale; unsolved runs at the time limit)");
+    for (const auto& [name, text] : logs) {
+      writeFileAtomic(dir / name, text);
+      report.logs.push_back(name);
+    }
   });
   return report;
 }
@@ -694,19 +1129,21 @@ void printJson(const BenchReport& r) {
   const std::filesystem::path dir(r.out_dir);
   nlohmann::json files = {(dir / "runs.csv").string(), (dir / "summary.md").string(),
                           (dir / "time_to_solve.png").string()};
+  for (const std::string& log : r.logs) files.push_back((dir / log).string());
   if (r.saved_paths) files.push_back((dir / "paths").string());
-  nlohmann::json j{{"out_dir", r.out_dir},
-                   {"files", files},
-                   {"runs", r.runs.size()},
-                   {"summary", rows},
-                   {"against_ompl_best", against}};
+  nlohmann::json j{{"out_dir", r.out_dir},      {"files", files},  {"runs", r.runs.size()},
+                   {"runs_resumed", r.resumed}, {"summary", rows}, {"against_ompl_best", against}};
   std::cout << j.dump() << "\n";
 }
 
 void printText(const BenchReport& r) {
-  std::cout << summaryMarkdown(r.summary, r.comparisons) << "\nwrote " << r.out_dir
-            << "/runs.csv, summary.md, time_to_solve.png" << (r.saved_paths ? ", paths/" : "")
-            << "\n";
+  std::cout << summaryMarkdown(r.summary, r.comparisons) << "\n";
+  if (r.resumed > 0)
+    std::cout << "resumed: " << r.resumed << " of " << r.runs.size() << " runs kept from runs.csv, "
+              << r.runs.size() - r.resumed << " run now\n";
+  std::cout << "wrote " << r.out_dir << "/runs.csv, summary.md, time_to_solve.png";
+  for (const std::string& log : r.logs) std::cout << ", " << log;
+  std::cout << (r.saved_paths ? ", paths/" : "") << "\n";
 }
 
 int runBench(const BenchOptions& o) {
@@ -733,7 +1170,7 @@ const Registrar reg(
           "--ours", o->ours,
           "voxprm samplers to run (space-separated; voxel settings as voxel:uniform=0.3,band=4)");
       addRotationWeightOption(sub, o->rotation_weight);
-      sub.footer(voxelSettingsFooter() + kOmplSeedHelp + omplPlannersHelp());
+      sub.footer(voxelSettingsFooter() + kOmplSeedHelp + omplPlannersHelp() + kOutputHelp);
       CLI::Option* ompl = sub.add_option(
           "--ompl", o->ompl,
           "OMPL samplers to run with OMPL's PRM (space-separated; default: uniform gaussian "
@@ -751,8 +1188,13 @@ const Registrar reg(
       sub.add_flag("--save-paths", o->save_paths,
                    "Write every solved run's path under OUT_DIR/paths/<problem>/ (OMPL: the "
                    "simplified path, and the planner's own as .raw.path); runs.csv names them");
-      sub.add_option("--out-dir", o->out_dir, "Where to write runs.csv, summary.md, the plot")
+      sub.add_option("--out-dir", o->out_dir,
+                     "Where to write runs.csv (a row appended as each run ends), summary.md, the "
+                     "plot and OMPL's benchmark log of each problem (<problem>.log)")
           ->capture_default_str();
+      sub.add_flag("--resume", o->resume,
+                   "Keep the rows of OUT_DIR/runs.csv (a bench that was stopped) and run only "
+                   "the runs it lacks; then write the summary, plot and logs of all of them");
       sub.add_flag("--json", o->json, "print the summary as one JSON object");
       return [o, ompl] {
         o->ompl_given = ompl->count() > 0;

@@ -2,13 +2,16 @@
 // quoted), summary.md (a row per configuration) and the PNG plot; two runs with the same seeds
 // build the same roadmaps. With --ompl-planners, OMPL's planners get rows of their own, their
 // simplified paths' 10x re-check flags agree with `voxprm validate`, and the summary names
-// OMPL's best configuration.
+// OMPL's best configuration. OMPL's own reader turns each problem's log into the database whose
+// runs are runs.csv's; a bench that was stopped resumes without running its rows again.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -282,6 +285,285 @@ TEST(BenchCli, OmplSamplersAndPlannersTogetherAndUnsolvedText) {
     EXPECT_EQ(j["against_ompl_best"][0]["voxprm"][0]["time_verdict"], "OMPL unsolved in 1 of 1");
     EXPECT_NE(md.find("| OMPL unsolved in 1 of 1 |"), std::string::npos) << md;
   }
+}
+
+// ---- OMPL's benchmark log, read by OMPL's own ompl_benchmark_statistics.py -----------------
+
+// OMPL 1.5.2's script (../shared/tools/ompl-benchmark/ beside the repository, or
+// VOXPRM_OMPL_BENCHMARK_STATISTICS); empty when absent.
+std::filesystem::path omplStatisticsScript() {
+  if (const char* env = std::getenv("VOXPRM_OMPL_BENCHMARK_STATISTICS"))
+    return std::filesystem::exists(env) ? env : "";
+  const std::filesystem::path p = std::filesystem::path(VOXPRM_DATA_DIR) / ".." / ".." / "shared" /
+                                  "tools" / "ompl-benchmark" / "ompl_benchmark_statistics.py";
+  return std::filesystem::exists(p) ? p : "";
+}
+
+bool havePython() { return std::system("command -v python3 > /dev/null 2>&1") == 0; }
+
+// Runs `shell` (a command line), its stdout.
+std::string runShell(const std::string& shell, int& status) {
+  const auto out = testing::scratchDir() / "shell_out.txt";
+  const int raw = std::system((shell + " > " + testing::quoted(out).append(" 2>&1")).c_str());
+  status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return slurp(out);
+}
+
+// The database's experiments, plannerConfigs, enums and runs tables, as JSON, by Python's
+// sqlite3 module.
+nlohmann::json tablesOf(const std::filesystem::path& db) {
+  const auto script = testing::scratchDir() / "dump_db.py";
+  // JSON has no infinity (the memory limit when there is none): as text.
+  std::ofstream(script) << "import json, math, sqlite3, sys\n"
+                           "c = sqlite3.connect(sys.argv[1])\n"
+                           "c.row_factory = sqlite3.Row\n"
+                           "def value(v):\n"
+                           "    return str(v) if isinstance(v, float) and not math.isfinite(v) "
+                           "else v\n"
+                           "out = {}\n"
+                           "for t in ('experiments', 'plannerConfigs', 'enums', 'runs'):\n"
+                           "    out[t] = [{k: value(r[k]) for k in r.keys()}\n"
+                           "              for r in c.execute('SELECT * FROM ' + t)]\n"
+                           "print(json.dumps(out))\n";
+  int status = 0;
+  const std::string out =
+      runShell("python3 " + testing::quoted(script) + " " + testing::quoted(db), status);
+  EXPECT_EQ(status, 0) << out;
+  return nlohmann::json::parse(out);
+}
+
+TEST(BenchCli, OmplLogReadsIntoOmplsDatabaseAsRunsCsv) {
+  const std::filesystem::path script = omplStatisticsScript();
+  if (script.empty())
+    GTEST_SKIP() << "OMPL's ompl_benchmark_statistics.py is not at "
+                    "../shared/tools/ompl-benchmark/ (nor VOXPRM_OMPL_BENCHMARK_STATISTICS)";
+  if (!havePython()) GTEST_SKIP() << "python3 is not installed";
+  const auto dir = testing::scratchDir() / "bench-ompl-log";
+  const std::string common = "bench " + testing::quoted(kData / "Easy.cfg") +
+                             " --runs 2 --seed 3 --time-limit " + testing::scaledSeconds(20) +
+                             " --threads 1 --ours uniform --out-dir " + testing::quoted(dir) +
+                             " --json -q";
+  testing::CliRun r = testing::runVoxprm(common + " --ompl-planners rrtconnect");
+  const bool with_ompl = ompl(r);
+  if (!with_ompl) r = testing::runVoxprm(common + " --no-ompl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const std::string log = (dir / "Easy.log").string();
+  EXPECT_NE(std::find(j["files"].begin(), j["files"].end(), log), j["files"].end()) << j["files"];
+
+  int status = 0;
+  const std::string said = runShell("cd " + testing::quoted(dir) + " && python3 " +
+                                        testing::quoted(script) + " Easy.log -d bench.db",
+                                    status);
+  ASSERT_EQ(status, 0) << said << "\n" << slurp(log);
+  const nlohmann::json db = tablesOf(dir / "bench.db");
+
+  ASSERT_EQ(db["experiments"].size(), 1u) << db;
+  const auto& e = db["experiments"][0];
+  EXPECT_EQ(e["name"], "Easy");
+  EXPECT_EQ(e["runcount"], 2);
+  EXPECT_DOUBLE_EQ(e["timelimit"].get<double>(), 20 * testing::timeScale());
+  EXPECT_EQ(e["seed"], "3");
+  EXPECT_TRUE(e["version"].get<std::string>().starts_with("voxprm ")) << e["version"];
+  EXPECT_FALSE(e["setup"].get<std::string>().empty());
+  // OMPL's status enum, in OMPL's order.
+  std::map<int, std::string> status_names;
+  for (const auto& en : db["enums"])
+    if (en["name"] == "status") status_names[en["value"].get<int>()] = en["description"];
+  EXPECT_EQ(status_names[4], "Timeout");
+  EXPECT_EQ(status_names[6], "Exact solution");
+
+  // A planner per configuration, named as in summary.md.
+  std::map<int, std::string> planner_of;
+  std::map<std::string, std::string> settings_of;
+  for (const auto& p : db["plannerConfigs"]) {
+    planner_of[p["id"].get<int>()] = p["name"];
+    settings_of[p["name"]] = p["settings"];
+  }
+  std::set<std::string> names;
+  for (const auto& [id, name] : planner_of) names.insert(name);
+  std::set<std::string> expected_names{"voxprm-prm uniform t1"};
+  if (with_ompl) expected_names.insert("ompl-rrtconnect default");
+  EXPECT_EQ(names, expected_names);
+  if (with_ompl) {  // OMPL's settings of RRTConnect, as OMPL's Benchmark logs them
+    EXPECT_NE(settings_of["ompl-rrtconnect default"].find("range = "), std::string::npos)
+        << settings_of["ompl-rrtconnect default"];
+    EXPECT_NE(settings_of["ompl-rrtconnect default"].find("name = RRTConnect"), std::string::npos);
+  }
+  EXPECT_NE(settings_of["voxprm-prm uniform t1"].find("sampler = uniform"), std::string::npos);
+
+  // Each database run is the runs.csv row of its planner and run.
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> csv;
+  for (const auto& row : runsOf(dir)) {
+    const std::string name = row.at("planner") + " " + row.at("sampler") +
+                             (row.at("planner") == "voxprm-prm" ? " t" + row.at("threads") : "");
+    csv[{name, row.at("run")}] = row;
+  }
+  ASSERT_EQ(csv.size(), 2 * expected_names.size());
+  std::map<std::string, int> runs_per_planner;
+  std::set<std::pair<std::string, std::string>> matched;
+  for (const auto& run : db["runs"]) {
+    const std::string name = planner_of.at(run["plannerid"].get<int>());
+    ++runs_per_planner[name];
+    const std::string run_index = std::to_string(run["run"].get<int>());
+    ASSERT_TRUE(csv.contains({name, run_index})) << name << " run " << run_index;
+    matched.insert({name, run_index});
+    const auto& row = csv.at({name, run_index});
+    SCOPED_TRACE(name + " run " + run_index);
+    EXPECT_EQ(run["solved"].get<int>(), std::stoi(row.at("solved")));
+    EXPECT_DOUBLE_EQ(run["time"].get<double>(), std::stod(row.at("time_s")));
+    EXPECT_EQ(run["seed"].get<std::uint64_t>(), std::stoull(row.at("seed")));
+    EXPECT_EQ(run["state_checks"].get<std::uint64_t>(), std::stoull(row.at("state_checks")));
+    EXPECT_EQ(run["graph_states"].get<std::uint64_t>(), std::stoull(row.at("roadmap_vertices")));
+    EXPECT_EQ(run["status"].get<int>(), row.at("solved") == "1" ? 6 : 4);
+    EXPECT_GE(run["memory"].get<double>(), 0.0);
+    if (row.at("solved") != "1") {
+      EXPECT_TRUE(run["solution_length"].is_null());
+      continue;
+    }
+    const bool ours = row.at("planner") == "voxprm-prm";
+    // The planner's own path; OMPL's simplified one beside it, with the simplification's time.
+    EXPECT_DOUBLE_EQ(run["solution_length"].get<double>(),
+                     std::stod(row.at(ours ? "path_length" : "raw_path_length")));
+    if (ours) {
+      EXPECT_TRUE(run["simplification_time"].is_null());
+      EXPECT_EQ(run["solution_segments"].get<int>() + 1, std::stoi(row.at("path_states")));
+    } else {
+      EXPECT_DOUBLE_EQ(run["simplification_time"].get<double>(), std::stod(row.at("simplify_s")));
+      EXPECT_DOUBLE_EQ(run["simplified_solution_length"].get<double>(),
+                       std::stod(row.at("path_length")));
+    }
+  }
+  EXPECT_EQ(matched.size(), csv.size());
+  for (const std::string& name : expected_names) EXPECT_EQ(runs_per_planner[name], 2) << name;
+}
+
+// ---- Rows as they finish, and --resume -----------------------------------------------------
+
+// The columns that differ between two runs of the same seeds: the clock's, and memory.
+bool timing(const std::string& column) {
+  return (column.ends_with("_s") && column != "time_limit_s") || column == "memory_mb" ||
+         column == "started_at";
+}
+
+std::string linesOf(const std::string& text, std::size_t n) {
+  std::size_t end = 0;
+  for (std::size_t i = 0; i < n; ++i) end = text.find('\n', end) + 1;
+  return text.substr(0, end);
+}
+
+TEST(BenchCli, ResumeRunsOnlyTheMissingRows) {
+  const std::string args = "bench " + testing::quoted(kData / "Easy.cfg") +
+                           " --no-ompl --runs 3 --seed 5 --time-limit " +
+                           testing::scaledSeconds(20) + " --ours uniform voxel --json -q";
+  const auto full = testing::scratchDir() / "bench-full";
+  ASSERT_EQ(testing::runVoxprm(args + " --out-dir " + testing::quoted(full)).status, 0);
+  const auto full_rows = runsOf(full);
+  ASSERT_EQ(full_rows.size(), 6u);
+
+  // A bench stopped after three runs, in the fourth's row.
+  const auto part = testing::scratchDir() / "bench-part";
+  ASSERT_EQ(testing::runVoxprm(args + " --out-dir " + testing::quoted(part)).status, 0);
+  const std::string kept = linesOf(slurp(part / "runs.csv"), 4);  // the header and 3 rows
+  std::ofstream(part / "runs.csv", std::ios::binary | std::ios::trunc) << kept << "Easy,voxprm-p";
+  std::filesystem::remove(part / "summary.md");
+
+  const testing::CliRun r =
+      testing::runVoxprm(args + " --resume --out-dir " + testing::quoted(part));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["runs"], 6);
+  EXPECT_EQ(j["runs_resumed"], 3);
+  // The kept rows are as they were, byte for byte (their times and starts too: not run again),
+  // the cut row is gone, and the rest are the full bench's, but for the clock.
+  const std::string now = slurp(part / "runs.csv");
+  EXPECT_TRUE(now.starts_with(kept)) << now;
+  const auto rows = runsOf(part);
+  ASSERT_EQ(rows.size(), full_rows.size()) << now;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (const auto& [column, value] : full_rows[i])
+      if (!timing(column)) {
+        EXPECT_EQ(rows[i].at(column), value) << column << " in row " << i;
+      }
+  // The summary and the log count every run.
+  const std::string md = slurp(part / "summary.md");
+  EXPECT_NE(md.find("| Easy | voxprm-prm | uniform | 2 | 3/3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Easy | voxprm-prm | voxel | 2 | 3/3 |"), std::string::npos) << md;
+  const std::string log = slurp(part / "Easy.log");
+  EXPECT_NE(log.find("\nvoxprm-prm uniform t2\n"), std::string::npos) << log;
+  std::size_t three = 0;
+  for (std::size_t at = 0; (at = log.find("\n3 runs\n", at)) != std::string::npos; ++at) ++three;
+  EXPECT_EQ(three, 2u) << log;
+
+  // Resuming a whole bench runs nothing and leaves runs.csv as it is; a larger --runs adds runs.
+  const testing::CliRun again =
+      testing::runVoxprm(args + " --resume --out-dir " + testing::quoted(part));
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["runs_resumed"], 6);
+  EXPECT_EQ(slurp(part / "runs.csv"), now);
+  std::string more = args;
+  more.replace(more.find("--runs 3"), 8, "--runs 4");
+  const testing::CliRun four =
+      testing::runVoxprm(more + " --resume --out-dir " + testing::quoted(part));
+  ASSERT_EQ(four.status, 0) << four.err;
+  EXPECT_EQ(nlohmann::json::parse(four.out)["runs_resumed"], 6);
+  EXPECT_EQ(runsOf(part).size(), 8u);
+  EXPECT_TRUE(slurp(part / "runs.csv").starts_with(now));
+
+  // Without runs.csv, --resume starts afresh.
+  const auto none = testing::scratchDir() / "bench-resume-none";
+  const testing::CliRun fresh =
+      testing::runVoxprm(args + " --resume --out-dir " + testing::quoted(none));
+  ASSERT_EQ(fresh.status, 0) << fresh.err;
+  EXPECT_EQ(nlohmann::json::parse(fresh.out)["runs_resumed"], 0);
+  EXPECT_EQ(runsOf(none).size(), 6u);
+}
+
+// runs.csv that is not this bench's: one line naming the file, the line and the value; exit 2;
+// the file as it was.
+TEST(BenchCli, ResumeRefusesAnotherBenchsRows) {
+  const auto dir = testing::scratchDir() / "bench-resume-bad";
+  const std::string args = "bench " + testing::quoted(kData / "Easy.cfg") +
+                           " --no-ompl --runs 1 --ours uniform -q --out-dir " +
+                           testing::quoted(dir);
+  const std::string seed_and_limit = " --seed 5 --time-limit " + testing::scaledSeconds(20);
+  ASSERT_EQ(testing::runVoxprm(args + seed_and_limit).status, 0);
+  const std::filesystem::path csv = dir / "runs.csv";
+  const std::string good = slurp(csv);
+  const std::string where = "voxprm: error: --resume: '" + csv.string() + "' line ";
+  auto refused = [&](const std::string& extra, const std::string& message) {
+    const testing::CliRun r = testing::runVoxprm(args + " --resume " + extra);
+    EXPECT_EQ(r.out, "") << extra;
+    EXPECT_EQ(r.status, 2) << extra;
+    EXPECT_EQ(r.err, where + message + "\n") << extra;
+  };
+  // Another seed, another time limit: not this bench's runs.
+  refused("--seed 6 --time-limit " + testing::scaledSeconds(20),
+          "2: run 0 (seed 5) of voxprm-prm uniform t2 on Easy is not a run of this "
+          "bench; resume with the options that wrote it");
+  refused("--seed 5 --time-limit 7",
+          "2: run 0 (seed 5) of voxprm-prm uniform t2 on Easy ran with a time "
+          "limit of " +
+              testing::scaledSeconds(20) +
+              " s, this bench's is 7 s; "
+              "resume with the --time-limit that wrote it");
+  EXPECT_EQ(slurp(csv), good);
+  // Another header.
+  std::string renamed = good;
+  renamed.replace(renamed.find("time_s"), 6, "secs");
+  std::ofstream(csv, std::ios::binary | std::ios::trunc) << renamed;
+  refused(seed_and_limit,
+          "1: column 7 is 'secs', this voxprm writes 'time_s' there; bench into another "
+          "--out-dir, or drop --resume to start afresh");
+  EXPECT_EQ(slurp(csv), renamed);
+  // A row twice, and a value that is not a number.
+  const std::string row = good.substr(good.find('\n') + 1);
+  std::ofstream(csv, std::ios::binary | std::ios::trunc) << good << row;
+  refused(seed_and_limit, "3: run 0 (seed 5) of voxprm-prm uniform t2 on Easy appears twice");
+  std::string bad = good;
+  bad.replace(bad.find(",5,"), 3, ",x5,");
+  std::ofstream(csv, std::ios::binary | std::ios::trunc) << bad;
+  refused(seed_and_limit, "2: seed 'x5' is not a whole number");
 }
 
 }  // namespace

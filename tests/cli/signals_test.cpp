@@ -98,6 +98,7 @@ struct StopCase {
   std::vector<std::string> fresh;  ///< outputs (files or folders) that must not exist after
   std::string old_file;            ///< an output it would replace, made first by `fixture`
   std::vector<std::string> fixture;
+  std::string rows_file{};  ///< a table written row by row: kept, every line of it whole
 };
 
 std::vector<StopCase> stopCases() {
@@ -125,11 +126,13 @@ std::vector<StopCase> stopCases() {
        "old.vxr",
        {"roadmap", "build", kData + "bugtrap.cfg", "--sampler", "uniform", "--samples", "200",
         "--out", "old.vxr", "-q"}},
+      // runs.csv gets each run's row as the run ends: the finished runs stay (for --resume).
       {"Bench",
        {"bench", kData + "Easy.cfg", "--no-ompl", "--runs", "1000", "--out-dir", "bench/out"},
-       {"bench"},
+       {"bench/out/summary.md", "bench/out/time_to_solve.png", "bench/out/Easy.log"},
        {},
-       {}},
+       {},
+       "bench/out/runs.csv"},
       // Apartment at 800 voxels along its longest side with the medial distance, on one thread:
       // the distance fields and medial axis of about 117 million voxels, seconds of work even on
       // an idle machine (5 s here).
@@ -183,6 +186,11 @@ TEST_P(StopTest, ExitsWithTheSignalAndLeavesNoPartialOutput) {
   }
   if (!c.old_file.empty()) {
     EXPECT_TRUE(slurp(dir / c.old_file) == old_bytes) << c.old_file << " changed";
+  }
+  if (!c.rows_file.empty()) {
+    const std::string rows = slurp(dir / c.rows_file);
+    ASSERT_FALSE(rows.empty()) << c.rows_file;
+    EXPECT_EQ(rows.back(), '\n') << c.rows_file << " ends within a row";
   }
   EXPECT_EQ(temporaries(dir), std::vector<std::string>{});
 }

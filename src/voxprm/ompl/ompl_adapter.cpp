@@ -47,9 +47,11 @@
 #include <atomic>
 #include <functional>
 #include <limits>
+#include <map>
 #include <mutex>
 
 #include "voxprm/core/error.h"
+#include "voxprm/core/memory.h"
 #include "voxprm/core/timer.h"
 
 namespace ob = ::ompl::base;
@@ -288,6 +290,82 @@ const std::vector<std::string>& omplPlannerNames() {
 
 bool omplPlannerOptimizes(std::string_view name) { return plannerEntry(name).optimizes; }
 
+namespace {
+
+/// A planner with its SpaceInformation and problem definition, set up as a run sets them up.
+struct OmplSetup {
+  std::shared_ptr<ob::SE3StateSpace> space;
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  ob::PlannerPtr planner;
+};
+
+OmplSetup setUpOmpl(const CollisionChecker& checker, const Pose& start, const Pose& goal,
+                    const PlannerEntry& entry, const ob::ValidStateSamplerAllocator& allocator) {
+  OmplSetup o;
+  o.space = makeOmplSe3Space(checker.space().bounds());
+  o.si = std::make_shared<ob::SpaceInformation>(o.space);
+  o.si->setStateValidityChecker(std::make_shared<CheckerAdapter>(o.si, checker));
+  o.si->setStateValidityCheckingResolution(checker.space().segmentFraction());
+  if (allocator) o.si->setValidStateSamplerAllocator(allocator);
+  o.si->setup();
+
+  ob::ScopedState<ob::SE3StateSpace> s(o.space), g(o.space);
+  poseToOmpl(start, s.get());
+  poseToOmpl(goal, g.get());
+  o.pdef = std::make_shared<ob::ProblemDefinition>(o.si);
+  o.pdef->setStartAndGoalStates(s, g);
+  if (entry.optimizes) {
+    // Any path satisfies the objective: the planner returns its first one.
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(o.si);
+    objective->setCostThreshold(objective->infiniteCost());
+    o.pdef->setOptimizationObjective(objective);
+  }
+  o.planner = entry.make(o.si);
+  o.planner->setProblemDefinition(o.pdef);
+  o.planner->setup();
+  return o;
+}
+
+std::string statusName(ob::PlannerStatus::StatusType status) {
+  switch (status) {
+    case ob::PlannerStatus::EXACT_SOLUTION:
+      return "solved";
+    case ob::PlannerStatus::TIMEOUT:
+      return "timeout";
+    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+      return "approximate solution";
+    case ob::PlannerStatus::INVALID_START:
+      return "invalid start";
+    case ob::PlannerStatus::INVALID_GOAL:
+      return "invalid goal";
+    case ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE:
+      return "unrecognized goal type";
+    case ob::PlannerStatus::CRASH:
+      return "crash";
+    case ob::PlannerStatus::ABORT:
+      return "abort";
+    default:
+      return "unknown";
+  }
+}
+
+}  // namespace
+
+std::map<std::string, std::string> omplPlannerSettings(const CollisionChecker& checker,
+                                                       const Pose& start, const Pose& goal,
+                                                       std::string_view planner,
+                                                       std::uint64_t seed) {
+  const PlannerEntry& entry = plannerEntry(planner);
+  seedOmplOnce(seed);
+  const OmplSetup o = setUpOmpl(checker, start, goal, entry, {});
+  std::map<std::string, std::string> settings;
+  o.planner->params().getParams(settings);
+  o.si->params().getParams(settings);
+  settings["name"] = o.planner->getName();
+  return settings;
+}
+
 OmplRun runOmplPlanner(const CollisionChecker& checker, const Pose& start, const Pose& goal,
                        std::string_view planner, std::string_view sampler, double time_limit_s,
                        std::uint64_t seed, std::shared_ptr<const VoxelGuide> guide, bool simplify) {
@@ -303,27 +381,10 @@ OmplRun runOmplPlanner(const CollisionChecker& checker, const Pose& start, const
   const CheckCounters checks0 = checker.counters();
   Stopwatch watch;
 
-  auto space = makeOmplSe3Space(checker.space().bounds());
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(std::make_shared<CheckerAdapter>(si, checker));
-  si->setStateValidityCheckingResolution(checker.space().segmentFraction());
-  if (allocator) si->setValidStateSamplerAllocator(allocator);
-  si->setup();
-
-  ob::ScopedState<ob::SE3StateSpace> s(space), g(space);
-  poseToOmpl(start, s.get());
-  poseToOmpl(goal, g.get());
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(s, g);
-  if (entry.optimizes) {
-    // Any path satisfies the objective: the planner returns its first one.
-    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-    objective->setCostThreshold(objective->infiniteCost());
-    pdef->setOptimizationObjective(objective);
-  }
-  const ob::PlannerPtr p = entry.make(si);
-  p->setProblemDefinition(pdef);
-  p->setup();
+  const OmplSetup o = setUpOmpl(checker, start, goal, entry, allocator);
+  const ob::PlannerPtr& p = o.planner;
+  const ob::SpaceInformationPtr& si = o.si;
+  const ob::ProblemDefinitionPtr& pdef = o.pdef;
   // OMPL adds the limit to system_clock's nanoseconds through a (long) cast, which overflows (an
   // instant timeout) long before 1e308 s: a limit past kOmplLongestLimitS is no limit, as a
   // voxprm Deadline's past the clock's range.
@@ -336,6 +397,8 @@ OmplRun runOmplPlanner(const CollisionChecker& checker, const Pose& start, const
   run.solve_s = watch.seconds();
   run.time_s = run.solve_s + (sampler == "voxel" && guide ? guide->buildSeconds() : 0.0);
   run.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+  run.status = statusName(status);
+  run.rss_bytes = currentRssBytes();  // the planner's graph still held, as OMPL's Benchmark
   run.checks = checker.counters() - checks0;
   run.collision_checks = run.checks.state_checks;
   if (const auto* prm = dynamic_cast<const og::PRM*>(p.get())) {

@@ -11,6 +11,7 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -84,6 +85,12 @@ class OmplVoxelSampler : public ::ompl::base::ValidStateSampler {
 /// Outcome of one OMPL run.
 struct OmplRun {
   bool solved{false};
+  /// OMPL's PlannerStatus: "solved" (an exact solution), "timeout", "approximate solution",
+  /// "invalid start", "invalid goal", "unrecognized goal type", "crash", "abort" or "unknown".
+  std::string status{"unknown"};
+  /// The process's resident set size (VmRSS) right after the solve, the planner's graph still
+  /// held (OMPL's Benchmark measures its "memory" there); 0 when unknown.
+  std::uint64_t rss_bytes{0};
   /// Wall time of the set-up (SpaceInformation, problem definition, planner) and the solve, to
   /// the first path (+ the guide's build time, when the voxel sampler was used); not the
   /// simplification's.
@@ -124,6 +131,16 @@ struct OmplRun {
                                      std::uint64_t seed,
                                      std::shared_ptr<const VoxelGuide> guide = nullptr,
                                      bool simplify = false);
+
+/// The named planner's settings as OMPL's Benchmark logs them (its "common properties"): the
+/// planner's ParamSet and the SpaceInformation's, after the set-up of a run on this problem
+/// (OMPL's defaults; some, as a tree planner's range, come from the space), and "name", OMPL's
+/// name of the planner ("RRTConnect"). Seeds OMPL as a run does (runOmplPrm), constructing a
+/// planner draws from OMPL's seed stream: call it after the runs whose random numbers matter.
+/// @pre planner is one of omplPlannerNames()
+[[nodiscard]] std::map<std::string, std::string> omplPlannerSettings(
+    const CollisionChecker& checker, const Pose& start, const Pose& goal, std::string_view planner,
+    std::uint64_t seed);
 
 /// Runs ompl::geometric::PRM (k = 10 nearest, its defaults) from start to goal with the given
 /// OMPL sampler, validity from `checker` (voxprm's FCL checker), OMPL's discrete motion validator
