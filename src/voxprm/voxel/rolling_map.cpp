@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
 #include <limits>
 
 #include "voxprm/core/error.h"
@@ -446,19 +447,17 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
     // physical slot kept by steps of +-1 voxel along the axis stepped, wrapping at the physical
     // ends, and t_max in registers. The clipped ends' cells are in the window (clipSegment), and
     // a walk stays in the box of its two end cells.
+    // Marks only (a store, no load): which voxels a scan touched is found by the sweep below,
+    // and the hits are marked after every walk, so that a later ray passing through a hit
+    // voxel does not undo it.
     st.cells_walked += walkSlots(
-        a, b, lo_, n, phys_of,
-        [&](std::uint32_t slot) {
-          std::uint8_t& m = mark_[slot];
-          if (m == 0) {
-            touched_.push_back(slot);
-            m = 1;
-          }
-        },
-        last_slot);
-    if (hit) mark_[last_slot] = 2;
+        a, b, lo_, n, phys_of, [&](std::uint32_t slot) { mark_[slot] = 1; }, last_slot);
+    if (hit) touched_.push_back(last_slot);
   }
-  for (std::uint32_t p : touched_) {
+  for (std::uint32_t p : touched_) mark_[p] = 2;
+  // The window's marks, 8 at a time (a scan touches a few per cent of it).
+  const std::size_t voxels = mark_.size();
+  const auto apply = [&](std::size_t p) {
     const bool was_site = siteOf(odds_[p]);
     float& o = odds_[p];
     const float base = std::isnan(o) ? 0.0f : o;
@@ -472,10 +471,20 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
     mark_[p] = 0;
     const bool is_site = siteOf(o);
     if (is_site != was_site) {
-      edt_.setSite(edt_.logical(p), is_site);
+      edt_.setSite(edt_.logical(static_cast<std::uint32_t>(p)), is_site);
       ++st.site_changes;
     }
+  };
+  std::size_t p = 0;
+  for (; p + 8 <= voxels; p += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, mark_.data() + p, 8);
+    if (word == 0) continue;
+    for (std::size_t q = p; q < p + 8; ++q)
+      if (mark_[q] != 0) apply(q);
   }
+  for (; p < voxels; ++p)
+    if (mark_[p] != 0) apply(p);
   return st;
 }
 
