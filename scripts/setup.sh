@@ -16,6 +16,7 @@ packages=(
   liboctomap-dev liblzf-dev  # sensor input: OctoMap prior maps, PCL's compressed PCD data
   libdynamicedt3d-dev  # bench/edt: the incremental distance field against DynamicEDT3D
   python3-dev pybind11-dev python3-pytest python3-matplotlib  # the Python module and its tests
+  python3-venv python3-setuptools python3-wheel python3-pip  # pip install . (scripts/install_test.sh)
   clang libclang-rt-14-dev  # scripts/fuzz.sh: clang's libFuzzer and sanitizer runtimes
 )
 # Node.js and npm build the viewer's bundle; a machine may already have them from elsewhere

@@ -42,7 +42,8 @@ voxprm_add_layer(scene
   SOURCES scene.cpp export_parts.cpp ply_export.cpp gltf_export.cpp html_viewer.cpp voxel_sets.cpp
           ${bundle_source}
   PUBLIC_DEPS voxprm::problem voxprm::voxel
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  # Header-only: nothing for an installed static library's consumers to link.
+  PRIVATE_DEPS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Tests that need node (both skipped with exit 77, visibly, when a tool is missing):
 #  - browser.viewer (label "browser"): headless chromium via playwright-core loads pages made by

@@ -11,8 +11,11 @@ if(NOT embree_FOUND)
                       "libembree-dev, or run scripts/setup.sh)")
 endif()
 target_link_libraries(voxprm_sensor PRIVATE embree)
+voxprm_export_dependency(embree 3 LINK_ONLY)
 # OctoMap reads the prior maps (.bt, .ot); liblzf unpacks PCL's binary_compressed PCD data.
 # GLOBAL: the sensor tests write their OctoMap and compressed PCD files with the same libraries.
 find_package(octomap REQUIRED GLOBAL)
 find_package(liblzf REQUIRED GLOBAL)
 target_link_libraries(voxprm_sensor PRIVATE octomap liblzf::liblzf)
+voxprm_export_dependency(octomap LINK_ONLY)
+voxprm_export_dependency(liblzf LINK_ONLY)
