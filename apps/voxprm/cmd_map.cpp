@@ -49,6 +49,7 @@ struct MapOptions {
   std::optional<double> voxel_size;
   std::string prior;
   std::int64_t every{0};
+  std::int64_t recentre{0};
   std::string out_dir{"voxprm-out/map"};
   bool npy{false};
   bool json{false};
@@ -93,6 +94,10 @@ void checkOptions(const MapOptions& o) {
     throw InputError("--voxel-size: must be a positive number (world units), got " +
                      number(*o.voxel_size));
   requireAtLeast("--every", o.every, 0);
+  {
+    const Vec3i d = windowDims(o);
+    requireInRange("--recentre", o.recentre, IntRange{0, d.minCoeff() / 2 - 1});
+  }
   requireNonNegative("--min-range", o.min_range);
   if (o.max_range && !(*o.max_range > o.min_range))
     throw InputError("--max-range: must be a number above --min-range (" + number(o.min_range) +
@@ -522,7 +527,7 @@ MapReport computeMap(const MapOptions& o) {
 
       Stopwatch stage;
       const Vec3i lo_old = map.windowLow();
-      rec.moved = map.moveTo(pose.pose.p);
+      rec.moved = map.moveTo(pose.pose.p, static_cast<int>(o.recentre));
       if (rec.moved != Vec3i::Zero()) rec.prior_voxels = fillFromPrior(map, prior, lo_old);
       rec.move_s = stage.seconds();
       stage.reset();
@@ -684,6 +689,12 @@ const Registrar reg(
       sub.add_option("--every", o->every,
                      "also write the map after every K scans into <out-dir>/snapshots/<count> "
                      "(0: only at the end)")
+          ->capture_default_str();
+      sub.add_option("--recentre", o->recentre,
+                     "move the window onto the sensor only when the sensor's voxel is more than "
+                     "K voxels from the window's centre on some axis (0: at every scan whose "
+                     "voxel is not the centre); fewer, larger moves make the scans between them "
+                     "cheaper")
           ->capture_default_str();
       sub.add_option("--out-dir", o->out_dir, "where to write the map")->capture_default_str();
       sub.add_flag("--npy", o->npy,

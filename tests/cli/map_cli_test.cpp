@@ -152,17 +152,26 @@ TEST(MapCli, DistanceFieldIsTheExactTransformOfTheOccupancyItWrites) {
     return m;
   }();
   writeStream(dir / "scans", std::vector<const TriangleMesh*>(8, &world));
-  for (const char* unknown : {"free", "occupied"}) {
-    SCOPED_TRACE(unknown);
-    const fs::path out = dir / (std::string("out_") + unknown);
-    const auto r = runVoxprm("map --scans " + quoted(dir / "scans") + " --trajectory " +
-                             quoted(dir / "scans/traj.txt") +
-                             " --window 20 18 16 --voxel-size 2 --npy --json --unknown " + unknown +
-                             " --out-dir " + quoted(out));
+  // The window moves at every scan, or (--recentre 1) only when the sensor is more than a voxel
+  // off its centre: fewer moves, the same exact field.
+  std::size_t moves[2] = {0, 0};
+  for (const auto& [unknown, recentre] :
+       {std::pair{"free", 0}, std::pair{"occupied", 0}, std::pair{"free", 1}}) {
+    SCOPED_TRACE(std::string(unknown) + " recentre " + std::to_string(recentre));
+    const fs::path out = dir / (std::string("out_") + unknown + "_" + std::to_string(recentre));
+    const auto r = runVoxprm(
+        "map --scans " + quoted(dir / "scans") + " --trajectory " + quoted(dir / "scans/traj.txt") +
+        " --window 20 18 16 --voxel-size 2 --npy --json --unknown " + unknown + " --recentre " +
+        std::to_string(recentre) + " --out-dir " + quoted(out));
     ASSERT_EQ(r.status, 0) << r.err;
     const auto report = nlohmann::json::parse(r.out);
     EXPECT_EQ(report["scans"], 8);
     EXPECT_EQ(report["matched_by"], "index");  // names without timestamps
+    if (std::string(unknown) == "free") {
+      const auto timings = readJson(out / "timings.json");
+      for (const auto& scan : timings["scans"])
+        moves[recentre] += scan["moved"] != nlohmann::json::array({0, 0, 0}) ? 1 : 0;
+    }
     const MapRun m = readMap(out);
     ASSERT_EQ(m.occupancy.shape, (std::vector<std::size_t>{16, 18, 20}));
     ASSERT_EQ(m.distance.descr, "<f4");
@@ -205,6 +214,9 @@ TEST(MapCli, DistanceFieldIsTheExactTransformOfTheOccupancyItWrites) {
                 << i << " " << j << " " << k;
         }
   }
+  EXPECT_GT(moves[0], 2u);
+  EXPECT_LT(moves[1], moves[0]);
+  EXPECT_GT(moves[1], 0u);
 }
 
 TEST(MapCli, OccupiedVoxelsLieOnTheWorldsSurfaces) {
@@ -439,6 +451,8 @@ TEST(MapCli, BadInputIsOneLineWithExitTwoAndNothingWritten) {
        [&](const fs::path& d) { fs::copy_file(d / "scan_002.ply", d / "scan_003.ply"); }, "",
        "scan folder 'DIR' has 4 scans, more than the 3 poses of trajectory 'DIR/traj.txt'"},
       {"window", [](const fs::path&) {}, "--window 4", "--window: must be in 8..1024, got 4"},
+      {"recentre", [](const fs::path&) {}, "--window 16 --recentre 8",
+       "--recentre: must be in 0..7, got 8"},
       {"window count", [](const fs::path&) {}, "--window 8 8",
        "--window: expected N or NX NY NZ, got 2 numbers"},
       {"voxel size", [](const fs::path&) {}, "--voxel-size -1",

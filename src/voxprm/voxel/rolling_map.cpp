@@ -215,6 +215,13 @@ Vec3i RollingMap::moveTo(const Vec3& centre_world) {
   return by;
 }
 
+Vec3i RollingMap::moveTo(const Vec3& centre_world, int slack) {
+  VOXPRM_DEMAND(slack >= 0, "RollingMap::moveTo: slack >= 0");
+  const Vec3i off = latticeVoxel(centre_world) - (lo_ + config_.dims / 2);
+  if (off.cwiseAbs().maxCoeff() <= slack) return Vec3i::Zero();
+  return moveTo(centre_world);
+}
+
 template <class F>
 void RollingMap::forEachNeighbour(const Vec3i& v, F&& f) const {
   const Vec3i& n = config_.dims;

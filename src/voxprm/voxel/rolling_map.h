@@ -91,6 +91,10 @@ class RollingMap final : public VoxelField {
   /// Moves the window so that `centre_world`'s voxel is at logical n / 2 (per axis). The slabs
   /// that leave are dropped and come back unknown. @return the move, in voxels
   Vec3i moveTo(const Vec3& centre_world);
+  /// moveTo(centre_world) when centre_world's voxel is more than `slack` voxels from the
+  /// window's centre voxel on some axis, else nothing (a window that follows the sensor in
+  /// steps of about slack voxels). @pre slack >= 0
+  Vec3i moveTo(const Vec3& centre_world, int slack);
 
   /// Sets a voxel's log-odds directly (NaN: unknown), as a prior map or a test does.
   /// @pre inWindow(c)
