@@ -249,23 +249,35 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
   const std::uint8_t s = entering_site ? 1 : 0;
   const int nx = dims_.x(), ny = dims_.y();
   std::vector<std::uint32_t> entered;
+  // Per axis, whether each physical coordinate is in a slab that leaves: a slot in the slabs of
+  // two axes is taken once, by the first.
+  std::vector<std::uint8_t> in_slab[3];
   for (int a = 0; a < 3; ++a) {
+    in_slab[a].assign(static_cast<std::size_t>(dims_[a]), 0);
     if (by[a] == 0) continue;
     const int n = dims_[a];
     const int count = std::min(n, std::abs(by[a]));
     // The slots of the slabs that leave: logical [0, count) for a positive shift, [n - count, n)
     // for a negative one; they become the entering slabs under the new offset.
     const int first_logical = by[a] > 0 ? 0 : n - count;
-    std::vector<int> slab;  // physical coordinates along a, each once
-    for (int t = 0; t < count; ++t) slab.push_back((first_logical + t + offset_[a]) % n);
+    for (int t = 0; t < count; ++t)
+      in_slab[a][static_cast<std::size_t>((first_logical + t + offset_[a]) % n)] = 1;
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (by[a] == 0) continue;
+    const int n = dims_[a];
     offset_[a] = static_cast<int>(((offset_[a] + by[a]) % n + n) % n);
     // Only the slab's voxels: the two other axes in full, axis a over the slab.
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     int at[3];
-    for (const int pa : slab) {
-      at[a] = pa;
+    for (at[a] = 0; at[a] < n; ++at[a]) {
+      if (in_slab[a][static_cast<std::size_t>(at[a])] == 0) continue;
       for (at[c] = 0; at[c] < dims_[c]; ++at[c])
         for (at[b] = 0; at[b] < dims_[b]; ++at[b]) {
+          bool earlier = false;
+          for (int e = 0; e < a; ++e)
+            earlier = earlier || in_slab[e][static_cast<std::size_t>(at[e])];
+          if (earlier) continue;
           const int px = at[0], py = at[1], pz = at[2];
           const std::uint32_t p = static_cast<std::uint32_t>(px + nx * (py + ny * pz));
           site_count_ = site_count_ - sites_[p] + s;
@@ -280,9 +292,6 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
     // The logical order along a changed for every line along a.
     markAll(a == 0 ? xmark_ : a == 1 ? ymark_ : zmark_, a == 0 ? xlist_ : a == 1 ? ylist_ : zlist_);
   }
-  // A slot in the slabs of two axes entered twice.
-  std::sort(entered.begin(), entered.end());
-  entered.erase(std::unique(entered.begin(), entered.end()), entered.end());
   return entered;
 }
 
