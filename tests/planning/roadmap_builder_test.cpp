@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "roadmap_oracle.h"
 #include "synthetic_problems.h"
 #include "voxprm/collision/mesh_checker.h"
 #include "voxprm/geometry/robot_radii.h"
@@ -61,23 +62,6 @@ TEST(RoadmapBuilder, PerComponentKeepsTheConnectivityOfAllNearestWithFewerChecks
       EXPECT_LE(b.roadmap().edgeCount(), a.roadmap().edgeCount());
     }
     EXPECT_LT(checks_per * 2, checks_all) << "hole " << hole;
-  }
-}
-
-/// Graph distance from `from` to every vertex (Dijkstra, O(V^2): small test graphs).
-std::vector<double> distancesFrom(const Roadmap& map, std::uint32_t from) {
-  const std::size_t n = map.vertexCount();
-  std::vector<double> d(n, std::numeric_limits<double>::infinity());
-  std::vector<char> done(n, 0);
-  d[from] = 0;
-  for (;;) {
-    std::uint32_t u = UINT32_MAX;
-    for (std::uint32_t v = 0; v < n; ++v)
-      if (!done[v] && std::isfinite(d[v]) && (u == UINT32_MAX || d[v] < d[u])) u = v;
-    if (u == UINT32_MAX) return d;
-    done[u] = 1;
-    map.forEachNeighbor(
-        u, [&](std::uint32_t v, double w, EdgeState) { d[v] = std::min(d[v], d[u] + w); });
   }
 }
 
@@ -138,7 +122,7 @@ TEST(RoadmapBuilder, UsefulCyclesShortenRoadmapPathsByTheStretchAndKeepComponent
         for (const auto& [t, y] : tree_new)
           if (y == x && t < base) h.addEdge(t, x, EdgeState::kValid);
         const double direct = b.roadmap().weight(u, x);
-        EXPECT_GT(distancesFrom(h, x)[u], cyclic.cycle_stretch * direct) << u << "-" << x;
+        EXPECT_GT(test::oracleDistances(h, x)[u], cyclic.cycle_stretch * direct) << u << "-" << x;
       }
       for (const auto& [key, n] : per_component)
         EXPECT_LE(n, static_cast<int>(cyclic.cycle_checks));
@@ -150,7 +134,8 @@ TEST(RoadmapBuilder, UsefulCyclesShortenRoadmapPathsByTheStretchAndKeepComponent
     const auto labels = b.roadmap().componentLabels();
     double sum_a = 0, sum_b = 0;
     for (std::uint32_t s = 0; s < b.roadmap().vertexCount(); s += 17) {
-      const auto da = distancesFrom(a.roadmap(), s), db = distancesFrom(b.roadmap(), s);
+      const auto da = test::oracleDistances(a.roadmap(), s),
+                 db = test::oracleDistances(b.roadmap(), s);
       for (std::uint32_t v = 0; v < b.roadmap().vertexCount(); ++v) {
         if (labels[v] != labels[s]) continue;
         EXPECT_LE(db[v], da[v] * (1 + 1e-12));

@@ -1,4 +1,5 @@
 #include "voxprm/planning/roadmap.h"
+#include "roadmap_oracle.h"
 
 #include <gtest/gtest.h>
 
@@ -58,27 +59,10 @@ TEST(Roadmap, AStarFindsTheShortestPathOfABellmanFordOracle) {
 
 // ---- shortest paths against a Dijkstra oracle -----------------------------------------------
 
-/// Dijkstra over the roadmap's own edges (O(V^2), no heap): the oracle.
-std::vector<double> oracleDistances(const Roadmap& map, std::uint32_t from) {
-  const std::size_t n = map.vertexCount();
-  std::vector<double> d(n, std::numeric_limits<double>::infinity());
-  std::vector<char> done(n, 0);
-  d[from] = 0;
-  for (;;) {
-    std::uint32_t u = UINT32_MAX;
-    for (std::uint32_t v = 0; v < n; ++v)
-      if (!done[v] && std::isfinite(d[v]) && (u == UINT32_MAX || d[v] < d[u])) u = v;
-    if (u == UINT32_MAX) return d;
-    done[u] = 1;
-    map.forEachNeighbor(
-        u, [&](std::uint32_t v, double w, EdgeState) { d[v] = std::min(d[v], d[u] + w); });
-  }
-}
-
 /// Checks shortestPath(from, to) for every `to` against the oracle: found exactly when
 /// reachable, a chain of edges from `from` to `to`, as long as the oracle's distance.
 void expectShortestPaths(Roadmap& map, std::uint32_t from, const char* what) {
-  const std::vector<double> d = oracleDistances(map, from);
+  const std::vector<double> d = test::oracleDistances(map, from);
   for (std::uint32_t to = 0; to < map.vertexCount(); ++to) {
     const auto path = map.shortestPath(from, to);
     ASSERT_EQ(path.has_value(), std::isfinite(d[to])) << what << ": " << from << " -> " << to;
@@ -182,7 +166,7 @@ TEST(RoadmapSearch, LandmarkDistancesAreGraphDistancesFromAVertexOfEachComponent
     for (std::uint32_t c = 0; c < 120; ++c) {
       if (labels[c] != c) continue;
       ASSERT_NE(landmark[c], UINT32_MAX) << "component " << c << " landmark " << l;
-      const auto d = oracleDistances(map, landmark[c]);
+      const auto d = test::oracleDistances(map, landmark[c]);
       for (std::uint32_t v = 0; v < 120; ++v) {
         if (labels[v] != c) continue;
         EXPECT_NEAR(map.landmarkDistance(v, l), d[v], 1e-9) << v;
