@@ -1,6 +1,6 @@
 voxprm_add_layer(ompl
   SOURCES ompl_adapter.cpp
-  PUBLIC_DEPS voxprm::sampling)
+  PUBLIC_DEPS voxprm::planning)
 # OMPL 1.5's CMake config sets variables (OMPL_LIBRARIES, OMPL_INCLUDE_DIRS), no target. In the
 # build tree they are used as they are; the installed package's config finds OMPL again and
 # wraps the same variables in the imported target voxprm::ompl_upstream (cmake/install.cmake),

@@ -3,6 +3,8 @@
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/samplers/BridgeTestValidStateSampler.h>
 #include <ompl/base/samplers/GaussianValidStateSampler.h>
@@ -49,10 +51,16 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <stdexcept>
+#include <stop_token>
+#include <thread>
 
+#include "voxprm/collision/mesh_checker.h"
+#include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/memory.h"
 #include "voxprm/core/timer.h"
+#include "voxprm/sampling/uniform_sampler.h"
 
 namespace ob = ::ompl::base;
 namespace og = ::ompl::geometric;
@@ -433,6 +441,439 @@ OmplRun runOmplPrm(const CollisionChecker& checker, const Pose& start, const Pos
                    std::string_view sampler, double time_limit_s, std::uint64_t seed,
                    std::shared_ptr<const VoxelGuide> guide) {
   return runOmplPlanner(checker, start, goal, "prm", sampler, time_limit_s, seed, std::move(guide));
+}
+
+// ---- OmplVoxelPrm ----
+
+/// The SpaceInformation as a voxprm checker: its StateValidityChecker for states, its
+/// MotionValidator for motions (a finer scale adds the interior states at that scale).
+class OmplVoxelPrm::SiChecker final : public CollisionChecker {
+ public:
+  SiChecker(const ob::SpaceInformation* si, const Se3Space& space) : si_(si), space_(space) {}
+  [[nodiscard]] const Se3Space& space() const override { return space_; }
+  [[nodiscard]] Validity classify(const Pose& x) const override {
+    counts_.add(Count::kStateChecks);
+    ob::ScopedState<> s(si_->getStateSpace());
+    poseToOmpl(x, s.get());
+    if (!si_->satisfiesBounds(s.get())) return Validity::kOutOfBounds;
+    counts_.add(Count::kFclCalls);
+    return si_->isValid(s.get()) ? Validity::kValid : Validity::kInContact;
+  }
+  [[nodiscard]] std::optional<bool> settle(const Pose& x) const override {
+    counts_.add(Count::kStateChecks);
+    if (!space_.bounds().contains(x.p)) return false;
+    return std::nullopt;
+  }
+  [[nodiscard]] bool inContact(const Pose& x) const override {
+    counts_.add(Count::kFclCalls);
+    ob::ScopedState<> s(si_->getStateSpace());
+    poseToOmpl(x, s.get());
+    return !si_->isValid(s.get());
+  }
+  [[nodiscard]] double clearance(const Pose& x) const override {
+    counts_.add(Count::kFclCalls);
+    ob::ScopedState<> s(si_->getStateSpace());
+    poseToOmpl(x, s.get());
+    return si_->getStateValidityChecker()->clearance(s.get());
+  }
+  [[nodiscard]] double robotRmsRadius() const override { return 0.0; }
+  [[nodiscard]] CheckCounters counters() const override { return counts_.snapshot(); }
+  [[nodiscard]] bool checkMotion(const Pose& a, const Pose& b,
+                                 double segment_scale = 1.0) const override {
+    counts_.add(Count::kMotionChecks);
+    ob::ScopedState<> sa(si_->getStateSpace()), sb(si_->getStateSpace());
+    poseToOmpl(a, sa.get());
+    poseToOmpl(b, sb.get());
+    if (!si_->checkMotion(sa.get(), sb.get())) return false;
+    if (segment_scale >= 1.0) return true;
+    const unsigned n = segmentCount(a, b, segment_scale);
+    for (unsigned i = 1; i < n; ++i)
+      if (inContactOrOut(space_.interpolate(a, b, static_cast<double>(i) / n))) return false;
+    return true;
+  }
+  [[nodiscard]] bool checkEdge(const Pose& a, const Pose& b) const override {
+    return checkMotion(a, b);
+  }
+  [[nodiscard]] bool motionCertified(const Pose&, const Pose&) const override { return false; }
+  [[nodiscard]] MotionFault firstInvalid(const Pose& a, const Pose& b,
+                                         double segment_scale = 1.0) const override {
+    counts_.add(Count::kMotionChecks);
+    MotionFault f;
+    f.segments = segmentCount(a, b, segment_scale);
+    for (unsigned i = 1; i <= f.segments; ++i) {
+      const Pose x = space_.interpolate(a, b, static_cast<double>(i) / f.segments);
+      const Validity v = classify(x);
+      if (v != Validity::kValid) {
+        f.valid = false;
+        f.index = i;
+        f.t = static_cast<double>(i) / f.segments;
+        f.pose = x;
+        f.reason = v;
+        break;
+      }
+    }
+    return f;
+  }
+
+ private:
+  bool inContactOrOut(const Pose& x) const { return classify(x) != Validity::kValid; }
+  const ob::SpaceInformation* si_;
+  Se3Space space_;
+  mutable AtomicCheckCounters counts_;
+};
+
+namespace {
+
+/// The SpaceInformation's valid-state sampler (whatever allocator the user installed) as a
+/// voxprm sampler. It draws with OMPL's random numbers, not the Rng it is handed.
+class SiSampler final : public StateSampler {
+ public:
+  SiSampler(ob::ValidStateSamplerPtr sampler, const ob::SpaceInformation* si)
+      : sampler_(std::move(sampler)), state_(si->getStateSpace()) {}
+  bool sample(Rng& /*rng*/, Pose& out) override {
+    ++stats_.calls;
+    if (!sampler_->sample(state_.get())) return false;
+    ++stats_.successes;
+    out = poseFromOmpl(state_.get());
+    return true;
+  }
+  [[nodiscard]] std::string_view name() const override { return "ompl"; }
+
+ private:
+  ob::ValidStateSamplerPtr sampler_;
+  ob::ScopedState<> state_;
+};
+
+constexpr unsigned kDefaultThreadsWithMeshes = 2;
+
+}  // namespace
+
+OmplVoxelPrm::OmplVoxelPrm(const ob::SpaceInformationPtr& si)
+    : ob::Planner(si, "VoxelPRM"), sampler_("uniform") {
+  specs_.approximateSolutions = false;
+  specs_.multithreaded = true;
+  specs_.optimizingPaths = false;
+  // Every goal reaches solve(), which names the types it takes (GoalState, GoalStates).
+  specs_.recognizedGoal = ob::GOAL_ANY;
+  declareParams();
+  addPlannerProgressProperty("voxel map build time REAL",
+                             [this] { return std::to_string(map_s_); });
+}
+
+OmplVoxelPrm::OmplVoxelPrm(const ob::SpaceInformationPtr& si, TriangleMesh world,
+                           TriangleMesh robot)
+    : OmplVoxelPrm(si) {
+  meshes_ = std::make_unique<const Meshes>(Meshes{std::move(world), std::move(robot)});
+  sampler_ = "voxel";
+}
+
+OmplVoxelPrm::~OmplVoxelPrm() { freeDataStates(); }
+
+void OmplVoxelPrm::declareParams() {
+  params_.declareParam<unsigned long>(
+      "seed", [this](unsigned long v) { setSeed(v); },
+      [this] { return static_cast<unsigned long>(getSeed()); });
+  params_.declareParam<unsigned>(
+      "threads", [this](unsigned v) { setThreads(v); }, [this] { return getThreads(); });
+  params_.declareParam<std::string>(
+      "variant", [this](const std::string& v) { setVariant(v); }, [this] { return getVariant(); });
+  params_.declareParam<std::string>(
+      "sampler", [this](const std::string& v) { setSampler(v); }, [this] { return getSampler(); });
+  params_.declareParam<int>(
+      "resolution", [this](int v) { setResolution(v); }, [this] { return getResolution(); });
+  params_.declareParam<int>(
+      "relaxation", [this](int v) { setRelaxation(v); }, [this] { return getRelaxation(); });
+  params_["threads"].setRangeSuggestion("0:1:" + std::to_string(maxThreads()));
+  params_["variant"].setRangeSuggestion("prm,lazyprm,prmstar");
+  params_["resolution"].setRangeSuggestion("0:1:2048");
+  params_["relaxation"].setRangeSuggestion("-1:1:26");
+}
+
+void OmplVoxelPrm::setSeed(std::uint64_t seed) {
+  config_.seed = seed;
+  roadmap_.reset();
+}
+
+void OmplVoxelPrm::setThreads(unsigned threads) {
+  if (threads != 0) {
+    try {
+      requireThreadCount("threads", threads);
+    } catch (const InputError& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
+  threads_ = threads;
+  roadmap_.reset();
+}
+
+void OmplVoxelPrm::setVariant(const std::string& name) {
+  try {
+    variant_ = prmVariant(name);
+  } catch (const InputError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  roadmap_.reset();
+}
+
+std::string OmplVoxelPrm::getVariant() const { return std::string(prmVariantName(variant_)); }
+
+void OmplVoxelPrm::setSampler(const std::string& name) {
+  if (name == sampler_) return;
+  sampler_ = name;
+  invalidate();
+}
+
+void OmplVoxelPrm::setResolution(int cells) {
+  try {
+    if (cells != 0) requireInRange("resolution", cells, kResolutionRange);
+  } catch (const InputError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  if (cells == resolution_) return;
+  resolution_ = cells;
+  invalidate();
+}
+
+void OmplVoxelPrm::setRelaxation(int relaxation) {
+  try {
+    if (relaxation != -1) requireInRange("relaxation", relaxation, kRelaxationRange);
+  } catch (const InputError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  if (relaxation == relaxation_) return;
+  relaxation_ = relaxation;
+  invalidate();
+}
+
+void OmplVoxelPrm::invalidate() {
+  roadmap_.reset();
+  allocator_ = {};
+  checker_ = nullptr;
+  bound_.reset();
+  prepared_ = {};
+  base_checker_.reset();
+  space_.reset();
+  map_s_ = 0.0;
+  setup_ = false;
+}
+
+unsigned OmplVoxelPrm::threadCount() const {
+  if (threads_ != 0) return threads_;
+  return meshes_ ? kDefaultThreadsWithMeshes : 1;
+}
+
+void OmplVoxelPrm::setup() {
+  ob::Planner::setup();
+  if (space_) return;  // built, and no setting changed since
+  try {
+    build();
+  } catch (...) {
+    invalidate();  // not set up: the next setup() tries again
+    throw;
+  }
+}
+
+void OmplVoxelPrm::build() {
+  const auto* se3 = dynamic_cast<const ob::SE3StateSpace*>(si_->getStateSpace().get());
+  if (se3 == nullptr)
+    throw ::ompl::Exception(getName(), "the state space must be an SE3StateSpace");
+  space_ = std::make_unique<Se3Space>(
+      boundsOf(si_.get()), Se3Weights{se3->getSubspaceWeight(0), se3->getSubspaceWeight(1)},
+      se3->getLongestValidSegmentFraction());
+  if (meshes_) {
+    const Stopwatch watch;
+    auto mesh = std::make_unique<MeshChecker>(meshes_->robot, meshes_->world, *space_);
+    // The problem's start and goal positions are free: they seed the voxel map's solid fill.
+    std::vector<Vec3> free_seeds;
+    if (pdef_) {
+      for (unsigned i = 0; i < pdef_->getStartStateCount(); ++i)
+        free_seeds.push_back(poseFromOmpl(pdef_->getStartState(i)).p);
+      const ob::Goal* goal = pdef_->getGoal().get();
+      if (const auto* gs = dynamic_cast<const ob::GoalStates*>(goal))
+        for (std::size_t i = 0; i < gs->getStateCount(); ++i)
+          free_seeds.push_back(poseFromOmpl(gs->getState(static_cast<unsigned>(i))).p);
+      else if (const auto* g = dynamic_cast<const ob::GoalState*>(goal))
+        free_seeds.push_back(poseFromOmpl(g->getState()).p);
+    }
+    const SamplerContext context{*mesh,      meshes_->robot, meshes_->world, threadCount(),
+                                 free_seeds, resolution_,    relaxation_};
+    prepared_ = prepareSampler(sampler_, context);
+    bound_ = std::make_unique<BoundSampler>(prepared_, *mesh);
+    base_checker_ = std::move(mesh);
+    checker_ = &bound_->checker();
+    allocator_ = bound_->allocator();
+    map_s_ = watch.seconds();
+    OMPL_INFORM(
+        "%s: sampler '%s': voxel map and checker built in %.3f s (%zu candidate voxels); this "
+        "set-up time is not part of solve()",
+        getName().c_str(), sampler_.c_str(), map_s_, prepared_.candidate_voxels);
+  } else {
+    if (sampler_ != "uniform" && sampler_ != "ompl")
+      throw InputError("VoxelPRM without meshes: sampler must be uniform or ompl, got '" +
+                       sampler_ + "'");
+    base_checker_ = std::make_unique<SiChecker>(si_.get(), *space_);
+    checker_ = base_checker_.get();
+    if (sampler_ == "uniform") {
+      const CollisionChecker* checker = checker_;
+      allocator_ = [checker] { return std::make_unique<UniformSampler>(*checker); };
+    } else {
+      auto lock = std::make_shared<std::mutex>();
+      allocator_ = [si = si_, lock]() -> std::unique_ptr<StateSampler> {
+        const std::lock_guard guard(*lock);
+        return std::make_unique<SiSampler>(si->allocValidStateSampler(), si.get());
+      };
+    }
+    OMPL_WARN(
+        "%s: no world or robot mesh, so no voxel map: planning with the SpaceInformation's "
+        "validity checker and motion validator, sampler '%s' (no voxel guidance)",
+        getName().c_str(), sampler_.c_str());
+  }
+}
+
+void OmplVoxelPrm::makeRoadmap() {
+  PlannerConfig config = config_;
+  config.threads = threadCount();
+  roadmap_ = std::make_unique<RoadmapPlanner>(variant_, *checker_, allocator_, config);
+}
+
+void OmplVoxelPrm::clear() {
+  ob::Planner::clear();
+  if (roadmap_) roadmap_->clear();
+  freeDataStates();
+}
+
+void OmplVoxelPrm::freeDataStates() const {
+  for (ob::State* s : data_states_) si_->freeState(s);
+  data_states_.clear();
+}
+
+std::size_t OmplVoxelPrm::roadmapVertexCount() const {
+  return roadmap_ ? roadmap_->roadmap().vertexCount() : 0;
+}
+
+std::size_t OmplVoxelPrm::roadmapEdgeCount() const {
+  return roadmap_ ? roadmap_->roadmap().edgeCount() : 0;
+}
+
+ob::PlannerStatus OmplVoxelPrm::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();  // sets up when needed; throws without a problem definition or start
+  const ob::Goal* goal = pdef_->getGoal().get();
+  std::vector<Pose> goals;
+  if (const auto* gs = dynamic_cast<const ob::GoalStates*>(goal)) {
+    for (std::size_t i = 0; i < gs->getStateCount(); ++i)
+      goals.push_back(poseFromOmpl(gs->getState(static_cast<unsigned>(i))));
+  } else if (const auto* g = dynamic_cast<const ob::GoalState*>(goal)) {
+    goals.push_back(poseFromOmpl(g->getState()));
+  } else {
+    OMPL_ERROR(
+        "%s: unsupported goal type: only GoalState and GoalStates (a roadmap query needs goal "
+        "states)",
+        getName().c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  if (goals.empty()) {
+    OMPL_ERROR("%s: the goal has no states", getName().c_str());
+    return ob::PlannerStatus::INVALID_GOAL;
+  }
+  std::vector<Pose> starts;
+  pis_.restart();  // every start again, also on a second solve()
+  while (const ob::State* s = pis_.nextStart()) starts.push_back(poseFromOmpl(s));
+  if (starts.empty()) {
+    OMPL_ERROR("%s: no valid start state", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  if (!roadmap_) makeRoadmap();
+
+  // The termination condition as a voxprm Deadline: a watcher asks it every millisecond and
+  // requests the stop.
+  std::stop_source stop;
+  std::jthread watcher([&ptc, &stop](const std::stop_token& done) {
+    while (!done.stop_requested()) {
+      if (ptc()) {
+        stop.request_stop();
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  const Deadline deadline(std::numeric_limits<double>::infinity(), stop.get_token());
+  if (ptc()) stop.request_stop();
+
+  QueryResult found;
+  bool any_valid_start = false;
+  if (starts.size() == 1 && goals.size() == 1) {
+    found = roadmap_->query(starts[0], goals[0], deadline, /*grow=*/true);
+  } else {
+    // Every (start, goal) pair on the roadmap, then one more batch, until one connects.
+    std::vector<std::pair<Pose, Pose>> pairs;
+    for (const Pose& s : starts)
+      for (const Pose& g : goals) pairs.emplace_back(s, g);
+    while (!pairs.empty() && !found.solved() && !deadline.expired()) {
+      for (std::size_t i = 0; i < pairs.size() && !found.solved();) {
+        QueryResult r = roadmap_->query(pairs[i].first, pairs[i].second, deadline);
+        if (r.status == QueryStatus::kInvalidStart || r.status == QueryStatus::kInvalidGoal) {
+          any_valid_start |= r.status == QueryStatus::kInvalidGoal;  // the start was checked
+          pairs.erase(pairs.begin() + static_cast<std::ptrdiff_t>(i));
+          continue;
+        }
+        any_valid_start = true;
+        if (r.solved()) found = std::move(r);
+        ++i;
+      }
+      if (found.solved() || pairs.empty()) break;
+      PlanStats stats;
+      (void)roadmap_->growTo(roadmap_->samplesDrawn() + roadmap_->config().batch_size, deadline,
+                             stats);
+    }
+    if (!found.solved() && pairs.empty())
+      found.status = any_valid_start ? QueryStatus::kInvalidGoal : QueryStatus::kInvalidStart;
+  }
+  watcher.request_stop();
+
+  switch (found.status) {
+    case QueryStatus::kSolved:
+      break;
+    case QueryStatus::kInvalidStart:
+      OMPL_ERROR("%s: %s", getName().c_str(),
+                 found.message.empty() ? "no valid start" : found.message.c_str());
+      return ob::PlannerStatus::INVALID_START;
+    case QueryStatus::kInvalidGoal:
+      OMPL_ERROR("%s: %s", getName().c_str(),
+                 found.message.empty() ? "no valid goal" : found.message.c_str());
+      return ob::PlannerStatus::INVALID_GOAL;
+    default:
+      OMPL_INFORM("%s: no path before the termination condition (%zu roadmap vertices)",
+                  getName().c_str(), roadmapVertexCount());
+      return ob::PlannerStatus::TIMEOUT;
+  }
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  ob::ScopedState<> state(si_->getStateSpace());
+  for (const Pose& x : found.path) {
+    poseToOmpl(x, state.get());
+    path->append(state.get());
+  }
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+  OMPL_INFORM("%s: solved: %zu states, roadmap of %zu vertices and %zu edges", getName().c_str(),
+              found.path.size(), roadmapVertexCount(), roadmapEdgeCount());
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+void OmplVoxelPrm::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  if (!roadmap_) return;
+  const Roadmap& r = roadmap_->roadmap();
+  std::vector<unsigned> index(r.vertexCount());
+  for (std::uint32_t v = 0; v < r.vertexCount(); ++v) {
+    ob::State* s = si_->allocState();
+    poseToOmpl(r.pose(v), s);
+    data_states_.push_back(s);
+    index[v] = data.addVertex(ob::PlannerDataVertex(s));
+  }
+  r.forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState) {
+    const ob::Cost cost(r.weight(u, v));
+    data.addEdge(index[u], index[v], ob::PlannerDataEdge(), cost);
+    data.addEdge(index[v], index[u], ob::PlannerDataEdge(), cost);
+  });
 }
 
 }  // namespace voxprm

@@ -3,9 +3,11 @@
 // SpaceInformation::setValidStateSamplerAllocator, so OMPL's planners, and MoveIt through OMPL,
 // can use it), state conversions, and a harness that runs OMPL's PRM (with each OMPL sampler) or
 // any of OMPL's single-query geometric planners on a voxprm problem with voxprm's FCL checker
-// (the baselines of the head-to-head benchmark).
+// (the baselines of the head-to-head benchmark); and voxprm's own PRM as an ompl::base::Planner
+// (OmplVoxelPrm), for OMPL's Benchmark, SimpleSetup and MoveIt.
 //
 // Only this layer includes OMPL headers.
+#include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/ValidStateSampler.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
@@ -20,6 +22,9 @@
 #include "voxprm/collision/check_counters.h"
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/rng.h"
+#include "voxprm/geometry/mesh.h"
+#include "voxprm/planning/roadmap_planner.h"
+#include "voxprm/sampling/sampler_registry.h"
 #include "voxprm/sampling/voxel_sampler.h"
 
 namespace voxprm {
@@ -157,5 +162,110 @@ struct OmplRun {
                                  const Pose& goal, std::string_view sampler, double time_limit_s,
                                  std::uint64_t seed,
                                  std::shared_ptr<const VoxelGuide> guide = nullptr);
+
+/// voxprm's PRM as an OMPL geometric planner (OMPL name "VoxelPRM"), on a SpaceInformation whose
+/// state space is an SE3StateSpace (or derived).
+///
+/// With the world and robot meshes, setup() builds what `voxprm plan` builds: the FCL checker on
+/// the meshes, the voxel map of the sampler (voxel-guided by default) and the checker certified
+/// by it; solve() plans with them, so validity is voxprm's FCL checker on the meshes (the
+/// SpaceInformation's validity checker should agree with it; it checks the start states).
+/// Without meshes (a validity checker is all there is, as in MoveIt), it plans with the
+/// SpaceInformation's StateValidityChecker and MotionValidator and samples uniformly (sampler
+/// "uniform", voxprm's random streams) or with the SpaceInformation's valid-state sampler
+/// (sampler "ompl": whatever allocator the user installed, OMPL's uniform one otherwise); it says
+/// so in OMPL's log.
+///
+/// Goals: a GoalState or GoalStates (each of its states). Any other goal type is refused with
+/// UNRECOGNIZED_GOAL_TYPE and an OMPL_ERROR naming it. The roadmap is multi-query: a second
+/// solve() starts from the roadmap the first left; clear() empties it and restarts the random
+/// streams. The returned path (an exact solution, PathGeometric) runs from a start state to a
+/// goal state, exactly those states, each motion re-checked 10 times finer than the space's
+/// resolution. solve() never returns an approximate solution: TIMEOUT when the termination
+/// condition comes first.
+///
+/// Parameters (declareParam, so ParamSet::setParam and OMPL's Benchmark see them): seed, threads
+/// (0 = 2 with meshes, 1 without, since a user's validity checker need not be thread-safe),
+/// variant (prm, lazyprm, prmstar), sampler (a voxprm sampler name, e.g. voxel, medial,
+/// "voxel:uniform=0.3"; without meshes uniform or ompl), resolution (voxel cells along the
+/// longest axis, 0 = the sampler's own) and relaxation (-1 = the sampler's own). Changing one
+/// after setup() takes effect at the next setup(), which rebuilds the map.
+///
+/// The voxel map is built in setup(), which OMPL's Benchmark and SimpleSetup call outside the
+/// solve's timing: its wall time is voxelMapSeconds(), the progress property "voxel map build
+/// time REAL" and an OMPL_INFORM line, so that it can be added to the solve time.
+class OmplVoxelPrm : public ::ompl::base::Planner {
+ public:
+  /// Without meshes: OMPL's validity checker and motion validator.
+  explicit OmplVoxelPrm(const ::ompl::base::SpaceInformationPtr& si);
+  /// With the world mesh (world frame) and the robot mesh (robot frame: a state places it).
+  OmplVoxelPrm(const ::ompl::base::SpaceInformationPtr& si, TriangleMesh world, TriangleMesh robot);
+  ~OmplVoxelPrm() override;
+
+  using ::ompl::base::Planner::solve;  // solve(seconds)
+  ::ompl::base::PlannerStatus solve(const ::ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+  /// The roadmap's vertices and (both directions of) its edges; lazyprm's unchecked edges
+  /// included. The states stay owned by the planner until clear() or its destruction.
+  void getPlannerData(::ompl::base::PlannerData& data) const override;
+
+  /// Wall time (s) of the last setup()'s map build (the checker, the sampler's voxel map); 0
+  /// without meshes.
+  [[nodiscard]] double voxelMapSeconds() const { return map_s_; }
+  [[nodiscard]] bool hasMeshes() const { return meshes_ != nullptr; }
+  /// The roadmap (empty before the first solve).
+  [[nodiscard]] std::size_t roadmapVertexCount() const;
+  [[nodiscard]] std::size_t roadmapEdgeCount() const;
+
+  void setSeed(std::uint64_t seed);
+  [[nodiscard]] std::uint64_t getSeed() const { return config_.seed; }
+  /// @throws std::invalid_argument outside 0..maxThreads() (setParam then returns false)
+  void setThreads(unsigned threads);
+  [[nodiscard]] unsigned getThreads() const { return threads_; }
+  /// @throws std::invalid_argument for a name other than prm, lazyprm, prmstar
+  void setVariant(const std::string& name);
+  [[nodiscard]] std::string getVariant() const;
+  /// Checked at setup() (InputError for an unknown name or setting).
+  void setSampler(const std::string& name);
+  [[nodiscard]] const std::string& getSampler() const { return sampler_; }
+  /// @throws std::invalid_argument outside 2..2048 and not 0
+  void setResolution(int cells);
+  [[nodiscard]] int getResolution() const { return resolution_; }
+  /// @throws std::invalid_argument outside 0..26 and not -1
+  void setRelaxation(int relaxation);
+  [[nodiscard]] int getRelaxation() const { return relaxation_; }
+
+ private:
+  struct Meshes {
+    TriangleMesh world;
+    TriangleMesh robot;
+  };
+  class SiChecker;
+  void declareParams();
+  void invalidate();
+  void build();
+  [[nodiscard]] unsigned threadCount() const;
+  void makeRoadmap();
+  void freeDataStates() const;
+
+  std::unique_ptr<const Meshes> meshes_;
+  PlannerConfig config_;
+  unsigned threads_{0};
+  PrmVariant variant_{PrmVariant::kPrm};
+  std::string sampler_;
+  int resolution_{0};
+  int relaxation_{-1};
+  double map_s_{0.0};
+  // Built by setup(), in this order (each refers to the ones before).
+  std::unique_ptr<Se3Space> space_;
+  std::unique_ptr<const CollisionChecker> base_checker_;
+  PreparedSampler prepared_;
+  std::unique_ptr<BoundSampler> bound_;
+  const CollisionChecker* checker_{nullptr};  ///< the planner's: bound_'s, or base_checker_
+  StateSamplerAllocator allocator_;
+  std::unique_ptr<RoadmapPlanner> roadmap_;
+  mutable std::vector<::ompl::base::State*> data_states_;
+};
 
 }  // namespace voxprm
