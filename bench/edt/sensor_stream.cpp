@@ -478,9 +478,7 @@ int runWorld(const Options& o, const std::string& name, std::FILE* csv) {
 
     // Ours.
     double t0 = now();
-    Vec3i by = Vec3i::Zero();
-    const Vec3i off_centre = rm.latticeVoxel(pose.p) - (rm.windowLow() + cfg.dims / 2);
-    if (off_centre.cwiseAbs().maxCoeff() > o.recentre) by = rm.moveTo(pose.p);
+    const Vec3i by = rm.moveTo(pose.p, o.recentre);
     double t1 = now();
     const ScanStats st = rm.integrate(pose, points);
     double t2 = now();

@@ -187,6 +187,20 @@ IncrementalEdt::IncrementalEdt(const Vec3i& dims, IncrementalEdtOptions options)
   ymark_.assign(static_cast<std::size_t>(dims.x()) * dims.z(), 0);
   zmark_.assign(static_cast<std::size_t>(dims.x()) * dims.y(), 0);
   changed_mark_.assign(n, 0);
+  // The y and z passes' whole lines by the AVX-512 envelope where the CPU has it, when every
+  // value is an exact float integer below 2^24 and there is no outside of sites (the kernel
+  // has no border parabolas).
+  const std::uint64_t largest = std::uint64_t(dims.x() - 1) * (dims.x() - 1) +
+                                std::uint64_t(dims.y() - 1) * (dims.y() - 1) +
+                                std::uint64_t(dims.z() - 1) * (dims.z() - 1);
+  if (options.simd && !options.outside_is_site && largest < (std::uint64_t{1} << 24)) {
+    const int longest = dims.maxCoeff();
+    simd_env_ = std::make_unique<detail::LineEnvelopes>(longest);
+    if (simd_env_->available())
+      simd_block_.resize(static_cast<std::size_t>(longest) * detail::LineEnvelopes::kLines);
+    else
+      simd_env_.reset();
+  }
   markAll(xmark_, xlist_);
   markAll(ymark_, ylist_);
   markAll(zmark_, zlist_);
@@ -303,20 +317,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const std::size_t sy = static_cast<std::size_t>(nx), sz = sy * ny;
   const bool border = options_.outside_is_site;
   Scratch sc(std::max({nx, ny, nz}));
-  // The y and z passes' whole lines by the AVX-512 envelope where the CPU has it, when every
-  // value is an exact float integer below 2^24 and there is no border of sites (the kernel has
-  // no border parabolas).
-  const std::uint64_t largest = std::uint64_t(nx - 1) * (nx - 1) +
-                                std::uint64_t(ny - 1) * (ny - 1) + std::uint64_t(nz - 1) * (nz - 1);
-  if (!simd_env_ && options_.simd && !options_.outside_is_site &&
-      largest < (std::uint64_t{1} << 24))
-    simd_env_ = std::make_unique<detail::LineEnvelopes>(std::max({nx, ny, nz}));
-  detail::LineEnvelopes* simd_env =
-      simd_env_ && simd_env_->available() && !options_.outside_is_site ? simd_env_.get() : nullptr;
+  detail::LineEnvelopes* simd_env = simd_env_.get();
   const bool simd = simd_env != nullptr;
-  if (simd && simd_block_.empty())
-    simd_block_.resize(static_cast<std::size_t>(std::max({nx, ny, nz})) *
-                       detail::LineEnvelopes::kLines);
   std::vector<float>& simd_block = simd_block_;
   // Logical q along an axis of n voxels with offset o is physical q + o, wrapped once.
   const auto phys = [](int q, int o, int n) { return q + o < n ? q + o : q + o - n; };

@@ -118,7 +118,7 @@ class IncrementalEdt {
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> entered_;  // physical slots that entered since the last update
   Work work_;
-  std::unique_ptr<detail::LineEnvelopes> simd_env_;  // the AVX-512 envelope, where usable
+  std::unique_ptr<detail::LineEnvelopes> simd_env_;  // the AVX-512 envelope; null: scalar
   std::vector<float> simd_block_;
 };
 

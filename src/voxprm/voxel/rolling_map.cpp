@@ -77,8 +77,11 @@ class SlotTable {
 
 /// Amanatides and Woo's walk from a's cell to b's (index space, both cells in the window of
 /// lattice voxels lo + [0, n)), as walkSegment: the same t_max arithmetic, the same tie order
-/// (x, y, z), so the same cells; visit(slot) gets each cell's physical slot of the circular
-/// layout (phys_of: logical -> physical coordinate per axis). @return the cells visited
+/// (x, y, z), so the same cells. A specialisation, not a walkSegment callback, because it is
+/// the scan's inner loop: a callback that rebuilt the slot from the cell, or one told the axis
+/// stepped (t_max in arrays), made integrate 1.7x and 2.4x slower (Apartment, 256^3: 133 and
+/// 189 ms a scan against 80). visit(slot) gets each cell's physical slot of the
+/// circular layout (phys_of: logical -> physical coordinate per axis). @return the cells visited
 template <class Visit>
 std::uint64_t walkSlots(const Vec3& a, const Vec3& b, const Vec3i& lo, const Vec3i& n,
                         const std::vector<int> (&phys_of)[3], Visit&& visit,
@@ -277,9 +280,9 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
   const std::size_t voxels = mark_.size();
   if ((changed.size() + face_slots_.size()) * 64 < voxels) {
     // Few changes: a list of the voxels to re-test, built from each change's 3 x 3 x 3 block.
-    constexpr std::uint8_t kTodo = 4;
-    todo_.clear();
-    todo_at_.clear();
+    constexpr std::uint8_t kListed = 4;
+    retest_.clear();
+    retest_at_.clear();
     const auto around = [&](std::uint32_t p) {
       const Vec3i v = edt_.logical(p);
       const int z0 = std::max(v.z() - 1, 0), z1 = std::min(v.z() + 1, n.z() - 1);
@@ -289,17 +292,17 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
         for (int y = y0; y <= y1; ++y)
           for (int x = x0; x <= x1; ++x) {
             const std::uint32_t q = slot_of(x, y, z);
-            if ((mark_[q] & kTodo) != 0) continue;
-            mark_[q] |= kTodo;
-            todo_.push_back(q);
-            todo_at_.emplace_back(x, y, z);
+            if ((mark_[q] & kListed) != 0) continue;
+            mark_[q] |= kListed;
+            retest_.push_back(q);
+            retest_at_.emplace_back(x, y, z);
           }
     };
     for (std::uint32_t p : changed) around(p);
     for (std::uint32_t p : face_slots_) around(p);
-    for (std::size_t t = 0; t < todo_.size(); ++t) {
-      mark_[todo_[t]] = 0;
-      retest(todo_[t], todo_at_[t]);
+    for (std::size_t t = 0; t < retest_.size(); ++t) {
+      mark_[retest_[t]] = 0;
+      retest(retest_[t], retest_at_[t]);
     }
   } else {
     // Many changes (a move, a first scan): mark them, dilate the marks by one voxel along each
@@ -421,7 +424,7 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
   const double h = config_.voxel_size;
   const Vec3 lo = lo_.cast<double>(), hi = (lo_ + config_.dims).cast<double>();
   const Vec3 origin_index = (sensor.p - config_.lattice_origin) / h;
-  touched_.clear();
+  hits_.clear();
   // Per axis: the physical coordinate of each logical one, the slot step of one voxel, and the
   // slot step from the physical end back to 0 (negated: from 0 to the end).
   const Vec3i& n = config_.dims;
@@ -459,9 +462,9 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
     // voxel does not undo it.
     st.cells_walked += walkSlots(
         a, b, lo_, n, phys_of, [&](std::uint32_t slot) { mark_[slot] = 1; }, last_slot);
-    if (hit) touched_.push_back(last_slot);
+    if (hit) hits_.push_back(last_slot);
   }
-  for (std::uint32_t p : touched_) mark_[p] = 2;
+  for (std::uint32_t p : hits_) mark_[p] = 2;
   // The window's marks, 8 at a time (a scan touches a few per cent of it).
   const std::size_t voxels = mark_.size();
   const auto apply = [&](std::size_t p) {

@@ -177,9 +177,10 @@ class RollingMap final : public VoxelField {
   std::vector<std::uint32_t> face_slots_;  // the window's new faces after moves (physical)
   std::vector<float> odds_;                // physical layout, NaN = unknown
   std::vector<std::uint8_t> mark_;         // per scan: 1 passed, 2 hit; bits 4..64 updateDistance's
-  std::vector<std::uint32_t> touched_;     // integrate: the slots of hits
-  std::vector<std::uint32_t> todo_;        // updateDistance's voxels to re-test (physical, logical)
-  std::vector<Vec3i> todo_at_;
+  std::vector<std::uint32_t> hits_;        // integrate: the slots of the scan's hits
+  // updateDistance's listed voxels to re-test: physical slots and logical coordinates.
+  std::vector<std::uint32_t> retest_;
+  std::vector<Vec3i> retest_at_;
 };
 
 }  // namespace voxprm
