@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -72,6 +73,30 @@ std::optional<int> waitFor(pid_t pid, std::chrono::seconds guard) {
   ::kill(pid, SIGKILL);
   ::waitpid(pid, &status, 0);
   return std::nullopt;
+}
+
+/// Waits until the process `pid` blocks `sig` in its main thread, which voxprm does first thing
+/// in main() before it starts the watcher thread (read from /proc/<pid>/status's SigBlk mask).
+/// Before that, loading the shared libraries can take a good part of a second on a loaded
+/// machine, and a signal then would end the process by its default action. False when the
+/// process ended or did not get there within `guard`.
+bool waitUntilBlocked(pid_t pid, int sig, std::chrono::seconds guard) {
+  const auto end = std::chrono::steady_clock::now() + guard;
+  const std::uint64_t bit = std::uint64_t{1} << (sig - 1);
+  while (std::chrono::steady_clock::now() < end) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(status, line)) {
+      if (line.rfind("SigBlk:", 0) == 0) {
+        if (std::stoull(line.substr(7), nullptr, 16) & bit) return true;
+        break;
+      }
+    }
+    int st = 0;
+    if (::waitpid(pid, &st, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
 }
 
 /// Every path under `dir` whose name holds ".tmp." (writeFileAtomic's temporaries).
@@ -162,14 +187,17 @@ TEST_P(StopTest, ExitsWithTheSignalAndLeavesNoPartialOutput) {
     old_bytes = slurp(dir / c.old_file);
     ASSERT_FALSE(old_bytes.empty());
   }
-  // A random moment, from a seed fixed per case so that a failure can be run again; late enough
-  // that the process has set up its signal handling (it does so first, within milliseconds).
+  // A random moment after the process has set up its signal handling, from a seed fixed per case
+  // so that a failure can be run again.
   std::mt19937_64 rng(std::hash<std::string>{}(c.name) ^ static_cast<std::uint64_t>(sig));
-  const double delay_s = std::uniform_real_distribution<double>(0.3, 1.3)(rng);
-  SCOPED_TRACE(c.name + " " + sig_name + " after " + std::to_string(delay_s) + " s");
+  const double delay_s = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  SCOPED_TRACE(c.name + " " + sig_name + " " + std::to_string(delay_s) +
+               " s after it blocked the signal");
 
   const pid_t pid = spawn(c.args, dir);
   ASSERT_GT(pid, 0);
+  ASSERT_TRUE(waitUntilBlocked(pid, sig, std::chrono::seconds(30)))
+      << "the command did not block " << sig_name << ": " << slurp(dir / "stderr.txt");
   std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
   int early = 0;
   ASSERT_EQ(::waitpid(pid, &early, WNOHANG), 0)
