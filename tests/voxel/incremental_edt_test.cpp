@@ -138,6 +138,13 @@ TEST_P(IncrementalEdtOracle, EqualsAFromScratchTransformAfterEveryUpdate) {
       const bool entering = u01(rng) < 0.2;
       edt.shift(by, entering);
       model = shifted(model, d, by, entering);
+      if (u01(rng) < 0.3) {  // a second shift before the update, often back
+        const Vec3i again(std::uniform_int_distribution<int>(-3, 3)(rng),
+                          std::uniform_int_distribution<int>(-3, 3)(rng),
+                          std::uniform_int_distribution<int>(-3, 3)(rng));
+        edt.shift(again, entering);
+        model = shifted(model, d, again, entering);
+      }
     }
     // A batch of changes: a small blob of new sites, or sites removed, or scattered flips.
     const int count = std::uniform_int_distribution<int>(1, 12)(rng);
@@ -173,6 +180,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{{40, 33, 29}, {}, false, 120},
                       Case{{40, 33, 29}, {.truncation = 5, .outside_is_site = true}, false, 120},
                       Case{{64, 16, 48}, {.truncation = 8}, false, 80},
+                      // Boxes many times the truncation: shifts recompute the lines' end runs.
+                      Case{{48, 40, 36}, {.truncation = 4}, false, 120},
+                      Case{{48, 40, 36}, {.truncation = 4, .simd = false}, false, 120},
+                      Case{{20, 18, 16}, {.truncation = 2}, true, 100},
                       // The scalar envelope for whole lines where the AVX-512 one would run.
                       Case{{40, 33, 29}, {.simd = false}, false, 120},
                       Case{{64, 16, 48}, {.truncation = 8, .simd = false}, false, 80}),
@@ -204,6 +215,37 @@ TEST(IncrementalEdt, ShiftsKeepWorldVoxelsInTheirSlots) {
   EXPECT_TRUE(edt.site({5, 4, 3}));
   EXPECT_FALSE(edt.site({0, 0, 0})) << "left the box and came back unknown (free)";
   EXPECT_EQ(edt.squared({5, 4, 5}), 4U);
+}
+
+// A shift with truncation T recomputes, of each line along the axis it moved along, only the
+// outputs within T - 1 of the ends and of the entering slab; the lines through the slab along
+// the other axes whole; and the field stays exact.
+TEST(IncrementalEdt, AShiftRecomputesOnlyTheEndRunsOfTheLinesAlongIt) {
+  const Vec3i d(64, 48, 40);
+  IncrementalEdt edt(d, {.truncation = 4});
+  Sites model(static_cast<std::size_t>(d.prod()), 0);
+  std::mt19937_64 rng(7);
+  for (int t = 0; t < 400; ++t) {
+    const Vec3i v(static_cast<int>(rng() % 64), static_cast<int>(rng() % 48),
+                  static_cast<int>(rng() % 40));
+    edt.setSite(v, true);
+    model[lin(d, v.x(), v.y(), v.z())] = 1;
+  }
+  (void)edt.update();
+  edt.shift({2, 0, 0}, false);
+  model = shifted(model, d, {2, 0, 0}, false);
+  (void)edt.update();
+  const auto& w = edt.lastWork();
+  EXPECT_EQ(w.x_lines, 0U) << "no x row whole";
+  EXPECT_EQ(w.end_lines, 48U * 40U) << "every x row's end runs";
+  EXPECT_EQ(edt.logicalField(), fromScratch(model, d, {.truncation = 4}));
+  // Along z: the entering slab's x rows and y columns whole, the z lines' end runs.
+  edt.shift({0, 0, -3}, false);
+  model = shifted(model, d, {0, 0, -3}, false);
+  (void)edt.update();
+  EXPECT_EQ(edt.lastWork().x_lines, 48U * 3U);
+  EXPECT_EQ(edt.lastWork().end_lines, 64U * 48U);
+  EXPECT_EQ(edt.logicalField(), fromScratch(model, d, {.truncation = 4}));
 }
 
 // Work is in proportion to what changed: one new site in a 64^3 box with truncation 4 recomputes

@@ -11,11 +11,12 @@
 // row; in the y and z passes the outside voxels have g = 0 at every coordinate, and a parabola
 // of value 0 just beyond the face is the lowest of them). This class keeps g1, g2 and d, and on
 // update() brings up to date exactly the lines whose input may have changed:
-//   - x rows holding a site that changed, and every x row after a shift along x, whole;
+//   - x rows holding a site that changed, whole;
 //   - y columns holding a g1 value that the x pass changed: in part, from those changes (below);
-//     whole after a shift along y;
 //   - z lines holding a g2 value that the y pass changed, likewise;
-//   - and, whole, the rows, columns and lines through the slabs that entered the box.
+//   - the rows, columns and lines through the slabs that entered the box, whole;
+//   - after a shift along an axis, every line along it: whole, or with truncation only its end
+//     runs (Shifts, below).
 // Lines are read and written in logical order through the circular offset, so a shift moves no
 // voxel: it changes the offset and resets the slots of the slabs that left.
 //
@@ -50,6 +51,23 @@
 // recorded for a position is its first one in the update, the one the next pass's stored output
 // was computed from.
 //
+// Shifts. With truncation T (and no outside of sites), an output at q depends only on the
+// inputs q' of its line with |q - q'| <= T - 1 = r (every other term is >= T^2, the clip), and
+// only on those inside the box. Per axis, shift() keeps the counts a and b of logical positions
+// at the low and high ends whose inputs may differ from those the stored outputs were computed
+// from (the slabs that entered; a shift by +m moves them down by m, dropping what leaves, and
+// adds the m entering ones at the top: a' = max(0, a - m), b' = b + m; -m the other way round).
+// An output at q in [a + r, n - b - r) has all its inputs within r at positions that were in the
+// box before and after, unchanged, and none beyond the box either time (it is at least r from
+// both ends then and now); so its input set is the same and the stored value is right unless an
+// input near it changed otherwise, which the change lists carry as before. The end runs [0,
+// a + r) and [n - b - r, n) are recomputed from the inputs [0, a + 2r) and [n - b - 2r, n), which
+// hold every input within r of them. Changes of the previous pass inside the dirty ends are
+// not listed: the end runs read them. A line's partial update then works on the middle
+// [a + r, n - b - r) only, where the stored outputs are exact envelopes of the old inputs (a
+// convex sequence restricted to an interval is convex, so the walks stay valid); the end runs
+// follow it. Where the runs meet, or without truncation, the lines are recomputed whole.
+//
 // Truncation: clipping every pass's output at T^2
 // gives min(d^2, T^2), because min over q' of [min(in(q'), T^2) + (q - q')^2] =
 // min(out(q), T^2) (the q' = q term bounds it by T^2, and every other term is at least the
@@ -60,8 +78,9 @@
 //
 // Cost. Per update: nx per x row recomputed; per y column or z line updated in part, the values
 // its walks read (about the outputs that change, plus the walk to them); ny or nz per line
-// recomputed whole (a raise that held the envelope, a shift); with truncation T a change reaches
-// only the lines within T of it. When more values change in one pass than an eighth of the
+// recomputed whole (a raise that held the envelope, a shift without truncation); 2 (a + b) + 4 T
+// per line along an axis the box moved along with truncation T; and a change reaches only the
+// lines within T of it. When more values change in one pass than an eighth of the
 // voxels (a first scan, a large move), the next pass is done whole, which is cheaper than
 // sorting that many changes. Memory: 13 bytes a voxel (sites, g1, g2, d) plus a byte per line
 // and per voxel for marks, and the change lists.
@@ -80,29 +99,31 @@ namespace {
 
 constexpr std::uint32_t kInf = kNoSiteSquared;
 
-/// {q in [0, n) : h(q) < t} for h convex on the integers of [0, n), as [lo, hi) (empty: lo ==
-/// hi): from q0, walks downhill while h decreases (a convex sequence that stops decreasing never
-/// decreases again), then widens the interval both ways.
+/// {q in [first, last) : h(q) < t} for h convex on the integers of [first, last), as [lo, hi)
+/// (empty: lo == hi): from q0 (clamped into the range), walks downhill while h decreases (a
+/// convex sequence that stops decreasing never decreases again), then widens the interval both
+/// ways. @pre first < last
 template <class H>
-std::pair<int, int> sublevel(int n, int q0, H&& h, std::int64_t t) {
+std::pair<int, int> sublevel(int first, int last, int q0, H&& h, std::int64_t t) {
   constexpr std::int64_t kOff = std::numeric_limits<std::int64_t>::max();
+  q0 = std::clamp(q0, first, last - 1);
   int q = q0;
   std::int64_t hq = h(q0);
   if (hq >= t) {
-    const std::int64_t hl = q0 > 0 ? h(q0 - 1) : kOff;
-    const std::int64_t hr = q0 + 1 < n ? h(q0 + 1) : kOff;
+    const std::int64_t hl = q0 > first ? h(q0 - 1) : kOff;
+    const std::int64_t hr = q0 + 1 < last ? h(q0 + 1) : kOff;
     const int dir = hl < hr ? -1 : 1;
     for (std::int64_t hn = dir < 0 ? hl : hr; hq >= t; hn = h(q + dir)) {
       if (hn >= hq) return {0, 0};
       q += dir;
       hq = hn;
       if (hq < t) break;
-      if (q + dir < 0 || q + dir >= n) return {0, 0};
+      if (q + dir < first || q + dir >= last) return {0, 0};
     }
   }
   int lo = q, hi = q + 1;
-  while (lo > 0 && h(lo - 1) < t) --lo;
-  while (hi < n && h(hi) < t) ++hi;
+  while (lo > first && h(lo - 1) < t) --lo;
+  while (hi < last && h(hi) < t) ++hi;
   return {lo, hi};
 }
 
@@ -177,6 +198,7 @@ IncrementalEdt::IncrementalEdt(const Vec3i& dims, IncrementalEdtOptions options)
   VOXPRM_DEMAND(n < (std::uint64_t{1} << 32), "IncrementalEdt: fewer than 2^32 voxels");
   VOXPRM_DEMAND(options.truncation < 65536, "IncrementalEdt: truncation below 65536 voxels");
   clip_ = options.truncation > 0 ? options.truncation * options.truncation : kInf;
+  ends_ok_ = options.truncation > 0 && !options.outside_is_site;
   sites_.assign(n, 0);
   // No sites yet: every pass gives +inf (clipped), or the border's distances when the outside is
   // sites; one update over every line establishes the invariant.
@@ -266,11 +288,27 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
   // Per axis, whether each physical coordinate is in a slab that leaves: a slot in the slabs of
   // two axes is taken once, by the first.
   std::vector<std::uint8_t> in_slab[3];
+  // Whether the lines along each axis keep their stored values away from their ends (see
+  // "Shifts" in the opening comment) or are recomputed whole.
+  bool by_ends[3] = {false, false, false};
   for (int a = 0; a < 3; ++a) {
     in_slab[a].assign(static_cast<std::size_t>(dims_[a]), 0);
     if (by[a] == 0) continue;
     const int n = dims_[a];
     const int count = std::min(n, std::abs(by[a]));
+    if (ends_ok_ && count < n) {
+      by_ends[a] = true;
+      shifted_[a] = true;
+      // A positive shift moves the dirty runs down by `count`: the low one shrinks, the high one
+      // grows by the entering slab; a negative shift the other way round.
+      if (by[a] > 0) {
+        in_lo_[a] = std::max(0, in_lo_[a] - count);
+        in_hi_[a] = std::min(n, in_hi_[a] + count);
+      } else {
+        in_hi_[a] = std::max(0, in_hi_[a] - count);
+        in_lo_[a] = std::min(n, in_lo_[a] + count);
+      }
+    }
     // The slots of the slabs that leave: logical [0, count) for a positive shift, [n - count, n)
     // for a negative one; they become the entering slabs under the new offset.
     const int first_logical = by[a] > 0 ? 0 : n - count;
@@ -298,13 +336,20 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
           sites_[p] = s;
           entered_.push_back(p);
           entered.push_back(p);
-          mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
-          mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
-          mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
+          // The line along a through an entering slot of a's slab is covered by its end run.
+          if (a != 0 || !by_ends[0]) mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
+          if (a != 1 || !by_ends[1]) mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
+          if (a != 2 || !by_ends[2]) mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
         }
     }
     // The logical order along a changed for every line along a.
-    markAll(a == 0 ? xmark_ : a == 1 ? ymark_ : zmark_, a == 0 ? xlist_ : a == 1 ? ylist_ : zlist_);
+    if (!by_ends[a])
+      markAll(a == 0   ? xmark_
+              : a == 1 ? ymark_
+                       : zmark_,
+              a == 0   ? xlist_
+              : a == 1 ? ylist_
+                       : zlist_);
   }
   return entered;
 }
@@ -331,39 +376,66 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const std::size_t many = d_.size() / 8;
   bool y_all = false, z_all = false;
 
-  // x pass: rows (py, pz), contiguous in memory, recomputed whole; each value that changes is
-  // a change of its y column's input.
-  for (std::uint32_t row : xlist_) {
-    xmark_[row] = 0;
+  // The end runs of the axes the box moved along (see "Shifts" in the opening comment): outputs
+  // [0, lo) and [n - hi, n) of every line along the axis, or the whole line where they meet.
+  const int reach = static_cast<int>(options_.truncation) - 1;  // an input's reach, T - 1
+  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool ends[3] = {false, false, false};
+  std::vector<std::uint8_t>* marks_of[3] = {&xmark_, &ymark_, &zmark_};
+  std::vector<std::uint32_t>* list_of[3] = {&xlist_, &ylist_, &zlist_};
+  for (int a = 0; a < 3; ++a) {
+    if (!shifted_[a]) continue;
+    lo[a] = in_lo_[a] + reach;
+    hi[a] = in_hi_[a] + reach;
+    if (lo[a] + hi[a] < dims_[a])
+      ends[a] = true;
+    else
+      markAll(*marks_of[a], *list_of[a]);
+  }
+  // Whether logical q along axis a lies in an end run of inputs that may differ: a change there
+  // is covered by the end runs' recompute and is not recorded for a partial update.
+  const auto dirty = [&](int a, std::uint32_t q) {
+    return ends[a] &&
+           (static_cast<int>(q) < in_lo_[a] || static_cast<int>(q) >= dims_[a] - in_hi_[a]);
+  };
+
+  // x pass: rows (py, pz), contiguous in memory. The row's input is 0 at sites and +inf
+  // elsewhere, so its envelope is the squared distance to the nearest site along the row: one
+  // sweep each way over the inputs [s, e) (the border's sites at -1 and nx), outputs [os, oe)
+  // into sc.out.
+  const auto sweep = [&](std::size_t base, int s, int e, int os, int oe) {
+    constexpr std::int64_t kFar = std::int64_t{1} << 40;
+    std::int64_t last = border && s == 0 ? -1 : -kFar;
+    for (int q = s; q < e; ++q) {
+      if (sites_[base + phys(q, offset_.x(), nx)] != 0) last = q;
+      sc.v[q] = q - last;
+    }
+    last = border && e == nx ? nx : kFar;
+    for (int q = e - 1; q >= os; --q) {
+      if (sc.v[q] == 0) last = q;
+      if (q >= oe) continue;
+      const std::int64_t d = std::min<std::int64_t>(sc.v[q], last - q);
+      const std::int64_t d2 = d >= 65536 ? kFar : d * d;
+      sc.out[q] = d2 >= clip_ ? clip_ : static_cast<std::uint32_t>(d2);
+    }
+  };
+  // Writes sc.out's [os, oe) into the row; each value that changes is a change of its y
+  // column's input.
+  const auto emitRow = [&](std::uint32_t row, int os, int oe) {
     const std::size_t base = static_cast<std::size_t>(row) * sy;
     const std::uint32_t py = row % static_cast<std::uint32_t>(ny);
     const std::uint32_t pz = row / static_cast<std::uint32_t>(ny);
     const std::uint32_t qy =
         static_cast<std::uint32_t>(logi(static_cast<int>(py), offset_.y(), ny));
-    // The row's input is 0 at sites and +inf elsewhere, so its envelope is the squared distance
-    // to the nearest site along the row: one sweep each way (the border's sites at -1 and nx).
-    {
-      constexpr std::int64_t kFar = std::int64_t{1} << 40;
-      std::int64_t last = border ? -1 : -kFar;
-      for (int q = 0; q < nx; ++q) {
-        if (sites_[base + phys(q, offset_.x(), nx)] != 0) last = q;
-        sc.v[q] = q - last;
-      }
-      last = border ? nx : kFar;
-      for (int q = nx - 1; q >= 0; --q) {
-        if (sc.v[q] == 0) last = q;
-        const std::int64_t d = std::min<std::int64_t>(sc.v[q], last - q);
-        const std::int64_t d2 = d >= 65536 ? kFar : d * d;
-        sc.out[q] = d2 >= clip_ ? clip_ : static_cast<std::uint32_t>(d2);
-      }
-    }
-    for (int q = 0; q < nx; ++q) {
+    const bool record = !dirty(1, qy);
+    for (int q = os; q < oe; ++q) {
       const int px = phys(q, offset_.x(), nx);
       std::uint32_t& g = g1_[base + px];
       if (g == sc.out[q]) continue;
-      if (!y_all) {
-        ychanges_.push_back(
-            {static_cast<std::uint32_t>(px) + static_cast<std::uint32_t>(nx) * pz, qy, g});
+      const std::uint32_t col =
+          static_cast<std::uint32_t>(px) + static_cast<std::uint32_t>(nx) * pz;
+      if (!y_all && record && ymark_[col] == 0) {
+        ychanges_.push_back({col, qy, g});
         if (ychanges_.size() > many) {  // the whole pass is cheaper than sorting the changes
           y_all = true;
           ychanges_.clear();
@@ -372,6 +444,23 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       }
       g = sc.out[q];
     }
+  };
+  if (ends[0]) {
+    const std::uint32_t rows = static_cast<std::uint32_t>(ny) * static_cast<std::uint32_t>(nz);
+    for (std::uint32_t row = 0; row < rows; ++row) {
+      if (xmark_[row] != 0) continue;  // recomputed whole below
+      ++work_.end_lines;
+      const std::size_t base = static_cast<std::size_t>(row) * sy;
+      sweep(base, 0, std::min(nx, lo[0] + reach), 0, lo[0]);
+      emitRow(row, 0, lo[0]);
+      sweep(base, std::max(0, nx - hi[0] - reach), nx, nx - hi[0], nx);
+      emitRow(row, nx - hi[0], nx);
+    }
+  }
+  for (std::uint32_t row : xlist_) {
+    xmark_[row] = 0;
+    sweep(static_cast<std::size_t>(row) * sy, 0, nx, 0, nx);
+    emitRow(row, 0, nx);
   }
   work_.x_lines = xlist_.size();
   xlist_.clear();
@@ -441,15 +530,90 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
   };
 
+  // The end runs of every unmarked line of a pass along an axis the box moved along: outputs
+  // [0, lo) from the inputs [0, lo + reach) and [n - hi, n) from [n - hi - reach, n), which are
+  // all the inputs within reach of them; blocks of lines adjacent in memory as in `whole`.
+  const auto endRuns = [&](std::uint32_t lines, int a, int n, int offset, std::size_t step,
+                           const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                           const std::vector<std::uint8_t>& marks, auto&& base_of,
+                           auto&& on_change) {
+    const int segs[2][4] = {{0, std::min(n, lo[a] + reach), 0, lo[a]},
+                            {std::max(0, n - hi[a] - reach), n, n - hi[a], n}};
+    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
+    for (std::uint32_t l = 0; l < lines;) {
+      if (marks[l] != 0) {
+        ++l;
+        continue;
+      }
+      const std::size_t b0 = base_of(l);
+      int w = 1;
+      while (l + w < lines && w < kMax && marks[l + w] == 0 && base_of(l + w) == b0 + w) ++w;
+      work_.end_lines += static_cast<std::uint64_t>(w);
+      for (const auto& sg : segs) {
+        const int s = sg[0], e = sg[1], os = sg[2], oe = sg[3];
+        if (os >= oe) continue;
+        if (simd) {
+          constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
+          float* blk = simd_block.data();
+          for (int q = s; q < e; ++q) {
+            const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+            float* to = blk + static_cast<std::size_t>(q - s) * kLd;
+            for (int b = 0; b < w; ++b)
+              to[b] = row[b] == kInf ? std::numeric_limits<float>::infinity()
+                                     : static_cast<float>(row[b]);
+          }
+          simd_env->run(blk, kLd, e - s, w);
+          const float clip = static_cast<float>(clip_);
+          for (int q = os; q < oe; ++q) {
+            const int pq = phys(q, offset, n);
+            std::uint32_t* row = dst.data() + b0 + pq * step;
+            const float* from = blk + static_cast<std::size_t>(q - s) * kLd;
+            for (int b = 0; b < w; ++b) {
+              const std::uint32_t value =
+                  from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
+              if (row[b] == value) continue;
+              on_change(l + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
+              row[b] = value;
+            }
+          }
+          continue;
+        }
+        for (int q = s; q < e; ++q) {
+          const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+          for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
+        }
+        for (int b = 0; b < w; ++b) {
+          const std::size_t at = static_cast<std::size_t>(b) * n;
+          sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
+        }
+        for (int q = os; q < oe; ++q) {
+          const int pq = phys(q, offset, n);
+          std::uint32_t* row = dst.data() + b0 + pq * step;
+          for (int b = 0; b < w; ++b) {
+            const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + (q - s)];
+            if (row[b] == value) continue;
+            on_change(l + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
+            row[b] = value;
+          }
+        }
+      }
+      l += static_cast<std::uint32_t>(w);
+    }
+  };
+
   // Lines not recomputed whole, from their changed inputs (see the file's opening comment):
   // every change of a line raised to a value whose old parabola was on the envelope (its win
   // region holds a value below the clip) sends the line to `refull`; otherwise each lowered
   // input q' of new value v lowers the output to (q - q')^2 + v on the interval where that is
   // below the output, found by walking the convex h(q) = (q - q')^2 + v - out(q) downhill.
-  const auto partial =
-      [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks, int n, int offset,
-          std::size_t step, const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
-          auto&& base_of, auto&& on_change, std::vector<std::uint32_t>& refull) -> std::uint64_t {
+  const auto partial = [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks,
+                           int a, int n, int offset, std::size_t step,
+                           const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                           auto&& base_of, auto&& on_change,
+                           std::vector<std::uint32_t>& refull) -> std::uint64_t {
+    // With end runs, only the outputs between them, which no input in them reaches; the runs
+    // are recomputed from the inputs afterwards.
+    const int first = ends[a] ? lo[a] : 0, last = ends[a] ? n - hi[a] : n;
     // Sorted by (line, q), equal ones in the order recorded: a counting sort by line into a
     // kept buffer (no allocation per update, unlike a stable sort's), then an insertion sort by
     // q of each line's run that will be updated in part (a longer run is recomputed whole).
@@ -499,8 +663,9 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
           const std::int64_t dq = q - q0;
           return dq * dq + old - out(q);
         };
-        const auto [lo, hi] = sublevel(n, q0, h, 1);  // h >= 0: its zeros, the old win region
-        for (int q = lo; q < hi && !whole_line; ++q)
+        // h >= 0: its zeros, the old win region
+        const auto [zlo, zhi] = sublevel(first, last, q0, h, 1);
+        for (int q = zlo; q < zhi && !whole_line; ++q)
           if (out(q) < clip_) whole_line = true;
         if (work_.partial_reads > budget) whole_line = true;
       }
@@ -523,8 +688,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
           const std::int64_t dq = q - q0;
           return dq * dq + v - out(q);
         };
-        const auto [lo, hi] = sublevel(n, q0, h, 0);
-        for (int q = lo; q < hi; ++q) {
+        const auto [wlo, whi] = sublevel(first, last, q0, h, 0);
+        for (int q = wlo; q < whi; ++q) {
           const std::int64_t dq = q - q0;
           const std::size_t p = at(q);
           const std::uint32_t old_out = dst[p];
@@ -545,9 +710,11 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     const std::uint32_t pz = col / static_cast<std::uint32_t>(nx);
     const std::uint32_t py = static_cast<std::uint32_t>(phys(q, offset_.y(), ny));
     if (z_all) return;
-    zchanges_.push_back({static_cast<std::uint32_t>(col % sy + sy * py),
-                         static_cast<std::uint32_t>(logi(static_cast<int>(pz), offset_.z(), nz)),
-                         old});
+    const std::uint32_t line = static_cast<std::uint32_t>(col % sy + sy * py);
+    const std::uint32_t qz =
+        static_cast<std::uint32_t>(logi(static_cast<int>(pz), offset_.z(), nz));
+    if (zmark_[line] != 0 || dirty(2, qz)) return;  // recomputed whole, or in an end run
+    zchanges_.push_back({line, qz, old});
     if (zchanges_.size() > many) {
       z_all = true;
       zchanges_.clear();
@@ -557,8 +724,14 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   whole(ylist_, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
   std::vector<std::uint32_t> refull;
   work_.y_partial =
-      partial(ychanges_, ymark_, ny, offset_.y(), sy, g1_, g2_, ybase, ychange, refull);
+      partial(ychanges_, ymark_, 1, ny, offset_.y(), sy, g1_, g2_, ybase, ychange, refull);
   whole(refull, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
+  if (ends[1]) {
+    for (std::uint32_t col : refull) ymark_[col] = 1;
+    endRuns(static_cast<std::uint32_t>(ymark_.size()), 1, ny, offset_.y(), sy, g1_, g2_, ymark_,
+            ybase, ychange);
+    for (std::uint32_t col : refull) ymark_[col] = 0;
+  }
   for (std::uint32_t col : ylist_) ymark_[col] = 0;
   work_.y_lines = ylist_.size() + refull.size();
   ylist_.clear();
@@ -571,14 +744,24 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   };
   whole(zlist_, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
   work_.z_partial =
-      partial(zchanges_, zmark_, nz, offset_.z(), sz, g2_, d_, zbase, zchange, refull);
+      partial(zchanges_, zmark_, 2, nz, offset_.z(), sz, g2_, d_, zbase, zchange, refull);
   whole(refull, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
+  if (ends[2]) {
+    for (std::uint32_t line : refull) zmark_[line] = 1;
+    endRuns(static_cast<std::uint32_t>(zmark_.size()), 2, nz, offset_.z(), sz, g2_, d_, zmark_,
+            zbase, zchange);
+    for (std::uint32_t line : refull) zmark_[line] = 0;
+  }
   for (std::uint32_t line : zlist_) zmark_[line] = 0;
   work_.z_lines = zlist_.size() + refull.size();
   zlist_.clear();
 
   for (std::uint32_t p : entered_) markChanged(p);
   entered_.clear();
+  for (int a = 0; a < 3; ++a) {
+    shifted_[a] = false;
+    in_lo_[a] = in_hi_[a] = 0;
+  }
   return changed_;
 }
 

@@ -82,6 +82,8 @@ class IncrementalEdt {
     std::uint64_t x_lines{0}, y_lines{0}, z_lines{0};
     std::uint64_t y_partial{0}, z_partial{0};
     std::uint64_t partial_reads{0};
+    /// Lines of the passes along the axes the box moved along that recomputed only their ends.
+    std::uint64_t end_lines{0};
   };
   [[nodiscard]] const Work& lastWork() const { return work_; }
   /// Bytes of storage per voxel (sites, two intermediate passes, the field).
@@ -117,6 +119,12 @@ class IncrementalEdt {
   std::vector<std::uint8_t> changed_mark_;
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> entered_;  // physical slots that entered since the last update
+  // Per axis, for shifts without a whole-line recompute (truncation, no outside of sites): since
+  // the last update, whether the box moved along it, and how many logical positions at its low
+  // and high ends hold inputs that may differ from those the stored outputs were computed from.
+  bool ends_ok_{false};
+  bool shifted_[3]{false, false, false};
+  int in_lo_[3]{0, 0, 0}, in_hi_[3]{0, 0, 0};
   Work work_;
   std::unique_ptr<detail::LineEnvelopes> simd_env_;  // the AVX-512 envelope; null: scalar
   std::vector<float> simd_block_;

@@ -254,6 +254,17 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
   // per-axis tables.
   const Vec3i& n = config_.dims;
   const SlotTable slot_of(n, edt_.offset());
+  // Sets the medial flag of slot q (logical u) to m, keeping the count and the medial field's
+  // sites.
+  const auto setMedial = [&](std::uint32_t q, const Vec3i& u, std::uint8_t m) {
+    if (medial_[q] == m) return;
+    medial_[q] = m;
+    if (m != 0)
+      ++medial_count_;
+    else
+      --medial_count_;
+    if (medial_edt_) medial_edt_->setSite(u, m != 0);
+  };
   const auto retest = [&](std::uint32_t q, const Vec3i& u) {
     // medialAt(u): a positive, finite distance with at most `relaxation` neighbours in the
     // window at least as far (the outside counts as an obstacle).
@@ -269,13 +280,7 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
           for (int x = x0; x <= x1; ++x) uphill += edt_.squaredAt(slot_of(x, y, z)) >= d ? 1 : 0;
       m = uphill <= config_.relaxation ? 1 : 0;
     }
-    if (medial_[q] == m) return;
-    medial_[q] = m;
-    if (m != 0)
-      ++medial_count_;
-    else
-      --medial_count_;
-    if (medial_edt_) medial_edt_->setSite(u, m != 0);
+    setMedial(q, u, m);
   };
   const std::size_t voxels = mark_.size();
   if ((changed.size() + face_slots_.size()) * 64 < voxels) {
@@ -352,12 +357,48 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
     for (std::size_t i = 0; i < nx; ++i) lx[i] = static_cast<int>((i + nx - o.x()) % nx);
     for (std::size_t i = 0; i < ny; ++i) ly[i] = static_cast<int>((i + ny - o.y()) % ny);
     for (std::size_t i = 0; i < nz; ++i) lz[i] = static_cast<int>((i + nz - o.z()) % nz);
+    // The sweep re-tests a row's marked voxels from the physical rows of its (up to) 9
+    // neighbour rows in the window, found once per row: the same test as retest's.
+    std::uint32_t nrow[9];
     for (std::size_t pz = 0; pz < nz; ++pz)
       for (std::size_t py = 0; py < ny; ++py) {
         const std::size_t row = nx * (py + ny * pz);
-        for (std::size_t px = 0; px < nx; ++px)
-          if ((m[row + px] & kXYZ) != 0)
-            retest(static_cast<std::uint32_t>(row + px), Vec3i(lx[px], ly[py], lz[pz]));
+        int rows = -1;  // the neighbour rows, found at the row's first marked voxel
+        for (std::size_t px = 0; px < nx; ++px) {
+          if ((m[row + px] & kXYZ) == 0) continue;
+          if (rows < 0) {
+            rows = 0;
+            for (int dz = -1; dz <= 1; ++dz) {
+              const int z = lz[pz] + dz;
+              if (z < 0 || z >= n.z()) continue;
+              for (int dy = -1; dy <= 1; ++dy) {
+                const int y = ly[py] + dy;
+                if (y < 0 || y >= n.y()) continue;
+                nrow[rows++] = slot_of(0, y, z) - static_cast<std::uint32_t>(o.x());  // x = 0
+              }
+            }
+          }
+          const Vec3i u(lx[px], ly[py], lz[pz]);
+          const std::uint32_t q = static_cast<std::uint32_t>(row + px);
+          const std::uint32_t d = edt_.squaredAt(q);
+          std::uint8_t flag = 0;
+          if (d != 0 && d != kNoSiteSquared) {
+            // Physical x of the logical neighbours; one outside the window is left out.
+            const bool has_l = u.x() > 0, has_h = u.x() + 1 < n.x();
+            const std::uint32_t xl = static_cast<std::uint32_t>(px == 0 ? nx - 1 : px - 1);
+            const std::uint32_t xh = static_cast<std::uint32_t>(px + 1 == nx ? 0 : px + 1);
+            const std::uint32_t xc = static_cast<std::uint32_t>(px);
+            int uphill = -1;  // the voxel itself is counted below
+            for (int r = 0; r < rows; ++r) {
+              const std::uint32_t b = nrow[r];
+              uphill += (edt_.squaredAt(b + xc) >= d ? 1 : 0) +
+                        (has_l && edt_.squaredAt(b + xl) >= d ? 1 : 0) +
+                        (has_h && edt_.squaredAt(b + xh) >= d ? 1 : 0);
+            }
+            flag = uphill <= config_.relaxation ? 1 : 0;
+          }
+          setMedial(q, u, flag);
+        }
       }
     std::fill(mark_.begin(), mark_.end(), 0);
   }
