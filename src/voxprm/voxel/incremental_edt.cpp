@@ -465,6 +465,60 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   work_.x_lines = xlist_.size();
   xlist_.clear();
 
+  // The AVX-512 envelope's block: logical [s, e) of w lines adjacent in memory from b0 (`step`
+  // apart element to element), value q of line b at (q - s) * kLines + b, as floats (exact: the
+  // values are below 2^24), kInf as +inf; with truncation no value is kInf.
+  constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
+  const auto gatherBlock = [&](const std::vector<std::uint32_t>& src, std::size_t b0, int s, int e,
+                               int n, int offset, std::size_t step, int w) {
+    float* blk = simd_block.data();
+    const bool finite = clip_ != kInf;
+    for (int q = s; q < e; ++q) {
+      const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+      float* to = blk + static_cast<std::size_t>(q - s) * kLd;
+      if (finite && w == static_cast<int>(kLd)) {
+        for (std::size_t b = 0; b < kLd; ++b) to[b] = static_cast<float>(row[b]);
+      } else {
+        for (int b = 0; b < w; ++b)
+          to[b] =
+              row[b] == kInf ? std::numeric_limits<float>::infinity() : static_cast<float>(row[b]);
+      }
+    }
+  };
+  // Writes the block's outputs [os, oe) (clipped) into dst; on_change(line0 + b, q, physical
+  // index, old value) for each that changes.
+  const auto scatterBlock = [&](std::vector<std::uint32_t>& dst, std::uint32_t line0,
+                                std::size_t b0, int s, int os, int oe, int n, int offset,
+                                std::size_t step, int w, auto&& on_change) {
+    const float* blk = simd_block.data();
+    const float clip = static_cast<float>(clip_);
+    std::uint32_t vals[kLd];
+    for (int q = os; q < oe; ++q) {
+      const int pq = phys(q, offset, n);
+      std::uint32_t* row = dst.data() + b0 + static_cast<std::size_t>(pq) * step;
+      const float* from = blk + static_cast<std::size_t>(q - s) * kLd;
+      bool any = false;
+      if (w == static_cast<int>(kLd)) {
+        for (std::size_t b = 0; b < kLd; ++b) {
+          vals[b] = from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
+          any |= vals[b] != row[b];
+        }
+      } else {
+        for (int b = 0; b < w; ++b) {
+          vals[b] = from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
+          any |= vals[b] != row[b];
+        }
+      }
+      if (!any) continue;
+      for (int b = 0; b < w; ++b) {
+        if (row[b] == vals[b]) continue;
+        on_change(line0 + static_cast<std::uint32_t>(b), q,
+                  b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, row[b]);
+        row[b] = vals[b];
+      }
+    }
+  };
+
   // Whole lines of the y and z passes: `step` apart element to element, taken in sorted order
   // in blocks of up to kBlock lines adjacent in memory (line l + b starts at base(l) + b).
   // on_change(line, logical q, physical index, old value) for every output that changes.
@@ -480,31 +534,11 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
              base_of(list[i + w]) == b0 + w)
         ++w;
       if (simd) {
-        // The AVX-512 envelope on the block gathered in logical order, value q of line b at
-        // q * 32 + b; its squared distances are exact integers in float, clipped here.
-        constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
-        float* blk = simd_block.data();
-        for (int q = 0; q < n; ++q) {
-          const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
-          float* to = blk + static_cast<std::size_t>(q) * kLd;
-          for (int b = 0; b < w; ++b)
-            to[b] = row[b] == kInf ? std::numeric_limits<float>::infinity()
-                                   : static_cast<float>(row[b]);
-        }
-        simd_env->run(blk, kLd, n, w);
-        const float clip = static_cast<float>(clip_);
-        for (int q = 0; q < n; ++q) {
-          const int pq = phys(q, offset, n);
-          std::uint32_t* row = dst.data() + b0 + pq * step;
-          const float* from = blk + static_cast<std::size_t>(q) * kLd;
-          for (int b = 0; b < w; ++b) {
-            const std::uint32_t value =
-                from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
-            if (row[b] == value) continue;
-            on_change(list[i + b], q, b0 + b + pq * step, row[b]);
-            row[b] = value;
-          }
-        }
+        // The AVX-512 envelope on the block gathered in logical order; its squared distances
+        // are exact integers in float, clipped on the way back.
+        gatherBlock(src, b0, 0, n, n, offset, step, w);
+        simd_env->run(simd_block.data(), kLd, n, w);
+        scatterBlock(dst, list[i], b0, 0, 0, n, n, offset, step, w, on_change);
         i += static_cast<std::size_t>(w);
         continue;
       }
@@ -553,29 +587,9 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         const int s = sg[0], e = sg[1], os = sg[2], oe = sg[3];
         if (os >= oe) continue;
         if (simd) {
-          constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
-          float* blk = simd_block.data();
-          for (int q = s; q < e; ++q) {
-            const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
-            float* to = blk + static_cast<std::size_t>(q - s) * kLd;
-            for (int b = 0; b < w; ++b)
-              to[b] = row[b] == kInf ? std::numeric_limits<float>::infinity()
-                                     : static_cast<float>(row[b]);
-          }
-          simd_env->run(blk, kLd, e - s, w);
-          const float clip = static_cast<float>(clip_);
-          for (int q = os; q < oe; ++q) {
-            const int pq = phys(q, offset, n);
-            std::uint32_t* row = dst.data() + b0 + pq * step;
-            const float* from = blk + static_cast<std::size_t>(q - s) * kLd;
-            for (int b = 0; b < w; ++b) {
-              const std::uint32_t value =
-                  from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
-              if (row[b] == value) continue;
-              on_change(l + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
-              row[b] = value;
-            }
-          }
+          gatherBlock(src, b0, s, e, n, offset, step, w);
+          simd_env->run(simd_block.data(), kLd, e - s, w);
+          scatterBlock(dst, l, b0, s, os, oe, n, offset, step, w, on_change);
           continue;
         }
         for (int q = s; q < e; ++q) {
