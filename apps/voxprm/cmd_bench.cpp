@@ -61,6 +61,7 @@ struct BenchOptions {
   std::string seed{"1"};                 // parseSeed
   std::vector<std::int64_t> threads{2};  // a row of voxprm's planner per count
   double rotation_weight{0.0};           // voxprm's PRM: PlannerConfig::neighbor_rotation_weight
+  std::int64_t simplify{static_cast<std::int64_t>(PlannerConfig{}.simplify_rounds)};
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
                                 "maxclear", "medial",   "medial-band", "voxel"};
   std::vector<std::string> ompl{"uniform", "gaussian", "obstacle", "bridge", "voxel"};
@@ -138,7 +139,8 @@ std::string omplPlannersHelp() {
          "guide of --ompl voxel is built on the first count).\n"
          "Time: from the start of each side's set-up to the first path it returns. voxprm: its "
          "voxel map, the solve, and its shortcut and fine re-validation (it returns nothing before "
-         "them). OMPL: SpaceInformation, problem definition, planner set-up and solve; the path is "
+         "them; with --simplify N, its simplification is timed beside in simplify_s, as OMPL's). "
+         "OMPL: SpaceInformation, problem definition, planner set-up and solve; the path is "
          "then simplified as OMPL's SimpleSetup does (PathSimplifier::simplifyMax), timed beside "
          "(simplify_s), not in the time. Path length (OMPL's SE(3) metric) and turning (the sum of "
          "the angles between consecutive segments of the position polyline, in radians; lower is "
@@ -211,7 +213,7 @@ bool fineCheck(const CollisionChecker& checker, const std::vector<Pose>& path) {
 }
 
 Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sampler, double limit,
-            std::uint64_t seed, unsigned threads, double rotation_weight) {
+            std::uint64_t seed, unsigned threads, double rotation_weight, unsigned simplify) {
   Run r;
   const CheckCounters checks0 = checker.counters();
   Stopwatch watch;
@@ -223,6 +225,7 @@ Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sa
   pc.threads = threads;
   pc.seed = seed;
   pc.neighbor_rotation_weight = rotation_weight;
+  pc.simplify_rounds = simplify;
   auto planner = makePlanner(
       "prm", PlanningContext{&bound.checker(), pb.start, pb.goal, bound.allocator(), preprocess_s},
       pc);
@@ -230,6 +233,12 @@ Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sa
   r.time_s = watch.seconds();
   r.rss_bytes = currentRssBytes();  // the roadmap still held
   r.solved = res.solved();
+  if (simplify > 0) {
+    // To the first path, the shortcut one: the simplification is timed beside, as OMPL's.
+    r.simplified = true;
+    r.simplify_s = res.stats.simplify_s;
+    r.time_s -= r.simplify_s;
+  }
   r.status = std::string(toString(res.status));
   r.checks = bound.checker().counters() - checks0;
   r.stats = res.stats;
@@ -341,7 +350,8 @@ std::vector<Cell> cellsOf(const Run& r) {
   add("threads", "INTEGER", csvNumber(r.config.threads));
   add("path_turning_rad", "REAL", r.solved ? csvNumber(r.turning_rad) : "");
   add("simplify_s", "REAL", r.simplified ? csvNumber(r.simplify_s) : "");
-  add("simplify_state_checks", "INTEGER", r.simplified ? csvNumber(r.simplify_checks) : "");
+  add("simplify_state_checks", "INTEGER",
+      r.simplified && r.config.ompl() ? csvNumber(r.simplify_checks) : "");
   const bool raw = r.config.ompl() && r.solved;
   add("raw_path_length", "REAL", raw ? csvNumber(r.raw_length) : "");
   add("raw_path_states", "INTEGER", raw ? csvNumber(r.raw_states) : "");
@@ -703,6 +713,7 @@ std::vector<Config> configsOf(const BenchOptions& o) {
   (void)parseSeed("--seed", o.seed);
   for (const std::int64_t t : o.threads) requireThreadCount("--threads", t);
   requireRotationWeight(o.rotation_weight);
+  requireInRange("--simplify", o.simplify, kSimplifyRange);
   if (o.time_limit) requireTimeLimit("--time-limit", *o.time_limit);
   requireOutputFolder("--out-dir", o.out_dir);
   for (const auto& s : o.ours)
@@ -903,6 +914,7 @@ BenchmarkLog benchmarkLog(const BenchOptions& o, const Problem& pb, const MeshCh
       p.common["name"] = "voxprm PRM";
       p.common["batch_size"] = std::to_string(pc.batch_size);
       p.common["shortcut_attempts"] = std::to_string(pc.shortcut_attempts);
+      p.common["simplify_rounds"] = std::to_string(o.simplify);
       p.common["revalidate_scale"] = csvNumber(pc.revalidate_scale);
       p.common["neighbor_rotation_weight"] = csvNumber(o.rotation_weight);
       p.common["longest_valid_segment_fraction"] = csvNumber(checker.space().segmentFraction());
@@ -1009,7 +1021,8 @@ BenchReport computeBench(const BenchOptions& o) {
           r = runOmpl(pb, checker, c, limit, seed);
         else
 #endif
-          r = runOurs(pb, checker, c.sampler, limit, seed, c.threads, o.rotation_weight);
+          r = runOurs(pb, checker, c.sampler, limit, seed, c.threads, o.rotation_weight,
+                      static_cast<unsigned>(o.simplify));
         r.problem = pb.name;
         r.limit_s = limit;
         r.config = c;
@@ -1170,6 +1183,7 @@ const Registrar reg(
           "--ours", o->ours,
           "voxprm samplers to run (space-separated; voxel settings as voxel:uniform=0.3,band=4)");
       addRotationWeightOption(sub, o->rotation_weight);
+      addSimplifyOption(sub, o->simplify);
       sub.footer(voxelSettingsFooter() + kOmplSeedHelp + omplPlannersHelp() + kOutputHelp);
       CLI::Option* ompl = sub.add_option(
           "--ompl", o->ompl,

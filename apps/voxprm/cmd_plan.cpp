@@ -54,6 +54,7 @@ struct PlanOptions {
   std::string connect{"component"};
   std::int64_t expand_every{0};
   double rotation_weight{0.0};  // 0 = the robot's (PlannerConfig::neighbor_rotation_weight)
+  std::int64_t simplify{static_cast<std::int64_t>(PlannerConfig{}.simplify_rounds)};
   std::string out;
   bool json{false};
 };
@@ -162,6 +163,7 @@ void checkOptions(const PlanOptions& o) {
   requireKnown("sampler", o.sampler.substr(0, o.sampler.find(':')), samplerNames());
   requireKnown("--connect strategy", o.connect, {"all", "component"});
   requireRotationWeight(o.rotation_weight);
+  requireInRange("--simplify", o.simplify, kSimplifyRange);
   requireOutputFile("--out", o.out);
   requireOutputFile("--html", o.html);
   requireOutputFile("--glb", o.glb);
@@ -198,6 +200,7 @@ PlanReport computePlan(const PlanOptions& o) {
       o.connect == "all" ? ConnectionStrategy::kAllNearest : ConnectionStrategy::kPerComponent;
   config.expand_every = static_cast<unsigned>(o.expand_every);
   config.neighbor_rotation_weight = o.rotation_weight;
+  config.simplify_rounds = static_cast<unsigned>(o.simplify);
   r.neighbor_rotation_weight = RoadmapBuilder::neighborRotationWeight(checker, config);
   Progress progress("roadmap samples", 0, !quiet() && !o.json);
   config.progress = &progress;
@@ -296,6 +299,7 @@ const Registrar reg(
                      "PRM) after every N sample batches; 0 = never (0..2^32 - 1)")
           ->capture_default_str();
       addRotationWeightOption(sub, o->rotation_weight);
+      addSimplifyOption(sub, o->simplify);
       sub.add_option("--resolution", o->resolution,
                      "voxel samplers: grid cells along the bounds' longest axis (2..2048; "
                      "default: the sampler's own)");

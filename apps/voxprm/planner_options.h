@@ -53,4 +53,16 @@ inline void requireRotationWeight(double weight) {
   requireNonNegative("--rotation-weight", weight);
 }
 
+/// The rounds --simplify takes.
+inline constexpr IntRange kSimplifyRange{0, 100};
+
+/// --simplify: PlannerConfig::simplify_rounds.
+inline void addSimplifyOption(CLI::App& sub, std::int64_t& rounds) {
+  sub.add_option("--simplify", rounds,
+                 "rounds of path simplification after the shortcut (shortcuts between points on "
+                 "the path, partial shortcuts of the position or the rotation, a greedy pass: as "
+                 "OMPL's simplifyMax); 0 = the shortcut alone (0..100)")
+      ->capture_default_str();
+}
+
 }  // namespace voxprm::cli

@@ -63,6 +63,63 @@ TEST(PathTools, ShortcutNeverCutsThroughTheWall) {
   }
 }
 
+/// `p` turned by `angle` about z.
+Pose turnedAt(double x, double y, double z, double angle) {
+  Pose pose = at(x, y, z);
+  pose.q = Quat(Eigen::AngleAxisd(angle, Vec3::UnitZ()));
+  return pose;
+}
+
+// Through the wall's hole with detours and a wobbling rotation: for every seed the simplified
+// path keeps its endpoints, passes checkMotion at the checker's resolution and at the finer
+// scale on every segment, is strictly shorter, and is the same for the same seed.
+TEST(PathTools, SimplifyKeepsThePathValidAndShortensItDeterministically) {
+  const auto p = testing::wallWithHole();
+  const std::vector<Pose> path = {turnedAt(2, 2, 2, 0.0),  turnedAt(2.5, 6, 3, 0.5),
+                                  turnedAt(3, 5, 5, -0.5), turnedAt(5, 5, 5, 0.5),
+                                  turnedAt(7, 5, 5, -0.5), turnedAt(7.5, 3, 7, 0.5),
+                                  turnedAt(8, 2, 2, 0.0)};
+  const Se3Space& space = p.checker->space();
+  for (const Pose& x : path) ASSERT_TRUE(p.checker->isValid(x));
+  ASSERT_TRUE(invalidSegments(*p.checker, path, 0.1, 1).empty());
+  const double before = pathLength(space, path);
+  const SimplifyOptions options{.rounds = 5, .segment_scale = 0.1};
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Rng rng(seed), again(seed);
+    const auto out = simplifyPath(*p.checker, path, rng, options);
+    const auto twice = simplifyPath(*p.checker, path, again, options);
+    ASSERT_EQ(out.size(), twice.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      EXPECT_EQ(out[i].p, twice[i].p);
+      EXPECT_EQ(out[i].q.coeffs(), twice[i].q.coeffs());
+    }
+    EXPECT_EQ(out.front().p, path.front().p);
+    EXPECT_EQ(out.back().p, path.back().p);
+    EXPECT_LT(pathLength(space, out), before) << "seed " << seed;
+    for (std::size_t i = 0; i + 1 < out.size(); ++i) {
+      EXPECT_TRUE(p.checker->checkMotion(out[i], out[i + 1]))
+          << "seed " << seed << " segment " << i;
+      EXPECT_TRUE(p.checker->checkMotion(out[i], out[i + 1], 0.1)) << "seed " << seed;
+    }
+  }
+}
+
+// On the free side of the wall the optimum is the straight motion between the endpoints: the
+// simplification reaches it exactly. No rounds: the path as it was.
+TEST(PathTools, SimplifyStraightensAFreePathAndZeroRoundsKeepIt) {
+  const auto p = testing::wallWithHole();
+  std::vector<Pose> path;
+  for (int i = 0; i <= 6; ++i)
+    path.push_back(turnedAt(1 + 0.5 * i, 2 + (i % 2), 2 + 0.2 * i, 0.3 * (i % 3)));
+  Rng rng(3);
+  const auto out = simplifyPath(*p.checker, path, rng, {.rounds = 5});
+  ASSERT_EQ(out.size(), 2U);
+  EXPECT_DOUBLE_EQ(pathLength(p.checker->space(), out),
+                   p.checker->space().distance(path.front(), path.back()));
+  Rng rng0(3);
+  EXPECT_EQ(simplifyPath(*p.checker, path, rng0, {.rounds = 0}).size(), path.size());
+}
+
 TEST(PathTools, InvalidSegmentsNamesEachCrossingAndIgnoresThreadCount) {
   const auto p = testing::wallWithHole();
   const std::vector<Pose> path = {at(2, 2, 2), at(3, 2, 2), at(8, 2, 2), at(8, 5, 5), at(2, 8, 8)};

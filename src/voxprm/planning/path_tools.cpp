@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <set>
 #include <utility>
@@ -73,6 +74,146 @@ std::vector<Pose> shortcutPath(const CollisionChecker& checker, std::vector<Pose
   }
   for (std::size_t i = 0; i + 2 < path.size();)
     if (!shortcut(i, i + 2)) ++i;
+  return path;
+}
+
+namespace {
+
+/// A point of a path: on segment `seg` (path[seg] -> path[seg + 1]) at fraction t, or the
+/// vertex path[seg] itself when t == 0.
+struct PathPoint {
+  std::size_t seg;
+  double t;
+  Pose pose;
+};
+
+/// The point at arc length s along the path with cumulative lengths `c` (c[0] = 0); within
+/// `snap` of a vertex, that vertex.
+PathPoint pointAt(const Se3Space& space, const std::vector<Pose>& path,
+                  const std::vector<double>& c, double s, double snap) {
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), s) - c.begin());
+  i = std::clamp<std::size_t>(i, 1, path.size() - 1) - 1;  // c[i] <= s < c[i + 1]
+  const double len = c[i + 1] - c[i];
+  if (s - c[i] <= snap || len <= 0) return {i, 0.0, path[i]};
+  if (c[i + 1] - s <= snap) return {i + 1, 0.0, path[i + 1]};
+  const double t = (s - c[i]) / len;
+  return {i, t, space.interpolate(path[i], path[i + 1], t)};
+}
+
+}  // namespace
+
+std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose> path, Rng& rng,
+                               const SimplifyOptions& options) {
+  using Diff = std::vector<Pose>::difference_type;
+  const Se3Space& space = checker.space();
+  std::vector<double> c;
+  const auto lengths = [&] {
+    c.assign(path.size(), 0.0);
+    for (std::size_t i = 1; i < path.size(); ++i)
+      c[i] = c[i - 1] + space.distance(path[i - 1], path[i]);
+    return c.back();
+  };
+  // A new motion: at the checker's resolution (checking b), then at the finer scale.
+  const auto motion = [&](const Pose& a, const Pose& b) {
+    return checker.checkMotion(a, b) &&
+           (options.segment_scale >= 1.0 || checker.checkMotion(a, b, options.segment_scale));
+  };
+  // Two points a < b along the path (by arc length), at most range_ratio of it apart.
+  const auto pick = [&](double total) -> std::optional<std::pair<PathPoint, PathPoint>> {
+    const double span = rng.uniform(0.0, options.range_ratio * total);
+    const double s1 = rng.uniform(0.0, total - span), s2 = s1 + span;
+    const double snap = 0.005 * total;  // OMPL's snapToVertex
+    PathPoint a = pointAt(space, path, c, s1, snap), b = pointAt(space, path, c, s2, snap);
+    // Nothing to gain without a state strictly between them (the first after a is a.seg + 1;
+    // the last before b is b.seg, or b.seg - 1 when b is that vertex).
+    if (b.seg < a.seg + 1 + (b.t > 0 ? 0 : 1)) return std::nullopt;
+    return std::pair{a, b};
+  };
+  const auto arcOf = [&](const PathPoint& p) {
+    return c[p.seg] + p.t * (p.seg + 1 < c.size() ? c[p.seg + 1] - c[p.seg] : 0.0);
+  };
+  // Replaces the stretch from a to b with `middle` (the states after a, up to and without b).
+  const auto splice = [&](const PathPoint& a, const PathPoint& b, std::vector<Pose> middle) {
+    std::vector<Pose> out(path.begin(), path.begin() + static_cast<Diff>(a.seg + 1));
+    if (a.t > 0) out.push_back(a.pose);
+    out.insert(out.end(), middle.begin(), middle.end());
+    if (b.t > 0) out.push_back(b.pose);
+    out.insert(out.end(), path.begin() + static_cast<Diff>(b.seg + (b.t > 0 ? 1 : 0)), path.end());
+    path = std::move(out);
+  };
+  for (unsigned round = 0; round < options.rounds && path.size() > 2; ++round) {
+    const double before = lengths();
+    if (!(before > 0)) break;
+    const std::size_t tries =
+        options.attempts > 0 ? options.attempts : std::max<std::size_t>(10, 2 * path.size());
+    const std::size_t give_up =
+        options.attempts > 0 ? tries : std::max<std::size_t>(5, path.size());
+    // (1) Straight shortcuts between points on the path.
+    for (std::size_t k = 0, failed = 0; k < tries && failed < give_up && path.size() > 2;
+         ++k, ++failed) {
+      const double total = lengths();
+      const auto ab = pick(total);
+      if (!ab) continue;
+      const auto& [a, b] = *ab;
+      if (space.distance(a.pose, b.pose) >= (arcOf(b) - arcOf(a)) - 1e-9 * total) continue;
+      if (a.t > 0 && !checker.isValid(a.pose)) continue;
+      if (!motion(a.pose, b.pose)) continue;  // checks b too
+      splice(a, b, {});
+      failed = std::numeric_limits<std::size_t>::max();  // + 1 = 0
+    }
+    // (2) Partial shortcuts: one component straight across the stretch.
+    for (std::size_t k = 0, failed = 0; k < tries && failed < give_up && path.size() > 2;
+         ++k, ++failed) {
+      const double total = lengths();
+      const auto ab = pick(total);
+      if (!ab) continue;
+      const auto& [a, b] = *ab;
+      const bool position = rng.below(2) == 0;
+      const double s1 = arcOf(a), s2 = arcOf(b);
+      std::vector<Pose> middle;
+      for (std::size_t v = a.seg + 1; v <= b.seg; ++v) {
+        if (v == b.seg && b.t == 0) break;  // b itself
+        Pose x = path[v];
+        const double f = (c[v] - s1) / (s2 - s1);
+        if (position)
+          x.p = a.pose.p + (b.pose.p - a.pose.p) * f;
+        else
+          x.q = slerp(a.pose.q, b.pose.q, f);
+        middle.push_back(x);
+      }
+      double old_len = s2 - s1, new_len = 0.0;
+      const Pose* prev = &a.pose;
+      for (const Pose& x : middle) {
+        new_len += space.distance(*prev, x);
+        prev = &x;
+      }
+      new_len += space.distance(*prev, b.pose);
+      if (new_len >= old_len - 1e-9 * total) continue;
+      if (a.t > 0 && !checker.isValid(a.pose)) continue;
+      bool ok = true;
+      prev = &a.pose;
+      for (const Pose& x : middle) {
+        if (!motion(*prev, x)) {
+          ok = false;
+          break;
+        }
+        prev = &x;
+      }
+      if (!ok || !motion(*prev, b.pose)) continue;
+      splice(a, b, std::move(middle));
+      failed = std::numeric_limits<std::size_t>::max();  // + 1 = 0
+    }
+    // (3) The greedy pass over the states.
+    for (std::size_t i = 0; i + 2 < path.size();) {
+      if (checker.checkEdge(path[i], path[i + 2]) &&
+          (options.segment_scale >= 1.0 ||
+           checker.checkMotion(path[i], path[i + 2], options.segment_scale)))
+        path.erase(path.begin() + static_cast<Diff>(i + 1));
+      else
+        ++i;
+    }
+    if (lengths() > before * (1 - 1e-3)) break;
+  }
   return path;
 }
 

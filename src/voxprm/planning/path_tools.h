@@ -30,6 +30,39 @@ namespace voxprm {
 [[nodiscard]] std::vector<Pose> shortcutPath(const CollisionChecker& checker,
                                              std::vector<Pose> path, Rng& rng, unsigned attempts);
 
+/// How far simplifyPath goes.
+struct SimplifyOptions {
+  /// Rounds of the three steps; a round that shortens the path by less than 0.1 % ends it.
+  unsigned rounds{0};
+  /// Tries per round of each of the two random steps; 0: as OMPL's PathSimplifier, up to twice
+  /// the path's states and at least 10, a step ending after as many failures in a row as the
+  /// path has states (at least 5).
+  unsigned attempts{0};
+  /// The largest stretch of the path one try spans, as a fraction of its length (OMPL's
+  /// shortcutPath rangeRatio).
+  double range_ratio{0.33};
+  /// Every new motion is also checked at this segment scale (checkMotion's; 0.1 = 10x finer)
+  /// when below 1, after it passed at the checker's resolution.
+  double segment_scale{1.0};
+};
+
+/// Simplification to a near local optimum after OMPL's PathSimplifier (shortcutPath with
+/// points on segments, partialShortcutPath, reduceVertices; Geraerts & Overmars 2007), each
+/// round: (1) pick two points on the path at random arc lengths at most range_ratio of its
+/// length apart, and when the straight motion between them is valid and shorter, replace the
+/// stretch between them with it; (2) the same, but move only one component (the position or the
+/// rotation) straight across the stretch, keeping the other as it was at each state in between;
+/// (3) drop every state whose neighbours connect directly (a greedy pass). A replacement is kept
+/// only when it is shorter in the space's metric, so the length never grows. Validity: a new
+/// state is checked (isValid, or as checkMotion's end), every new segment by checkMotion at the
+/// checker's resolution and at `segment_scale`, and a piece of an old segment cut at a new point
+/// keeps the checks it had, at most a (scaled) resolution apart; so the result is valid at the
+/// finer of the two whenever the input was. Endpoints are kept. Deterministic in `rng`. Cost: per
+/// try, one motion check of the new stretch, and one at `segment_scale` when it passes.
+[[nodiscard]] std::vector<Pose> simplifyPath(const CollisionChecker& checker,
+                                             std::vector<Pose> path, Rng& rng,
+                                             const SimplifyOptions& options);
+
 /// Indices i of the segments path[i] -> path[i+1] that fail checkMotion(.., segment_scale),
 /// in increasing order; empty when the whole path is valid. The first state is not checked
 /// here (checkMotion assumes it valid; every later state is checked as some segment's end).

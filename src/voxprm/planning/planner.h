@@ -45,8 +45,11 @@ struct PlanStats {
   double connect_s{0.0};
   double query_s{0.0};         ///< wall time in A*, lazy edge checks, shortcutting, re-validation
   double graph_search_s{0.0};  ///< of query_s, wall time in the graph searches (A*) alone
-  double solve_s{0.0};         ///< wall time of the whole call
-  double path_length{0.0};     ///< sum of Se3Space distances along the path (0 when unsolved)
+  /// Of query_s, wall time in simplifyPath and its re-check (simplify_rounds > 0): reported as
+  /// OMPL's path simplification is, beside the time to the first (shortcut) path.
+  double simplify_s{0.0};
+  double solve_s{0.0};      ///< wall time of the whole call
+  double path_length{0.0};  ///< sum of Se3Space distances along the path (0 when unsolved)
   std::size_t path_states{0};
   /// Length of the roadmap path the returned path was shortcut from (0 when unsolved): the
   /// graph's detour before smoothing, against the straight line.
@@ -77,6 +80,7 @@ struct PlanStats {
     f("connect_s", s.connect_s);
     f("query_s", s.query_s);
     f("graph_search_s", s.graph_search_s);
+    f("simplify_s", s.simplify_s);
     f("solve_s", s.solve_s);
     f("path_length", s.path_length);
     f("path_states", s.path_states);
@@ -165,7 +169,11 @@ struct PlannerConfig {
   unsigned cycle_checks{1};
   std::size_t batch_size{32};       ///< samples drawn per batch (the unit of determinism)
   unsigned shortcut_attempts{100};  ///< random shortcut tries per candidate path
-  double revalidate_scale{0.1};     ///< segment scale of the final path check (0.1 = 10x finer)
+  /// Rounds of simplifyPath (path_tools.h) after the shortcut: points on segments, partial
+  /// shortcuts, a greedy pass; 0 = the shortcut alone. A simplified path that fails the fine
+  /// re-check falls back to the shortcut one.
+  unsigned simplify_rounds{0};
+  double revalidate_scale{0.1};  ///< segment scale of the final path check (0.1 = 10x finer)
   /// Counts the samples drawn as the roadmap grows (a progress bar on a terminal); not owned,
   /// may be null. Never changes what is planned.
   Progress* progress{nullptr};

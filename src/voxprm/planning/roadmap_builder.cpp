@@ -62,6 +62,7 @@
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/parallel.h"
+#include "voxprm/core/timer.h"
 #include "voxprm/planning/path_tools.h"
 
 namespace voxprm {
@@ -557,6 +558,20 @@ RoadmapBuilder::QueryOutcome RoadmapBuilder::findPath(std::uint32_t from, std::u
     std::vector<Pose> smooth = shortcutPath(checker_, raw, rng, config_.shortcut_attempts);
     if (invalidSegments(checker_, smooth, config_.revalidate_scale, config_.threads).empty()) {
       stats.roadmap_path_length = pathLength(checker_.space(), raw);
+      // Simplified from a path valid at the fine scale, checking each new motion at it too; the
+      // whole is re-checked once more (a piece of a segment cut at a new point is checked at other
+      // states than before), and the shortcut path kept if it fails.
+      if (config_.simplify_rounds > 0) {
+        const Stopwatch simplifying;
+        std::vector<Pose> simple = simplifyPath(
+            checker_, smooth, rng,
+            {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale});
+        if (invalidSegments(checker_, simple, config_.revalidate_scale, config_.threads).empty())
+          smooth = std::move(simple);
+        else
+          ++stats.rejected_paths;
+        stats.simplify_s += simplifying.seconds();
+      }
       path = std::move(smooth);
       return QueryOutcome::kFound;
     }
