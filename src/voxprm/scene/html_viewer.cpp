@@ -7,6 +7,7 @@
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 #include "voxprm/scene/export_parts.h"
+#include "voxprm/scene/html_text.h"
 #include "voxprm/scene/viewer_bundle.h"
 
 namespace voxprm {
@@ -127,37 +128,6 @@ json sceneJson(const Scene& scene, const ViewerOptions& options) {
   return j;
 }
 
-/// Text safe inside a <script> or <title> element.
-std::string escapeScript(std::string s) {
-  // "</" can only occur inside JSON strings, where "<\/" is the same string.
-  for (std::size_t i = s.find("</"); i != std::string::npos; i = s.find("</", i + 3))
-    s.replace(i, 2, "<\\/");
-  return s;
-}
-
-std::string escapeHtml(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out.push_back(c);
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 bool htmlViewerAvailable() { return !detail::viewerBundle().empty(); }
@@ -169,26 +139,9 @@ std::string htmlViewerPage(const Scene& scene, const ViewerOptions& options) {
     throw InputError("viewer duration: must be in (0, 1e6] seconds, got " +
                      std::to_string(options.duration_s));
   checkScene(scene);
-  const std::string data = escapeScript(sceneJson(scene, options).dump());
-  const std::string_view bundle = detail::viewerBundle();
-  const std::string title = escapeHtml(scene.title.empty() ? "voxprm scene" : scene.title);
-  std::string page;
-  page.reserve(bundle.size() + data.size() + 1024);
-  page +=
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-      // Nothing may be fetched: no connections, no external scripts, styles, images or fonts.
-      "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
-      "script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data: blob:\">\n"
-      "<title>";
-  page += title;
-  page +=
-      " - voxprm</title>\n</head>\n<body>\n<script id=\"voxprm-scene\" type=\"application/json\">";
-  page += data;
-  page += "</script>\n<script>\n";
-  page += bundle;
-  page += "\n</script>\n</body>\n</html>\n";
-  return page;
+  const std::string title = scene.title.empty() ? "voxprm scene" : scene.title;
+  return detail::htmlPage(title + " - voxprm", "voxprm-scene", sceneJson(scene, options).dump(),
+                          detail::viewerBundle());
 }
 
 void writeHtmlViewer(const std::filesystem::path& file, const Scene& scene,
