@@ -8,8 +8,9 @@
 // OMPL's SpaceInformation and planner set-up are, its path simplification (simplifyMax) is timed
 // beside. Every solved path (OMPL's simplified and its raw one) is re-checked at 10x finer
 // resolution. Writes CSV (one row per run, appended as each run ends; --resume runs only the rows
-// it lacks), a Markdown summary (with, per problem, OMPL's best configuration against voxprm's), a
-// PNG plot of time to solve and, per problem, OMPL's benchmark log of the same runs.
+// it lacks), a Markdown summary (with, per problem, OMPL's best configuration against voxprm's), an
+// HTML report of charts (when built with its bundle) and, per problem, OMPL's benchmark log of the
+// same runs.
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -46,7 +47,7 @@
 #include "voxprm/planning/planner.h"
 #include "voxprm/problem/problem.h"
 #include "voxprm/sampling/sampler_registry.h"
-#include "voxprm/viz/plot.h"
+#include "voxprm/scene/bench_report.h"
 #ifdef VOXPRM_HAVE_OMPL
 #include "voxprm/ompl/ompl_adapter.h"
 #endif
@@ -99,7 +100,13 @@ std::string csvField(const std::string& s) {
 // What --help says of the outputs, the OMPL logs and --resume.
 constexpr const char* kOutputHelp =
     "\nOutputs: runs.csv gets each run's row as the run ends, so a bench that is stopped keeps "
-    "every finished run. OUT_DIR/<problem>.log is OMPL's benchmark log of the problem's runs "
+    "every finished run. summary.md: a row per problem and configuration. report.html (when "
+    "voxprm was built with node and npm): one self-contained page of charts per problem, made "
+    "from the same runs (embedded as JSON): time to solve as box plots on a log axis (unsolved "
+    "runs marked at the time limit), the runs solved and the solved paths' lengths, a box or bar "
+    "per configuration; any browser shows it offline. For a PNG or SVG: python3 -m voxprm.plot "
+    "OUT_DIR/runs.csv --out time_to_solve.png (matplotlib). OUT_DIR/<problem>.log is OMPL's "
+    "benchmark log of the problem's runs "
     "(ompl::tools::Benchmark's format: ompl_benchmark_statistics.py <problem>.log -d "
     "bench.db makes Planner Arena's database): a planner per row of summary.md, named as its "
     "rows there, with OMPL's run properties where voxprm measures them (time and solved as in "
@@ -545,6 +552,7 @@ struct BenchReport {
   bool saved_paths{false};
   std::size_t resumed{0};           // rows --resume kept from runs.csv (not run again)
   std::vector<std::string> logs{};  // OMPL benchmark logs, under out_dir
+  bool wrote_report{false};         // report.html (false: built without its bundle)
 };
 
 SummaryRow summarize(const std::vector<Run>& runs, const std::string& problem, const Config& c) {
@@ -950,8 +958,68 @@ BenchmarkLog benchmarkLog(const BenchOptions& o, const Problem& pb, const MeshCh
   return log;
 }
 
+/// The five numbers of a box (min, quartiles and median as summary.md's, max) and the values.
+nlohmann::json boxJson(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  return {{"min", *std::min_element(v.begin(), v.end())},
+          {"q1", quantile(v, 0.25)},
+          {"median", quantile(v, 0.5)},
+          {"q3", quantile(v, 0.75)},
+          {"max", *std::max_element(v.begin(), v.end())},
+          {"values", v}};
+}
+
+/// report.html's data (bench_report.h's fields): every run and, per problem and configuration,
+/// the boxes of the time to solve (every run's time, as summary.md's median) and of the solved
+/// runs' path lengths.
+nlohmann::json reportJson(const BenchOptions& o, const std::vector<Problem>& problems,
+                          const std::vector<Config>& configs, const BenchReport& report) {
+  nlohmann::json j{{"title", "voxprm bench"}, {"version", VOXPRM_VERSION}};
+  nlohmann::json pbs = nlohmann::json::array(), cfgs = nlohmann::json::array();
+  for (const Problem& pb : problems)
+    pbs.push_back({{"name", pb.name}, {"time_limit_s", limitOf(o, pb)}});
+  for (const Config& c : configs)
+    cfgs.push_back({{"label", c.label()},
+                    {"planner", c.planner},
+                    {"sampler", c.sampler},
+                    {"threads", c.threads},
+                    {"family", !c.ompl()     ? "voxprm"
+                               : c.omplOwn() ? "ompl"
+                                             : "ompl-voxel"}});
+  auto index = [&](const Config& c) {
+    return static_cast<std::size_t>(std::find(configs.begin(), configs.end(), c) - configs.begin());
+  };
+  nlohmann::json runs = nlohmann::json::array(), summary = nlohmann::json::array();
+  for (const Run& r : report.runs)
+    runs.push_back({{"problem", r.problem},
+                    {"config", index(r.config)},
+                    {"run", r.run},
+                    {"solved", r.solved},
+                    {"time_s", r.time_s},
+                    {"time_limit_s", r.limit_s},
+                    {"path_length", r.solved ? nlohmann::json(r.stats.path_length) : nullptr},
+                    {"status", r.status}});
+  for (const SummaryRow& s : report.summary) {
+    std::vector<double> lengths;
+    for (const Run& r : report.runs)
+      if (r.problem == s.problem && r.config == s.config && r.solved)
+        lengths.push_back(r.stats.path_length);
+    summary.push_back({{"problem", s.problem},
+                       {"config", index(s.config)},
+                       {"runs", s.runs},
+                       {"solved", s.solved},
+                       {"time_s", boxJson(s.times_s)},
+                       {"path_length", boxJson(lengths)}});
+  }
+  j["problems"] = std::move(pbs);
+  j["configs"] = std::move(cfgs);
+  j["runs"] = std::move(runs);
+  j["summary"] = std::move(summary);
+  return j;
+}
+
 /// Runs every configuration on every problem (with --resume, those runs.csv lacks), appending
-/// each run's row to runs.csv as it ends, then writes summary.md, the plot and the logs.
+/// each run's row to runs.csv as it ends, then writes summary.md, the report and the logs.
 BenchReport computeBench(const BenchOptions& o) {
   const std::vector<Config> configs = configsOf(o);
   const std::uint64_t first_seed = parseSeed("--seed", o.seed);
@@ -1031,13 +1099,8 @@ BenchReport computeBench(const BenchOptions& o) {
   progress.finish();
   csv.reset();
 
-  std::vector<BoxPlotGroup> plot;
   for (const auto& pb : problems)
-    for (const auto& c : configs) {
-      report.summary.push_back(summarize(report.runs, pb.name, c));
-      plot.push_back({pb.name, o.threads.size() > 1 ? c.label() : c.planner + " " + c.sampler,
-                      report.summary.back().times_s});
-    }
+    for (const auto& c : configs) report.summary.push_back(summarize(report.runs, pb.name, c));
   report.comparisons = compare(report.summary);
   std::vector<std::pair<std::string, std::string>> logs;  // file name, text
   for (const auto& pb : problems) {
@@ -1047,8 +1110,16 @@ BenchReport computeBench(const BenchOptions& o) {
   }
   writeOutput("--out-dir", [&] {
     writeFileAtomic(dir / "summary.md", summaryMarkdown(report.summary, report.comparisons));
-    writeBoxPlotPng(dir / "time_to_solve.png", plot,
-                    "time to solve (s, log scale; unsolved runs at the time limit)");
+    if (benchReportAvailable()) {
+      // Bytes that are not UTF-8 (a cfg's name) as U+FFFD rather than an exception.
+      writeBenchReport(dir / "report.html",
+                       reportJson(o, problems, configs, report)
+                           .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+      report.wrote_report = true;
+    } else {
+      // An earlier bench's report would be taken for this one's.
+      std::filesystem::remove(dir / "report.html", ec);
+    }
     for (const auto& [name, text] : logs) {
       writeFileAtomic(dir / name, text);
       report.logs.push_back(name);
@@ -1127,12 +1198,15 @@ void printJson(const BenchReport& r) {
                        {"voxprm", ours}});
   }
   const std::filesystem::path dir(r.out_dir);
-  nlohmann::json files = {(dir / "runs.csv").string(), (dir / "summary.md").string(),
-                          (dir / "time_to_solve.png").string()};
+  nlohmann::json files = {(dir / "runs.csv").string(), (dir / "summary.md").string()};
+  if (r.wrote_report) files.push_back((dir / "report.html").string());
+  const nlohmann::json report_html =
+      r.wrote_report ? nlohmann::json((dir / "report.html").string()) : nlohmann::json(nullptr);
   for (const std::string& log : r.logs) files.push_back((dir / log).string());
   if (r.saved_paths) files.push_back((dir / "paths").string());
   nlohmann::json j{{"out_dir", r.out_dir},      {"files", files},  {"runs", r.runs.size()},
-                   {"runs_resumed", r.resumed}, {"summary", rows}, {"against_ompl_best", against}};
+                   {"runs_resumed", r.resumed}, {"summary", rows}, {"against_ompl_best", against},
+                   {"report_html", report_html}};
   std::cout << j.dump() << "\n";
 }
 
@@ -1141,9 +1215,18 @@ void printText(const BenchReport& r) {
   if (r.resumed > 0)
     std::cout << "resumed: " << r.resumed << " of " << r.runs.size() << " runs kept from runs.csv, "
               << r.runs.size() - r.resumed << " run now\n";
-  std::cout << "wrote " << r.out_dir << "/runs.csv, summary.md, time_to_solve.png";
+  std::cout << "wrote " << r.out_dir << "/runs.csv, summary.md"
+            << (r.wrote_report ? ", report.html" : "");
   for (const std::string& log : r.logs) std::cout << ", " << log;
   std::cout << (r.saved_paths ? ", paths/" : "") << "\n";
+  // Why report.html was not written, and what draws the times instead.
+  if (!r.wrote_report) {
+    const std::filesystem::path dir(r.out_dir);
+    std::cout << "no report.html: voxprm was built without the bench report (npm not found at "
+                 "build time); python3 -m voxprm.plot "
+              << (dir / "runs.csv").string() << " --out " << (dir / "time_to_solve.png").string()
+              << " draws the times as a PNG\n";
+  }
 }
 
 int runBench(const BenchOptions& o) {
@@ -1189,12 +1272,13 @@ const Registrar reg(
                    "Write every solved run's path under OUT_DIR/paths/<problem>/ (OMPL: the "
                    "simplified path, and the planner's own as .raw.path); runs.csv names them");
       sub.add_option("--out-dir", o->out_dir,
-                     "Where to write runs.csv (a row appended as each run ends), summary.md, the "
-                     "plot and OMPL's benchmark log of each problem (<problem>.log)")
+                     "Where to write runs.csv (a row appended as each run ends), summary.md, "
+                     "report.html (charts) and OMPL's benchmark log of each problem "
+                     "(<problem>.log)")
           ->capture_default_str();
       sub.add_flag("--resume", o->resume,
                    "Keep the rows of OUT_DIR/runs.csv (a bench that was stopped) and run only "
-                   "the runs it lacks; then write the summary, plot and logs of all of them");
+                   "the runs it lacks; then write the summary, report and logs of all of them");
       sub.add_flag("--json", o->json, "print the summary as one JSON object");
       return [o, ompl] {
         o->ompl_given = ompl->count() > 0;

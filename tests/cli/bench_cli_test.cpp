@@ -1,22 +1,28 @@
 // `voxprm bench`: one run writes runs.csv (one RFC 4180 row per run, a sampler's settings
-// quoted), summary.md (a row per configuration) and the PNG plot; two runs with the same seeds
+// quoted), summary.md (a row per configuration) and report.html, whose embedded data are the runs
+// of runs.csv with summary.md's medians (or, built without the report's bundle, says why there is
+// no report.html); two runs with the same seeds
 // build the same roadmaps. With --ompl-planners, OMPL's planners get rows of their own, their
 // simplified paths' 10x re-check flags agree with `voxprm validate`, and the summary names
 // OMPL's best configuration. OMPL's own reader turns each problem's log into the database whose
 // runs are runs.csv's; a bench that was stopped resumes without running its rows again.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli_runner.h"
+#include "voxprm/scene/bench_report.h"
 
 namespace voxprm {
 namespace {
@@ -72,7 +78,7 @@ std::vector<std::map<std::string, std::string>> runsOf(const std::filesystem::pa
   return out;
 }
 
-TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAPlot) {
+TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAReport) {
   const std::string mixture = "voxel:uniform=0.5,gaussian=0.25";
   const auto dir = testing::scratchDir() / "bench-a";
   const testing::CliRun r = testing::runVoxprm(
@@ -101,7 +107,7 @@ TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAPlot) {
   const std::string md = slurp(dir / "summary.md");
   EXPECT_NE(md.find("| Easy | voxprm-prm | uniform | 2 | 2/2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| Easy | voxprm-prm | " + mixture + " | 2 | 2/2 |"), std::string::npos) << md;
-  EXPECT_EQ(slurp(dir / "time_to_solve.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_EQ(std::filesystem::exists(dir / "report.html"), benchReportAvailable());
 
   // Same seeds, same roadmaps and checks: only the clock differs between two benches.
   const auto dir2 = testing::scratchDir() / "bench-b";
@@ -118,6 +124,120 @@ TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAPlot) {
          {"sampler", "seed", "state_checks", "fcl_calls", "motion_checks", "roadmap_vertices",
           "roadmap_edges", "samples", "path_length", "path_states"})
       EXPECT_EQ(again[i].at(key), runs[i].at(key)) << key << " in row " << i;
+}
+
+// report.html's data, from between its data element's tags (the page escapes "</" as "<\/",
+// which JSON reads back as the same text).
+nlohmann::json reportData(const std::filesystem::path& file) {
+  const std::string page = slurp(file);
+  const std::string open = R"(<script id="voxprm-bench" type="application/json">)";
+  const std::size_t at = page.find(open);
+  if (at == std::string::npos) return nullptr;
+  const std::size_t end = page.find("</script>", at);
+  return nlohmann::json::parse(page.substr(at + open.size(), end - at - open.size()));
+}
+
+// The median as summary.md writes it (3 significant digits).
+std::string md3(double v) {
+  std::ostringstream s;
+  s << std::setprecision(3) << v;
+  return s.str();
+}
+
+// Two configurations, three runs each. The report holds every run of runs.csv (the same problem,
+// configuration, solved flag and time), and per problem and configuration the counts of runs and
+// solved runs, time boxes whose median is summary.md's and whose values are runs.csv's times, and
+// path length boxes over the solved runs only.
+TEST(BenchCli, ReportHoldsTheRunsOfRunsCsvAndTheSummarysMedians) {
+  const auto dir = testing::scratchDir() / "bench-report";
+  const testing::CliRun r =
+      testing::runVoxprm("bench " + testing::quoted(kData / "Easy.cfg") +
+                         " --no-ompl --runs 3 --seed 9 --time-limit " + testing::scaledSeconds(20) +
+                         " --ours uniform gaussian --out-dir " + testing::quoted(dir));
+  ASSERT_EQ(r.status, 0) << r.err;
+  if (!benchReportAvailable()) {
+    EXPECT_FALSE(std::filesystem::exists(dir / "report.html"));
+    EXPECT_NE(r.out.find("no report.html: voxprm was built without the bench report (npm not "
+                         "found at build time); python3 -m voxprm.plot"),
+              std::string::npos)
+        << r.out;
+    GTEST_SKIP() << "built without the report bundle";
+  }
+  EXPECT_NE(r.out.find("summary.md, report.html"), std::string::npos) << r.out;
+  const auto runs = runsOf(dir);
+  ASSERT_EQ(runs.size(), 6u);
+  const nlohmann::json data = reportData(dir / "report.html");
+  ASSERT_TRUE(data.is_object());
+  ASSERT_EQ(data["runs"].size(), runs.size());
+  ASSERT_EQ(data["problems"].size(), 1u);
+  EXPECT_EQ(data["problems"][0]["name"], "Easy");
+  const auto& configs = data["configs"];
+  ASSERT_EQ(configs.size(), 2u);
+  for (const auto& c : configs) EXPECT_EQ(c["family"], "voxprm");
+
+  // Run by run, in runs.csv's order (the report's runs are the bench's, as written).
+  using Key = std::tuple<std::string, std::string, std::string, std::string>;
+  std::map<Key, std::vector<double>> times;
+  std::map<Key, int> solved;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& row = runs[i];
+    const auto& run = data["runs"][i];
+    const auto& c = configs.at(run["config"].get<std::size_t>());
+    EXPECT_EQ(run["problem"], row.at("problem"));
+    EXPECT_EQ(c["planner"], row.at("planner"));
+    EXPECT_EQ(c["sampler"], row.at("sampler"));
+    EXPECT_EQ(std::to_string(c["threads"].get<int>()), row.at("threads"));
+    EXPECT_EQ(run["solved"].get<bool>(), row.at("solved") == "1");
+    EXPECT_EQ(run["run"].get<int>(), std::stoi(row.at("run")));
+    const double t = std::stod(row.at("time_s"));  // 6 significant digits
+    EXPECT_NEAR(run["time_s"].get<double>(), t, 1e-5 * t);
+    const Key key{row.at("problem"), row.at("planner"), row.at("sampler"), row.at("threads")};
+    times[key].push_back(t);
+    solved[key] += row.at("solved") == "1";
+  }
+  ASSERT_EQ(times.size(), 2u);
+
+  const std::string md = slurp(dir / "summary.md");
+  ASSERT_EQ(data["summary"].size(), 2u);
+  for (const auto& s : data["summary"]) {
+    const auto& c = configs.at(s["config"].get<std::size_t>());
+    const Key key{s["problem"], c["planner"], c["sampler"],
+                  std::to_string(c["threads"].get<int>())};
+    ASSERT_TRUE(times.contains(key)) << s.dump();
+    std::vector<double> mine = times[key];
+    EXPECT_EQ(s["runs"].get<std::size_t>(), mine.size());
+    EXPECT_EQ(s["solved"].get<int>(), solved[key]);
+    std::sort(mine.begin(), mine.end());
+    const auto& box = s["time_s"];
+    const double median = box["median"].get<double>();
+    EXPECT_NEAR(median, mine[1], 1e-5 * mine[1]);  // three runs: the middle one
+    EXPECT_NEAR(box["min"].get<double>(), mine.front(), 1e-5 * mine.front());
+    EXPECT_NEAR(box["max"].get<double>(), mine.back(), 1e-5 * mine.back());
+    EXPECT_LE(box["q1"].get<double>(), median);
+    EXPECT_GE(box["q3"].get<double>(), median);
+    EXPECT_EQ(box["values"].size(), mine.size());
+    // summary.md's row of the configuration, with the same median.
+    const std::string row_start = "| Easy | voxprm-prm | " + c["sampler"].get<std::string>() +
+                                  " | " + std::to_string(c["threads"].get<int>()) + " | " +
+                                  std::to_string(solved[key]) + "/3 | " + md3(median) + " [";
+    EXPECT_NE(md.find(row_start), std::string::npos) << row_start << "\n" << md;
+    if (solved[key] > 0)
+      EXPECT_EQ(s["path_length"]["values"].size(), static_cast<std::size_t>(solved[key]));
+    else
+      EXPECT_TRUE(s["path_length"].is_null());
+  }
+
+  // --json names the report among the files.
+  const testing::CliRun j =
+      testing::runVoxprm("bench " + testing::quoted(kData / "Easy.cfg") +
+                         " --no-ompl --runs 1 --seed 9 --time-limit " + testing::scaledSeconds(20) +
+                         " --ours uniform --out-dir " + testing::quoted(dir) + " --json -q");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto out = nlohmann::json::parse(j.out);
+  EXPECT_EQ(out["report_html"], (dir / "report.html").string());
+  EXPECT_NE(std::find(out["files"].begin(), out["files"].end(), out["report_html"]),
+            out["files"].end());
+  EXPECT_EQ(reportData(dir / "report.html")["runs"].size(), 1u);  // the new bench's
 }
 
 TEST(BenchCli, JsonSummarizesEachConfiguration) {

@@ -154,7 +154,7 @@ std::vector<StopCase> stopCases() {
       // runs.csv gets each run's row as the run ends: the finished runs stay (for --resume).
       {"Bench",
        {"bench", kData + "Easy.cfg", "--no-ompl", "--runs", "1000", "--out-dir", "bench/out"},
-       {"bench/out/summary.md", "bench/out/time_to_solve.png", "bench/out/Easy.log"},
+       {"bench/out/summary.md", "bench/out/report.html", "bench/out/Easy.log"},
        {},
        {},
        "bench/out/runs.csv"},

@@ -31,20 +31,12 @@ TEST(Canvas, DrawsRectanglesLinesAndText) {
   EXPECT_GT(Canvas::textWidth("Ab1"), Canvas::textWidth("A"));
 }
 
-TEST(Plot, BoxPlotIsAPngWithOneColumnGroupPerProblem) {
-  const std::vector<BoxPlotGroup> groups = {
-      {"Easy", "a", {0.1, 0.2, 0.3}}, {"Easy", "b", {1, 2, 3}}, {"cubicles", "a", {5, 6, 7}}};
-  const std::string png = renderBoxPlotPng(groups, "t");
-  ASSERT_GT(png.size(), 33u);
-  EXPECT_EQ(png.substr(1, 3), "PNG");
-  const std::uint32_t width = be32(png, 16), height = be32(png, 20);
-  EXPECT_GT(width, 300u);
-  EXPECT_GT(height, 400u);
-}
-
 TEST(Plot, LinePlotSkipsNonPositiveValues) {
   const std::string png = renderLinePlotPng({{"s", {0, 1, 2, 3}, {1, 0, 10, 100}}}, "t", "x", "y");
+  ASSERT_GT(png.size(), 33u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_GT(be32(png, 16), 500u);  // width: the 520-pixel plot area and the legend
+  EXPECT_GT(be32(png, 20), 400u);  // height
 }
 
 }  // namespace

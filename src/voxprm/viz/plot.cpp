@@ -2,10 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
-#include "voxprm/core/file_io.h"
-#include "voxprm/core/stats.h"
 #include "voxprm/viz/canvas.h"
 
 namespace voxprm {
@@ -39,73 +36,6 @@ struct LogAxis {
 };
 
 }  // namespace
-
-std::string renderBoxPlotPng(const std::vector<BoxPlotGroup>& groups, const std::string& title) {
-  std::vector<std::string> problems, configs;
-  auto index = [](std::vector<std::string>& v, const std::string& s) {
-    const auto it = std::find(v.begin(), v.end(), s);
-    if (it != v.end()) return static_cast<int>(it - v.begin());
-    v.push_back(s);
-    return static_cast<int>(v.size() - 1);
-  };
-  double lo = 1e300, hi = -1e300;
-  for (const auto& g : groups) {
-    index(problems, g.problem);
-    index(configs, g.config);
-    for (double v : g.values)
-      if (v > 0) {
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-  }
-  if (lo > hi) lo = 0.01, hi = 1;
-  double lmin = std::floor(std::log10(lo)), lmax = std::ceil(std::log10(hi));
-  if (lmax <= lmin) lmax = lmin + 1;
-
-  const int nconf = std::max<int>(1, static_cast<int>(configs.size()));
-  const int box_w = 12, gap = 4, group_gap = 30;
-  const int group_w = nconf * (box_w + gap) + group_gap;
-  const int left = 70, top = 40, plot_h = 420;
-  int legend_w = 0;
-  for (const auto& c : configs) legend_w = std::max(legend_w, Canvas::textWidth(c) + 30);
-  const int plot_w = std::max(300, static_cast<int>(problems.size()) * group_w);
-  const int width = left + plot_w + 20 + legend_w + 10;
-  const int height = top + plot_h + 60;
-  Canvas cv(width, height);
-  const Rgb black{0, 0, 0};
-  cv.text(left, 12, title, black, 2);
-
-  const LogAxis axis{lmin, lmax, top, plot_h};
-  auto ypix = [&](double v) { return axis.pixel(v); };
-  axis.draw(cv, left, plot_w);
-  cv.strokeRect(left, top, left + plot_w, top + plot_h, black);
-
-  for (const auto& g : groups) {
-    if (g.values.empty()) continue;
-    const int p = index(problems, g.problem), c = index(configs, g.config);
-    const Rgb col = kPalette[c % std::size(kPalette)];
-    const int x0 = left + group_gap / 2 + p * group_w + c * (box_w + gap);
-    const int xm = x0 + box_w / 2;
-    const double mn = *std::min_element(g.values.begin(), g.values.end());
-    const double mx = *std::max_element(g.values.begin(), g.values.end());
-    cv.line(xm, ypix(mn), xm, ypix(mx), col);
-    cv.fillRect(x0, ypix(quantile(g.values, 0.75)), x0 + box_w, ypix(quantile(g.values, 0.25)),
-                col);
-    const int ymed = ypix(quantile(g.values, 0.5));
-    cv.line(x0 - 1, ymed, x0 + box_w + 1, ymed, black);
-  }
-  for (std::size_t p = 0; p < problems.size(); ++p) {
-    const int xc = left + group_gap / 2 + static_cast<int>(p) * group_w + (group_w - group_gap) / 2;
-    cv.text(xc - Canvas::textWidth(problems[p]) / 2, top + plot_h + 10, problems[p], black);
-  }
-  const int lx = left + plot_w + 20;
-  for (std::size_t c = 0; c < configs.size(); ++c) {
-    const int ly = top + static_cast<int>(c) * 16;
-    cv.fillRect(lx, ly, lx + 12, ly + 10, kPalette[c % std::size(kPalette)]);
-    cv.text(lx + 18, ly + 1, configs[c], black);
-  }
-  return cv.png();
-}
 
 std::string renderLinePlotPng(const std::vector<LineSeries>& series, const std::string& title,
                               const std::string& x_label, const std::string& y_label) {
@@ -188,11 +118,6 @@ std::string renderSliceWithRoadmapPng(const VoxelMap& map, SliceAxis axis, int i
     for (int d = -1; d <= 1; ++d) cv.line(p0[0] + d, p0[1], p1[0] + d, p1[1], route);
   }
   return cv.png();
-}
-
-void writeBoxPlotPng(const std::filesystem::path& file, const std::vector<BoxPlotGroup>& groups,
-                     const std::string& title) {
-  writeFileAtomic(file, renderBoxPlotPng(groups, title));
 }
 
 }  // namespace voxprm

@@ -1,7 +1,7 @@
 #pragma once
-// Benchmark plots: time to solve per problem, one box per configuration, log scale.
+// Plots drawn on a Canvas: a voxel slice with a roadmap and path over it, and line plots
+// (`voxprm density`). The benchmark's charts are report.html's (voxprm/scene/bench_report.h).
 #include <array>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -16,18 +16,6 @@ namespace voxprm {
     const VoxelMap& map, SliceAxis axis, int index, const std::vector<Vec3>& points,
     const std::vector<std::array<Vec3, 2>>& segments, const std::vector<Vec3>& path);
 
-/// One box: the values of one configuration on one problem.
-struct BoxPlotGroup {
-  std::string problem;
-  std::string config;
-  std::vector<double> values;
-};
-
-/// Renders a box plot (median, quartiles, whiskers at min/max) on a log10 y axis, problems
-/// along x in order of first appearance, configurations coloured consistently with a legend.
-/// Values <= 0 are drawn at the axis minimum. @return PNG bytes.
-[[nodiscard]] std::string renderBoxPlotPng(const std::vector<BoxPlotGroup>& groups,
-                                           const std::string& title);
 /// One line of a line plot.
 struct LineSeries {
   std::string name;
@@ -40,9 +28,5 @@ struct LineSeries {
 [[nodiscard]] std::string renderLinePlotPng(const std::vector<LineSeries>& series,
                                             const std::string& title, const std::string& x_label,
                                             const std::string& y_label);
-
-/// renderBoxPlotPng written atomically to `file`.
-void writeBoxPlotPng(const std::filesystem::path& file, const std::vector<BoxPlotGroup>& groups,
-                     const std::string& title);
 
 }  // namespace voxprm
