@@ -52,7 +52,13 @@ if(VOXPRM_BUILD_TESTS)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${PROJECT_SOURCE_DIR}/tests/python
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # VOXPRM_CLI: the voxprm binary, for the tests that draw a real bench's runs.csv.
+  set(cli_env)
+  if(TARGET voxprm)
+    set(cli_env ";VOXPRM_CLI=$<TARGET_FILE:voxprm>")
+  endif()
   set_tests_properties(voxprm_python_test PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg"
+    ENVIRONMENT
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg${cli_env}"
     LABELS python)
 endif()

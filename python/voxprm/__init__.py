@@ -8,6 +8,7 @@
     voxprm.validate(pb, r.path, resolution_scale=0.1).valid
 
 Bad input raises voxprm.InputError, a ValueError with the library's message.
+`python3 -m voxprm.plot runs.csv --out t.png` draws a `voxprm bench` (voxprm/plot.py, matplotlib).
 """
 from ._voxprm import *  # noqa: F401,F403
 from ._voxprm import __version__  # noqa: F401
