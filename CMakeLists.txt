@@ -67,6 +67,23 @@ if(VOXPRM_WITH_OMPL AND ompl_FOUND)
   set(VOXPRM_HAVE_OMPL ON)
 endif()
 message(STATUS "voxprm: OMPL adapter ${VOXPRM_HAVE_OMPL}")
+# MPI (Open MPI's libopenmpi-dev): `voxprm bench` under mpirun shares a sweep's runs among the
+# ranks (apps/voxprm/bench_mpi.cpp). ON by default when MPI's C++ bindings are found.
+find_package(MPI QUIET COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  option(VOXPRM_MPI "Build voxprm bench's MPI sweeps (found: ${MPI_CXX_LIBRARY_VERSION_STRING})" ON)
+else()
+  option(VOXPRM_MPI "Build voxprm bench's MPI sweeps (MPI not found)" OFF)
+endif()
+if(VOXPRM_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "VOXPRM_MPI=ON but find_package(MPI COMPONENTS CXX) found no MPI: install "
+                      "libopenmpi-dev, or pass -DVOXPRM_MPI=OFF")
+endif()
+if(VOXPRM_MPI)
+  message(STATUS "voxprm: MPI sweeps ON (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "voxprm: MPI sweeps OFF (MPI ${MPI_CXX_FOUND}; bench refuses to run under mpirun)")
+endif()
 
 # voxprm_add_layer(name SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...): one library target per
 # layer folder. Its headers (the folder's *.h) are installed under include/voxprm/<name>/, the library as

@@ -18,6 +18,7 @@ packages=(
   python3-dev pybind11-dev python3-pytest python3-matplotlib  # the Python module and its tests
   python3-venv python3-setuptools python3-wheel python3-pip  # pip install . (scripts/install_test.sh)
   clang libclang-rt-14-dev  # scripts/fuzz.sh: clang's libFuzzer and sanitizer runtimes
+  libopenmpi-dev openmpi-bin  # bench under mpirun (VOXPRM_MPI): Open MPI and its mpirun
 )
 # Node.js and npm build the viewer's bundle; a machine may already have them from elsewhere
 # (NodeSource's nodejs ships npm and conflicts with Debian's npm package), so only the missing

@@ -32,3 +32,21 @@ endif()
 if(TARGET voxprm_cli_test)
   target_link_libraries(voxprm_cli_test PRIVATE octomap)
 endif()
+
+# Whether the CLI was built with MPI (tests/cli/launch_env_test.cpp: the refusal without it).
+if(TARGET voxprm_cli_test)
+  target_compile_definitions(voxprm_cli_test PRIVATE VOXPRM_TEST_MPI=$<BOOL:${VOXPRM_MPI}>)
+endif()
+# tests/mpi: `voxprm bench` under mpirun against one process, label mpi. Each test exits 77
+# (skipped) when the build has no MPI or mpirun is missing.
+add_executable(voxprm_mpi_test ${CMAKE_CURRENT_SOURCE_DIR}/mpi/bench_mpi_test.cpp)
+target_link_libraries(voxprm_mpi_test PRIVATE GTest::gtest nlohmann_json::nlohmann_json
+                      voxprm_warnings)
+target_compile_definitions(voxprm_mpi_test PRIVATE
+  VOXPRM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  VOXPRM_CLI_PATH="$<TARGET_FILE:voxprm>"
+  VOXPRM_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+  VOXPRM_TEST_MPI=$<BOOL:${VOXPRM_MPI}>)
+add_dependencies(voxprm_mpi_test voxprm)
+gtest_discover_tests(voxprm_mpi_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -10,25 +10,33 @@
 // resolution. Writes CSV (one row per run, appended as each run ends; --resume runs only the rows
 // it lacks), a Markdown summary (with, per problem, OMPL's best configuration against voxprm's), a
 // PNG plot of time to solve and, per problem, OMPL's benchmark log of the same runs.
+// Under `mpirun -n N` (a build with VOXPRM_MPI) the runs are shared among the ranks and rank 0
+// writes every output, as one process does (bench_mpi.cpp).
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
+#include "bench_mpi.h"
 #include "command.h"
 #include "output_paths.h"
 #include "planner_options.h"
@@ -110,7 +118,11 @@ constexpr const char* kOutputHelp =
     "time limit; a larger --runs adds runs) under this voxprm's header; the runs they hold are "
     "not run again, a last line cut short is dropped, and without a runs.csv the bench starts "
     "afresh. OMPL seeds its generator once per process, so OMPL's runs after a resume are not "
-    "those an uninterrupted bench would have made; voxprm's are.\n";
+    "those an uninterrupted bench would have made; voxprm's are.\n"
+    "MPI: under mpirun -n N (a voxprm built with MPI) the runs are shared among the N ranks, each "
+    "running its share in planned order; rank 0 writes every output, runs.csv's rows as they end "
+    "(then in one process's order), so --resume works as for one process. voxprm's rows are one "
+    "process's, timings aside; OMPL's differ, its generator being seeded once per rank.\n";
 
 /// What --help says of --ompl-planners, the threads, the time and the comparison.
 std::string omplPlannersHelp() {
@@ -166,6 +178,7 @@ struct Config {
   }
 };
 
+/// A run's results. runFields (below) lists every field, for the ranks of an MPI sweep.
 struct Run {
   std::string problem;
   Config config;
@@ -950,58 +963,64 @@ BenchmarkLog benchmarkLog(const BenchOptions& o, const Problem& pb, const MeshCh
   return log;
 }
 
-/// Runs every configuration on every problem (with --resume, those runs.csv lacks), appending
-/// each run's row to runs.csv as it ends, then writes summary.md, the plot and the logs.
-BenchReport computeBench(const BenchOptions& o) {
-  const std::vector<Config> configs = configsOf(o);
-  const std::uint64_t first_seed = parseSeed("--seed", o.seed);
+/// What every rank plans alike: the configurations, the problems and their runs.
+struct BenchPlan {
+  std::vector<Config> configs;
   std::vector<Problem> problems;
-  for (const auto& c : o.cfgs) problems.push_back(loadProblem(c));
-  const OutputFolder folder("--out-dir", o.out_dir);
-  const std::filesystem::path dir(o.out_dir);
-  const std::filesystem::path csv_path = dir / "runs.csv";
-
-  // Modulo 2^64: the seeds after 2^64 - 1 are 0, 1, ...
-  auto seedOf = [&](int run) { return first_seed + static_cast<std::uint64_t>(run); };
+  std::uint64_t first_seed{0};
+  /// Each planned run with its time limit, and (keys) the runs in planned order: for each
+  /// problem, for each run, for each configuration.
   std::map<RunKey, double> planned;
-  for (const auto& pb : problems)
+  std::vector<RunKey> keys;
+  /// Modulo 2^64: the seeds after 2^64 - 1 are 0, 1, ...
+  [[nodiscard]] std::uint64_t seedOf(int run) const {
+    return first_seed + static_cast<std::uint64_t>(run);
+  }
+};
+
+BenchPlan planBench(const BenchOptions& o) {
+  BenchPlan plan;
+  plan.configs = configsOf(o);
+  plan.first_seed = parseSeed("--seed", o.seed);
+  for (const auto& c : o.cfgs) plan.problems.push_back(loadProblem(c));
+  for (const auto& pb : plan.problems)
     for (int run = 0; run < o.runs; ++run)
-      for (const auto& c : configs)
-        planned[{pb.name, c.planner, c.sampler, c.threads, run, seedOf(run)}] = limitOf(o, pb);
+      for (const auto& c : plan.configs) {
+        const RunKey key{pb.name, c.planner, c.sampler, c.threads, run, plan.seedOf(run)};
+        plan.planned[key] = limitOf(o, pb);
+        plan.keys.push_back(key);
+      }
+  return plan;
+}
 
-  BenchReport report{.out_dir = o.out_dir, .saved_paths = o.save_paths};
-  std::uintmax_t keep_bytes = 0;
-  if (o.resume) report.runs = resumedRuns(csv_path, planned, keep_bytes);
-  report.resumed = report.runs.size();
-  std::set<RunKey> done;
-  for (const Run& r : report.runs) done.insert(keyOf(r));
+/// Which rank runs planned run `index` (BenchRanks::owner of its (problem, run) pair and
+/// configuration).
+int ownerOf(const BenchRanks& ranks, const BenchPlan& plan, std::size_t index) {
+  return ranks.owner(index / plan.configs.size(), index % plan.configs.size());
+}
 
-  std::error_code ec;
-  const bool fresh = keep_bytes == 0;
-  const bool existed = std::filesystem::exists(csv_path, ec);
-  std::optional<AppendFile> csv;
-  writeOutput("--out-dir", [&] {
-    csv.emplace(csv_path, keep_bytes);
-    if (!fresh) return;
-    try {
-      csv->append(csvHeader());
-    } catch (const OutputError&) {
-      csv.reset();
-      if (!existed) std::filesystem::remove(csv_path, ec);  // a failed bench leaves no file
-      throw;
-    }
-  });
-
-  const std::size_t total = planned.size() - done.size();
-  Progress progress("benchmark runs", total, !quiet() && !o.json);
-  for (const auto& pb : problems) {
+/// Runs, in planned order, the planned runs that `todo` marks ('1' at 1 + their index) and
+/// that are this rank's, handing each to `finished` with its index as it ends.
+void runShare(const BenchOptions& o, const BenchPlan& plan, const std::string& todo,
+              const BenchRanks& ranks, const std::function<void(std::size_t, Run)>& finished) {
+  const std::size_t per_problem = static_cast<std::size_t>(o.runs) * plan.configs.size();
+  auto mine = [&](std::size_t index) {
+    return todo[1 + index] == '1' && ownerOf(ranks, plan, index) == ranks.rank();
+  };
+  for (std::size_t p = 0; p < plan.problems.size(); ++p) {
+    const std::size_t first = p * per_problem;
+    bool any = false;
+    for (std::size_t i = first; i < first + per_problem && !any; ++i) any = mine(i);
+    if (!any) continue;
+    const Problem& pb = plan.problems[p];
     const double limit = limitOf(o, pb);
     const MeshChecker checker(pb.robot, pb.world, Se3Space(pb.bounds));
     const std::uint64_t rss0 = currentRssBytes();
+    std::size_t index = first;
     for (int run = 0; run < o.runs; ++run) {
-      const std::uint64_t seed = seedOf(run);
-      for (const auto& c : configs) {
-        if (done.contains({pb.name, c.planner, c.sampler, c.threads, run, seed})) continue;
+      const std::uint64_t seed = plan.seedOf(run);
+      for (const auto& c : plan.configs) {
+        if (!mine(index++)) continue;
         const std::string started_at = localTimeString(std::chrono::system_clock::now());
         Run r;
 #ifdef VOXPRM_HAVE_OMPL
@@ -1017,19 +1036,244 @@ BenchReport computeBench(const BenchOptions& o) {
         r.seed = seed;
         r.started_at = started_at;
         r.memory_mb = r.rss_bytes > rss0 ? static_cast<double>(r.rss_bytes - rss0) / (1 << 20) : 0;
-        writeOutput("--out-dir", [&] {
-          if (o.save_paths) savePaths(dir, r);
-          csv->append(csvLine(r));
-        });
-        r.path.clear();  // written (or not wanted): the summary needs none
-        r.raw_path.clear();
-        report.runs.push_back(std::move(r));
-        progress.add();
+        finished(index - 1, std::move(r));
       }
     }
   }
+}
+
+/// A run as bytes, for a rank to hand it to rank 0 whole: every field of Run at full precision
+/// (runs.csv's 6 digits would move the summary's medians), its paths too, in the host's byte
+/// order (the ranks of a job share one architecture).
+class RunWriter {
+ public:
+  template <class T>
+  requires std::is_trivially_copyable_v<T>
+  void operator()(const T& v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void operator()(const std::string& s) {
+    (*this)(static_cast<std::uint64_t>(s.size()));
+    bytes_ += s;
+  }
+  void operator()(const std::vector<Pose>& path) {
+    (*this)(static_cast<std::uint64_t>(path.size()));
+    for (const Pose& x : path)
+      for (const double v : {x.p.x(), x.p.y(), x.p.z(), x.q.x(), x.q.y(), x.q.z(), x.q.w()})
+        (*this)(v);
+  }
+  [[nodiscard]] std::string take() { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+};
+
+class RunReader {
+ public:
+  explicit RunReader(const std::string& bytes) : bytes_(bytes) {}
+  template <class T>
+  requires std::is_trivially_copyable_v<T>
+  void operator()(T& v) {
+    need(sizeof v);
+    std::memcpy(&v, bytes_.data() + at_, sizeof v);
+    at_ += sizeof v;
+  }
+  void operator()(std::string& s) {
+    std::uint64_t n = 0;
+    (*this)(n);
+    need(n);
+    s.assign(bytes_, at_, n);
+    at_ += n;
+  }
+  void operator()(std::vector<Pose>& path) {
+    std::uint64_t n = 0;
+    (*this)(n);
+    need(n * 7 * sizeof(double));
+    path.resize(n);
+    for (Pose& x : path) {
+      std::array<double, 7> v{};
+      for (double& d : v) (*this)(d);
+      x.p = Vec3(v[0], v[1], v[2]);
+      x.q = Quat(v[6], v[3], v[4], v[5]);
+    }
+  }
+  [[nodiscard]] bool done() const { return at_ == bytes_.size(); }
+
+ private:
+  void need(std::uint64_t n) const {
+    if (n > bytes_.size() - at_) throw std::runtime_error("bench: a rank's run is cut short");
+  }
+  const std::string& bytes_;
+  std::size_t at_{0};
+};
+
+/// Every field of a run, in one order for writing and reading.
+template <class Io, class R>
+void runFields(Io& io, R& r) {
+  static_assert(std::is_trivially_copyable_v<CheckCounters>);
+  static_assert(std::is_trivially_copyable_v<PlanStats>);
+  io(r.problem);
+  io(r.config.planner);
+  io(r.config.sampler);
+  io(r.config.threads);
+  io(r.run);
+  io(r.seed);
+  io(r.solved);
+  io(r.time_s);
+  io(r.limit_s);
+  io(r.checks);
+  io(r.stats);
+  io(r.fine_ok);
+  io(r.turning_rad);
+  io(r.simplified);
+  io(r.simplify_s);
+  io(r.simplify_checks);
+  io(r.raw_length);
+  io(r.raw_states);
+  io(r.raw_fine_ok);
+  io(r.path);
+  io(r.raw_path);
+  io(r.path_file);
+  io(r.raw_path_file);
+  io(r.status);
+  io(r.rss_bytes);
+  io(r.memory_mb);
+  io(r.started_at);
+}
+
+std::string runBytes(std::uint64_t index, const Run& r) {
+  RunWriter w;
+  w(index);
+  runFields(w, r);
+  return w.take();
+}
+
+std::pair<std::size_t, Run> runOfBytes(const std::string& bytes) {
+  RunReader reader(bytes);
+  std::uint64_t index = 0;
+  Run r;
+  reader(index);
+  runFields(reader, r);
+  if (!reader.done()) throw std::runtime_error("bench: a rank's run has bytes left over");
+  return {static_cast<std::size_t>(index), std::move(r)};
+}
+
+/// A rank other than 0 under mpirun: waits for rank 0's set-up, runs its share of the sweep
+/// and sends each run to rank 0 as it ends. Returns the exit status (2 when rank 0's set-up
+/// failed: rank 0 printed why); a failure here goes to rank 0, which prints it and ends the job.
+int runBenchRank(const BenchOptions& o, BenchRanks& ranks) {
+  const std::string todo = ranks.broadcast("");
+  if (todo.empty()) return kExitBadInput;
+  try {
+    const BenchPlan plan = planBench(o);
+    if (todo.size() != 1 + plan.keys.size())
+      throw std::logic_error("bench: rank 0 planned " + std::to_string(todo.size() - 1) +
+                             " runs, this rank " + std::to_string(plan.keys.size()));
+    runShare(o, plan, todo, ranks, [&](std::size_t index, Run r) {
+      if (!o.save_paths) {
+        r.path.clear();
+        r.raw_path.clear();
+      }
+      ranks.sendToRoot(runBytes(index, r));
+    });
+  } catch (...) {
+    const auto [status, line] =
+        errorLine(std::current_exception(), "rank " + std::to_string(ranks.rank()) + ": ");
+    ranks.failToRoot(status, line);
+  }
+  return kExitSolved;
+}
+
+/// Runs every configuration on every problem (with --resume, those runs.csv lacks), appending
+/// each run's row to runs.csv as it ends, then writes summary.md, the plot and the logs. Under
+/// mpirun this is rank 0's part: the other ranks (runBenchRank) run their shares of the runs
+/// and rank 0 writes every row (bench_mpi.cpp).
+BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
+  BenchPlan plan;
+  BenchReport report{.out_dir = o.out_dir, .saved_paths = o.save_paths};
+  const std::filesystem::path dir(o.out_dir);
+  const std::filesystem::path csv_path = dir / "runs.csv";
+  std::optional<OutputFolder> folder;
+  std::optional<AppendFile> csv;
+  std::string todo = "K";  // the word to the other ranks: a byte per planned run, '1' to run
+  try {
+    plan = planBench(o);
+    folder.emplace("--out-dir", o.out_dir);
+    std::uintmax_t keep_bytes = 0;
+    if (o.resume) report.runs = resumedRuns(csv_path, plan.planned, keep_bytes);
+    report.resumed = report.runs.size();
+    std::set<RunKey> done;
+    for (const Run& r : report.runs) done.insert(keyOf(r));
+    for (const RunKey& key : plan.keys) todo.push_back(done.contains(key) ? '0' : '1');
+
+    std::error_code ec;
+    const bool fresh = keep_bytes == 0;
+    const bool existed = std::filesystem::exists(csv_path, ec);
+    writeOutput("--out-dir", [&] {
+      csv.emplace(csv_path, keep_bytes);
+      if (!fresh) return;
+      try {
+        csv->append(csvHeader());
+      } catch (const OutputError&) {
+        csv.reset();
+        if (!existed) std::filesystem::remove(csv_path, ec);  // a failed bench leaves no file
+        throw;
+      }
+    });
+  } catch (...) {
+    (void)ranks.broadcast("");  // the other ranks end with status 2; main prints the line
+    throw;
+  }
+  (void)ranks.broadcast(todo);
+  const std::uintmax_t kept_bytes = csv->size();  // the header and the rows --resume kept
+
+  std::size_t total = 0, theirs = 0;
+  for (std::size_t i = 0; i < plan.keys.size(); ++i)
+    if (todo[1 + i] == '1') {
+      ++total;
+      if (ownerOf(ranks, plan, i) != 0) ++theirs;
+    }
+  Progress progress("benchmark runs", total, !quiet() && !o.json);
+  std::mutex finished_mutex;                          // rank 0's main thread and its receiver
+  std::vector<std::pair<std::size_t, Run>> finished;  // planned index, run; as they ended
+  auto take = [&](std::size_t index, Run r) {
+    const std::lock_guard lock(finished_mutex);
+    writeOutput("--out-dir", [&] {
+      if (o.save_paths) savePaths(dir, r);
+      csv->append(csvLine(r));
+    });
+    r.path.clear();  // written (or not wanted): the summary needs none
+    r.raw_path.clear();
+    finished.emplace_back(index, std::move(r));
+    progress.add();
+  };
+  ranks.startReceiving(theirs, [&](const std::string& bytes) {
+    auto [index, r] = runOfBytes(bytes);
+    take(index, std::move(r));
+  });
+  try {
+    runShare(o, plan, todo, ranks, take);
+    ranks.finishReceiving();
+  } catch (...) {
+    if (ranks.size() == 1) throw;
+    const auto [status, line] = errorLine(std::current_exception());
+    ranks.abortAll(status, line);
+  }
   progress.finish();
   csv.reset();
+  // Rows from several ranks end in any order: runs.csv is rewritten in one process's, the kept
+  // rows as they were, then this bench's in planned order.
+  const auto by_index = [](const auto& a, const auto& b) { return a.first < b.first; };
+  if (!std::is_sorted(finished.begin(), finished.end(), by_index)) {
+    std::sort(finished.begin(), finished.end(), by_index);
+    writeOutput("--out-dir", [&] {
+      std::string text = readFile(csv_path, "runs").substr(0, kept_bytes);
+      for (const auto& [index, r] : finished) text += csvLine(r);
+      writeFileAtomic(csv_path, text);
+    });
+  }
+  for (auto& [index, r] : finished) report.runs.push_back(std::move(r));
+
+  const std::vector<Config>& configs = plan.configs;
+  const std::vector<Problem>& problems = plan.problems;
 
   std::vector<BoxPlotGroup> plot;
   for (const auto& pb : problems)
@@ -1147,7 +1391,9 @@ void printText(const BenchReport& r) {
 }
 
 int runBench(const BenchOptions& o) {
-  printReport(computeBench(o), o.json);
+  BenchRanks ranks;
+  if (!ranks.root()) return runBenchRank(o, ranks);
+  printReport(computeBench(o, ranks), o.json);
   return kExitSolved;
 }
 

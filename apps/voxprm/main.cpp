@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "command.h"
+#include "launch_env.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
 
@@ -44,10 +45,12 @@ namespace {
 /// files), so a file that a stopped `roadmap build --out` would have replaced stays as it was.
 /// A signal the parent set to be ignored (a background job of a script ignores SIGINT) stays
 /// ignored: an ignored signal is discarded, never pending.
+/// Under an MPI launcher every rank stops alike and only rank 0 prints the line.
 /// SIGPIPE keeps its default action: when the reader of stdout goes away (`| head -c 10`) the
 /// process ends quietly. SIGXFSZ is ignored. Reports go to stdout only after the output files are
 /// written, so those are whole too.
 void stopOnSignals() {
+  const bool speaks = voxprm::cli::launchedRanks().rank == 0;
   sigset_t set;
   sigemptyset(&set);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
@@ -56,7 +59,7 @@ void stopOnSignals() {
   // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which the writer reports
   // in one line and cleans up after, instead of the process dying with its temporary file.
   std::signal(SIGXFSZ, SIG_IGN);
-  std::thread([set] {
+  std::thread([set, speaks] {
     int sig = 0;
     while (sigwait(&set, &sig) != 0) {
     }
@@ -64,7 +67,7 @@ void stopOnSignals() {
     const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
     char line[64];
     const int n = std::snprintf(line, sizeof line, "voxprm: stopped by %s\n", name);
-    (void)!::write(STDERR_FILENO, line, static_cast<std::size_t>(n));
+    if (speaks) (void)!::write(STDERR_FILENO, line, static_cast<std::size_t>(n));
     ::_exit(128 + sig);
   }).detach();
 }
@@ -74,6 +77,8 @@ void stopOnSignals() {
 int main(int argc, char** argv) {
   using namespace voxprm;
   stopOnSignals();
+  // Under an MPI launcher the ranks meet the same bad input alike: rank 0 alone says so.
+  const bool speaks = cli::launchedRanks().rank == 0;
   CLI::App app{
       "voxprm: voxel-guided PRM motion planning for rigid bodies (SE(3)) among triangle "
       "meshes.\nExit status: 0 success or solved, 1 no solution within the limits, 2 bad input "
@@ -106,7 +111,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "voxprm: error: " << e.what() << " (see voxprm --help)\n";
+    if (speaks) std::cerr << "voxprm: error: " << e.what() << " (see voxprm --help)\n";
     return cli::kExitBadInput;
   }
   cli::setQuiet(quiet_flag);
@@ -116,13 +121,13 @@ int main(int argc, char** argv) {
     try {
       return action();
     } catch (const InputError& e) {
-      std::cerr << "voxprm: error: " << e.what() << "\n";
+      if (speaks) std::cerr << "voxprm: error: " << e.what() << "\n";
       return cli::kExitBadInput;
     } catch (const std::bad_alloc&) {
-      std::cerr << "voxprm: error: out of memory\n";
+      if (speaks) std::cerr << "voxprm: error: out of memory\n";
       return cli::kExitBadInput;
     } catch (const std::exception& e) {
-      std::cerr << "voxprm: internal error: " << e.what() << "\n";
+      if (speaks) std::cerr << "voxprm: internal error: " << e.what() << "\n";
       return 3;
     }
   }
