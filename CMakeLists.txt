@@ -82,7 +82,12 @@ endif()
 if(VOXPRM_MPI)
   message(STATUS "voxprm: MPI sweeps ON (${MPIEXEC_EXECUTABLE})")
 else()
-  message(STATUS "voxprm: MPI sweeps OFF (MPI ${MPI_CXX_FOUND}; bench refuses to run under mpirun)")
+  if(MPI_CXX_FOUND)
+    set(why "VOXPRM_MPI=OFF")
+  else()
+    set(why "no MPI found")
+  endif()
+  message(STATUS "voxprm: MPI sweeps OFF (${why}; bench refuses to run under mpirun)")
 endif()
 
 # voxprm_add_layer(name SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...): one library target per

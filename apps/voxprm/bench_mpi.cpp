@@ -55,8 +55,6 @@ namespace {
 [[maybe_unused]] constexpr int kTagRun = 1;
 [[maybe_unused]] constexpr int kTagFailed = 2;
 
-void nap() { std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
-
 /// Ends this process (and, through MPI_Abort, the job) after a failure: the partial outputs go
 /// as a signal's do, then one line, then the status. A second caller waits for the end.
 [[noreturn]] void endJob([[maybe_unused]] bool mpi, int status, const std::string& line) {
@@ -73,6 +71,8 @@ void nap() { std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
 }
 
 #ifdef VOXPRM_HAVE_MPI
+void nap() { std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+
 void waitLazily(MPI_Request& request) {
   for (int done = 0;;) {
     MPI_Test(&request, &done, MPI_STATUS_IGNORE);
