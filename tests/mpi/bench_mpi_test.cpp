@@ -1,9 +1,9 @@
 // `voxprm bench` under `mpirun -n 2` against the same bench in one process: the same runs.csv
 // rows in the same order (the clock's columns aside), the same summary.md but for its times,
 // the same saved paths, every problem's OMPL log; a job stopped by SIGTERM leaves whole rows and
-// no temporary file, and --resume under mpirun then runs only the missing runs; bad input is one
-// voxprm line and status 2. Every test exits 77 (ctest: skipped) when this build has no MPI or
-// mpirun is missing.
+// no temporary file, and --resume under mpirun then runs only the missing runs; bad input, and
+// a failure on another rank mid-sweep, are one voxprm line (rank 0's) and status 2. Every test
+// exits 77 (ctest: skipped) when this build has no MPI or mpirun is missing.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -77,7 +77,7 @@ std::vector<std::vector<std::string>> rowsBarTiming(const fs::path& dir) {
   for (std::size_t r = 1; r < rows.size(); ++r) {
     EXPECT_EQ(rows[r].size(), rows[0].size()) << "row " << r << " of " << dir;
     for (std::size_t c = 0; c < rows[0].size() && c < rows[r].size(); ++c)
-      if (timing(rows[0][c])) rows[r][c] = "-";
+      if (timing(rows[0][c])) rows[r][c].clear();  // (not = "-": GCC 12's -Wrestrict misfires)
   }
   return rows;
 }
@@ -285,6 +285,45 @@ TEST(BenchMpi, BadInputIsOneLineAndStatus2) {
   ASSERT_EQ(resume_lines.size(), 1u) << resume.err;
   EXPECT_TRUE(resume_lines[0].starts_with("voxprm: error: --resume: ")) << resume_lines[0];
   EXPECT_EQ(slurp(dir / "runs.csv"), "not,a,header\n");
+}
+
+TEST(BenchMpi, AnotherRanksFailureIsOneLineFromRankZero) {
+  // Two app contexts in two working folders: the relative cfg is there for rank 0 only (as on
+  // a host without the data), so rank 1 fails once the sweep has started.
+  const fs::path here = testing::scratchDir() / "rank-fail-0";
+  const fs::path there = testing::scratchDir() / "rank-fail-1";
+  fs::create_directories(here);
+  fs::create_directories(there);
+  for (const char* f : {"Easy.cfg", "Easy_env.dae", "Easy_robot.dae"})
+    fs::copy_file(kData / f, here / f, fs::copy_options::overwrite_existing);
+  const std::string args = "bench Easy.cfg --no-ompl --runs 2 --seed 5 --time-limit " +
+                           testing::scaledSeconds(20) + " --ours uniform --threads 1 -q";
+  const std::string cli = testing::quoted(VOXPRM_CLI_PATH);
+  const auto err_file = testing::scratchDir() / "rank_fail_stderr.txt";
+  // Built by appending: GCC 12's -Wrestrict misfires on the chain of + here.
+  std::string cmd = "timeout -k 10 300 ";
+  cmd.append(VOXPRM_MPIEXEC).append(" --allow-run-as-root --oversubscribe");
+  for (const fs::path& wdir : {here, there})
+    cmd.append(wdir == here ? " -n 1 --wdir " : " : -n 1 --wdir ")
+        .append(testing::quoted(wdir))
+        .append(" ")
+        .append(cli)
+        .append(" ")
+        .append(args);
+  cmd.append(" >/dev/null 2>").append(testing::quoted(err_file));
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 2);
+  const std::string err = slurp(err_file);
+  const auto lines = voxprmLines(err);
+  ASSERT_EQ(lines.size(), 1u) << err;
+  EXPECT_EQ(lines[0], "voxprm: error: rank 1: cannot read problem file 'Easy.cfg': no such file");
+  // Rank 0 alone wrote, whole rows only, no temporary file; rank 1's folder has no output.
+  const fs::path out = here / "bench-out";
+  for (const auto& row : readCsv(slurp(out / "runs.csv")))
+    EXPECT_EQ(row.size(), readCsv(slurp(out / "runs.csv"))[0].size());
+  for (const std::string& f : files(out)) EXPECT_EQ(f.find(".tmp."), std::string::npos) << f;
+  EXPECT_FALSE(fs::exists(there / "bench-out"));
 }
 
 }  // namespace
