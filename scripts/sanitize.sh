@@ -22,8 +22,11 @@ jobs_list=("$@")
 # -O1 keeps the instrumented tests fast enough; -g1 gives file:line in the reports.
 # The Python module is off: an instrumented extension needs the sanitizer runtime preloaded into
 # the (uninstrumented) interpreter, and CPython's own allocations then swamp LeakSanitizer.
+# MPI is off too: Open MPI keeps allocations it never frees, which LeakSanitizer would report in
+# every bench test; the MPI sweep is tested in scripts/test.sh's build, and the sanitizer build
+# tests the refusal to run under a launcher without it.
 common=(-G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
-        -DVOXPRM_BUILD_BENCH=OFF -DVOXPRM_BUILD_PYTHON=OFF
+        -DVOXPRM_BUILD_BENCH=OFF -DVOXPRM_BUILD_PYTHON=OFF -DVOXPRM_MPI=OFF
         "-DVOXPRM_WERROR=${VOXPRM_SANITIZE_WERROR:-OFF}")
 
 # A sanitizer report exits 86, never 1 or 2, which the CLI tests read as "no solution" / "bad
