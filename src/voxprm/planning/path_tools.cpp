@@ -4,7 +4,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <optional>
 #include <set>
 #include <utility>
@@ -148,26 +147,25 @@ std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose
         options.attempts > 0 ? options.attempts : std::max<std::size_t>(10, 2 * path.size());
     const std::size_t give_up =
         options.attempts > 0 ? tries : std::max<std::size_t>(5, path.size());
+    // Runs `attempt(a, b, total)` on random pairs of points until the tries or the failures in
+    // a row run out; it says whether it changed the path.
+    const auto tryPairs = [&](auto&& attempt) {
+      for (std::size_t k = 0, failed = 0; k < tries && failed < give_up && path.size() > 2; ++k) {
+        const double total = lengths();
+        const auto ab = pick(total);
+        failed = ab && attempt(ab->first, ab->second, total) ? 0 : failed + 1;
+      }
+    };
     // (1) Straight shortcuts between points on the path.
-    for (std::size_t k = 0, failed = 0; k < tries && failed < give_up && path.size() > 2;
-         ++k, ++failed) {
-      const double total = lengths();
-      const auto ab = pick(total);
-      if (!ab) continue;
-      const auto& [a, b] = *ab;
-      if (space.distance(a.pose, b.pose) >= (arcOf(b) - arcOf(a)) - 1e-9 * total) continue;
-      if (a.t > 0 && !checker.isValid(a.pose)) continue;
-      if (!motion(a.pose, b.pose)) continue;  // checks b too
+    tryPairs([&](const PathPoint& a, const PathPoint& b, double total) {
+      if (space.distance(a.pose, b.pose) >= (arcOf(b) - arcOf(a)) - 1e-9 * total) return false;
+      if (a.t > 0 && !checker.isValid(a.pose)) return false;
+      if (!motion(a.pose, b.pose)) return false;  // checks b too
       splice(a, b, {});
-      failed = std::numeric_limits<std::size_t>::max();  // + 1 = 0
-    }
+      return true;
+    });
     // (2) Partial shortcuts: one component straight across the stretch.
-    for (std::size_t k = 0, failed = 0; k < tries && failed < give_up && path.size() > 2;
-         ++k, ++failed) {
-      const double total = lengths();
-      const auto ab = pick(total);
-      if (!ab) continue;
-      const auto& [a, b] = *ab;
+    tryPairs([&](const PathPoint& a, const PathPoint& b, double total) {
       const bool position = rng.below(2) == 0;
       const double s1 = arcOf(a), s2 = arcOf(b);
       std::vector<Pose> middle;
@@ -181,28 +179,24 @@ std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose
           x.q = slerp(a.pose.q, b.pose.q, f);
         middle.push_back(x);
       }
-      double old_len = s2 - s1, new_len = 0.0;
+      double new_len = 0.0;
       const Pose* prev = &a.pose;
       for (const Pose& x : middle) {
         new_len += space.distance(*prev, x);
         prev = &x;
       }
       new_len += space.distance(*prev, b.pose);
-      if (new_len >= old_len - 1e-9 * total) continue;
-      if (a.t > 0 && !checker.isValid(a.pose)) continue;
-      bool ok = true;
+      if (new_len >= (s2 - s1) - 1e-9 * total) return false;
+      if (a.t > 0 && !checker.isValid(a.pose)) return false;
       prev = &a.pose;
       for (const Pose& x : middle) {
-        if (!motion(*prev, x)) {
-          ok = false;
-          break;
-        }
+        if (!motion(*prev, x)) return false;
         prev = &x;
       }
-      if (!ok || !motion(*prev, b.pose)) continue;
+      if (!motion(*prev, b.pose)) return false;
       splice(a, b, std::move(middle));
-      failed = std::numeric_limits<std::size_t>::max();  // + 1 = 0
-    }
+      return true;
+    });
     // (3) The greedy pass over the states.
     for (std::size_t i = 0; i + 2 < path.size();) {
       if (checker.checkEdge(path[i], path[i + 2]) &&
@@ -215,6 +209,14 @@ std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose
     if (lengths() > before * (1 - 1e-3)) break;
   }
   return path;
+}
+
+bool simplifyChecked(const CollisionChecker& checker, std::vector<Pose>& path, Rng& rng,
+                     const SimplifyOptions& options, unsigned threads) {
+  std::vector<Pose> simple = simplifyPath(checker, path, rng, options);
+  if (!invalidSegments(checker, simple, options.segment_scale, threads).empty()) return false;
+  path = std::move(simple);
+  return true;
 }
 
 std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,

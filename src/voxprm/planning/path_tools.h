@@ -63,6 +63,13 @@ struct SimplifyOptions {
                                              std::vector<Pose> path, Rng& rng,
                                              const SimplifyOptions& options);
 
+/// simplifyPath, then the result re-checked whole by invalidSegments at options.segment_scale
+/// (a piece of a segment cut at a new point is checked at other states than before): `path`
+/// becomes the simplified path when that passes, else stays as it was.
+/// @return whether `path` was replaced
+bool simplifyChecked(const CollisionChecker& checker, std::vector<Pose>& path, Rng& rng,
+                     const SimplifyOptions& options, unsigned threads);
+
 /// Indices i of the segments path[i] -> path[i+1] that fail checkMotion(.., segment_scale),
 /// in increasing order; empty when the whole path is valid. The first state is not checked
 /// here (checkMotion assumes it valid; every later state is checked as some segment's end).

@@ -190,17 +190,14 @@ bool RrtConnect::finishPath(std::uint32_t a, std::uint32_t b, PlanStats& stats,
   Rng rng = query_root_.fork(queries_++);
   std::vector<Pose> smooth = shortcutPath(checker_, raw, rng, config_.shortcut_attempts);
   if (invalidSegments(checker_, smooth, config_.revalidate_scale, config_.threads).empty()) {
-    // Simplified from a path valid at the fine scale, checking each new motion at it too; the
-    // whole is re-checked once more (a piece of a segment cut at a new point is checked at other
-    // states than before), and the shortcut path kept if it fails.
+    // Simplified from a path valid at the fine scale, each new motion checked at it too, and
+    // re-checked whole; the shortcut path stays if that fails.
     if (config_.simplify_rounds > 0) {
       const Stopwatch simplifying;
-      std::vector<Pose> simple = simplifyPath(
-          checker_, smooth, rng,
-          {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale});
-      if (invalidSegments(checker_, simple, config_.revalidate_scale, config_.threads).empty())
-        smooth = std::move(simple);
-      else
+      if (!simplifyChecked(
+              checker_, smooth, rng,
+              {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale},
+              config_.threads))
         ++stats.rejected_paths;
       stats.simplify_s += simplifying.seconds();
     }
