@@ -203,6 +203,29 @@ TEST_P(PlannerContract, NeverReturnsAPathThatFailsTheFineCheck) {
   EXPECT_GT(r.stats.rejected_paths, 0u);
 }
 
+// simplify_rounds: the same roadmap and shortcut path (the simplification runs after them), then
+// a path no longer than it, valid at the fine resolution, its time counted in simplify_s; the
+// same seed gives the same simplified path.
+TEST_P(PlannerContract, SimplifiesTheShortcutPathWithoutLengtheningIt) {
+  const auto p = testing::boxWithSlot();
+  PlannerConfig plain;
+  plain.seed = 5;
+  plain.threads = 1;
+  PlannerConfig simplified = plain;
+  simplified.simplify_rounds = 3;
+  const PlanResult a = plannerFor(GetParam(), p, plain)->solve(Deadline(kGenerous));
+  const PlanResult b = plannerFor(GetParam(), p, simplified)->solve(Deadline(kGenerous));
+  const PlanResult c = plannerFor(GetParam(), p, simplified)->solve(Deadline(kGenerous));
+  expectValidSolution(a, p);
+  expectValidSolution(b, p);
+  EXPECT_EQ(a.stats.roadmap_vertices, b.stats.roadmap_vertices);
+  EXPECT_LE(b.stats.path_length, a.stats.path_length + 1e-12);
+  EXPECT_EQ(a.stats.simplify_s, 0.0);
+  EXPECT_GT(b.stats.simplify_s, 0.0);
+  EXPECT_LE(b.stats.simplify_s, b.stats.query_s);
+  EXPECT_TRUE(samePath(b.path, c.path));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract,
                          ::testing::Values("prm", "lazyprm", "prmstar", "rrtconnect"),
                          [](const auto& info) { return info.param; });
