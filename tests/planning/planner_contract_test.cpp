@@ -208,9 +208,7 @@ TEST_P(PlannerContract, NeverReturnsAPathThatFailsTheFineCheck) {
 // same seed gives the same simplified path.
 TEST_P(PlannerContract, SimplifiesTheShortcutPathWithoutLengtheningIt) {
   const auto p = testing::boxWithSlot();
-  PlannerConfig plain;
-  plain.seed = 5;
-  plain.threads = 1;
+  const PlannerConfig plain;
   PlannerConfig simplified = plain;
   simplified.simplify_rounds = 3;
   const PlanResult a = plannerFor(GetParam(), p, plain)->solve(Deadline(kGenerous));
