@@ -101,6 +101,13 @@ TEST(PathTools, SimplifyKeepsThePathValidAndShortensItDeterministically) {
           << "seed " << seed << " segment " << i;
       EXPECT_TRUE(p.checker->checkMotion(out[i], out[i + 1], 0.1)) << "seed " << seed;
     }
+    // simplifyChecked: the same path (the same draws), which passes the whole re-check.
+    Rng checked_rng(seed);
+    std::vector<Pose> checked = path;
+    ASSERT_TRUE(simplifyChecked(*p.checker, checked, checked_rng, options)) << "seed " << seed;
+    ASSERT_EQ(checked.size(), out.size());
+    for (std::size_t i = 0; i < out.size(); ++i) EXPECT_EQ(checked[i].p, out[i].p);
+    EXPECT_TRUE(invalidSegments(*p.checker, checked, 0.1, 2).empty());
   }
 }
 

@@ -99,11 +99,15 @@ PathPoint pointAt(const Se3Space& space, const std::vector<Pose>& path,
   return {i, t, space.interpolate(path[i], path[i + 1], t)};
 }
 
-}  // namespace
-
-std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose> path, Rng& rng,
-                               const SimplifyOptions& options) {
+/// simplifyPath, and in `exact` per segment of the result whether it was checked as it is (an
+/// input segment, or a new motion), or is a piece of an input or new segment cut at a new point
+/// (0): one checked at other states than its own.
+std::vector<Pose> simplifyTracked(const CollisionChecker& checker, std::vector<Pose> path, Rng& rng,
+                                  const SimplifyOptions& options,
+                                  std::vector<std::uint8_t>& exact) {
   using Diff = std::vector<Pose>::difference_type;
+  using FlagDiff = std::vector<std::uint8_t>::difference_type;
+  exact.assign(path.empty() ? 0 : path.size() - 1, 1);
   const Se3Space& space = checker.space();
   std::vector<double> c;
   const auto lengths = [&] {
@@ -132,13 +136,26 @@ std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose
     return c[p.seg] + p.t * (p.seg + 1 < c.size() ? c[p.seg + 1] - c[p.seg] : 0.0);
   };
   // Replaces the stretch from a to b with `middle` (the states after a, up to and without b).
+  // The new motions (a through middle to b) are exact; the pieces of the segments cut at a
+  // and b are not.
   const auto splice = [&](const PathPoint& a, const PathPoint& b, std::vector<Pose> middle) {
     std::vector<Pose> out(path.begin(), path.begin() + static_cast<Diff>(a.seg + 1));
-    if (a.t > 0) out.push_back(a.pose);
+    std::vector<std::uint8_t> flags(exact.begin(), exact.begin() + static_cast<FlagDiff>(a.seg));
+    if (a.t > 0) {
+      out.push_back(a.pose);
+      flags.push_back(0);
+    }
     out.insert(out.end(), middle.begin(), middle.end());
-    if (b.t > 0) out.push_back(b.pose);
-    out.insert(out.end(), path.begin() + static_cast<Diff>(b.seg + (b.t > 0 ? 1 : 0)), path.end());
+    flags.insert(flags.end(), middle.size() + 1, 1);
+    if (b.t > 0) {
+      out.push_back(b.pose);
+      flags.push_back(0);
+    }
+    const std::size_t rest = b.seg + (b.t > 0 ? 1 : 0);
+    out.insert(out.end(), path.begin() + static_cast<Diff>(rest), path.end());
+    flags.insert(flags.end(), exact.begin() + static_cast<FlagDiff>(rest), exact.end());
     path = std::move(out);
+    exact = std::move(flags);
   };
   for (unsigned round = 0; round < options.rounds && path.size() > 2; ++round) {
     const double before = lengths();
@@ -201,20 +218,36 @@ std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose
     for (std::size_t i = 0; i + 2 < path.size();) {
       if (checker.checkEdge(path[i], path[i + 2]) &&
           (options.segment_scale >= 1.0 ||
-           checker.checkMotion(path[i], path[i + 2], options.segment_scale)))
+           checker.checkMotion(path[i], path[i + 2], options.segment_scale))) {
         path.erase(path.begin() + static_cast<Diff>(i + 1));
-      else
+        exact[i] = 1;  // the new motion
+        exact.erase(exact.begin() + static_cast<FlagDiff>(i + 1));
+      } else {
         ++i;
+      }
     }
     if (lengths() > before * (1 - 1e-3)) break;
   }
   return path;
 }
 
+}  // namespace
+
+std::vector<Pose> simplifyPath(const CollisionChecker& checker, std::vector<Pose> path, Rng& rng,
+                               const SimplifyOptions& options) {
+  std::vector<std::uint8_t> exact;
+  return simplifyTracked(checker, std::move(path), rng, options, exact);
+}
+
 bool simplifyChecked(const CollisionChecker& checker, std::vector<Pose>& path, Rng& rng,
-                     const SimplifyOptions& options, unsigned threads) {
-  std::vector<Pose> simple = simplifyPath(checker, path, rng, options);
-  if (!invalidSegments(checker, simple, options.segment_scale, threads).empty()) return false;
+                     const SimplifyOptions& options) {
+  std::vector<std::uint8_t> exact;
+  std::vector<Pose> simple = simplifyTracked(checker, path, rng, options, exact);
+  // The input's segments and the new motions passed at the scale already (the same states as
+  // invalidSegments checks); the cut pieces are checked at their own states here.
+  for (std::size_t i = 0; i + 1 < simple.size(); ++i)
+    if (exact[i] == 0 && !checker.checkMotion(simple[i], simple[i + 1], options.segment_scale))
+      return false;
   path = std::move(simple);
   return true;
 }

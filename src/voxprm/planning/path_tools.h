@@ -63,12 +63,14 @@ struct SimplifyOptions {
                                              std::vector<Pose> path, Rng& rng,
                                              const SimplifyOptions& options);
 
-/// simplifyPath, then the result re-checked whole by invalidSegments at options.segment_scale
-/// (a piece of a segment cut at a new point is checked at other states than before): `path`
-/// becomes the simplified path when that passes, else stays as it was.
+/// simplifyPath of a path valid at options.segment_scale (as invalidSegments checks), then the
+/// pieces of segments cut at new points re-checked at that scale (the input's segments and the
+/// new motions were checked at it as they are; a cut piece at other states than its own):
+/// `path` becomes the simplified path when they pass, else stays as it was. So the result
+/// passes invalidSegments at the scale whenever the input did.
 /// @return whether `path` was replaced
 bool simplifyChecked(const CollisionChecker& checker, std::vector<Pose>& path, Rng& rng,
-                     const SimplifyOptions& options, unsigned threads);
+                     const SimplifyOptions& options);
 
 /// Indices i of the segments path[i] -> path[i+1] that fail checkMotion(.., segment_scale),
 /// in increasing order; empty when the whole path is valid. The first state is not checked

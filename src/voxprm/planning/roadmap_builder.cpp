@@ -564,8 +564,7 @@ RoadmapBuilder::QueryOutcome RoadmapBuilder::findPath(std::uint32_t from, std::u
         const Stopwatch simplifying;
         if (!simplifyChecked(
                 checker_, smooth, rng,
-                {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale},
-                config_.threads))
+                {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale}))
           ++stats.rejected_paths;
         stats.simplify_s += simplifying.seconds();
       }

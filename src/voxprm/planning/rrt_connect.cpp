@@ -196,8 +196,7 @@ bool RrtConnect::finishPath(std::uint32_t a, std::uint32_t b, PlanStats& stats,
       const Stopwatch simplifying;
       if (!simplifyChecked(
               checker_, smooth, rng,
-              {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale},
-              config_.threads))
+              {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale}))
         ++stats.rejected_paths;
       stats.simplify_s += simplifying.seconds();
     }
