@@ -1078,13 +1078,32 @@ int ownerOf(const BenchRanks& ranks, const BenchPlan& plan, std::size_t index) {
   return ranks.owner(index / plan.configs.size(), index % plan.configs.size());
 }
 
-/// Runs, in planned order, the planned runs that `todo` marks ('1' at 1 + their index) and
-/// that are this rank's, handing each to `finished` with its index as it ends.
-void runShare(const BenchOptions& o, const BenchPlan& plan, const std::string& todo,
+/// Which planned runs are to run (1) and which runs.csv has (0), by planned index.
+using Todo = std::vector<std::uint8_t>;
+
+/// Rank 0's word to the other ranks after its set-up: "K" then a '0' or '1' per planned run. An
+/// empty word says the set-up failed (rank 0 prints why).
+std::string todoWord(const Todo& todo) {
+  std::string word = "K";
+  for (std::uint8_t t : todo) word.push_back(t != 0 ? '1' : '0');
+  return word;
+}
+
+/// The word's runs; nullopt for the empty word.
+std::optional<Todo> todoOfWord(const std::string& word) {
+  if (word.empty()) return std::nullopt;
+  Todo todo;
+  for (std::size_t i = 1; i < word.size(); ++i) todo.push_back(word[i] == '1' ? 1 : 0);
+  return todo;
+}
+
+/// Runs, in planned order, the planned runs that `todo` marks and that are this rank's, handing
+/// each to `finished` with its index as it ends.
+void runShare(const BenchOptions& o, const BenchPlan& plan, const Todo& todo,
               const BenchRanks& ranks, const std::function<void(std::size_t, Run)>& finished) {
   const std::size_t per_problem = static_cast<std::size_t>(o.runs) * plan.configs.size();
   auto mine = [&](std::size_t index) {
-    return todo[1 + index] == '1' && ownerOf(ranks, plan, index) == ranks.rank();
+    return todo[index] != 0 && ownerOf(ranks, plan, index) == ranks.rank();
   };
   for (std::size_t p = 0; p < plan.problems.size(); ++p) {
     const std::size_t first = p * per_problem;
@@ -1240,14 +1259,14 @@ std::pair<std::size_t, Run> runOfBytes(const std::string& bytes) {
 /// and sends each run to rank 0 as it ends. Returns the exit status (2 when rank 0's set-up
 /// failed: rank 0 printed why); a failure here goes to rank 0, which prints it and ends the job.
 int runBenchRank(const BenchOptions& o, BenchRanks& ranks) {
-  const std::string todo = ranks.broadcast("");
-  if (todo.empty()) return kExitBadInput;
+  const std::optional<Todo> todo = todoOfWord(ranks.broadcast(""));
+  if (!todo) return kExitBadInput;
   try {
     const BenchPlan plan = planBench(o);
-    if (todo.size() != 1 + plan.keys.size())
-      throw std::logic_error("bench: rank 0 planned " + std::to_string(todo.size() - 1) +
+    if (todo->size() != plan.keys.size())
+      throw std::logic_error("bench: rank 0 planned " + std::to_string(todo->size()) +
                              " runs, this rank " + std::to_string(plan.keys.size()));
-    runShare(o, plan, todo, ranks, [&](std::size_t index, Run r) {
+    runShare(o, plan, *todo, ranks, [&](std::size_t index, Run r) {
       if (!o.save_paths) {
         r.path.clear();
         r.raw_path.clear();
@@ -1273,7 +1292,7 @@ BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
   const std::filesystem::path csv_path = dir / "runs.csv";
   std::optional<OutputFolder> folder;
   std::optional<AppendFile> csv;
-  std::string todo = "K";  // the word to the other ranks: a byte per planned run, '1' to run
+  Todo todo;
   try {
     plan = planBench(o);
     folder.emplace("--out-dir", o.out_dir);
@@ -1282,7 +1301,7 @@ BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
     report.resumed = report.runs.size();
     std::set<RunKey> done;
     for (const Run& r : report.runs) done.insert(keyOf(r));
-    for (const RunKey& key : plan.keys) todo.push_back(done.contains(key) ? '0' : '1');
+    for (const RunKey& key : plan.keys) todo.push_back(done.contains(key) ? 0 : 1);
 
     std::error_code ec;
     const bool fresh = keep_bytes == 0;
@@ -1302,12 +1321,12 @@ BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
     (void)ranks.broadcast("");  // the other ranks end with status 2; main prints the line
     throw;
   }
-  (void)ranks.broadcast(todo);
+  (void)ranks.broadcast(todoWord(todo));
   const std::uintmax_t kept_bytes = csv->size();  // the header and the rows --resume kept
 
   std::size_t total = 0, theirs = 0;
   for (std::size_t i = 0; i < plan.keys.size(); ++i)
-    if (todo[1 + i] == '1') {
+    if (todo[i] != 0) {
       ++total;
       if (ownerOf(ranks, plan, i) != 0) ++theirs;
     }

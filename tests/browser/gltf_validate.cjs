@@ -7,26 +7,12 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { spawnSync } = require('child_process');
 
-function arg(name) {
-  const i = process.argv.indexOf(name);
-  if (i < 0 || i + 1 >= process.argv.length) throw new Error(`missing ${name}`);
-  return process.argv[i + 1];
-}
-let validator;
-try {
-  validator = require('gltf-validator');
-} catch (e) {
-  console.log('gltf validator skipped: gltf-validator not found (' + e.message + ')');
-  process.exit(77);
-}
+const { arg, run, requireOrSkip } = require('./common.cjs');
+
+const validator = requireOrSkip('gltf validator', 'gltf-validator');
 const out = arg('--out');
 fs.mkdirSync(out, { recursive: true });
-function run(exe, args) {
-  const r = spawnSync(exe, args, { encoding: 'utf8' });
-  if (r.status !== 0) throw new Error(`${exe} ${args.join(' ')} failed (${r.status}): ${r.stderr}`);
-}
 
 (async () => {
   run(arg('--fixture'), [path.join(out, 'synthetic.html'), path.join(out, 'synthetic.json'), out]);

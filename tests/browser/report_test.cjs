@@ -20,27 +20,13 @@ const path = require('path');
 const { spawnSync } = require('child_process');
 const { pathToFileURL } = require('url');
 
-function arg(name) {
-  const i = process.argv.indexOf(name);
-  if (i < 0 || i + 1 >= process.argv.length) throw new Error(`missing ${name}`);
-  return process.argv[i + 1];
-}
+const { arg, chromiumOrSkip } = require('./common.cjs');
 
 const chromiumPath = arg('--chromium');
 const voxprm = arg('--voxprm');
 const data = arg('--data');
 const out = arg('--out');
-if (!fs.existsSync(chromiumPath)) {
-  console.log(`browser.report skipped: ${chromiumPath} not found`);
-  process.exit(77);
-}
-let chromium;
-try {
-  ({ chromium } = require('playwright-core'));
-} catch (e) {
-  console.log('browser.report skipped: playwright-core not found (' + e.message + ')');
-  process.exit(77);
-}
+const chromium = chromiumOrSkip('browser.report', chromiumPath);
 fs.mkdirSync(out, { recursive: true });
 
 // The bench: with OMPL's rows when this voxprm has OMPL.

@@ -17,38 +17,17 @@ const fs = require('fs');
 const os = require('os');
 const path = require('path');
 const zlib = require('zlib');
-const { spawnSync } = require('child_process');
 const { pathToFileURL } = require('url');
 
-function arg(name) {
-  const i = process.argv.indexOf(name);
-  if (i < 0 || i + 1 >= process.argv.length) throw new Error(`missing ${name}`);
-  return process.argv[i + 1];
-}
+const { arg, run, chromiumOrSkip } = require('./common.cjs');
 
 const chromiumPath = arg('--chromium');
 const voxprm = arg('--voxprm');
 const fixture = arg('--fixture');
 const data = arg('--data');
 const out = arg('--out');
-if (!fs.existsSync(chromiumPath)) {
-  console.log(`browser.viewer skipped: ${chromiumPath} not found`);
-  process.exit(77);
-}
-let chromium;
-try {
-  ({ chromium } = require('playwright-core'));
-} catch (e) {
-  console.log('browser.viewer skipped: playwright-core not found (' + e.message + ')');
-  process.exit(77);
-}
+const chromium = chromiumOrSkip('browser.viewer', chromiumPath);
 fs.mkdirSync(out, { recursive: true });
-
-function run(exe, args) {
-  const r = spawnSync(exe, args, { encoding: 'utf8' });
-  if (r.status !== 0) throw new Error(`${exe} ${args.join(' ')} failed (${r.status}): ${r.stderr}`);
-  return r.stdout;
-}
 
 // ---- A minimal PNG decoder (8-bit RGB / RGBA, non-interlaced: what chromium writes). ----
 function decodePng(buf) {

@@ -123,6 +123,9 @@ TEST(PathTools, SimplifyStraightensAFreePathAndZeroRoundsKeepIt) {
   ASSERT_EQ(out.size(), 2U);
   EXPECT_DOUBLE_EQ(pathLength(p.checker->space(), out),
                    p.checker->space().distance(path.front(), path.back()));
+  // A fixed number of tries per step reaches it too.
+  Rng fixed(3);
+  EXPECT_EQ(simplifyPath(*p.checker, path, fixed, {.rounds = 5, .attempts = 30}).size(), 2U);
   Rng rng0(3);
   EXPECT_EQ(simplifyPath(*p.checker, path, rng0, {.rounds = 0}).size(), path.size());
 }

@@ -117,26 +117,28 @@ function xAxis() {
   };
 }
 
+// A box of the data's five numbers (bench_report.h), whiskers at the extremes and every run a
+// dot; null without one (no solved run).
+function boxOf(b) {
+  if (!b) return null;
+  return {
+    min: b.min,
+    q1: b.q1,
+    median: b.median,
+    q3: b.q3,
+    max: b.max,
+    whiskerMin: b.min,
+    whiskerMax: b.max,
+    items: b.values,
+    outliers: [],
+  };
+}
+
+const BOX_STYLE = { itemRadius: 2.5, itemStyle: 'circle', itemBackgroundColor: 'rgba(0,0,0,0.45)', outlierRadius: 0 };
+
 function timeChart(canvas, problem, rows) {
   const labels = rows.map((r) => r.config.label);
-  const datasets = [
-    configDataset(
-      rows,
-      'boxplot',
-      (r) => ({
-        min: r.time_s.min,
-        q1: r.time_s.q1,
-        median: r.time_s.median,
-        q3: r.time_s.q3,
-        max: r.time_s.max,
-        whiskerMin: r.time_s.min,
-        whiskerMax: r.time_s.max,
-        items: r.time_s.values,
-        outliers: [],
-      }),
-      { itemRadius: 2.5, itemStyle: 'circle', itemBackgroundColor: 'rgba(0,0,0,0.45)', outlierRadius: 0 },
-    ),
-  ];
+  const datasets = [configDataset(rows, 'boxplot', (r) => boxOf(r.time_s), BOX_STYLE)];
   datasets.push({
     type: 'line',
     label: `time limit (${fmtSeconds(problem.time_limit_s)})`,
@@ -244,27 +246,7 @@ function successChart(canvas, problem, rows) {
 
 function lengthChart(canvas, problem, rows) {
   const labels = rows.map((r) => r.config.label);
-  const datasets = [
-    configDataset(
-      rows,
-      'boxplot',
-      (r) =>
-        r.path_length
-          ? {
-              min: r.path_length.min,
-              q1: r.path_length.q1,
-              median: r.path_length.median,
-              q3: r.path_length.q3,
-              max: r.path_length.max,
-              whiskerMin: r.path_length.min,
-              whiskerMax: r.path_length.max,
-              items: r.path_length.values,
-              outliers: [],
-            }
-          : null,
-      { itemRadius: 2.5, itemBackgroundColor: 'rgba(0,0,0,0.45)', outlierRadius: 0 },
-    ),
-  ];
+  const datasets = [configDataset(rows, 'boxplot', (r) => boxOf(r.path_length), BOX_STYLE)];
   return new Chart(canvas, {
     data: { labels, datasets },
     options: {

@@ -252,6 +252,17 @@ bool simplifyChecked(const CollisionChecker& checker, std::vector<Pose>& path, R
   return true;
 }
 
+void simplifyFound(const CollisionChecker& checker, const PlannerConfig& config,
+                   std::vector<Pose>& path, Rng& rng, PlanStats& stats) {
+  if (config.simplify_rounds == 0) return;
+  const Stopwatch simplifying;
+  if (!simplifyChecked(
+          checker, path, rng,
+          {.rounds = config.simplify_rounds, .segment_scale = config.revalidate_scale}))
+    ++stats.rejected_paths;
+  stats.simplify_s += simplifying.seconds();
+}
+
 std::vector<std::size_t> invalidSegments(const CollisionChecker& checker,
                                          const std::vector<Pose>& path, double segment_scale,
                                          unsigned threads) {

@@ -5,6 +5,7 @@
 
 #include "voxprm/collision/collision_checker.h"
 #include "voxprm/core/rng.h"
+#include "voxprm/planning/planner.h"
 
 namespace voxprm {
 
@@ -71,6 +72,13 @@ struct SimplifyOptions {
 /// @return whether `path` was replaced
 bool simplifyChecked(const CollisionChecker& checker, std::vector<Pose>& path, Rng& rng,
                      const SimplifyOptions& options);
+
+/// The planners' step after a shortcut path passed the fine re-check: config.simplify_rounds
+/// rounds of simplifyChecked at config.revalidate_scale (nothing when 0). A simplification that
+/// fails its re-check (`path` stays the shortcut one) counts in stats.rejected_paths; the time
+/// goes to stats.simplify_s. @pre path valid at config.revalidate_scale
+void simplifyFound(const CollisionChecker& checker, const PlannerConfig& config,
+                   std::vector<Pose>& path, Rng& rng, PlanStats& stats);
 
 /// Indices i of the segments path[i] -> path[i+1] that fail checkMotion(.., segment_scale),
 /// in increasing order; empty when the whole path is valid. The first state is not checked

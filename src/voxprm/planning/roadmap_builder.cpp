@@ -558,16 +558,7 @@ RoadmapBuilder::QueryOutcome RoadmapBuilder::findPath(std::uint32_t from, std::u
     std::vector<Pose> smooth = shortcutPath(checker_, raw, rng, config_.shortcut_attempts);
     if (invalidSegments(checker_, smooth, config_.revalidate_scale, config_.threads).empty()) {
       stats.roadmap_path_length = pathLength(checker_.space(), raw);
-      // Simplified from a path valid at the fine scale, each new motion checked at it too, and
-      // re-checked whole; the shortcut path stays if that fails.
-      if (config_.simplify_rounds > 0) {
-        const Stopwatch simplifying;
-        if (!simplifyChecked(
-                checker_, smooth, rng,
-                {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale}))
-          ++stats.rejected_paths;
-        stats.simplify_s += simplifying.seconds();
-      }
+      simplifyFound(checker_, config_, smooth, rng, stats);
       path = std::move(smooth);
       return QueryOutcome::kFound;
     }

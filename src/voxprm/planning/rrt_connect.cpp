@@ -190,16 +190,7 @@ bool RrtConnect::finishPath(std::uint32_t a, std::uint32_t b, PlanStats& stats,
   Rng rng = query_root_.fork(queries_++);
   std::vector<Pose> smooth = shortcutPath(checker_, raw, rng, config_.shortcut_attempts);
   if (invalidSegments(checker_, smooth, config_.revalidate_scale, config_.threads).empty()) {
-    // Simplified from a path valid at the fine scale, each new motion checked at it too, and
-    // re-checked whole; the shortcut path stays if that fails.
-    if (config_.simplify_rounds > 0) {
-      const Stopwatch simplifying;
-      if (!simplifyChecked(
-              checker_, smooth, rng,
-              {.rounds = config_.simplify_rounds, .segment_scale = config_.revalidate_scale}))
-        ++stats.rejected_paths;
-      stats.simplify_s += simplifying.seconds();
-    }
+    simplifyFound(checker_, config_, smooth, rng, stats);
     path = std::move(smooth);
     return true;
   }
