@@ -9,8 +9,8 @@
 // unit quaternions; a voxel map's dims >= 1, finite origin, finite positive voxel size, and
 // fields of dims' product voxels. Round trip: written back by writeRoadmapFile, the file has the
 // input's size and differs from it in at most two payload bytes (the "has voxel map" and "has
-// medial distance" flags, read as != 0, are written as 1); read again and written again it gives
-// the same bytes.
+// medial distance" flags, read as != 0, are written as 1) when written in the version it was
+// read in; read again and written again it gives the same bytes.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -64,7 +64,8 @@ void checkContents(const voxprm::RoadmapFile& c) {
 /// The accepted `input` (file `file`) written back and read again.
 void roundTrip(const voxprm::RoadmapFile& c, const std::string& input) {
   const auto again = voxprm::fuzz::g_dir / "again.vxr";
-  voxprm::writeRoadmapFile(again, c);
+  // In the version it was read in, so that an older file comes back byte for byte.
+  voxprm::writeRoadmapFile(again, c, c.version);
   const std::string written = slurp(again);
   if (written.size() != input.size())
     fail("written back as " + std::to_string(written.size()) + " bytes, read from " +
@@ -80,7 +81,7 @@ void roundTrip(const voxprm::RoadmapFile& c, const std::string& input) {
       back.voxel_map.has_value() != c.voxel_map.has_value())
     fail("read back with other counts");
   const auto third = voxprm::fuzz::g_dir / "third.vxr";
-  voxprm::writeRoadmapFile(third, back);
+  voxprm::writeRoadmapFile(third, back, back.version);
   if (slurp(third) != written) fail("read back and written again, the bytes differ");
 }
 

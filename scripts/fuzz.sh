@@ -26,6 +26,9 @@ declare -A runs_of=([cfg_parse]=100000 [mesh_voxelize]=800 [edt_oracle]=10000 [n
   [roadmap_read]=170000 [path_read]=330000 [queries_read]=200000
   [sensor_ply]=140000 [sensor_pcd]=105000 [sensor_kitti]=135000 [sensor_tum]=160000
   [sensor_octomap]=70000)
+# Longest input per target: 4096 bytes, but a version-3 roadmap with landmarks (the smallest a
+# build writes is 4.6 KB) needs more.
+declare -A max_len_of=([roadmap_read]=6144)
 jobs=${VOXPRM_JOBS:-$(nproc)}
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] ||
@@ -67,7 +70,7 @@ for t in "${targets[@]}"; do
     budget=(-seed="$seed" -runs="${runs_of[$t]:-10000}" -max_total_time=600)
   fi
   if "$build/fuzz/voxprm_fuzz_$t" "$build/corpus/$t" "$seeds" "${budget[@]}" \
-    -timeout=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
+    -timeout=10 -rss_limit_mb=2048 -max_len="${max_len_of[$t]:-4096}" -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$t-" >"$log" 2>&1; then
     runs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -Eo '[0-9]+$' || echo "?")
     echo "fuzz: $t ok: $runs inputs in $((SECONDS - t1)) s, corpus $(ls "$build/corpus/$t" | wc -l) files" >&2

@@ -149,6 +149,7 @@ class Reader {
     if (n > static_cast<std::uint64_t>(end_ - p_) / sizeof(T))
       corrupt(std::string(what) + " runs past the end");
     std::vector<T> xs(n);
+    if (n == 0) return xs;  // memcpy's pointers must not be null, and an empty vector's may be
     std::memcpy(xs.data(), p_, n * sizeof(T));
     p_ += n * sizeof(T);
     return xs;
