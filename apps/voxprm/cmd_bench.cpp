@@ -72,6 +72,7 @@ struct BenchOptions {
   std::int64_t simplify{static_cast<std::int64_t>(PlannerConfig{}.simplify_rounds)};
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
                                 "maxclear", "medial",   "medial-band", "voxel"};
+  std::vector<std::string> planners{"prm"};  // voxprm's planners: rows voxprm-<planner>
   std::vector<std::string> ompl{"uniform", "gaussian", "obstacle", "bridge", "voxel"};
   bool ompl_given{false};  // --ompl on the command line (else its default runs only without
                            // --ompl-planners)
@@ -173,13 +174,15 @@ std::string omplPlannersHelp() {
 }
 
 struct Config {
-  std::string planner;  // "voxprm-prm", "ompl-prm" or "ompl-<planner>"
+  std::string planner;  // "voxprm-<planner>", "ompl-prm" or "ompl-<planner>"
   std::string sampler;  // "default": an OMPL planner's own sampling
   unsigned threads{1};  // voxprm's planner's threads; OMPL's planners 1
   [[nodiscard]] bool ompl() const { return planner.starts_with("ompl-"); }
   /// OMPL's own: OMPL's planner with OMPL's sampling (not voxprm's sampler inside OMPL).
   [[nodiscard]] bool omplOwn() const { return ompl() && sampler != "voxel"; }
   [[nodiscard]] std::string omplPlanner() const { return planner.substr(5); }
+  /// voxprm's planner's name (makePlanner), of a "voxprm-<planner>" row.
+  [[nodiscard]] std::string ourPlanner() const { return planner.substr(7); }
   [[nodiscard]] bool operator==(const Config&) const = default;
   [[nodiscard]] std::string label() const {
     return planner + " " + sampler + (ompl() ? "" : " t" + std::to_string(threads));
@@ -231,8 +234,9 @@ bool fineCheck(const CollisionChecker& checker, const std::vector<Pose>& path) {
   return true;
 }
 
-Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sampler, double limit,
-            std::uint64_t seed, unsigned threads, double rotation_weight, unsigned simplify) {
+Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& planner_name,
+            const std::string& sampler, double limit, std::uint64_t seed, unsigned threads,
+            double rotation_weight, unsigned simplify) {
   Run r;
   const CheckCounters checks0 = checker.counters();
   Stopwatch watch;
@@ -246,8 +250,8 @@ Run runOurs(const Problem& pb, const MeshChecker& checker, const std::string& sa
   pc.neighbor_rotation_weight = rotation_weight;
   pc.simplify_rounds = simplify;
   auto planner = makePlanner(
-      "prm", PlanningContext{&bound.checker(), pb.start, pb.goal, bound.allocator(), preprocess_s},
-      pc);
+      planner_name,
+      PlanningContext{&bound.checker(), pb.start, pb.goal, bound.allocator(), preprocess_s}, pc);
   const PlanResult res = planner->solve(Deadline(limit - preprocess_s));
   r.time_s = watch.seconds();
   r.rss_bytes = currentRssBytes();  // the roadmap still held
@@ -738,6 +742,7 @@ std::vector<Config> configsOf(const BenchOptions& o) {
   requireOutputFolder("--out-dir", o.out_dir);
   for (const auto& s : o.ours)
     requireKnown("sampler", s.substr(0, s.find(':')), samplerNames(), "--ours: ");
+  for (const auto& p : o.planners) requireKnown("planner", p, plannerNames(), "--planners: ");
   std::vector<Config> configs;
   auto add = [&](Config c) {
     if (std::find(configs.begin(), configs.end(), c) == configs.end()) configs.push_back(c);
@@ -764,8 +769,9 @@ std::vector<Config> configsOf(const BenchOptions& o) {
     throw InputError(
         "voxprm was built without OMPL: install libompl-dev and rebuild, or pass --no-ompl");
 #endif
-  for (const auto& s : o.ours)
-    for (const std::int64_t t : o.threads) add({"voxprm-prm", s, static_cast<unsigned>(t)});
+  for (const auto& p : o.planners)
+    for (const auto& s : o.ours)
+      for (const std::int64_t t : o.threads) add({"voxprm-" + p, s, static_cast<unsigned>(t)});
   return configs;
 }
 
@@ -1126,8 +1132,8 @@ void runShare(const BenchOptions& o, const BenchPlan& plan, const Todo& todo,
           r = runOmpl(pb, checker, c, limit, seed);
         else
 #endif
-          r = runOurs(pb, checker, c.sampler, limit, seed, c.threads, o.rotation_weight,
-                      static_cast<unsigned>(o.simplify));
+          r = runOurs(pb, checker, c.ourPlanner(), c.sampler, limit, seed, c.threads,
+                      o.rotation_weight, static_cast<unsigned>(o.simplify));
         r.problem = pb.name;
         r.limit_s = limit;
         r.config = c;
@@ -1530,6 +1536,11 @@ const Registrar reg(
       sub.add_option(
           "--ours", o->ours,
           "voxprm samplers to run (space-separated; voxel settings as voxel:uniform=0.3,band=4)");
+      sub.add_option("--planners", o->planners,
+                     "voxprm planners to run, each with every --ours sampler (space-separated; "
+                     "rows voxprm-<planner>): " +
+                         joinNames(plannerNames()))
+          ->capture_default_str();
       addRotationWeightOption(sub, o->rotation_weight);
       addSimplifyOption(sub, o->simplify);
       sub.footer(voxelSettingsFooter() + kOmplSeedHelp + omplPlannersHelp() + kOutputHelp);

@@ -240,6 +240,43 @@ TEST(BenchCli, JsonSummarizesEachConfiguration) {
   EXPECT_LE(s["time_q1_s"].get<double>(), s["time_median_s"].get<double>());
 }
 
+// --planners: a row of each of voxprm's planners per sampler, each run the same plan as
+// `voxprm plan --planner P --sampler S --seed <the row's seed> --threads 1` makes (planning is
+// deterministic per seed): the same path length and vertex count.
+TEST(BenchCli, PlannersRowsAreTheSamePlansAsPlanMakes) {
+  const auto dir = testing::scratchDir() / "bench-planners";
+  const std::string cfg = testing::quoted(kData / "Easy.cfg");
+  const testing::CliRun r = testing::runVoxprm(
+      "bench " + cfg + " --no-ompl --runs 2 --seed 3 --threads 1 --time-limit " +
+      testing::scaledSeconds(20) + " --planners prm rrtconnect --ours uniform voxel --out-dir " +
+      testing::quoted(dir) + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto runs = runsOf(dir);
+  ASSERT_EQ(runs.size(), 8u);
+  std::map<std::string, int> rows;
+  for (const auto& row : runs) {
+    ++rows[row.at("planner") + " " + row.at("sampler")];
+    ASSERT_EQ(row.at("solved"), "1");
+    if (row.at("planner") == "voxprm-prm" && row.at("sampler") == "uniform") continue;  // slow
+    const std::string planner = row.at("planner").substr(7);
+    const testing::CliRun p = testing::runVoxprm(
+        "plan " + cfg + " --planner " + planner + " --sampler " + row.at("sampler") + " --seed " +
+        row.at("seed") + " --threads 1 --json -q --time-limit " + testing::scaledSeconds(20));
+    ASSERT_EQ(p.status, 0) << p.err;
+    const auto j = nlohmann::json::parse(p.out);
+    EXPECT_EQ(std::to_string(j["roadmap_vertices"].get<std::uint64_t>()),
+              row.at("roadmap_vertices"))
+        << row.at("planner") << " " << row.at("sampler") << " seed " << row.at("seed");
+    EXPECT_NEAR(j["path_length"].get<double>(), std::stod(row.at("path_length")),
+                1e-5 * j["path_length"].get<double>());
+  }
+  const std::map<std::string, int> want{{"voxprm-prm uniform", 2},
+                                        {"voxprm-prm voxel", 2},
+                                        {"voxprm-rrtconnect uniform", 2},
+                                        {"voxprm-rrtconnect voxel", 2}};
+  EXPECT_EQ(rows, want);
+}
+
 bool ompl(const testing::CliRun& r) {
   return r.err.find("built without OMPL") == std::string::npos;
 }

@@ -468,6 +468,8 @@ const std::vector<BadInput> kCatalogue = {
      "--out-dir: cannot create folder 'afile/b': 'afile' is a file", ""},
     {"BenchUnknownSampler", "bench easy.cfg --no-ompl --ours uniform magic --out-dir b",
      "--ours: unknown sampler 'magic' (valid: " + kSamplers + ")", "b"},
+    {"BenchUnknownPlanner", "bench easy.cfg --no-ompl --planners prm rrt --out-dir b",
+     "--planners: unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)", "b"},
     {"BenchCfgMissing", "bench nope.cfg --no-ompl --out-dir b",
      "cannot read problem file 'nope.cfg': no such file", "b"},
     // scan's options.
