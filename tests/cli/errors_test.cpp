@@ -280,7 +280,7 @@ const std::vector<BadInput> kCatalogue = {
     {"PlanUnknownSampler", "plan easy.cfg --sampler magic --out p.path",
      "unknown sampler 'magic' (valid: " + kSamplers + ")", "p.path"},
     {"PlanUnknownPlanner", "plan easy.cfg --planner rrt --out p.path",
-     "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)", "p.path"},
+     "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect, portfolio)", "p.path"},
     {"PlanUnknownSamplerSetting", "plan easy.cfg --sampler voxel:colour=1 --out p.path",
      "unknown voxel sampler setting 'colour' (valid: resolution, relaxation, band, alpha, "
      "uniform, gaussian, refine, dither, aligned, bridge, late_bridge, late_after, "
@@ -469,7 +469,8 @@ const std::vector<BadInput> kCatalogue = {
     {"BenchUnknownSampler", "bench easy.cfg --no-ompl --ours uniform magic --out-dir b",
      "--ours: unknown sampler 'magic' (valid: " + kSamplers + ")", "b"},
     {"BenchUnknownPlanner", "bench easy.cfg --no-ompl --planners prm rrt --out-dir b",
-     "--planners: unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)", "b"},
+     "--planners: unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect, portfolio)",
+     "b"},
     {"BenchCfgMissing", "bench nope.cfg --no-ompl --out-dir b",
      "cannot read problem file 'nope.cfg': no such file", "b"},
     // scan's options.

@@ -212,7 +212,7 @@ TEST(PlanCli, BadOptionsExitTwoWithTheExactMessage) {
       {kEasy + " --rotation-weight inf",
        "--rotation-weight: must be a finite number >= 0, got inf"},
       {kEasy + " --planner rrt",
-       "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)"},
+       "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect, portfolio)"},
       {kEasy + " --sampler magic", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
       {kEasy + " --sampler magic:band=2", "unknown sampler 'magic' (valid: " + samplerList() + ")"},
       {kEasy + " --sampler uniform:band=2",

@@ -243,14 +243,16 @@ TEST(LazyPrm, ChecksOnlyTheEdgesOfCandidatePaths) {
 }
 
 TEST(PlannerFactory, NamesAndErrors) {
-  EXPECT_EQ(plannerNames(), (std::vector<std::string>{"prm", "lazyprm", "prmstar", "rrtconnect"}));
+  EXPECT_EQ(plannerNames(),
+            (std::vector<std::string>{"prm", "lazyprm", "prmstar", "rrtconnect", "portfolio"}));
   EXPECT_EQ(roadmapPlannerNames(), (std::vector<std::string>{"prm", "lazyprm", "prmstar"}));
   const auto p = testing::wallWithHole();
   try {
     (void)plannerFor("rrt", p);
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)");
+    EXPECT_STREQ(e.what(),
+                 "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect, portfolio)");
   }
   // Threads: 1..maxThreads(), in the words of core/checks.h (checks_test has them).
   for (const auto threads : {0u, static_cast<unsigned>(maxThreads() + 1)}) {

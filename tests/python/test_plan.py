@@ -92,7 +92,7 @@ def test_exact_messages(easy):
     assert message(lambda: voxprm.plan(easy, sampler="magic")) == (
         f"unknown sampler 'magic' (valid: {samplers})")
     assert message(lambda: voxprm.plan(easy, planner="rrt")) == (
-        "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect)")
+        "unknown planner 'rrt' (valid: prm, lazyprm, prmstar, rrtconnect, portfolio)")
     assert message(lambda: voxprm.plan(easy, time_limit=-1)) == (
         "time_limit: must be a positive number of seconds, got -1")
     assert message(lambda: voxprm.plan(easy, resolution=1)) == (

@@ -3,6 +3,7 @@
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
 #include "voxprm/core/names.h"
+#include "voxprm/planning/portfolio.h"
 #include "voxprm/planning/prm.h"
 #include "voxprm/planning/rrt_connect.h"
 
@@ -22,7 +23,9 @@ std::string_view toString(PlanStatus status) {
   return "unknown";
 }
 
-std::vector<std::string> plannerNames() { return {"prm", "lazyprm", "prmstar", "rrtconnect"}; }
+std::vector<std::string> plannerNames() {
+  return {"prm", "lazyprm", "prmstar", "rrtconnect", "portfolio"};
+}
 
 std::vector<std::string> roadmapPlannerNames() { return {"prm", "lazyprm", "prmstar"}; }
 
@@ -42,6 +45,7 @@ std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext cont
   VOXPRM_DEMAND(context.sampler != nullptr, "a planner needs a sampler allocator");
   requireKnown("planner", name, plannerNames());
   if (name == "rrtconnect") return std::make_unique<RrtConnect>(std::move(context), config);
+  if (name == "portfolio") return std::make_unique<Portfolio>(std::move(context), config);
   PrmVariant variant = PrmVariant::kPrm;
   if (name == "prm") {
     variant = PrmVariant::kPrm;

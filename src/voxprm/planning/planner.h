@@ -191,12 +191,13 @@ struct PlannerConfig {
 ///         must be in 1..16 (8 x the 2 hardware threads), got 0").
 void validatePlannerConfig(const PlannerConfig& config);
 
-/// "prm", "lazyprm", "prmstar", "rrtconnect".
+/// "prm", "lazyprm", "prmstar", "rrtconnect", "portfolio" (PRM and RRT-Connect in turns).
 [[nodiscard]] std::vector<std::string> plannerNames();
 /// The planners that build a roadmap (what `roadmap build` and multi-query roadmaps take):
 /// "prm", "lazyprm", "prmstar".
 [[nodiscard]] std::vector<std::string> roadmapPlannerNames();
-/// @throws InputError "unknown planner '<name>' (valid: prm, lazyprm, prmstar, rrtconnect)", or
+/// @throws InputError "unknown planner '<name>' (valid: prm, lazyprm, prmstar, rrtconnect,
+///         portfolio)", or
 ///         as validatePlannerConfig.
 [[nodiscard]] std::unique_ptr<Planner> makePlanner(std::string_view name, PlanningContext context,
                                                    const PlannerConfig& config = {});

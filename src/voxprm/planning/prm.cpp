@@ -4,6 +4,8 @@
 // goal may be connected.
 #include "voxprm/planning/prm.h"
 
+#include <limits>
+
 #include "voxprm/core/error.h"
 #include "voxprm/planning/path_tools.h"
 
@@ -52,6 +54,10 @@ void Prm::connectStartGoal() {
 }
 
 PlanResult Prm::solve(const Deadline& deadline) {
+  return solve(deadline, std::numeric_limits<std::uint64_t>::max());
+}
+
+PlanResult Prm::solve(const Deadline& deadline, std::uint64_t max_batches) {
   Stopwatch watch;
   const CollisionChecker& checker = builder_.checker();
   const CheckCounters checks0 = checker.counters();
@@ -93,11 +99,11 @@ PlanResult Prm::solve(const Deadline& deadline) {
     result.stats.query_s += querying.seconds();
     return outcome;
   };
-  for (;;) {
+  for (std::uint64_t grown = 0;; ++grown) {
     const auto outcome = tryQuery();
     if (outcome == RoadmapBuilder::QueryOutcome::kFound) return finish(PlanStatus::kSolved);
     if (outcome == RoadmapBuilder::QueryOutcome::kAborted || deadline.expired()) break;
-    if (!builder_.grow(deadline, result.stats)) break;
+    if (grown == max_batches || !builder_.grow(deadline, result.stats)) break;
   }
   return finish(PlanStatus::kTimeout);
 }

@@ -19,6 +19,9 @@ class Prm final : public Planner {
   ~Prm() override;
 
   [[nodiscard]] PlanResult solve(const Deadline& deadline) override;
+  /// As solve(), but returns (kTimeout) after adding at most `max_batches` sample batches and
+  /// running the query after each: a deterministic share of the work (Portfolio).
+  [[nodiscard]] PlanResult solve(const Deadline& deadline, std::uint64_t max_batches);
   void clear() override;
   [[nodiscard]] std::string_view name() const override;
 

@@ -57,6 +57,7 @@
 #include "voxprm/planning/rrt_connect.h"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 #include "voxprm/core/error.h"
@@ -206,6 +207,10 @@ bool RrtConnect::finishPath(std::uint32_t a, std::uint32_t b, PlanStats& stats,
 }
 
 PlanResult RrtConnect::solve(const Deadline& deadline) {
+  return solve(deadline, std::numeric_limits<std::uint64_t>::max());
+}
+
+PlanResult RrtConnect::solve(const Deadline& deadline, std::uint64_t max_batches) {
   Stopwatch watch;
   const CheckCounters checks0 = checker_.counters();
   const SamplerStats sampler0 = sampler_->stats();
@@ -260,7 +265,11 @@ PlanResult RrtConnect::solve(const Deadline& deadline) {
 
   const Aabb& bounds = checker_.space().bounds();
   const std::size_t batch = config_.batch_size;
-  while (!deadline.expired()) {
+  // The budget in iterations, saturated (max_batches is "no budget" from solve(deadline)).
+  const std::uint64_t budget = max_batches > std::numeric_limits<std::uint64_t>::max() / batch
+                                   ? std::numeric_limits<std::uint64_t>::max()
+                                   : max_batches * batch;
+  for (std::uint64_t done = 0; done < budget && !deadline.expired(); ++done) {
     const std::uint64_t i = iterations_++;
     if (i % batch == 0) {
       if (i > 0) {

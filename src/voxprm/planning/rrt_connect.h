@@ -21,6 +21,9 @@ class RrtConnect final : public Planner {
   ~RrtConnect() override;
 
   [[nodiscard]] PlanResult solve(const Deadline& deadline) override;
+  /// As solve(), but returns (kTimeout) after at most `max_batches` x config's batch size
+  /// iterations: a deterministic share of the work (Portfolio).
+  [[nodiscard]] PlanResult solve(const Deadline& deadline, std::uint64_t max_batches);
   void clear() override;
   [[nodiscard]] std::string_view name() const override { return "rrtconnect"; }
 

@@ -1,0 +1,144 @@
+// A portfolio planner: voxprm's PRM and RRT-Connect take turns on one query, each with its own
+// sampler from the same prepared one (one voxel map), until one of them returns a path.
+//
+// Why. Neither planner is the faster on every problem, and which one wins is not known before
+// planning. Measured side by side (docs/benchmarks.md, "voxprm's planners against OMPL's best",
+// 1 thread): the PRM is 7x faster than RRT-Connect on cubicles and 3x on Apartment, solves
+// bugtrap and Twistycool where RRT-Connect mostly does not, and is 9x slower on alpha-1.5, where
+// the two trees meet after a few hundred vertices while the PRM needs thousands of samples.
+// Running both in turns bounds the loss: with equal shares, the query costs at most about twice
+// the time of the member that needs less (an algorithm portfolio: Huberman, Lukose and Hogg,
+// "An economics approach to hard computational problems", Science 1997; Gomes and Selman,
+// "Algorithm portfolios", AIJ 2001).
+//
+// Method. A turn is one batch of the member whose work so far is smaller (the PRM on a tie):
+// for the PRM, config's batch size of samples, connected, then the query (Prm::solve with a
+// budget of one batch); for RRT-Connect, batch size iterations (RrtConnect::solve likewise).
+// Work is the turn's estimated cost, from the shared checker's counters over the turn: FCL
+// calls plus a tenth of the state checks (a state the distance-field certificate settles costs
+// a small fraction of an FCL call), times 1.6 for RRT-Connect, whose nearest-neighbour query per
+// step and targets cost time the checks do not count: measured over the bundled problems (10
+// seeds, 1 thread; docs/benchmarks.md, "Two planners in turns"), RRT-Connect's solve time per
+// unit was 1.15-2.1 times the PRM's on the same problem (median 1.6). So equal work is about
+// equal time, and a query costs at most about twice the time of the faster member alone.
+// The clock itself would balance better but would make the turns, and so the path, depend on
+// the machine's load. Each member keeps its own state between turns
+// (roadmap, trees, streams), exactly as across two calls of its own solve(). RRT-Connect's seed
+// is drawn from the configured one (Rng(seed).fork(2)), so that its streams are not the PRM's.
+//
+// Correctness. Every path returned is a member's returned path, so it has that member's
+// guarantees: valid at the motion resolution and re-validated at the fine scale
+// (revalidate_scale) before it is returned (prm.cpp, rrt_connect.cpp). Each turn goes to the
+// member with less work, so neither falls behind the other by more than one turn,
+// and every turn does work (a batch draws and checks samples, an iteration checks a target or a
+// step). Both members are probabilistically complete (PRM: Kavraki et al. 1996; RRT-Connect:
+// Kuffner and LaValle 2000), and each runs as it would alone, so the portfolio is too.
+//
+// Determinism. A turn's work is that of one whole batch, which is a function of the seed and the
+// settings, not of the thread count or the clock (each member's batches are deterministic), so
+// the order of the turns, and with it the path and the counters but times, depends only on the
+// seed and the settings. The clock decides only where a timed-out run stops.
+//
+// Cost: the members' own, plus one comparison per turn; the voxel map is prepared once by the
+// caller and shared. Memory: both members' (the roadmap, and two trees).
+#include "voxprm/planning/portfolio.h"
+
+#include "voxprm/core/error.h"
+#include "voxprm/core/rng.h"
+#include "voxprm/core/timer.h"
+
+namespace voxprm {
+
+namespace {
+
+// The additive fields of one turn into the total; the sizes and the path's are set at the end.
+void addTurn(PlanStats& total, const PlanStats& turn) {
+  total.checks += turn.checks;
+  total.batches += turn.batches;
+  total.expansions += turn.expansions;
+  total.samples_drawn += turn.samples_drawn;
+  total.samples_failed += turn.samples_failed;
+  total.sampler += turn.sampler;
+  total.cycle_edges += turn.cycle_edges;
+  total.queries += turn.queries;
+  total.rejected_paths += turn.rejected_paths;
+  total.sampling_s += turn.sampling_s;
+  total.connect_s += turn.connect_s;
+  total.query_s += turn.query_s;
+  total.graph_search_s += turn.graph_search_s;
+  total.simplify_s += turn.simplify_s;
+}
+
+}  // namespace
+
+Portfolio::Portfolio(PlanningContext context, const PlannerConfig& config)
+    : context_(context),
+      prm_(PrmVariant::kPrm, context, config),
+      rrt_(std::move(context), rrtConfig(config)) {}
+
+Portfolio::~Portfolio() = default;
+
+PlannerConfig Portfolio::rrtConfig(PlannerConfig config) {
+  config.seed = Rng(config.seed).fork(2).next();
+  return config;
+}
+
+double Portfolio::work(int member, const CheckCounters& c) {
+  const double units = static_cast<double>(c.fcl_calls) + 0.1 * static_cast<double>(c.state_checks);
+  return member == 1 ? 1.6 * units : units;
+}
+
+void Portfolio::clear() {
+  prm_.clear();
+  rrt_.clear();
+  work_ = {};
+  last_work_ = {};
+  last_ = {};
+  solved_by_.reset();
+  solution_.reset();
+}
+
+PlanResult Portfolio::solve(const Deadline& deadline) {
+  Stopwatch watch;
+  PlanResult result;
+  result.stats.preprocess_s = context_.preprocess_s;
+  auto finish = [&](PlanStatus status) {
+    result.status = status;
+    PlanStats& s = result.stats;
+    s.roadmap_vertices = last_[0].roadmap_vertices + last_[1].roadmap_vertices;
+    s.roadmap_edges = last_[0].roadmap_edges + last_[1].roadmap_edges;
+    s.solve_s = watch.seconds();
+    return std::move(result);
+  };
+  if (solution_) {  // solved before: the members hold it still
+    result.path = *solution_;
+    result.stats.path_states = result.path.size();
+    result.stats.path_length = last_[*solved_by_].path_length;
+    result.stats.roadmap_path_length = last_[*solved_by_].roadmap_path_length;
+    return finish(PlanStatus::kSolved);
+  }
+  do {
+    const int m = work_[1] < work_[0] ? 1 : 0;
+    PlanResult turn = m == 0 ? prm_.solve(deadline, 1) : rrt_.solve(deadline, 1);
+    addTurn(result.stats, turn.stats);
+    last_work_[m] = work(m, turn.stats.checks);
+    work_[m] += last_work_[m];
+    last_[m] = turn.stats;
+    if (turn.status == PlanStatus::kInvalidStart || turn.status == PlanStatus::kInvalidGoal) {
+      result.message = std::move(turn.message);
+      return finish(turn.status);
+    }
+    if (turn.solved()) {
+      solved_by_ = m;
+      solution_ = turn.path;
+      result.path = std::move(turn.path);
+      result.stats.path_states = turn.stats.path_states;
+      result.stats.path_length = turn.stats.path_length;
+      result.stats.roadmap_path_length = turn.stats.roadmap_path_length;
+      return finish(PlanStatus::kSolved);
+    }
+  } while (!deadline.expired());
+  return finish(PlanStatus::kTimeout);
+}
+
+}  // namespace voxprm
