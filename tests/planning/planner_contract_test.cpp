@@ -6,6 +6,7 @@
 
 #include "../support/fake_checker.h"
 #include "../support/input_error.h"
+#include "planner_helpers.h"
 #include "synthetic_problems.h"
 #include "voxprm/core/checks.h"
 #include "voxprm/core/error.h"
@@ -22,10 +23,7 @@ constexpr double kGenerous = 60.0;  // s; the problems solve in well under a sec
 
 std::unique_ptr<Planner> plannerFor(const std::string& name, const SyntheticProblem& p,
                                     PlannerConfig config = {}) {
-  const CollisionChecker* checker = p.checker.get();
-  PlanningContext ctx{checker, p.start, p.goal,
-                      [checker] { return std::make_unique<UniformSampler>(*checker); }};
-  return makePlanner(name, std::move(ctx), config);
+  return makePlanner(name, testing::uniformContext(p), config);
 }
 
 // The tree planners (RRT-Connect) draw one target an iteration, not batches of samples.
@@ -49,12 +47,7 @@ void expectValidSolution(const PlanResult& r, const SyntheticProblem& p, bool ch
   }
 }
 
-bool samePath(const std::vector<Pose>& a, const std::vector<Pose>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a[i].p != b[i].p || a[i].q.coeffs() != b[i].q.coeffs()) return false;
-  return true;
-}
+using testing::samePath;
 
 class PlannerContract : public ::testing::TestWithParam<std::string> {};
 

@@ -8,29 +8,18 @@
 
 #include <set>
 
+#include "planner_helpers.h"
 #include "synthetic_problems.h"
 #include "voxprm/collision/mesh_checker.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/problem/planning_setup.h"
-#include "voxprm/sampling/uniform_sampler.h"
 
 namespace voxprm {
 namespace {
 
 constexpr double kGenerous = 60.0;  // s; each problem here solves in well under a second
 
-PlanningContext contextFor(const testing::SyntheticProblem& p) {
-  const CollisionChecker* checker = p.checker.get();
-  return {checker, p.start, p.goal,
-          [checker] { return std::make_unique<UniformSampler>(*checker); }};
-}
-
-bool samePath(const std::vector<Pose>& a, const std::vector<Pose>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a[i].p != b[i].p || a[i].q.coeffs() != b[i].q.coeffs()) return false;
-  return true;
-}
+using testing::samePath;
 
 void expectBalanced(const Portfolio& planner) {
   for (int m = 0; m < 2; ++m)
@@ -44,7 +33,7 @@ TEST(Portfolio, ThePathIsTheWinnersAsItPlansAlone) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     PlannerConfig config;
     config.seed = seed;
-    Portfolio planner(contextFor(p), config);
+    Portfolio planner(testing::uniformContext(p), config);
     const PlanResult r = planner.solve(Deadline(kGenerous));
     ASSERT_TRUE(r.solved()) << "seed " << seed;
     ASSERT_TRUE(planner.solvedBy().has_value());
@@ -53,11 +42,11 @@ TEST(Portfolio, ThePathIsTheWinnersAsItPlansAlone) {
     expectBalanced(planner);
     PlanResult alone;
     if (m == 0) {
-      Prm prm(PrmVariant::kPrm, contextFor(p), config);
+      Prm prm(PrmVariant::kPrm, testing::uniformContext(p), config);
       alone = prm.solve(Deadline(kGenerous));
       EXPECT_EQ(alone.stats.roadmap_vertices, planner.prm().roadmap().vertexCount());
     } else {
-      RrtConnect rrt(contextFor(p), Portfolio::rrtConfig(config));
+      RrtConnect rrt(testing::uniformContext(p), Portfolio::rrtConfig(config));
       alone = rrt.solve(Deadline(kGenerous));
       EXPECT_EQ(alone.stats.roadmap_vertices, planner.rrtConnect().tree(0).poses.size() +
                                                   planner.rrtConnect().tree(1).poses.size());
@@ -81,7 +70,7 @@ TEST(Portfolio, ThePathIsTheWinnersAsItPlansAlone) {
 
 TEST(Portfolio, NoSolutionIsATimeoutWithBothMembersWorkingInBalance) {
   const auto p = testing::wallWithHole(0.0);  // closed: no path at any resolution
-  Portfolio planner(contextFor(p), PlannerConfig{});
+  Portfolio planner(testing::uniformContext(p), PlannerConfig{});
   const PlanResult r = planner.solve(Deadline(0.3));
   EXPECT_EQ(r.status, PlanStatus::kTimeout);
   EXPECT_TRUE(r.path.empty());

@@ -8,35 +8,24 @@
 
 #include <filesystem>
 
+#include "planner_helpers.h"
 #include "synthetic_problems.h"
 #include "voxprm/collision/mesh_checker.h"
 #include "voxprm/collision/path_check.h"
 #include "voxprm/problem/planning_setup.h"
-#include "voxprm/sampling/uniform_sampler.h"
 
 namespace voxprm {
 namespace {
 
 constexpr double kGenerous = 60.0;  // s; each problem here solves in well under a second
 
-PlanningContext contextFor(const testing::SyntheticProblem& p) {
-  const CollisionChecker* checker = p.checker.get();
-  return {checker, p.start, p.goal,
-          [checker] { return std::make_unique<UniformSampler>(*checker); }};
-}
-
-bool samePath(const std::vector<Pose>& a, const std::vector<Pose>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a[i].p != b[i].p || a[i].q.coeffs() != b[i].q.coeffs()) return false;
-  return true;
-}
+using testing::samePath;
 
 TEST(RrtConnect, EveryTreeEdgeIsAValidMotionFromItsParent) {
   const auto p = testing::boxWithSlot();
   PlannerConfig config;
   config.seed = 3;
-  RrtConnect planner(contextFor(p), config);
+  RrtConnect planner(testing::uniformContext(p), config);
   const PlanResult r = planner.solve(Deadline(kGenerous));
   ASSERT_TRUE(r.solved());
   for (int t = 0; t < 2; ++t) {
@@ -84,7 +73,7 @@ TEST(RrtConnect, SolvesEasyWithTheVoxelSamplerTheSameForAnyThreadCount) {
 TEST(RrtConnect, NoSolutionIsATimeoutWithGrownTrees) {
   // A closed wall: no path at any resolution.
   const auto p = testing::wallWithHole(0.0);
-  RrtConnect planner(contextFor(p), PlannerConfig{});
+  RrtConnect planner(testing::uniformContext(p), PlannerConfig{});
   const PlanResult r = planner.solve(Deadline(0.3));
   EXPECT_EQ(r.status, PlanStatus::kTimeout);
   EXPECT_TRUE(r.path.empty());
