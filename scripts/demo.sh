@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's first command: set up, build, and run the main job on a bundled problem:
-# plan a path for OMPL.app's Easy problem with the voxel-guided PRM, check it, and write
+# plan a path for OMPL.app's Easy problem with voxprm's default planner, check it, and write
 # pictures (distance-field slices and an offline HTML viewer of the solution).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

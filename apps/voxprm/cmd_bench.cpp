@@ -72,7 +72,7 @@ struct BenchOptions {
   std::int64_t simplify{static_cast<std::int64_t>(PlannerConfig{}.simplify_rounds)};
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
                                 "maxclear", "medial",   "medial-band", "voxel"};
-  std::vector<std::string> planners{"prm"};  // voxprm's planners: rows voxprm-<planner>
+  std::vector<std::string> planners{kDefaultPlanner};  // voxprm's: rows voxprm-<planner>
   std::vector<std::string> ompl{"uniform", "gaussian", "obstacle", "bridge", "voxel"};
   bool ompl_given{false};  // --ompl on the command line (else its default runs only without
                            // --ompl-planners)

@@ -22,8 +22,10 @@
 #include "voxprm/core/progress.h"
 #include "voxprm/core/timer.h"
 #include "voxprm/planning/planner.h"
+#include "voxprm/planning/portfolio.h"
 #include "voxprm/planning/prm.h"
 #include "voxprm/planning/roadmap_builder.h"
+#include "voxprm/planning/rrt_connect.h"
 #include "voxprm/planning/stats_fields.h"
 #include "voxprm/problem/planning_setup.h"
 #include "voxprm/problem/problem.h"
@@ -39,7 +41,7 @@ namespace {
 
 struct PlanOptions {
   std::string cfg;
-  std::string planner{"prm"};
+  std::string planner{kDefaultPlanner};
   std::string sampler{"voxel"};
   // Integers as std::int64_t (planner_options.h); checkOptions puts them in range.
   std::int64_t resolution{0};   // voxel samplers: cells along the longest axis (0 = their own)
@@ -61,10 +63,42 @@ struct PlanOptions {
 
 /// The scene of a run: the world and the robot along the path (when solved), the roadmap (edges
 /// coloured by connected component), its vertices, and the voxel sampler's medial voxels.
+/// The planner's PRM roadmap (a PRM's own, or the portfolio's PRM member's), else null.
+const Prm* prmOf(const Planner& planner) {
+  if (const auto* prm = dynamic_cast<const Prm*>(&planner)) return prm;
+  if (const auto* pf = dynamic_cast<const Portfolio*>(&planner)) return &pf->prm();
+  return nullptr;
+}
+
+/// The planner's RRT-Connect trees (its own, or the portfolio's member's), else null.
+const RrtConnect* rrtOf(const Planner& planner) {
+  if (const auto* rrt = dynamic_cast<const RrtConnect*>(&planner)) return rrt;
+  if (const auto* pf = dynamic_cast<const Portfolio*>(&planner)) return &pf->rrtConnect();
+  return nullptr;
+}
+
+/// Each tree edge (parent to vertex) of both trees.
+template <class F>
+void forEachTreeEdge(const RrtConnect& rrt, F&& f) {
+  for (int t = 0; t < 2; ++t) {
+    const RrtConnect::Tree& tree = rrt.tree(t);
+    for (std::size_t v = 1; v < tree.poses.size(); ++v)
+      f(tree.poses[tree.parent[v]].p, tree.poses[v].p, t);
+  }
+}
+
 Scene planScene(const Problem& pb, const PlanResult& r, const Planner& planner,
                 const PreparedSampler& prepared) {
   Scene scene = sceneFromProblem(pb, r.solved() ? r.path : std::vector<Pose>{});
-  if (const auto* prm = dynamic_cast<const Prm*>(&planner)) {
+  if (const RrtConnect* rrt = rrtOf(planner)) {
+    LineSet edges{.name = "tree edges"};
+    forEachTreeEdge(*rrt, [&](const Vec3& a, const Vec3& b, int t) {
+      edges.segments.push_back({a, b});
+      edges.colors.push_back(categoricalColor(static_cast<std::uint32_t>(t)));
+    });
+    scene.line_sets.push_back(std::move(edges));
+  }
+  if (const Prm* prm = prmOf(planner)) {
     const Roadmap& map = prm->roadmap();
     // Components by a union-find over the edges (the roadmap's own may over-report).
     std::vector<std::uint32_t> parent(map.vertexCount());
@@ -114,7 +148,12 @@ void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const 
   }
   std::vector<Vec3> points, path;
   std::vector<std::array<Vec3, 2>> segments;
-  if (const auto* prm = dynamic_cast<const Prm*>(&planner)) {
+  if (const RrtConnect* rrt = rrtOf(planner))
+    forEachTreeEdge(*rrt, [&](const Vec3& a, const Vec3& b, int) {
+      points.push_back(b);
+      segments.push_back({a, b});
+    });
+  if (const Prm* prm = prmOf(planner)) {
     const Roadmap& rm = prm->roadmap();
     for (std::uint32_t v = 0; v < rm.vertexCount(); ++v) points.push_back(rm.pose(v).p);
     rm.forEachEdge([&](std::uint32_t u, std::uint32_t v, EdgeState) {

@@ -272,11 +272,11 @@ std::uint64_t checkOutputSize(const ScanOptions& o, std::size_t scans, std::uint
   return total;
 }
 
-/// Plans the cfg's problem as `voxprm plan` does (prm, the voxel sampler) and returns the path,
-/// or an empty one when none was found within the time limit.
+/// Plans the cfg's problem as `voxprm plan` does (its default planner, the voxel sampler) and
+/// returns the path, or an empty one when none was found within the time limit.
 std::vector<Pose> planPath(const Problem& pb, const ScanOptions& o, ScanReport& r) {
   const Stopwatch watch;
-  r.planner = "prm";
+  r.planner = kDefaultPlanner;
   r.sampler = "voxel";
   r.time_limit_s = o.time_limit_s.value_or(defaultTimeLimitSeconds(pb));
   PlanningSetup setup(pb, {.sampler = r.sampler, .threads = r.threads});

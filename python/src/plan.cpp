@@ -114,7 +114,7 @@ void bindPlan(py::module_& m) {
       });
 
   m.def("plan", &plan, py::arg("problem"), py::kw_only(), py::arg("sampler") = "voxel",
-        py::arg("planner") = "prm", py::arg("seed") = 1, py::arg("threads") = 2,
+        py::arg("planner") = kDefaultPlanner, py::arg("seed") = 1, py::arg("threads") = 2,
         py::arg("time_limit") = py::none(), py::arg("resolution") = 0, py::arg("relaxation") = -1,
         "Solves the problem as `voxprm plan` does: time_limit seconds for everything after "
         "loading (default: the cfg's, else 60; a limit too large for the clock, such as 1e308 "

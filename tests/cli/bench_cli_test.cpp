@@ -65,7 +65,7 @@ TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAReport) {
   std::map<std::string, std::vector<std::string>> seeds;
   for (const auto& row : runs) {
     EXPECT_EQ(row.at("problem"), "Easy");
-    EXPECT_EQ(row.at("planner"), "voxprm-prm");
+    EXPECT_EQ(row.at("planner"), "voxprm-portfolio");
     EXPECT_EQ(row.at("solved"), "1") << row.at("sampler");
     EXPECT_EQ(row.at("fine_recheck_ok"), "1") << row.at("sampler");
     EXPECT_GT(std::stoul(row.at("roadmap_vertices")), 1u);
@@ -79,8 +79,9 @@ TEST(BenchCli, WritesOneCsvRowPerRunASummaryAndAReport) {
   EXPECT_EQ(seeds[mixture], five_six);
 
   const std::string md = slurp(dir / "summary.md");
-  EXPECT_NE(md.find("| Easy | voxprm-prm | uniform | 2 | 2/2 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| Easy | voxprm-prm | " + mixture + " | 2 | 2/2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Easy | voxprm-portfolio | uniform | 2 | 2/2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Easy | voxprm-portfolio | " + mixture + " | 2 | 2/2 |"), std::string::npos)
+      << md;
   EXPECT_EQ(std::filesystem::exists(dir / "report.html"), benchReportAvailable());
 
   // Same seeds, same roadmaps and checks: only the clock differs between two benches.
@@ -191,7 +192,7 @@ TEST(BenchCli, ReportHoldsTheRunsOfRunsCsvAndTheSummarysMedians) {
     EXPECT_GE(box["q3"].get<double>(), median);
     EXPECT_EQ(box["values"].size(), mine.size());
     // summary.md's row of the configuration, with the same median.
-    const std::string row_start = "| Easy | voxprm-prm | " + c["sampler"].get<std::string>() +
+    const std::string row_start = "| Easy | voxprm-portfolio | " + c["sampler"].get<std::string>() +
                                   " | " + std::to_string(c["threads"].get<int>()) + " | " +
                                   std::to_string(solved[key]) + "/3 | " + md3(median) + " [";
     EXPECT_NE(md.find(row_start), std::string::npos) << row_start << "\n" << md;
@@ -226,7 +227,7 @@ TEST(BenchCli, JsonSummarizesEachConfiguration) {
   ASSERT_EQ(j["summary"].size(), 1u);
   const auto& s = j["summary"][0];
   EXPECT_EQ(s["problem"], "Easy");
-  EXPECT_EQ(s["planner"], "voxprm-prm");
+  EXPECT_EQ(s["planner"], "voxprm-portfolio");
   EXPECT_EQ(s["sampler"], "voxel");
   EXPECT_EQ(s["runs"], 2);
   EXPECT_EQ(s["solved"], 2);
@@ -313,7 +314,7 @@ TEST(BenchCli, OmplPlannersRowsSimplifiedPathsAndTheirBest) {
   for (const auto& row : runs) {
     const std::string name = row.at("planner") + " " + row.at("sampler") + " t" + row.at("threads");
     ++rows[name];
-    const bool ours = row.at("planner") == "voxprm-prm";
+    const bool ours = row.at("planner") == "voxprm-portfolio";
     if (row.at("solved") != "1") {
       EXPECT_EQ(row.at("fine_recheck_ok"), "") << name;
       EXPECT_EQ(row.at("path_file"), "") << name;
@@ -343,15 +344,15 @@ TEST(BenchCli, OmplPlannersRowsSimplifiedPathsAndTheirBest) {
   }
   EXPECT_EQ(rows["ompl-rrtconnect default t1"], 2);
   EXPECT_EQ(rows["ompl-kpiece default t1"], 2);
-  EXPECT_EQ(rows["voxprm-prm voxel t1"], 2);
-  EXPECT_EQ(rows["voxprm-prm voxel t2"], 2);
+  EXPECT_EQ(rows["voxprm-portfolio voxel t1"], 2);
+  EXPECT_EQ(rows["voxprm-portfolio voxel t2"], 2);
   EXPECT_EQ(rows.size(), 4u);  // no ompl-prm rows: --ompl's defaults stay off
   ASSERT_GT(ompl_checked, 0) << "no OMPL run solved Easy in 20 s";
 
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["summary"].size(), 4u);
   for (const auto& s : j["summary"]) {
-    if (s["planner"] == "voxprm-prm") {
+    if (s["planner"] == "voxprm-portfolio") {
       EXPECT_TRUE(s["raw_fine_recheck_failures"].is_null());
     } else {
       EXPECT_EQ(s["threads"], 1);
@@ -385,7 +386,7 @@ TEST(BenchCli, OmplPlannersRowsSimplifiedPathsAndTheirBest) {
     // The summary's line: the best configuration, voxprm's row, the verdict.
     const std::string line = "| Easy | " + best + " default | ";
     EXPECT_NE(md.find(line), std::string::npos) << md;
-    EXPECT_NE(md.find("voxprm-prm voxel t" + std::to_string(v["threads"].get<int>()) + " | "),
+    EXPECT_NE(md.find("voxprm-portfolio voxel t" + std::to_string(v["threads"].get<int>()) + " | "),
               std::string::npos)
         << md;
     EXPECT_NE(md.find(" | " + verdict.substr(0, 4)), std::string::npos) << verdict << "\n" << md;
@@ -406,8 +407,9 @@ TEST(BenchCli, OmplSamplersAndPlannersTogetherAndUnsolvedText) {
   ASSERT_EQ(r.status, 0) << r.err;
   std::vector<std::string> names;
   for (const auto& row : runsOf(dir)) names.push_back(row.at("planner") + " " + row.at("sampler"));
-  EXPECT_EQ(names, (std::vector<std::string>{"ompl-prm uniform", "ompl-prm gaussian",
-                                             "ompl-rrtconnect default", "voxprm-prm uniform"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"ompl-prm uniform", "ompl-prm gaussian",
+                                      "ompl-rrtconnect default", "voxprm-portfolio uniform"}));
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["against_ompl_best"].size(), 1u);
   const auto& best = j["against_ompl_best"][0]["ompl_best"];
@@ -513,7 +515,7 @@ TEST(BenchCli, OmplLogReadsIntoOmplsDatabaseAsRunsCsv) {
   }
   std::set<std::string> names;
   for (const auto& [id, name] : planner_of) names.insert(name);
-  std::set<std::string> expected_names{"voxprm-prm uniform t1"};
+  std::set<std::string> expected_names{"voxprm-portfolio uniform t1"};
   if (with_ompl) expected_names.insert("ompl-rrtconnect default");
   EXPECT_EQ(names, expected_names);
   if (with_ompl) {  // OMPL's settings of RRTConnect, as OMPL's Benchmark logs them
@@ -521,13 +523,15 @@ TEST(BenchCli, OmplLogReadsIntoOmplsDatabaseAsRunsCsv) {
         << settings_of["ompl-rrtconnect default"];
     EXPECT_NE(settings_of["ompl-rrtconnect default"].find("name = RRTConnect"), std::string::npos);
   }
-  EXPECT_NE(settings_of["voxprm-prm uniform t1"].find("sampler = uniform"), std::string::npos);
+  EXPECT_NE(settings_of["voxprm-portfolio uniform t1"].find("sampler = uniform"),
+            std::string::npos);
 
   // Each database run is the runs.csv row of its planner and run.
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> csv;
   for (const auto& row : runsOf(dir)) {
-    const std::string name = row.at("planner") + " " + row.at("sampler") +
-                             (row.at("planner") == "voxprm-prm" ? " t" + row.at("threads") : "");
+    const std::string name =
+        row.at("planner") + " " + row.at("sampler") +
+        (row.at("planner") == "voxprm-portfolio" ? " t" + row.at("threads") : "");
     csv[{name, row.at("run")}] = row;
   }
   ASSERT_EQ(csv.size(), 2 * expected_names.size());
@@ -552,7 +556,7 @@ TEST(BenchCli, OmplLogReadsIntoOmplsDatabaseAsRunsCsv) {
       EXPECT_TRUE(run["solution_length"].is_null());
       continue;
     }
-    const bool ours = row.at("planner") == "voxprm-prm";
+    const bool ours = row.at("planner") == "voxprm-portfolio";
     // The planner's own path; OMPL's simplified one beside it, with the simplification's time.
     EXPECT_DOUBLE_EQ(run["solution_length"].get<double>(),
                      std::stod(row.at(ours ? "path_length" : "raw_path_length")));
@@ -618,10 +622,10 @@ TEST(BenchCli, ResumeRunsOnlyTheMissingRows) {
       }
   // The summary and the log count every run.
   const std::string md = slurp(part / "summary.md");
-  EXPECT_NE(md.find("| Easy | voxprm-prm | uniform | 2 | 3/3 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| Easy | voxprm-prm | voxel | 2 | 3/3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Easy | voxprm-portfolio | uniform | 2 | 3/3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Easy | voxprm-portfolio | voxel | 2 | 3/3 |"), std::string::npos) << md;
   const std::string log = slurp(part / "Easy.log");
-  EXPECT_NE(log.find("\nvoxprm-prm uniform t2\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("\nvoxprm-portfolio uniform t2\n"), std::string::npos) << log;
   std::size_t three = 0;
   for (std::size_t at = 0; (at = log.find("\n3 runs\n", at)) != std::string::npos; ++at) ++three;
   EXPECT_EQ(three, 2u) << log;
@@ -670,10 +674,10 @@ TEST(BenchCli, ResumeRefusesAnotherBenchsRows) {
   };
   // Another seed, another time limit: not this bench's runs.
   refused("--seed 6 --time-limit " + testing::scaledSeconds(20),
-          "2: run 0 (seed 5) of voxprm-prm uniform t2 on Easy is not a run of this "
+          "2: run 0 (seed 5) of voxprm-portfolio uniform t2 on Easy is not a run of this "
           "bench; resume with the options that wrote it");
   refused("--seed 5 --time-limit 7",
-          "2: run 0 (seed 5) of voxprm-prm uniform t2 on Easy ran with a time "
+          "2: run 0 (seed 5) of voxprm-portfolio uniform t2 on Easy ran with a time "
           "limit of " +
               testing::scaledSeconds(20) +
               " s, this bench's is 7 s; "
@@ -690,7 +694,7 @@ TEST(BenchCli, ResumeRefusesAnotherBenchsRows) {
   // A row twice, and a value that is not a number.
   const std::string row = good.substr(good.find('\n') + 1);
   std::ofstream(csv, std::ios::binary | std::ios::trunc) << good << row;
-  refused(seed_and_limit, "3: run 0 (seed 5) of voxprm-prm uniform t2 on Easy appears twice");
+  refused(seed_and_limit, "3: run 0 (seed 5) of voxprm-portfolio uniform t2 on Easy appears twice");
   std::string bad = good;
   bad.replace(bad.find(",5,"), 3, ",x5,");
   std::ofstream(csv, std::ios::binary | std::ios::trunc) << bad;

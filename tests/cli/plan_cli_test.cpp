@@ -60,7 +60,7 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   EXPECT_EQ(j["collision_checks"], j["state_checks"]);
   EXPECT_EQ(j["fcl_checks"], j["fcl_calls"]);
   EXPECT_EQ(j["problem"], "Easy");
-  EXPECT_EQ(j["planner"], "prm");
+  EXPECT_EQ(j["planner"], "portfolio");
   EXPECT_EQ(j["sampler"], "voxel");  // the default
   EXPECT_GT(j["medial_voxels"].get<int>(), 0);
   // Certified states and triangle verdicts are decided without FCL: an in-bounds state check

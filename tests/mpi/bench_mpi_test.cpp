@@ -160,8 +160,8 @@ TEST(BenchMpi, TwoRanksWriteOneProcesssRowsSummaryPathsAndLogs) {
     }
   for (const char* log : {"Easy.log", "cubicles.log"}) {
     const std::string text = slurp(two / log);
-    EXPECT_NE(text.find("\nvoxprm-prm uniform t1\n"), std::string::npos) << log;
-    EXPECT_NE(text.find("\nvoxprm-prm voxel t1\n"), std::string::npos) << log;
+    EXPECT_NE(text.find("\nvoxprm-portfolio uniform t1\n"), std::string::npos) << log;
+    EXPECT_NE(text.find("\nvoxprm-portfolio voxel t1\n"), std::string::npos) << log;
     std::size_t three = 0;
     for (std::size_t at = 0; (at = text.find("\n3 runs\n", at)) != std::string::npos; ++at) ++three;
     EXPECT_EQ(three, 2u) << log;

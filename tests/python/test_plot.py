@@ -158,6 +158,6 @@ def test_draws_a_real_bench(tmp_path):
     assert r.returncode == 0, r.stderr
     assert png_size(out) == (1100, 450)
     groups = plot.read_runs(out_dir / "runs.csv")["Easy"]["configs"]
-    assert list(groups) == ["voxprm-prm uniform t2", "voxprm-prm voxel t2"]
+    assert list(groups) == ["voxprm-portfolio uniform t2", "voxprm-portfolio voxel t2"]
     assert all(len(g["times"]) == 2 for g in groups.values())
     shutil.rmtree(out_dir)

@@ -193,6 +193,10 @@ void validatePlannerConfig(const PlannerConfig& config);
 
 /// "prm", "lazyprm", "prmstar", "rrtconnect", "portfolio" (PRM and RRT-Connect in turns).
 [[nodiscard]] std::vector<std::string> plannerNames();
+/// The planner of `voxprm plan`, `bench` and the Python module's plan() when none is named: the
+/// portfolio, whose time against OMPL's best planner is the most even over the bundled problems
+/// (docs/benchmarks.md, "Two planners in turns").
+inline constexpr const char* kDefaultPlanner = "portfolio";
 /// The planners that build a roadmap (what `roadmap build` and multi-query roadmaps take):
 /// "prm", "lazyprm", "prmstar".
 [[nodiscard]] std::vector<std::string> roadmapPlannerNames();
