@@ -937,7 +937,7 @@ BenchmarkLog benchmarkLog(const BenchOptions& o, const Problem& pb, const MeshCh
 #endif
     if (!c.ompl()) {
       const PlannerConfig pc;
-      p.common["name"] = "voxprm PRM";
+      p.common["name"] = "voxprm " + c.ourPlanner();
       p.common["batch_size"] = std::to_string(pc.batch_size);
       p.common["shortcut_attempts"] = std::to_string(pc.shortcut_attempts);
       p.common["simplify_rounds"] = std::to_string(o.simplify);

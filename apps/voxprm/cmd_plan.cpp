@@ -61,8 +61,6 @@ struct PlanOptions {
   bool json{false};
 };
 
-/// The scene of a run: the world and the robot along the path (when solved), the roadmap (edges
-/// coloured by connected component), its vertices, and the voxel sampler's medial voxels.
 /// The planner's PRM roadmap (a PRM's own, or the portfolio's PRM member's), else null.
 const Prm* prmOf(const Planner& planner) {
   if (const auto* prm = dynamic_cast<const Prm*>(&planner)) return prm;
@@ -77,16 +75,24 @@ const RrtConnect* rrtOf(const Planner& planner) {
   return nullptr;
 }
 
-/// Each tree edge (parent to vertex) of both trees.
+/// Each live tree edge (parent to vertex) of both trees: not those cut off after failing the
+/// fine re-check (RrtConnect::Tree::dead).
 template <class F>
 void forEachTreeEdge(const RrtConnect& rrt, F&& f) {
   for (int t = 0; t < 2; ++t) {
     const RrtConnect::Tree& tree = rrt.tree(t);
     for (std::size_t v = 1; v < tree.poses.size(); ++v)
-      f(tree.poses[tree.parent[v]].p, tree.poses[v].p, t);
+      if (!tree.dead[v]) f(tree.poses[tree.parent[v]].p, tree.poses[v].p, t);
   }
 }
 
+// The trees' colours, apart from the roadmap's component colours: the start tree's and the goal
+// tree's.
+constexpr Rgb8 kTreeColor[2] = {{230, 120, 30}, {40, 150, 220}};
+
+/// The scene of a run: the world and the robot along the path (when solved), the roadmap (edges
+/// coloured by connected component) and its vertices, the RRT-Connect trees (the start tree
+/// orange, the goal tree blue), and the voxel sampler's medial voxels.
 Scene planScene(const Problem& pb, const PlanResult& r, const Planner& planner,
                 const PreparedSampler& prepared) {
   Scene scene = sceneFromProblem(pb, r.solved() ? r.path : std::vector<Pose>{});
@@ -94,7 +100,7 @@ Scene planScene(const Problem& pb, const PlanResult& r, const Planner& planner,
     LineSet edges{.name = "tree edges"};
     forEachTreeEdge(*rrt, [&](const Vec3& a, const Vec3& b, int t) {
       edges.segments.push_back({a, b});
-      edges.colors.push_back(categoricalColor(static_cast<std::uint32_t>(t)));
+      edges.colors.push_back(kTreeColor[t]);
     });
     scene.line_sets.push_back(std::move(edges));
   }
@@ -148,11 +154,14 @@ void writePlanSlices(const std::filesystem::path& dir, const Problem& pb, const 
   }
   std::vector<Vec3> points, path;
   std::vector<std::array<Vec3, 2>> segments;
-  if (const RrtConnect* rrt = rrtOf(planner))
+  if (const RrtConnect* rrt = rrtOf(planner)) {
+    for (int t = 0; t < 2; ++t)
+      if (!rrt->tree(t).poses.empty()) points.push_back(rrt->tree(t).poses[0].p);  // the roots
     forEachTreeEdge(*rrt, [&](const Vec3& a, const Vec3& b, int) {
       points.push_back(b);
       segments.push_back({a, b});
     });
+  }
   if (const Prm* prm = prmOf(planner)) {
     const Roadmap& rm = prm->roadmap();
     for (std::uint32_t v = 0; v < rm.vertexCount(); ++v) points.push_back(rm.pose(v).p);

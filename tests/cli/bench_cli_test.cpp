@@ -247,13 +247,14 @@ TEST(BenchCli, JsonSummarizesEachConfiguration) {
 TEST(BenchCli, PlannersRowsAreTheSamePlansAsPlanMakes) {
   const auto dir = testing::scratchDir() / "bench-planners";
   const std::string cfg = testing::quoted(kData / "Easy.cfg");
-  const testing::CliRun r = testing::runVoxprm(
-      "bench " + cfg + " --no-ompl --runs 2 --seed 3 --threads 1 --time-limit " +
-      testing::scaledSeconds(20) + " --planners prm rrtconnect --ours uniform voxel --out-dir " +
-      testing::quoted(dir) + " -q");
+  const testing::CliRun r =
+      testing::runVoxprm("bench " + cfg + " --no-ompl --runs 2 --seed 3 --threads 1 --time-limit " +
+                         testing::scaledSeconds(20) +
+                         " --planners prm rrtconnect portfolio --ours uniform voxel --out-dir " +
+                         testing::quoted(dir) + " -q");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto runs = runsOf(dir);
-  ASSERT_EQ(runs.size(), 8u);
+  ASSERT_EQ(runs.size(), 12u);
   std::map<std::string, int> rows;
   for (const auto& row : runs) {
     ++rows[row.at("planner") + " " + row.at("sampler")];
@@ -271,10 +272,10 @@ TEST(BenchCli, PlannersRowsAreTheSamePlansAsPlanMakes) {
     EXPECT_NEAR(j["path_length"].get<double>(), std::stod(row.at("path_length")),
                 1e-5 * j["path_length"].get<double>());
   }
-  const std::map<std::string, int> want{{"voxprm-prm uniform", 2},
-                                        {"voxprm-prm voxel", 2},
-                                        {"voxprm-rrtconnect uniform", 2},
-                                        {"voxprm-rrtconnect voxel", 2}};
+  const std::map<std::string, int> want{
+      {"voxprm-prm uniform", 2},        {"voxprm-prm voxel", 2},
+      {"voxprm-rrtconnect uniform", 2}, {"voxprm-rrtconnect voxel", 2},
+      {"voxprm-portfolio uniform", 2},  {"voxprm-portfolio voxel", 2}};
   EXPECT_EQ(rows, want);
 }
 

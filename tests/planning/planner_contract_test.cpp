@@ -28,9 +28,11 @@ std::unique_ptr<Planner> plannerFor(const std::string& name, const SyntheticProb
 
 // The tree planners (RRT-Connect) draw one target an iteration, not batches of samples.
 bool isTree(const std::string& name) { return name == "rrtconnect"; }
+// The portfolio's counts are its two members' together (portfolio_test.cpp has its own).
+bool isPortfolio(const std::string& name) { return name == "portfolio"; }
 
-// `checked`: the call checked something (a tree planner's second call returns the solution its
-// trees hold without a check).
+// `checked`: the call checked something (a tree planner's or the portfolio's second call returns
+// the solution it holds without a check).
 void expectValidSolution(const PlanResult& r, const SyntheticProblem& p, bool checked = true) {
   ASSERT_EQ(r.status, PlanStatus::kSolved) << toString(r.status);
   ASSERT_GE(r.path.size(), 2u);
@@ -58,7 +60,9 @@ TEST_P(PlannerContract, SolveSolveAgainClearSolve) {
   const PlanResult first = planner->solve(Deadline(kGenerous));
   expectValidSolution(first, p);
   EXPECT_GE(first.stats.samples_drawn, 1u);  // the wall blocks the straight line
-  if (isTree(GetParam())) {
+  if (isPortfolio(GetParam())) {
+    EXPECT_LE(first.stats.sampler.calls, first.stats.samples_drawn);
+  } else if (isTree(GetParam())) {
     // Targets: the sampler's valid poses and unchecked uniform ones, one an iteration.
     EXPECT_LE(first.stats.sampler.calls, first.stats.samples_drawn);
     EXPECT_EQ(first.stats.samples_drawn / PlannerConfig{}.batch_size, first.stats.batches);
@@ -72,7 +76,7 @@ TEST_P(PlannerContract, SolveSolveAgainClearSolve) {
   EXPECT_GE(first.stats.sampler.attempts, first.stats.sampler.calls);
 
   const PlanResult again = planner->solve(Deadline(kGenerous));  // continues the roadmap
-  expectValidSolution(again, p, !isTree(GetParam()));
+  expectValidSolution(again, p, !isTree(GetParam()) && !isPortfolio(GetParam()));
   EXPECT_EQ(again.stats.batches, 0u);
   EXPECT_GE(again.stats.roadmap_vertices, first.stats.roadmap_vertices);
 
@@ -218,7 +222,7 @@ TEST_P(PlannerContract, SimplifiesTheShortcutPathWithoutLengtheningIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract,
-                         ::testing::Values("prm", "lazyprm", "prmstar", "rrtconnect"),
+                         ::testing::Values("prm", "lazyprm", "prmstar", "rrtconnect", "portfolio"),
                          [](const auto& info) { return info.param; });
 
 TEST(LazyPrm, ChecksOnlyTheEdgesOfCandidatePaths) {

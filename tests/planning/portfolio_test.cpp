@@ -71,17 +71,21 @@ TEST(Portfolio, ThePathIsTheWinnersAsItPlansAlone) {
 TEST(Portfolio, NoSolutionIsATimeoutWithBothMembersWorkingInBalance) {
   const auto p = testing::wallWithHole(0.0);  // closed: no path at any resolution
   Portfolio planner(testing::uniformContext(p), PlannerConfig{});
-  const PlanResult r = planner.solve(Deadline(0.3));
-  EXPECT_EQ(r.status, PlanStatus::kTimeout);
-  EXPECT_TRUE(r.path.empty());
+  // Short calls, each going on where the last stopped, until both members have had turns: the
+  // count of calls, not their time, bounds the test (sanitizer builds run far slower).
+  int calls = 0;
+  double vertices = 0;
+  while (calls < 400 && (planner.workOf(0) == 0.0 || planner.workOf(1) == 0.0 || calls < 3)) {
+    const PlanResult r = planner.solve(Deadline(0.05));
+    ++calls;
+    EXPECT_EQ(r.status, PlanStatus::kTimeout);
+    EXPECT_TRUE(r.path.empty());
+    EXPECT_GE(static_cast<double>(r.stats.roadmap_vertices), vertices);
+    vertices = static_cast<double>(r.stats.roadmap_vertices);
+    expectBalanced(planner);
+  }
   EXPECT_GT(planner.workOf(0), 0.0);
   EXPECT_GT(planner.workOf(1), 0.0);
-  expectBalanced(planner);
-  // A second call goes on where the first stopped, keeping the balance.
-  const PlanResult more = planner.solve(Deadline(0.2));
-  EXPECT_EQ(more.status, PlanStatus::kTimeout);
-  EXPECT_GE(more.stats.roadmap_vertices, r.stats.roadmap_vertices);
-  expectBalanced(planner);
 }
 
 TEST(Portfolio, SolvesEasyWithTheVoxelSamplerTheSameForAnyThreadCount) {

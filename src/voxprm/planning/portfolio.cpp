@@ -20,7 +20,10 @@
 // step and targets cost time the checks do not count: measured over the bundled problems (10
 // seeds, 1 thread; docs/benchmarks.md, "Two planners in turns"), RRT-Connect's solve time per
 // unit was 1.15-2.1 times the PRM's on the same problem (median 1.6). So equal work is about
-// equal time, and a query costs at most about twice the time of the faster member alone.
+// equal time, and a query costs at most about twice the time of the faster member alone. That
+// bound is for one thread: with T threads the PRM's batches run on T threads and RRT-Connect's
+// iterations on one, so equal work gives RRT-Connect up to T times the PRM's wall time. Work,
+// not time, stays the unit, so that the result does not depend on the thread count.
 // The clock itself would balance better but would make the turns, and so the path, depend on
 // the machine's load. Each member keeps its own state between turns
 // (roadmap, trees, streams), exactly as across two calls of its own solve(). RRT-Connect's seed
@@ -42,6 +45,8 @@
 // Cost: the members' own, plus one comparison per turn; the voxel map is prepared once by the
 // caller and shared. Memory: both members' (the roadmap, and two trees).
 #include "voxprm/planning/portfolio.h"
+
+#include <algorithm>
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/rng.h"
@@ -121,7 +126,8 @@ PlanResult Portfolio::solve(const Deadline& deadline) {
     const int m = work_[1] < work_[0] ? 1 : 0;
     PlanResult turn = m == 0 ? prm_.solve(deadline, 1) : rrt_.solve(deadline, 1);
     addTurn(result.stats, turn.stats);
-    last_work_[m] = work(m, turn.stats.checks);
+    // At least 1, so that a checker that counts nothing still gives both members turns.
+    last_work_[m] = std::max(1.0, work(m, turn.stats.checks));
     work_[m] += last_work_[m];
     last_[m] = turn.stats;
     if (turn.status == PlanStatus::kInvalidStart || turn.status == PlanStatus::kInvalidGoal) {
