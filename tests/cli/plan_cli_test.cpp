@@ -81,7 +81,8 @@ TEST(PlanCli, EasySolvesAndWritesAPathValidAtTenTimesFinerResolution) {
   // The whole run's checks: the solve's sampler checks are among them.
   EXPECT_GE(j["state_checks"].get<std::int64_t>(),
             j["sampler_validity_checks"].get<std::int64_t>());
-  EXPECT_EQ(j["samples"], j["sampler_calls"]);
+  // The default planner's RRT-Connect draws half of its targets uniformly, not from the sampler.
+  EXPECT_GE(j["samples"].get<std::int64_t>(), j["sampler_calls"].get<std::int64_t>());
   EXPECT_GE(j["roadmap_vertices"].get<int>(), 2);
   EXPECT_GE(j["roadmap_edges"].get<int>(), 1);
 

@@ -44,10 +44,15 @@ def test_stats_report_the_run(solved):
 
 
 def test_same_seed_same_path_for_any_thread_count(easy, solved):
-    again = voxprm.plan(easy, seed=1, threads=2, time_limit=30)
-    one = voxprm.plan(easy, seed=1, threads=1, time_limit=30)
+    again = voxprm.plan(easy, planner="prm", seed=1, threads=2, time_limit=30)
+    one = voxprm.plan(easy, planner="prm", seed=1, threads=1, time_limit=30)
     np.testing.assert_array_equal(again.path, solved.path)
     np.testing.assert_array_equal(one.path, solved.path)
+    # The default planner, the portfolio, too.
+    two = voxprm.plan(easy, seed=1, threads=2, time_limit=30)
+    single = voxprm.plan(easy, seed=1, threads=1, time_limit=30)
+    assert two.planner == "portfolio"
+    np.testing.assert_array_equal(two.path, single.path)
 
 
 @pytest.mark.parametrize(

@@ -11,7 +11,9 @@
 // "An economics approach to hard computational problems", Science 1997; Gomes and Selman,
 // "Algorithm portfolios", AIJ 2001).
 //
-// Method. A turn is one batch of the member whose work so far is smaller (the PRM on a tie):
+// Method. A turn is one batch of the member whose work so far is smaller, RRT-Connect on a tie
+// (so it has the first turn: its batch is the cheaper one, and it solves an easy query before
+// the PRM has drawn a sample; docs/benchmarks.md measures the choice):
 // for the PRM, config's batch size of samples, connected, then the query (Prm::solve with a
 // budget of one batch); for RRT-Connect, batch size iterations (RrtConnect::solve likewise).
 // Work is the turn's estimated cost, from the shared checker's counters over the turn: FCL
@@ -123,7 +125,7 @@ PlanResult Portfolio::solve(const Deadline& deadline) {
     return finish(PlanStatus::kSolved);
   }
   do {
-    const int m = work_[1] < work_[0] ? 1 : 0;
+    const int m = work_[1] <= work_[0] ? 1 : 0;
     PlanResult turn = m == 0 ? prm_.solve(deadline, 1) : rrt_.solve(deadline, 1);
     addTurn(result.stats, turn.stats);
     // At least 1, so that a checker that counts nothing still gives both members turns.
