@@ -1519,7 +1519,7 @@ int runBench(const BenchOptions& o) {
 }
 
 const Registrar reg(
-    "bench", "Head-to-head benchmark: voxprm's PRM against OMPL's PRM and OMPL's planners", 50,
+    "bench", "Head-to-head benchmark: voxprm's planners against OMPL's PRM and OMPL's planners", 50,
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<BenchOptions>();
       sub.add_option("problems", o->cfgs, "OMPL.app .cfg files")->required();
