@@ -1,12 +1,12 @@
 // voxprm bench: the head-to-head benchmark. For each problem, in one process and interleaved
 // run by run (so that machine noise hits every configuration alike): OMPL's PRM with OMPL's
 // samplers and with voxprm's voxel sampler (--ompl), OMPL's other geometric planners with their
-// default settings (--ompl-planners), and voxprm's PRM with each of voxprm's samplers at each
-// thread count (--ours, --threads). Same FCL checker, same motion resolution, fixed seeds, each
-// cfg's own time limit (or --time-limit). Each side's time runs from the start of its set-up to
-// the first path it returns: voxprm's voxel map, shortcut and fine re-validation are in it;
-// OMPL's SpaceInformation and planner set-up are, its path simplification (simplifyMax) is timed
-// beside. Every solved path (OMPL's simplified and its raw one) is re-checked at 10x finer
+// default settings (--ompl-planners), and voxprm's planners (--planners) with each of voxprm's
+// samplers at each thread count (--ours, --threads). Same FCL checker, same motion resolution,
+// fixed seeds, each cfg's own time limit (or --time-limit). Each side's time runs from the start of
+// its set-up to the first path it returns: voxprm's voxel map, shortcut and fine re-validation are
+// in it; OMPL's SpaceInformation and planner set-up are, its path simplification (simplifyMax) is
+// timed beside. Every solved path (OMPL's simplified and its raw one) is re-checked at 10x finer
 // resolution. Writes CSV (one row per run, appended as each run ends; --resume runs only the rows
 // it lacks), a Markdown summary (with, per problem, OMPL's best configuration against voxprm's), an
 // HTML report of charts (when built with its bundle) and, per problem, OMPL's benchmark log of the
@@ -68,7 +68,7 @@ struct BenchOptions {
   std::optional<double> time_limit;      // absent: each cfg's own
   std::string seed{"1"};                 // parseSeed
   std::vector<std::int64_t> threads{2};  // a row of voxprm's planner per count
-  double rotation_weight{0.0};           // voxprm's PRM: PlannerConfig::neighbor_rotation_weight
+  double rotation_weight{0.0};           // PlannerConfig::neighbor_rotation_weight
   std::int64_t simplify{static_cast<std::int64_t>(PlannerConfig{}.simplify_rounds)};
   std::vector<std::string> ours{"uniform",  "gaussian", "bridge",      "obstacle",
                                 "maxclear", "medial",   "medial-band", "voxel"};
@@ -1084,32 +1084,32 @@ int ownerOf(const BenchRanks& ranks, const BenchPlan& plan, std::size_t index) {
   return ranks.owner(index / plan.configs.size(), index % plan.configs.size());
 }
 
-/// Which planned runs are to run (1) and which runs.csv has (0), by planned index.
-using Todo = std::vector<std::uint8_t>;
+/// Which planned runs are still to run (1) and which runs.csv has (0), by planned index.
+using Pending = std::vector<std::uint8_t>;
 
 /// Rank 0's word to the other ranks after its set-up: "K" then a '0' or '1' per planned run. An
 /// empty word says the set-up failed (rank 0 prints why).
-std::string todoWord(const Todo& todo) {
+std::string pendingWord(const Pending& pending) {
   std::string word = "K";
-  for (std::uint8_t t : todo) word.push_back(t != 0 ? '1' : '0');
+  for (std::uint8_t t : pending) word.push_back(t != 0 ? '1' : '0');
   return word;
 }
 
 /// The word's runs; nullopt for the empty word.
-std::optional<Todo> todoOfWord(const std::string& word) {
+std::optional<Pending> pendingOfWord(const std::string& word) {
   if (word.empty()) return std::nullopt;
-  Todo todo;
-  for (std::size_t i = 1; i < word.size(); ++i) todo.push_back(word[i] == '1' ? 1 : 0);
-  return todo;
+  Pending pending;
+  for (std::size_t i = 1; i < word.size(); ++i) pending.push_back(word[i] == '1' ? 1 : 0);
+  return pending;
 }
 
-/// Runs, in planned order, the planned runs that `todo` marks and that are this rank's, handing
+/// Runs, in planned order, the planned runs that `pending` marks and that are this rank's, handing
 /// each to `finished` with its index as it ends.
-void runShare(const BenchOptions& o, const BenchPlan& plan, const Todo& todo,
+void runShare(const BenchOptions& o, const BenchPlan& plan, const Pending& pending,
               const BenchRanks& ranks, const std::function<void(std::size_t, Run)>& finished) {
   const std::size_t per_problem = static_cast<std::size_t>(o.runs) * plan.configs.size();
   auto mine = [&](std::size_t index) {
-    return todo[index] != 0 && ownerOf(ranks, plan, index) == ranks.rank();
+    return pending[index] != 0 && ownerOf(ranks, plan, index) == ranks.rank();
   };
   for (std::size_t p = 0; p < plan.problems.size(); ++p) {
     const std::size_t first = p * per_problem;
@@ -1265,14 +1265,14 @@ std::pair<std::size_t, Run> runOfBytes(const std::string& bytes) {
 /// and sends each run to rank 0 as it ends. Returns the exit status (2 when rank 0's set-up
 /// failed: rank 0 printed why); a failure here goes to rank 0, which prints it and ends the job.
 int runBenchRank(const BenchOptions& o, BenchRanks& ranks) {
-  const std::optional<Todo> todo = todoOfWord(ranks.broadcast(""));
-  if (!todo) return kExitBadInput;
+  const std::optional<Pending> pending = pendingOfWord(ranks.broadcast(""));
+  if (!pending) return kExitBadInput;
   try {
     const BenchPlan plan = planBench(o);
-    if (todo->size() != plan.keys.size())
-      throw std::logic_error("bench: rank 0 planned " + std::to_string(todo->size()) +
+    if (pending->size() != plan.keys.size())
+      throw std::logic_error("bench: rank 0 planned " + std::to_string(pending->size()) +
                              " runs, this rank " + std::to_string(plan.keys.size()));
-    runShare(o, plan, *todo, ranks, [&](std::size_t index, Run r) {
+    runShare(o, plan, *pending, ranks, [&](std::size_t index, Run r) {
       if (!o.save_paths) {
         r.path.clear();
         r.raw_path.clear();
@@ -1298,7 +1298,7 @@ BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
   const std::filesystem::path csv_path = dir / "runs.csv";
   std::optional<OutputFolder> folder;
   std::optional<AppendFile> csv;
-  Todo todo;
+  Pending pending;
   try {
     plan = planBench(o);
     folder.emplace("--out-dir", o.out_dir);
@@ -1307,7 +1307,7 @@ BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
     report.resumed = report.runs.size();
     std::set<RunKey> done;
     for (const Run& r : report.runs) done.insert(keyOf(r));
-    for (const RunKey& key : plan.keys) todo.push_back(done.contains(key) ? 0 : 1);
+    for (const RunKey& key : plan.keys) pending.push_back(done.contains(key) ? 0 : 1);
 
     std::error_code ec;
     const bool fresh = keep_bytes == 0;
@@ -1327,12 +1327,12 @@ BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
     (void)ranks.broadcast("");  // the other ranks end with status 2; main prints the line
     throw;
   }
-  (void)ranks.broadcast(todoWord(todo));
+  (void)ranks.broadcast(pendingWord(pending));
   const std::uintmax_t kept_bytes = csv->size();  // the header and the rows --resume kept
 
   std::size_t total = 0, theirs = 0;
   for (std::size_t i = 0; i < plan.keys.size(); ++i)
-    if (todo[i] != 0) {
+    if (pending[i] != 0) {
       ++total;
       if (ownerOf(ranks, plan, i) != 0) ++theirs;
     }
@@ -1355,7 +1355,7 @@ BenchReport computeBench(const BenchOptions& o, BenchRanks& ranks) {
     take(index, std::move(r));
   });
   try {
-    runShare(o, plan, todo, ranks, take);
+    runShare(o, plan, pending, ranks, take);
     ranks.finishReceiving();
   } catch (...) {
     if (ranks.size() == 1) throw;

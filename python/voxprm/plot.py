@@ -20,7 +20,7 @@ import sys
 FAMILIES = (
     ("ompl", "OMPL (OMPL's own sampling)", "#0072b2"),
     ("ompl-voxel", "OMPL's PRM with voxprm's voxel sampler", "#cc79a7"),
-    ("voxprm", "voxprm's PRM", "#e69f00"),
+    ("voxprm", "voxprm's planners", "#e69f00"),
 )
 UNSOLVED = "#d55e00"
 COLUMNS = ("problem", "planner", "sampler", "threads", "solved", "time_s", "time_limit_s")

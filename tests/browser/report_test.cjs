@@ -15,12 +15,11 @@
 'use strict';
 const assert = require('assert');
 const fs = require('fs');
-const os = require('os');
 const path = require('path');
 const { spawnSync } = require('child_process');
 const { pathToFileURL } = require('url');
 
-const { arg, chromiumOrSkip } = require('./common.cjs');
+const { arg, chromiumOrSkip, withHeadless, watchedPage, waitInPage } = require('./common.cjs');
 
 const chromiumPath = arg('--chromium');
 const voxprm = arg('--voxprm');
@@ -41,15 +40,6 @@ function bench(dir) {
 
 // Polls a predicate with page.evaluate (not waitForFunction: it needs eval, which the page's
 // Content-Security-Policy forbids).
-async function waitInPage(page, predicate, timeoutMs, what) {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    if (await page.evaluate(predicate)) return;
-    if (Date.now() > end) throw new Error(`${what}: not true after ${timeoutMs} ms`);
-    await new Promise((r) => setTimeout(r, 50));
-  }
-}
-
 (async () => {
   const dir = path.join(out, 'bench');
   fs.rmSync(dir, { recursive: true, force: true });
@@ -63,27 +53,11 @@ async function waitInPage(page, predicate, timeoutMs, what) {
   const families = new Set(configs.map((c) => c.family));
   // report/main.js's families, in its order.
   const familyKeys = ['ompl', 'ompl-voxel', 'voxprm'];
-  const familyLabels = ["OMPL (OMPL's own sampling)", "OMPL's PRM with voxprm's voxel sampler", "voxprm's PRM"];
+  const familyLabels = ["OMPL (OMPL's own sampling)", "OMPL's PRM with voxprm's voxel sampler", "voxprm's planners"];
 
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'voxprm-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: chromiumPath,
-    headless: true,
-    viewport: { width: 1300, height: 900 },
-    deviceScaleFactor: 1,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
-  try {
+  await withHeadless(chromium, chromiumPath, { width: 1300, height: 900 }, [], async (context) => {
     const url = pathToFileURL(file).href;
-    const requests = [];
-    const errors = [];
-    const page = await context.newPage();
-    page.on('request', (r) => requests.push(r.url()));
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => {
-      if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text());
-    });
+    const { page, requests, errors } = await watchedPage(context, ['error', 'warning']);
     await page.goto(url);
     await waitInPage(page, () => window.voxprmReport && (voxprmReport.ready || voxprmReport.error), 30000,
       'report start');
@@ -173,10 +147,7 @@ async function waitInPage(page, predicate, timeoutMs, what) {
     await page.close();
     console.log(`browser.report: ${configs.length} configurations (${[...families].join(', ')}) on ` +
       `${nProblems} problems, ${info.instances.length} charts`);
-  } finally {
-    await context.close();
-    fs.rmSync(profile, { recursive: true, force: true });
-  }
+  });
   console.log('browser.report: passed');
 })().catch((e) => {
   console.error('browser.report: FAILED: ' + (e.stack || e));

@@ -14,12 +14,11 @@
 'use strict';
 const assert = require('assert');
 const fs = require('fs');
-const os = require('os');
 const path = require('path');
 const zlib = require('zlib');
 const { pathToFileURL } = require('url');
 
-const { arg, run, chromiumOrSkip } = require('./common.cjs');
+const { arg, run, chromiumOrSkip, withHeadless, watchedPage, waitInPage } = require('./common.cjs');
 
 const chromiumPath = arg('--chromium');
 const voxprm = arg('--voxprm');
@@ -103,14 +102,7 @@ function orangePixels(img, box) {
 
 async function checkPage(context, file, expect, name) {
   const url = pathToFileURL(file).href;
-  const requests = [];
-  const errors = [];
-  const page = await context.newPage();
-  page.on('request', (r) => requests.push(r.url()));
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(m.text());
-  });
+  const { page, requests, errors } = await watchedPage(context, ['error']);
   await page.goto(url);
   await waitInPage(page, () => window.voxprmViewer !== undefined, 30000, `${name}: viewer start`);
   const info = await page.evaluate(() => ({
@@ -189,15 +181,6 @@ async function checkPage(context, file, expect, name) {
 // through eval() from requestAnimationFrame, which the viewer's Content-Security-Policy (no
 // 'unsafe-eval') refuses whenever the predicate is not already true at the first call, so it
 // passed or failed with the machine's speed.
-async function waitInPage(page, predicate, timeoutMs, what) {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    if (await page.evaluate(predicate)) return;
-    if (Date.now() > end) throw new Error(`${what}: not true after ${timeoutMs} ms`);
-    await new Promise((r) => setTimeout(r, 50));
-  }
-}
-
 (async () => {
   const synthetic = path.join(out, 'synthetic.html');
   const syntheticExpect = path.join(out, 'synthetic.json');
@@ -218,25 +201,11 @@ async function waitInPage(page, predicate, timeoutMs, what) {
     hidden: ['ghosts'],
   };
 
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'voxprm-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: chromiumPath,
-    headless: true,
-    viewport: { width: 900, height: 600 },
-    deviceScaleFactor: 1,
-    args: [
-      '--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-    ],
-  });
-  try {
-    await checkPage(context, synthetic, JSON.parse(fs.readFileSync(syntheticExpect, 'utf8')), 'synthetic');
-    await checkPage(context, easy, easyExpect, 'easy');
-  } finally {
-    await context.close();
-    fs.rmSync(profile, { recursive: true, force: true });
-  }
+  await withHeadless(chromium, chromiumPath, { width: 900, height: 600 },
+    ['--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'], async (context) => {
+      await checkPage(context, synthetic, JSON.parse(fs.readFileSync(syntheticExpect, 'utf8')), 'synthetic');
+      await checkPage(context, easy, easyExpect, 'easy');
+    });
   console.log('browser.viewer: passed');
 })().catch((e) => {
   console.error('browser.viewer: FAILED: ' + (e.stack || e));

@@ -20,7 +20,7 @@ const FAMILIES = {
     fill: 'rgba(204, 121, 167, 0.35)',
     line: '#a0527d',
   },
-  voxprm: { name: "voxprm's PRM", fill: 'rgba(230, 159, 0, 0.35)', line: '#b77d00' },
+  voxprm: { name: "voxprm's planners", fill: 'rgba(230, 159, 0, 0.35)', line: '#b77d00' },
 };
 const UNSOLVED = '#d55e00';
 
@@ -136,13 +136,32 @@ function boxOf(b) {
 
 const BOX_STYLE = { itemRadius: 2.5, itemStyle: 'circle', itemBackgroundColor: 'rgba(0,0,0,0.45)', outlierRadius: 0 };
 
+// A chart of one value per configuration of `rows`: the families' legend, a title and subtitle,
+// the tooltip's `label` callback, the configurations' x axis and the chart's own `y` axis.
+function configChart(canvas, rows, { type, datasets, title, subtitle, label, y }) {
+  return new Chart(canvas, {
+    ...(type ? { type } : {}),
+    data: { labels: rows.map((r) => r.config.label), datasets },
+    options: {
+      responsive: true,
+      maintainAspectRatio: false,
+      plugins: {
+        title: { display: true, text: title, font: { size: 15 } },
+        subtitle: { display: true, text: subtitle },
+        legend: legend(rows),
+        tooltip: { callbacks: { label } },
+      },
+      scales: { x: xAxis(), y },
+    },
+  });
+}
+
 function timeChart(canvas, problem, rows) {
-  const labels = rows.map((r) => r.config.label);
   const datasets = [configDataset(rows, 'boxplot', (r) => boxOf(r.time_s), BOX_STYLE)];
   datasets.push({
     type: 'line',
     label: `time limit (${fmtSeconds(problem.time_limit_s)})`,
-    data: labels.map(() => problem.time_limit_s),
+    data: rows.map(() => problem.time_limit_s),
     borderColor: '#555',
     borderDash: [6, 4],
     borderWidth: 1.5,
@@ -162,52 +181,35 @@ function timeChart(canvas, problem, rows) {
     borderColor: UNSOLVED,
     backgroundColor: UNSOLVED,
   });
-  return new Chart(canvas, {
-    data: { labels, datasets },
-    options: {
-      responsive: true,
-      maintainAspectRatio: false,
-      plugins: {
-        title: { display: true, text: `${problem.name}: time to solve`, font: { size: 15 } },
-        subtitle: {
-          display: true,
-          text: 'box: quartiles and median; whiskers: min and max over all runs; dots: runs',
-        },
-        legend: legend(rows),
-        tooltip: {
-          callbacks: {
-            label(ctx) {
-              const raw = ctx.raw;
-              if (raw && raw.row) {
-                const r = raw.row;
-                return `${r.runs - r.solved} of ${r.runs} runs unsolved at ${fmtSeconds(problem.time_limit_s)}`;
-              }
-              if (ctx.dataset.type === 'line') return `time limit ${fmtSeconds(problem.time_limit_s)}`;
-              const r = rows[ctx.dataIndex];
-              return [
-                `${r.config.label}: ${r.runs} runs, ${r.solved} solved`,
-                `median ${fmtSeconds(r.time_s.median)} (quartiles ${fmtSeconds(r.time_s.q1)} to ${fmtSeconds(r.time_s.q3)})`,
-                `min ${fmtSeconds(r.time_s.min)}, max ${fmtSeconds(r.time_s.max)}`,
-              ];
-            },
-          },
-        },
-      },
-      scales: {
-        x: xAxis(),
-        y: {
-          type: 'logarithmic',
-          // Room above the time limit for its marks.
-          max: 1.8 * Math.max(problem.time_limit_s, ...rows.map((r) => r.time_s.max)),
-          title: axisTitle('time to solve (s, log scale)'),
-          // Chart.js puts a tick at every 1..9 x 10^k: label 1, 2 and 5 of each decade when
-          // there are many, all of them when the data span less than about a decade.
-          ticks: {
-            callback(v, i, ticks) {
-              const lead = Math.round(v / 10 ** Math.floor(Math.log10(v) + 1e-9));
-              return ticks.length <= 10 || [1, 2, 5].includes(lead) ? fmtSeconds(v) : '';
-            },
-          },
+  return configChart(canvas, rows, {
+    datasets,
+    title: `${problem.name}: time to solve`,
+    subtitle: 'box: quartiles and median; whiskers: min and max over all runs; dots: runs',
+    label(ctx) {
+      const raw = ctx.raw;
+      if (raw && raw.row) {
+        const r = raw.row;
+        return `${r.runs - r.solved} of ${r.runs} runs unsolved at ${fmtSeconds(problem.time_limit_s)}`;
+      }
+      if (ctx.dataset.type === 'line') return `time limit ${fmtSeconds(problem.time_limit_s)}`;
+      const r = rows[ctx.dataIndex];
+      return [
+        `${r.config.label}: ${r.runs} runs, ${r.solved} solved`,
+        `median ${fmtSeconds(r.time_s.median)} (quartiles ${fmtSeconds(r.time_s.q1)} to ${fmtSeconds(r.time_s.q3)})`,
+        `min ${fmtSeconds(r.time_s.min)}, max ${fmtSeconds(r.time_s.max)}`,
+      ];
+    },
+    y: {
+      type: 'logarithmic',
+      // Room above the time limit for its marks.
+      max: 1.8 * Math.max(problem.time_limit_s, ...rows.map((r) => r.time_s.max)),
+      title: axisTitle('time to solve (s, log scale)'),
+      // Chart.js puts a tick at every 1..9 x 10^k: label 1, 2 and 5 of each decade when
+      // there are many, all of them when the data span less than about a decade.
+      ticks: {
+        callback(v, i, ticks) {
+          const lead = Math.round(v / 10 ** Math.floor(Math.log10(v) + 1e-9));
+          return ticks.length <= 10 || [1, 2, 5].includes(lead) ? fmtSeconds(v) : '';
         },
       },
     },
@@ -215,69 +217,34 @@ function timeChart(canvas, problem, rows) {
 }
 
 function successChart(canvas, problem, rows) {
-  const labels = rows.map((r) => r.config.label);
-  const datasets = [configDataset(rows, 'bar', (r) => (r.runs > 0 ? (100 * r.solved) / r.runs : 0))];
-  return new Chart(canvas, {
+  return configChart(canvas, rows, {
     type: 'bar',
-    data: { labels, datasets },
-    options: {
-      responsive: true,
-      maintainAspectRatio: false,
-      plugins: {
-        title: { display: true, text: `${problem.name}: runs solved`, font: { size: 15 } },
-        subtitle: { display: true, text: `within the time limit of ${fmtSeconds(problem.time_limit_s)}` },
-        legend: legend(rows),
-        tooltip: {
-          callbacks: {
-            label(ctx) {
-              const r = rows[ctx.dataIndex];
-              return `${r.solved} of ${r.runs} runs solved (${ctx.parsed.y.toFixed(0)} %)`;
-            },
-          },
-        },
-      },
-      scales: {
-        x: xAxis(),
-        y: { min: 0, max: 100, title: axisTitle('runs solved (%)'), ticks: { callback: (v) => v + ' %' } },
-      },
+    datasets: [configDataset(rows, 'bar', (r) => (r.runs > 0 ? (100 * r.solved) / r.runs : 0))],
+    title: `${problem.name}: runs solved`,
+    subtitle: `within the time limit of ${fmtSeconds(problem.time_limit_s)}`,
+    label(ctx) {
+      const r = rows[ctx.dataIndex];
+      return `${r.solved} of ${r.runs} runs solved (${ctx.parsed.y.toFixed(0)} %)`;
     },
+    y: { min: 0, max: 100, title: axisTitle('runs solved (%)'), ticks: { callback: (v) => v + ' %' } },
   });
 }
 
 function lengthChart(canvas, problem, rows) {
-  const labels = rows.map((r) => r.config.label);
-  const datasets = [configDataset(rows, 'boxplot', (r) => boxOf(r.path_length), BOX_STYLE)];
-  return new Chart(canvas, {
-    data: { labels, datasets },
-    options: {
-      responsive: true,
-      maintainAspectRatio: false,
-      plugins: {
-        title: { display: true, text: `${problem.name}: path length of the solved runs`, font: { size: 15 } },
-        subtitle: {
-          display: true,
-          text: "the path each side returns (OMPL's after its simplification); none drawn where no run solved",
-        },
-        legend: legend(rows),
-        tooltip: {
-          callbacks: {
-            label(ctx) {
-              const r = rows[ctx.dataIndex];
-              const l = r.path_length;
-              if (!l) return `${r.config.label}: no run solved`;
-              return [
-                `${r.config.label}: ${r.solved} solved paths`,
-                `median ${l.median.toPrecision(4)} (quartiles ${l.q1.toPrecision(4)} to ${l.q3.toPrecision(4)})`,
-              ];
-            },
-          },
-        },
-      },
-      scales: {
-        x: xAxis(),
-        y: { beginAtZero: false, grace: '10%', title: axisTitle("path length (OMPL's SE(3) distance)") },
-      },
+  return configChart(canvas, rows, {
+    datasets: [configDataset(rows, 'boxplot', (r) => boxOf(r.path_length), BOX_STYLE)],
+    title: `${problem.name}: path length of the solved runs`,
+    subtitle: "the path each side returns (OMPL's after its simplification); none drawn where no run solved",
+    label(ctx) {
+      const r = rows[ctx.dataIndex];
+      const l = r.path_length;
+      if (!l) return `${r.config.label}: no run solved`;
+      return [
+        `${r.config.label}: ${r.solved} solved paths`,
+        `median ${l.median.toPrecision(4)} (quartiles ${l.q1.toPrecision(4)} to ${l.q3.toPrecision(4)})`,
+      ];
     },
+    y: { beginAtZero: false, grace: '10%', title: axisTitle("path length (OMPL's SE(3) distance)") },
   });
 }
 

@@ -79,7 +79,7 @@ void addTurn(PlanStats& total, const PlanStats& turn) {
 }  // namespace
 
 Portfolio::Portfolio(PlanningContext context, const PlannerConfig& config)
-    : context_(context),
+    : preprocess_s_(context.preprocess_s),
       prm_(PrmVariant::kPrm, context, config),
       rrt_(std::move(context), rrtConfig(config)) {}
 
@@ -108,7 +108,7 @@ void Portfolio::clear() {
 PlanResult Portfolio::solve(const Deadline& deadline) {
   Stopwatch watch;
   PlanResult result;
-  result.stats.preprocess_s = context_.preprocess_s;
+  result.stats.preprocess_s = preprocess_s_;
   auto finish = [&](PlanStatus status) {
     result.status = status;
     PlanStats& s = result.stats;

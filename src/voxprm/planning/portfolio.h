@@ -37,7 +37,7 @@ class Portfolio final : public Planner {
   [[nodiscard]] const RrtConnect& rrtConnect() const { return rrt_; }
 
  private:
-  PlanningContext context_;
+  double preprocess_s_;  // the caller's, reported in every result
   Prm prm_;
   RrtConnect rrt_;
   std::array<double, 2> work_{};
