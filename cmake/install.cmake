@@ -1,5 +1,5 @@
 # Install rules: the layer libraries with their headers (voxprm_add_layer), the umbrella target,
-# the CLI, and the CMake package that find_package(voxprm CONFIG) reads. The package records
+# the CLI, the bundled problems, and the CMake package that find_package(voxprm CONFIG) reads. The package records
 # what this build made: the layers built (the OMPL adapter only when OMPL was found), static or
 # shared libraries, and the dependencies a consumer needs for them.
 include(CMakePackageConfigHelpers)
@@ -23,6 +23,10 @@ foreach(layer IN LISTS VOXPRM_BUILT_LAYERS)
 endforeach()
 install(TARGETS voxprm_umbrella EXPORT voxprmTargets)
 install(TARGETS voxprm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The bundled OMPL.app problems (cfgs, meshes, reference paths), their README and LICENSE:
+# <prefix>/share/voxprm/omplapp, which the package gives as voxprm_DATA_DIR.
+set(VOXPRM_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/voxprm)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/omplapp DESTINATION ${VOXPRM_DATA_INSTALL_DIR})
 
 set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/voxprm)
 install(EXPORT voxprmTargets NAMESPACE voxprm:: DESTINATION ${config_dir})
@@ -39,7 +43,8 @@ if(BUILD_SHARED_LIBS)
 endif()
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/voxprmConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/voxprmConfig.cmake
-                              INSTALL_DESTINATION ${config_dir})
+                              INSTALL_DESTINATION ${config_dir}
+                              PATH_VARS VOXPRM_DATA_INSTALL_DIR)
 # 0.x: a minor version may change the interface, so only the same major.minor is compatible.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/voxprmConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)

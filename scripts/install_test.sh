@@ -3,7 +3,8 @@
 #  cmake  `cmake --install` of a finished build into a temporary prefix; tests/install_consumer
 #         (find_package(voxprm CONFIG), voxprm::voxprm and voxprm::voxel, every installed
 #         header) configured with CMAKE_PREFIX_PATH=<prefix>, built and run: it plans the
-#         bundled Easy problem and checks the path; the installed CLI plans it too.
+#         installed Easy problem (voxprm_DATA_DIR) and checks the path; the installed CLI plans
+#         it too. Nothing after the install reads the source tree's data/.
 #  pip    `pip install .` into a temporary virtual environment (python3 -m venv
 #         --system-site-packages; pip --no-build-isolation --no-index: Debian's setuptools and
 #         NumPy, no package index), then the Python tests (tests/python) against it, with the
@@ -35,20 +36,21 @@ launcher_arg=()
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/voxprm-install.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
-data=$here/data/omplapp
 
 run_cmake() {
   local t0=$SECONDS prefix=$tmp/prefix
   cmake --install "$build" --prefix "$prefix" >"$tmp/install.log"
+  local data=$prefix/share/voxprm/omplapp
   for f in bin/voxprm include/voxprm/core/types.h lib/cmake/voxprm/voxprmConfig.cmake \
-    lib/cmake/voxprm/voxprmConfigVersion.cmake; do
+    lib/cmake/voxprm/voxprmConfigVersion.cmake share/voxprm/omplapp/LICENSE \
+    share/voxprm/omplapp/Easy.cfg share/voxprm/omplapp/Easy_env.dae; do
     [ -e "$prefix/$f" ] || { echo "install_test: $f not installed" >&2; exit 1; }
   done
   cmake -S "$here/tests/install_consumer" -B "$tmp/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     "-DCMAKE_PREFIX_PATH=$prefix" "${launcher_arg[@]}" >"$tmp/consumer.log"
   cmake --build "$tmp/consumer" -j "$jobs" >>"$tmp/consumer.log" ||
     { cat "$tmp/consumer.log" >&2; exit 1; }
-  (cd "$tmp" && "$tmp/consumer/voxel_box" && "$tmp/consumer/plan_problem" "$data/Easy.cfg")
+  (cd "$tmp" && "$tmp/consumer/voxel_box" && "$tmp/consumer/plan_problem")
   # The installed CLI, from a folder of its own.
   (cd "$tmp" && "$prefix/bin/voxprm" plan "$data/Easy.cfg" --seed 1 --out easy.path >cli.log)
   [ -s "$tmp/easy.path" ] || { echo "install_test: the installed voxprm wrote no path" >&2; exit 1; }

@@ -20,6 +20,8 @@ add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 # Loads a bundled problem, voxelizes its world, plans and re-checks the path (the umbrella).
 add_executable(plan_problem plan_problem.cpp)
 target_link_libraries(plan_problem PRIVATE voxprm::voxprm)
+# The installed problems, its default input.
+target_compile_definitions(plan_problem PRIVATE "VOXPRM_DATA_DIR=\"${voxprm_DATA_DIR}\"")
 
 # One layer alone: a world built in code, voxelized with voxprm::voxel and what it brings.
 add_executable(voxel_box voxel_box.cpp)

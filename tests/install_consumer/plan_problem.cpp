@@ -1,7 +1,7 @@
 // Plans a bundled OMPL.app problem with an installed voxprm: loads the cfg, voxelizes the world
 // (distance field and medial voxels), plans with the voxel-guided PRM, and re-checks the path
 // with FCL at 10x the motion resolution. Exit 0 when all of it holds, 1 otherwise.
-// Usage: plan_problem <problem.cfg>
+// Usage: plan_problem [problem.cfg]   (default: the installed Easy.cfg, from voxprm_DATA_DIR)
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -26,12 +26,13 @@ void expect(bool ok, const std::string& what) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: plan_problem <problem.cfg>\n");
+  if (argc > 2) {
+    std::fprintf(stderr, "usage: plan_problem [problem.cfg]\n");
     return 2;
   }
+  const std::string cfg = argc == 2 ? argv[1] : VOXPRM_DATA_DIR "/omplapp/Easy.cfg";
   try {
-    const voxprm::Problem pb = voxprm::loadProblem(argv[1]);
+    const voxprm::Problem pb = voxprm::loadProblem(cfg);
     expect(!pb.robot.empty() && !pb.world.empty(),
            pb.name + ": robot and world meshes loaded (" + std::to_string(pb.robot.size()) +
                " and " + std::to_string(pb.world.size()) + " triangles)");
