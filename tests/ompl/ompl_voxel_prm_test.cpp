@@ -2,11 +2,14 @@
 // without meshes, and a run of OMPL's Benchmark beside RRTConnect.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -17,6 +20,7 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
 
 #include "voxprm/collision/mesh_checker.h"
 #include "voxprm/core/error.h"
@@ -203,6 +207,53 @@ TEST(OmplVoxelPrm, ATerminationConditionBeforeAPathIsATimeoutNotAFalseSolution) 
   EXPECT_EQ(with_meshes->solve(ob::PlannerTerminationCondition([] { return true; })),
             ob::PlannerStatus::TIMEOUT);
   EXPECT_FALSE(o.pdef->hasSolution());
+}
+
+/// OMPL's error messages while it lives (OMPL's log goes back to its default handler after).
+class OmplErrors : public ompl::msg::OutputHandler {
+ public:
+  OmplErrors() : previous_(ompl::msg::getOutputHandler()) { ompl::msg::useOutputHandler(this); }
+  ~OmplErrors() override { ompl::msg::useOutputHandler(previous_); }
+  OmplErrors(const OmplErrors&) = delete;
+  OmplErrors& operator=(const OmplErrors&) = delete;
+  void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
+    if (level == ompl::msg::LOG_ERROR) errors.push_back(text);
+  }
+  std::vector<std::string> errors;
+
+ private:
+  ompl::msg::OutputHandler* previous_;
+};
+
+TEST(OmplVoxelPrm, APathTheSpaceInformationRejectsIsNotReturned) {
+  // The SpaceInformation checks a door in the hole that the planner's meshes do not have: the
+  // meshes' only way runs through it, so the path voxprm finds is one OMPL's checker rejects.
+  OmplProblem o = narrowPassage();
+  const MeshChecker* c = o.checker.get();
+  o.si->setStateValidityChecker([c](const ob::State* s) {
+    const Pose x = poseFromOmpl(s);
+    const bool in_door = std::abs(x.p.x() - 5.0) < 0.6 && std::abs(x.p.y() - 5.0) < 1.5 &&
+                         std::abs(x.p.z() - 5.0) < 1.5;
+    return !in_door && c->isValid(x);
+  });
+  o.si->setup();
+  auto p = o.planner(true);
+  ASSERT_TRUE(p->params().setParam("resolution", "64"));
+  const OmplErrors log;
+  EXPECT_EQ(p->solve(60.0), ob::PlannerStatus::ABORT);
+  EXPECT_FALSE(o.pdef->hasSolution());
+  ASSERT_EQ(log.errors.size(), 1u);
+  // The first state or motion it rejects, by its number on the path.
+  const std::regex message(
+      "VoxelPRM: the SpaceInformation's (validity checker rejects state|motion validator rejects "
+      "motion) [0-9]+ of the [0-9]+-state path that voxprm's checker on the world and robot "
+      "meshes accepts: the meshes given to VoxelPRM are not what the SpaceInformation checks; "
+      "no path returned");
+  EXPECT_TRUE(std::regex_match(log.errors[0], message)) << log.errors[0];
+  // Without the door the same planner returns its path.
+  o.si->setStateValidityChecker([c](const ob::State* s) { return c->isValid(poseFromOmpl(s)); });
+  o.si->setup();
+  expectValidSolution(o, p->solve(60.0), o.goal);
 }
 
 TEST(OmplVoxelPrm, ParametersAreOmplParams) {

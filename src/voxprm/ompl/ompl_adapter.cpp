@@ -852,6 +852,23 @@ ob::PlannerStatus OmplVoxelPrm::solve(const ob::PlannerTerminationCondition& ptc
     poseToOmpl(x, state.get());
     path->append(state.get());
   }
+  if (meshes_) {
+    // voxprm's checker on the meshes accepted the path; an OMPL user's code trusts the
+    // SpaceInformation's. Where they disagree, no path is better than one it rejects.
+    const std::size_t n = path->getStateCount();
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool state_ok = si_->isValid(path->getState(i));
+      if (state_ok && (i + 1 == n || si_->checkMotion(path->getState(i), path->getState(i + 1))))
+        continue;
+      OMPL_ERROR(
+          "%s: the SpaceInformation's %s rejects %s %zu of the %zu-state path that voxprm's "
+          "checker on the world and robot meshes accepts: the meshes given to %s are not what "
+          "the SpaceInformation checks; no path returned",
+          getName().c_str(), state_ok ? "motion validator" : "validity checker",
+          state_ok ? "motion" : "state", state_ok ? i + 1 : i, n, getName().c_str());
+      return ob::PlannerStatus::ABORT;
+    }
+  }
   pdef_->addSolutionPath(path, false, 0.0, getName());
   OMPL_INFORM("%s: solved: %zu states, roadmap of %zu vertices and %zu edges", getName().c_str(),
               found.path.size(), roadmapVertexCount(), roadmapEdgeCount());

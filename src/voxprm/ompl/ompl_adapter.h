@@ -168,8 +168,11 @@ struct OmplRun {
 ///
 /// With the world and robot meshes, setup() builds what `voxprm plan` builds: the FCL checker on
 /// the meshes, the voxel map of the sampler (voxel-guided by default) and the checker certified
-/// by it; solve() plans with them, so validity is voxprm's FCL checker on the meshes (the
-/// SpaceInformation's validity checker should agree with it; it checks the start states).
+/// by it; solve() plans with them, so validity is voxprm's FCL checker on the meshes. The
+/// SpaceInformation's validity checker should agree with it: it checks the start states, and
+/// it and the motion validator check every state and motion of the path found; a path they
+/// reject is not returned (ABORT, with an OMPL_ERROR naming the first state or motion), since
+/// the meshes are then not what the SpaceInformation checks.
 /// Without meshes (a validity checker is all there is, as in MoveIt), it plans with the
 /// SpaceInformation's StateValidityChecker and MotionValidator and samples uniformly (sampler
 /// "uniform", voxprm's random streams) or with the SpaceInformation's valid-state sampler
