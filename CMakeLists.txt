@@ -53,11 +53,17 @@ find_package(fcl REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Freetype)  # viz: the PNG plots' text
+if(NOT Freetype_FOUND)
+  message(FATAL_ERROR "FreeType not found (the viz layer renders the PNG plots' text with it): "
+                      "install Debian's libfreetype-dev")
+endif()
 voxprm_export_dependency(Threads)
 voxprm_export_dependency(Eigen3 3.4 NO_MODULE)  # core/types.h and others include Eigen
 voxprm_export_dependency(assimp LINK_ONLY)      # geometry: mesh files
 voxprm_export_dependency(fcl LINK_ONLY)         # collision
 voxprm_export_dependency(PNG LINK_ONLY)         # viz
+voxprm_export_dependency(Freetype LINK_ONLY)    # viz: the plots' text
 # CLI11 (the CLI) and nlohmann_json (header-only, the CLI and scene) are not needed by consumers.
 if(VOXPRM_WITH_OMPL)
   find_package(ompl QUIET)

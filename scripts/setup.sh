@@ -11,7 +11,8 @@ packages=(
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcli11-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
-  libpng-dev libstb-dev python3 python3-numpy python3-scipy chromium
+  libpng-dev python3 python3-numpy python3-scipy chromium
+  libfreetype-dev fonts-dejavu-core  # the PNG plots' text: FreeType, DejaVu Sans (compiled in)
   libembree-dev  # the LIDAR simulator (src/voxprm/sensor): Embree 3 and its TBB
   liboctomap-dev liblzf-dev  # sensor input: OctoMap prior maps, PCL's compressed PCD data
   libdynamicedt3d-dev  # bench/edt: the incremental distance field against DynamicEDT3D

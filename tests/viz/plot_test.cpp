@@ -39,5 +39,22 @@ TEST(Plot, LinePlotSkipsNonPositiveValues) {
   EXPECT_GT(be32(png, 20), 400u);  // height
 }
 
+TEST(Plot, CanvasGrowsToFitLongLabels) {
+  // The legend column, the title and the y axis' name are measured: the picture is wide enough
+  // for each.
+  const std::string name = "a sampler with a long name, medial-band (0.25 m)";
+  const std::string title =
+      "A title of the plot that is longer than the plot area is wide, at 18 px";
+  const std::string png = renderLinePlotPng({{name, {0, 1}, {1, 10}}}, title, "x", "y");
+  const int width = static_cast<int>(be32(png, 16));
+  EXPECT_GE(width, 70 + 520 + 20 + 18 + Canvas::textWidth(name));
+  EXPECT_GE(width, 10 + Canvas::textWidth(title, Canvas::kTitlePx));
+  // Many series: the legend runs below the plot area and the picture grows with it.
+  std::vector<LineSeries> many;
+  for (int i = 0; i < 40; ++i) many.push_back({std::to_string(i), {0, 1}, {1, 2}});
+  const std::string tall = renderLinePlotPng(many, "t", "x", "y");
+  EXPECT_GE(static_cast<int>(be32(tall, 20)), 40 * Canvas::textHeight());
+}
+
 }  // namespace
 }  // namespace voxprm

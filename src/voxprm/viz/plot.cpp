@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "voxprm/viz/canvas.h"
 
@@ -23,14 +26,25 @@ struct LogAxis {
     const double t = std::clamp((l - lmin) / (lmax - lmin), 0.0, 1.0);
     return top + height - static_cast<int>(std::lround(t * height));
   }
-  // A grid line and a label per decade, labels right-aligned left of `left`.
-  void draw(Canvas& cv, int left, int width) const {
+  // The decade labels, bottom to top.
+  [[nodiscard]] std::vector<std::string> labels() const {
+    std::vector<std::string> out;
     for (double d = lmin; d <= lmax + 1e-9; d += 1) {
-      const int y = pixel(std::pow(10.0, d));
-      cv.line(left, y, left + width, y, {220, 220, 220});
       char label[32];
       std::snprintf(label, sizeof label, "%g", std::pow(10.0, d));
-      cv.text(left - 8 - Canvas::textWidth(label), y - 4, label, {0, 0, 0});
+      out.emplace_back(label);
+    }
+    return out;
+  }
+  // A grid line and a label per decade, labels right-aligned left of `left` and centred on
+  // their line.
+  void draw(Canvas& cv, int left, int width) const {
+    const auto text = labels();
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const int y = pixel(std::pow(10.0, lmin + static_cast<double>(i)));
+      cv.line(left, y, left + width, y, {220, 220, 220});
+      cv.text(left - 8 - Canvas::textWidth(text[i]), y - Canvas::textHeight() / 2, text[i],
+              {0, 0, 0});
     }
   }
 };
@@ -53,26 +67,40 @@ std::string renderLinePlotPng(const std::vector<LineSeries>& series, const std::
   if (lo > hi) lo = 0.1, hi = 10;
   const double lmin = std::floor(std::log10(lo)),
                lmax = std::max(lmin + 1, std::ceil(std::log10(hi)));
+  // Layout, top to bottom: the title, the y axis' name, the plot (the decade labels left of it,
+  // the legend right of it), the x ticks' labels, the x axis' name.
+  const int th = Canvas::textHeight(), title_h = Canvas::textHeight(Canvas::kTitlePx);
+  const int title_y = 10, y_label_y = title_y + title_h + 8;
+  const int top = y_label_y + th + th / 2 + 4, plot_w = 520, plot_h = 360;
+  const LogAxis y_axis{lmin, lmax, top, plot_h};
+  int left = 70;
+  for (const auto& l : y_axis.labels()) left = std::max(left, Canvas::textWidth(l) + 8 + 10);
+  const int legend_step = th + 4, legend_x = left + plot_w + 20;
   int legend_w = 0;
-  for (const auto& s : series) legend_w = std::max(legend_w, Canvas::textWidth(s.name) + 30);
-  const int left = 70, top = 56, plot_w = 520, plot_h = 360;
-  Canvas cv(left + plot_w + 20 + legend_w, top + plot_h + 50);
+  for (const auto& s : series) legend_w = std::max(legend_w, 18 + Canvas::textWidth(s.name) + 12);
+  const int tick_y = top + plot_h + th / 2 + 4, x_label_y = tick_y + th + 4;
+  const int width = std::max({legend_x + legend_w, left + plot_w + 20,
+                              10 + Canvas::textWidth(title, Canvas::kTitlePx) + 10,
+                              left + plot_w / 2 + Canvas::textWidth(x_label) / 2 + 10,
+                              4 + Canvas::textWidth(y_label) + 10});
+  const int height =
+      std::max(x_label_y + th + 8, top + static_cast<int>(series.size()) * legend_step + 8);
+  Canvas cv(width, height);
   const Rgb black{0, 0, 0};
-  cv.text(10, 12, title, black, 2);
+  cv.text(10, title_y, title, black, Canvas::kTitlePx);
   auto px = [&](double x) {
     return left + static_cast<int>(std::lround((x - x0) / (x1 - x0) * plot_w));
   };
-  const LogAxis axis{lmin, lmax, top, plot_h};
-  auto py = [&](double y) { return axis.pixel(y); };
-  axis.draw(cv, left, plot_w);
+  auto py = [&](double y) { return y_axis.pixel(y); };
+  y_axis.draw(cv, left, plot_w);
   for (int i = 0; i <= 4; ++i) {
     const double x = x0 + (x1 - x0) * i / 4;
     char label[32];
     std::snprintf(label, sizeof label, "%.3g", x);
-    cv.text(px(x) - Canvas::textWidth(label) / 2, top + plot_h + 6, label, black);
+    cv.text(px(x) - Canvas::textWidth(label) / 2, tick_y, label, black);
   }
-  cv.text(left + plot_w / 2 - Canvas::textWidth(x_label) / 2, top + plot_h + 24, x_label, black);
-  cv.text(4, top - 16, y_label, black);
+  cv.text(left + plot_w / 2 - Canvas::textWidth(x_label) / 2, x_label_y, x_label, black);
+  cv.text(4, y_label_y, y_label, black);
   cv.strokeRect(left, top, left + plot_w, top + plot_h, black);
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Rgb col = kPalette[k % std::size(kPalette)];
@@ -82,9 +110,9 @@ std::string renderLinePlotPng(const std::vector<LineSeries>& series, const std::
         cv.line(px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), col);
         cv.line(px(s.x[i - 1]), py(s.y[i - 1]) + 1, px(s.x[i]), py(s.y[i]) + 1, col);
       }
-    const int ly = top + static_cast<int>(k) * 16, lx = left + plot_w + 20;
-    cv.fillRect(lx, ly, lx + 12, ly + 10, col);
-    cv.text(lx + 18, ly + 1, s.name, black);
+    const int ly = top + static_cast<int>(k) * legend_step;
+    cv.fillRect(legend_x, ly, legend_x + 12, ly + 10, col);
+    cv.text(legend_x + 18, ly + 5 - th / 2, s.name, black);
   }
   return cv.png();
 }
