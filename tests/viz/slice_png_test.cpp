@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/viz/canvas.h"
 
 namespace voxprm {
 namespace {
@@ -56,6 +58,31 @@ TEST(SliceImage, VoxelsAreColouredByKind) {
       }
     EXPECT_GT(medial_seen, 0u) << "axis " << a;
   }
+}
+
+TEST(SliceImage, LegendTextFitsBesideTheBar) {
+  const VoxelMap map = room();
+  const SliceImage img = renderSlice(map, SliceAxis::z, map.grid().dims().z() / 2);
+  // Right of the slice and the colour bar (16 pixels, 10 after the slice): only the labels.
+  const int labels_x = img.slice_x + img.columns * img.voxel_px + 10 + 16;
+  int x1 = 0, y0 = img.height, y1 = 0, grey = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = labels_x; x < img.width; ++x) {
+      const Rgb p = img.pixel(x, y);
+      if (p == kBackgroundRgb) continue;
+      EXPECT_TRUE(p[0] == p[1] && p[1] == p[2]) << "white text on black: " << x << "," << y;
+      x1 = std::max(x1, x + 1);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y + 1);
+      grey += p[0] < 255;
+    }
+  ASSERT_GT(x1, 0) << "no labels";
+  EXPECT_GT(grey, 0) << "anti-aliased";
+  // The widest label ("obstacle") ends inside the picture, before its margin.
+  EXPECT_LE(x1, img.width - 8);
+  EXPECT_GE(img.width - labels_x, Canvas::textWidth("obstacle") + 6);
+  EXPECT_GE(y0, img.slice_y);
+  EXPECT_LE(y1, img.height - 8);
 }
 
 TEST(SliceImage, BadIndexMessage) {

@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <cstring>
 #include <system_error>
+#include <utility>
 
 #include "voxprm/core/error.h"
 #include "voxprm/core/file_io.h"
+#include "voxprm/viz/canvas.h"
 
 namespace voxprm {
 
@@ -28,51 +30,6 @@ Rgb heatColour(double t) {
 }
 
 namespace {
-
-// A 3 x 5 bitmap font: each glyph is 5 rows of 3 bits (most significant bit on the left).
-struct Glyph {
-  char c;
-  std::uint8_t rows[5];
-};
-constexpr Glyph kFont[] = {
-    {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}}, {'2', {7, 1, 7, 4, 7}}, {'3', {7, 1, 7, 1, 7}},
-    {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 7, 1, 7}}, {'6', {7, 4, 7, 5, 7}}, {'7', {7, 1, 1, 1, 1}},
-    {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 7}}, {'.', {0, 0, 0, 0, 2}}, {'-', {0, 0, 7, 0, 0}},
-    {'+', {0, 2, 7, 2, 0}}, {'m', {0, 0, 7, 7, 5}}, {'e', {3, 5, 7, 4, 3}}, {'i', {2, 0, 2, 2, 2}},
-    {'n', {0, 0, 6, 5, 5}}, {'f', {3, 2, 7, 2, 2}}, {'a', {0, 3, 5, 5, 3}}, {'b', {4, 4, 6, 5, 6}},
-    {'c', {0, 3, 4, 4, 3}}, {'d', {1, 1, 3, 5, 3}}, {'l', {6, 2, 2, 2, 7}}, {'o', {0, 2, 5, 5, 2}},
-    {'s', {3, 4, 2, 1, 6}}, {'t', {2, 7, 2, 2, 3}}, {'u', {0, 0, 5, 5, 3}}, {'k', {4, 5, 6, 5, 5}},
-    {'w', {0, 0, 5, 7, 5}}};
-constexpr int kFontScale = 2;
-
-class Canvas {
- public:
-  Canvas(SliceImage& img) : img_(img) {}
-  void fill(int x0, int y0, int w, int h, const Rgb& c) {
-    for (int y = std::max(y0, 0); y < std::min(y0 + h, img_.height); ++y)
-      for (int x = std::max(x0, 0); x < std::min(x0 + w, img_.width); ++x) {
-        const std::size_t at = 3 * (static_cast<std::size_t>(y) * img_.width + x);
-        img_.rgb[at] = c[0];
-        img_.rgb[at + 1] = c[1];
-        img_.rgb[at + 2] = c[2];
-      }
-  }
-  // Draws text with its top-left corner at (x, y); unknown characters are blank.
-  void text(int x, int y, const std::string& s, const Rgb& c) {
-    for (char ch : s) {
-      for (const Glyph& g : kFont)
-        if (g.c == ch)
-          for (int r = 0; r < 5; ++r)
-            for (int b = 0; b < 3; ++b)
-              if (g.rows[r] & (4 >> b))
-                fill(x + b * kFontScale, y + r * kFontScale, kFontScale, kFontScale, c);
-      x += 4 * kFontScale;
-    }
-  }
-
- private:
-  SliceImage& img_;
-};
 
 std::string metres(double v) {
   if (!std::isfinite(v)) return "inf";
@@ -98,53 +55,68 @@ SliceImage drawSlice(const GridGeometry& g, SliceAxis axis, int index, double ma
   img.columns = g.dims()[ua];
   img.rows = g.dims()[va];
   img.voxel_px = std::max(1, 512 / std::max(img.columns, img.rows));
-  const int margin = 10, bar_w = 16, label_w = 12 * 4 * kFontScale;
+  const bool finite = std::isfinite(max_c) && max_c > 0.0;
+  // The colour bar's labels (top, middle, bottom) and the swatches' names.
+  const std::string bar_labels[3] = {metres(max_c), finite ? metres(max_c / 2) : "inf",
+                                     finite ? metres(0.0) : "inf"};
+  std::vector<std::pair<Rgb, std::string>> swatches = {{kObstacleRgb, "obstacle"},
+                                                       {kMedialRgb, "medial"}};
+  if (unknown_swatch) swatches.emplace_back(kUnknownRgb, "unknown");
+  int label_w = 0;
+  for (const auto& l : bar_labels) label_w = std::max(label_w, Canvas::textWidth(l));
+  for (const auto& sw : swatches) label_w = std::max(label_w, Canvas::textWidth(sw.second));
+  const int margin = 10, bar_w = 16, gap = 6, th = Canvas::textHeight();
+  const int swatch_h = 12, swatch_step = std::max(swatch_h, th) + 4;
   const int slice_w = img.columns * img.voxel_px, slice_h = img.rows * img.voxel_px;
   img.slice_x = margin;
   img.slice_y = margin;
-  img.width = margin + slice_w + margin + bar_w + 6 + label_w;
-  const int legend_h = unknown_swatch ? 58 : 40;  // swatches under the bar
-  const int bar_h = std::max(slice_h, 120 + legend_h);
+  img.width = margin + slice_w + margin + bar_w + gap + label_w + margin;
+  // Swatches under the bar, each with its name centred on it.
+  const int legend_h = 8 + static_cast<int>(swatches.size()) * swatch_step;
+  // The gradient at least 120 pixels tall, and its three labels a line apart.
+  const int bar_h = std::max(slice_h, std::max(120, 4 * th) + legend_h);
   img.height = margin + bar_h + margin;
   img.rgb.assign(static_cast<std::size_t>(img.width) * img.height * 3, 0);
-  Canvas canvas(img);
+  Canvas canvas(std::move(img));
+  const SliceImage& out = canvas.image();
+  auto fill = [&](int x, int y, int w, int h, Rgb c) {
+    canvas.fillRect(x, y, x + w - 1, y + h - 1, c);
+  };
 
-  const bool finite = std::isfinite(max_c) && max_c > 0.0;
   const double scale = finite ? 1.0 / max_c : 0.0;
-  for (int v = 0; v < img.rows; ++v)
-    for (int u = 0; u < img.columns; ++u) {
+  for (int v = 0; v < out.rows; ++v)
+    for (int u = 0; u < out.columns; ++u) {
       Vec3i ijk;
       ijk[a] = index;
       ijk[ua] = u;
       ijk[va] = v;
       const Rgb c = colour(g.linear(ijk), finite, scale);
-      canvas.fill(img.slice_x + u * img.voxel_px, img.slice_y + (img.rows - 1 - v) * img.voxel_px,
-                  img.voxel_px, img.voxel_px, c);
+      fill(out.slice_x + u * out.voxel_px, out.slice_y + (out.rows - 1 - v) * out.voxel_px,
+           out.voxel_px, out.voxel_px, c);
     }
 
-  // Colour bar: top is the largest clearance, bottom 0.
-  const int bar_x = img.slice_x + slice_w + margin, bar_y = margin;
+  // Colour bar: top is the largest clearance, bottom 0; each label centred on its level, the
+  // end ones kept within the bar.
+  const int bar_x = out.slice_x + slice_w + margin, bar_y = margin;
   const int grad_h = bar_h - legend_h;
   for (int y = 0; y < grad_h; ++y)
-    canvas.fill(bar_x, bar_y + y, bar_w, 1, heatColour(1.0 - y / std::max(1.0, grad_h - 1.0)));
+    fill(bar_x, bar_y + y, bar_w, 1, heatColour(1.0 - y / std::max(1.0, grad_h - 1.0)));
   const Rgb white{255, 255, 255};
-  const int tx = bar_x + bar_w + 6, th = 5 * kFontScale;
-  canvas.text(tx, bar_y, metres(max_c), white);
-  canvas.text(tx, bar_y + grad_h / 2 - th / 2, finite ? metres(max_c / 2) : "inf", white);
-  canvas.text(tx, bar_y + grad_h - th, finite ? metres(0.0) : "inf", white);
-  const int sw_y = bar_y + grad_h + 8;
-  canvas.fill(bar_x, sw_y, bar_w, 12, kObstacleRgb);
-  canvas.text(tx, sw_y + 1, "obstacle", white);
-  canvas.fill(bar_x, sw_y + 18, bar_w, 12, kMedialRgb);
-  canvas.text(tx, sw_y + 19, "medial", white);
-  if (unknown_swatch) {
-    canvas.fill(bar_x, sw_y + 36, bar_w, 12, kUnknownRgb);
-    // An outline, so that the dark swatch shows on the black background.
-    canvas.fill(bar_x, sw_y + 36, bar_w, 1, kObstacleRgb);
-    canvas.fill(bar_x, sw_y + 47, bar_w, 1, kObstacleRgb);
-    canvas.text(tx, sw_y + 37, "unknown", white);
+  const int tx = bar_x + bar_w + gap;
+  canvas.text(tx, bar_y, bar_labels[0], white);
+  canvas.text(tx, bar_y + grad_h / 2 - th / 2, bar_labels[1], white);
+  canvas.text(tx, bar_y + grad_h - th, bar_labels[2], white);
+  for (std::size_t i = 0; i < swatches.size(); ++i) {
+    const int sy = bar_y + grad_h + 8 + static_cast<int>(i) * swatch_step;
+    fill(bar_x, sy, bar_w, swatch_h, swatches[i].first);
+    if (swatches[i].first == kUnknownRgb) {
+      // An outline, so that the dark swatch shows on the black background.
+      fill(bar_x, sy, bar_w, 1, kObstacleRgb);
+      fill(bar_x, sy + swatch_h - 1, bar_w, 1, kObstacleRgb);
+    }
+    canvas.text(tx, sy + swatch_h / 2 - th / 2, swatches[i].second, white);
   }
-  return img;
+  return std::move(canvas).release();
 }
 
 }  // namespace
