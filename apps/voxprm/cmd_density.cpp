@@ -118,7 +118,7 @@ DensityReport computeDensity(const DensityOptions& o) {
   }
   const std::string png =
       renderLinePlotPng(series, pb.name + ": sample density vs clearance",
-                        "clearance of the sample's voxel (m)", "density relative to uniform");
+                        "clearance of the sample's voxel (world units)", "density relative to uniform");
   writeOutput("--out", [&] { writeFileAtomic(o.out, png); });
   return r;
 }

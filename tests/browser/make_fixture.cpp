@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
           {Vec3(-8.0 + 1.6 * i, 0.6, 0.0), Quat(Eigen::AngleAxisd(0.15 * i, Vec3::UnitY()))});
     s.start = s.path.front();
     s.goal = s.path.back();
-    PointSet medial{.name = "medial", .scalar_name = "clearance (m)"};
+    PointSet medial{.name = "medial", .scalar_name = "clearance (world units)"};
     for (int i = 0; i < 50; ++i) {
       medial.positions.emplace_back(-9.0 + 0.36 * i, 1.5, 2.5);
       medial.scalars.push_back(0.02 * i);

@@ -125,7 +125,7 @@ TEST_F(HtmlViewerTest, PageHoldsTheSceneDataExactly) {
     for (std::size_t i = 0; i < expect.size(); ++i)
       EXPECT_EQ((Rgb8{colors[3 * i], colors[3 * i + 1], colors[3 * i + 2]}), expect[i]);
   }
-  EXPECT_EQ(d["pointSets"][0]["scalar"]["name"], "clearance (m)");
+  EXPECT_EQ(d["pointSets"][0]["scalar"]["name"], "clearance (world units)");
   EXPECT_DOUBLE_EQ(d["pointSets"][0]["scalar"]["min"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(d["pointSets"][0]["scalar"]["max"].get<double>(), 0.8);
   EXPECT_FALSE(d["pointSets"][1].contains("scalar"));  // explicit colours, no legend

@@ -19,7 +19,7 @@ inline Scene syntheticScene() {
   s.goal = s.path.back();
   PointSet medial;
   medial.name = "medial";
-  medial.scalar_name = "clearance (m)";
+  medial.scalar_name = "clearance (world units)";
   for (int i = 0; i < 17; ++i) {
     medial.positions.emplace_back(-9.0 + i, 1.5 + 0.01 * i, 2.5);
     medial.scalars.push_back(0.05 * i);

@@ -23,7 +23,7 @@ TEST(MedialPointSet, EveryMedialVoxelAtItsCentreWithItsClearance) {
   ASSERT_GT(ids.size(), 10u);
   const PointSet set = medialPointSet(map);
   EXPECT_EQ(set.name, "medial voxels");
-  EXPECT_EQ(set.scalar_name, "clearance (m)");
+  EXPECT_EQ(set.scalar_name, "clearance (world units)");
   ASSERT_EQ(set.positions.size(), ids.size());
   ASSERT_EQ(set.scalars.size(), ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {

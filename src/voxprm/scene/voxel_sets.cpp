@@ -10,7 +10,7 @@ PointSet medialPointSet(const VoxelMap& map, std::size_t max_points, const std::
   const std::size_t stride = ids.empty() ? 1 : (ids.size() + max_points - 1) / max_points;
   PointSet set;
   set.name = stride > 1 ? name + " (1 in " + std::to_string(stride) + ")" : name;
-  set.scalar_name = "clearance (m)";
+  set.scalar_name = "clearance (world units)";
   set.positions.reserve(ids.size() / stride + 1);
   set.scalars.reserve(ids.size() / stride + 1);
   const auto distance = map.distance();

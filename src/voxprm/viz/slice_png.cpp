@@ -31,10 +31,11 @@ Rgb heatColour(double t) {
 
 namespace {
 
-std::string metres(double v) {
+/// A clearance in the world's units (the OMPL.app worlds are not in metres), 3 digits.
+std::string clearanceLabel(double v) {
   if (!std::isfinite(v)) return "inf";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g m", v);
+  std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
 }
 
@@ -57,8 +58,9 @@ SliceImage drawSlice(const GridGeometry& g, SliceAxis axis, int index, double ma
   img.voxel_px = std::max(1, 512 / std::max(img.columns, img.rows));
   const bool finite = std::isfinite(max_c) && max_c > 0.0;
   // The colour bar's labels (top, middle, bottom) and the swatches' names.
-  const std::string bar_labels[3] = {metres(max_c), finite ? metres(max_c / 2) : "inf",
-                                     finite ? metres(0.0) : "inf"};
+  const std::string bar_labels[3] = {clearanceLabel(max_c),
+                                     finite ? clearanceLabel(max_c / 2) : "inf",
+                                     finite ? clearanceLabel(0.0) : "inf"};
   std::vector<std::pair<Rgb, std::string>> swatches = {{kObstacleRgb, "obstacle"},
                                                        {kMedialRgb, "medial"}};
   if (unknown_swatch) swatches.emplace_back(kUnknownRgb, "unknown");
