@@ -39,6 +39,17 @@ TEST(Plot, LinePlotSkipsNonPositiveValues) {
   EXPECT_GT(be32(png, 20), 400u);  // height
 }
 
+TEST(Plot, AnIsolatedPointIsDrawn) {
+  // y at x = 2 alone between non-positive values has no line to draw: it gets a marker, so
+  // the picture differs from the one without it; a point beside a drawn line adds nothing.
+  const auto plot = [](std::vector<double> y) {
+    return renderLinePlotPng({{"s", {0, 1, 2, 3, 4}, std::move(y)}}, "t", "x", "y");
+  };
+  EXPECT_NE(plot({0, 0, 5, 0, 0}), plot({0, 0, 0, 0, 0}));
+  EXPECT_NE(plot({1, 2, 0, 5, 0}), plot({1, 2, 0, 0, 0}));
+  EXPECT_EQ(plot({1, 2, 0, 0, 0}), plot({1, 2, 0, 0, 0}));
+}
+
 TEST(Plot, CanvasGrowsToFitLongLabels) {
   // The legend column, the title and the y axis' name are measured: the picture is wide enough
   // for each.

@@ -105,11 +105,18 @@ std::string renderLinePlotPng(const std::vector<LineSeries>& series, const std::
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Rgb col = kPalette[k % std::size(kPalette)];
     const auto& s = series[k];
-    for (std::size_t i = 1; i < s.x.size() && i < s.y.size(); ++i)
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    for (std::size_t i = 1; i < n; ++i)
       if (s.y[i - 1] > 0 && s.y[i] > 0) {
         cv.line(px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), col);
         cv.line(px(s.x[i - 1]), py(s.y[i - 1]) + 1, px(s.x[i]), py(s.y[i]) + 1, col);
       }
+    // A point with no drawn neighbour on either side would draw nothing: a 5 x 5 square.
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool left_drawn = i > 0 && s.y[i - 1] > 0, right_drawn = i + 1 < n && s.y[i + 1] > 0;
+      if (s.y[i] > 0 && !left_drawn && !right_drawn)
+        cv.fillRect(px(s.x[i]) - 2, py(s.y[i]) - 2, px(s.x[i]) + 2, py(s.y[i]) + 2, col);
+    }
     const int ly = top + static_cast<int>(k) * legend_step;
     cv.fillRect(legend_x, ly, legend_x + 12, ly + 10, col);
     cv.text(legend_x + 18, ly + 5 - th / 2, s.name, black);
