@@ -132,88 +132,91 @@ TEST(RollingMap, OneScanMarksExactlyTheVoxelsItsRaysCross) {
 }
 
 TEST(RollingMap, DistanceFieldEqualsAFromScratchTransformOfItsSites) {
-  for (const bool unknown_occupied : {false, true}) {
-    RollingMapConfig c;
-    c.dims = {40, 36, 20};
-    c.voxel_size = 0.5;
-    c.lattice_origin = Vec3(-3.2, 1.1, 0.4);
-    c.unknown_is_occupied = unknown_occupied;
-    c.max_range = 12.0;
-    c.medial_distance = true;
-    std::mt19937_64 rng(unknown_occupied ? 2 : 1);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    Vec3 at(5.0, 9.0, 5.0);
-    RollingMap map(c, at);
-    std::size_t max_medial = 0;
-    for (int s = 0; s < 40; ++s) {
-      // Every third scan stays put with a few points: a small update, which re-tests the
-      // medial voxels from a list instead of a sweep of the window.
-      const bool quiet = s % 3 == 2;
-      if (!quiet) {
-        at += Vec3(u(rng), u(rng), 0.3 * u(rng));
-        (void)map.moveTo(at);
+  // 40 along x: the medial re-test's scalar chunks (a partial last one); 48 and 16: its AVX-512
+  // chunks where the CPU has them (16: one chunk, its own cyclic neighbour).
+  for (const Vec3i& dims : {Vec3i(40, 36, 20), Vec3i(48, 20, 16), Vec3i(16, 24, 12)})
+    for (const bool unknown_occupied : {false, true}) {
+      RollingMapConfig c;
+      c.dims = dims;
+      c.voxel_size = 0.5;
+      c.lattice_origin = Vec3(-3.2, 1.1, 0.4);
+      c.unknown_is_occupied = unknown_occupied;
+      c.max_range = 12.0;
+      c.medial_distance = true;
+      std::mt19937_64 rng(unknown_occupied ? 2 : 1);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      Vec3 at(5.0, 9.0, 5.0);
+      RollingMap map(c, at);
+      std::size_t max_medial = 0;
+      for (int s = 0; s < 40; ++s) {
+        // Every third scan stays put with a few points: a small update, which re-tests the
+        // medial voxels from a list instead of a sweep of the window.
+        const bool quiet = s % 3 == 2;
+        if (!quiet) {
+          at += Vec3(u(rng), u(rng), 0.3 * u(rng));
+          (void)map.moveTo(at);
+        }
+        const Pose sensor{at, Quat(Eigen::AngleAxisd(3.0 * u(rng), Vec3::UnitZ()))};
+        std::vector<Vec3> pts;
+        for (int p = 0; p < (quiet ? 3 : 300); ++p)
+          pts.push_back(Vec3(u(rng), u(rng), 0.5 * u(rng)) * 14.0);
+        (void)map.integrate(sensor, pts);
+        (void)map.updateDistance();
+        // The oracle: the window's sites in logical order, padded by a layer of sites when the
+        // outside (unknown) counts as occupied.
+        const Vec3i d = c.dims;
+        const int pad = unknown_occupied ? 1 : 0;
+        const Vec3i pd = d + Vec3i::Constant(2 * pad);
+        std::vector<std::uint8_t> flags(static_cast<std::size_t>(pd.prod()), pad ? 1 : 0);
+        for (int k = 0; k < d.z(); ++k)
+          for (int j = 0; j < d.y(); ++j)
+            for (int i = 0; i < d.x(); ++i) {
+              const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
+              const bool site = map.unknown(cell) ? unknown_occupied : map.occupiedCell(cell);
+              ASSERT_EQ(map.site(cell), site);
+              flags[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))] =
+                  site ? 1 : 0;
+            }
+        std::vector<float> dist(flags.size());
+        distanceTransform(flags, 1, pd, {.threads = 1, .squared = true}, dist);
+        // Medial voxels: markMedial over the window's field (its own border counts as obstacle,
+        // as the map's does), and the distance from them.
+        std::vector<float> window(static_cast<std::size_t>(d.prod()));
+        for (int k = 0; k < d.z(); ++k)
+          for (int j = 0; j < d.y(); ++j)
+            for (int i = 0; i < d.x(); ++i)
+              window[static_cast<std::size_t>(i + d.x() * (j + d.y() * k))] =
+                  dist[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))];
+        std::vector<std::uint8_t> medial(window.size(), 0);
+        const std::size_t medial_count = markMedial(window, d, c.relaxation, medial, 1);
+        ASSERT_EQ(map.medialVoxelCount(), medial_count) << "scan " << s;
+        max_medial = std::max(max_medial, medial_count);
+        std::vector<float> from_medial(window.size());
+        distanceTransform(medial, kVoxelMedial, d, {.threads = 1, .squared = true}, from_medial);
+        for (int k = 0; k < d.z(); ++k)
+          for (int j = 0; j < d.y(); ++j)
+            for (int i = 0; i < d.x(); ++i) {
+              const std::size_t at = static_cast<std::size_t>(i + d.x() * (j + d.y() * k));
+              const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
+              ASSERT_EQ(map.medialCell(cell), (medial[at] & kVoxelMedial) != 0)
+                  << "scan " << s << " voxel " << i << " " << j << " " << k;
+              const float m = from_medial[at];
+              ASSERT_EQ(map.squaredMedialDistance(cell),
+                        std::isinf(m) ? kNoSiteSquared : static_cast<std::uint32_t>(m));
+            }
+        for (int k = 0; k < d.z(); ++k)
+          for (int j = 0; j < d.y(); ++j)
+            for (int i = 0; i < d.x(); ++i) {
+              const float v =
+                  dist[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))];
+              const std::uint32_t want =
+                  std::isinf(v) ? kNoSiteSquared : static_cast<std::uint32_t>(v);
+              ASSERT_EQ(map.squaredDistance(map.windowLow() + Vec3i(i, j, k)), want)
+                  << "scan " << s << " voxel " << i << " " << j << " " << k;
+            }
       }
-      const Pose sensor{at, Quat(Eigen::AngleAxisd(3.0 * u(rng), Vec3::UnitZ()))};
-      std::vector<Vec3> pts;
-      for (int p = 0; p < (quiet ? 3 : 300); ++p)
-        pts.push_back(Vec3(u(rng), u(rng), 0.5 * u(rng)) * 14.0);
-      (void)map.integrate(sensor, pts);
-      (void)map.updateDistance();
-      // The oracle: the window's sites in logical order, padded by a layer of sites when the
-      // outside (unknown) counts as occupied.
-      const Vec3i d = c.dims;
-      const int pad = unknown_occupied ? 1 : 0;
-      const Vec3i pd = d + Vec3i::Constant(2 * pad);
-      std::vector<std::uint8_t> flags(static_cast<std::size_t>(pd.prod()), pad ? 1 : 0);
-      for (int k = 0; k < d.z(); ++k)
-        for (int j = 0; j < d.y(); ++j)
-          for (int i = 0; i < d.x(); ++i) {
-            const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
-            const bool site = map.unknown(cell) ? unknown_occupied : map.occupiedCell(cell);
-            ASSERT_EQ(map.site(cell), site);
-            flags[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))] =
-                site ? 1 : 0;
-          }
-      std::vector<float> dist(flags.size());
-      distanceTransform(flags, 1, pd, {.threads = 1, .squared = true}, dist);
-      // Medial voxels: markMedial over the window's field (its own border counts as obstacle,
-      // as the map's does), and the distance from them.
-      std::vector<float> window(static_cast<std::size_t>(d.prod()));
-      for (int k = 0; k < d.z(); ++k)
-        for (int j = 0; j < d.y(); ++j)
-          for (int i = 0; i < d.x(); ++i)
-            window[static_cast<std::size_t>(i + d.x() * (j + d.y() * k))] =
-                dist[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))];
-      std::vector<std::uint8_t> medial(window.size(), 0);
-      const std::size_t medial_count = markMedial(window, d, c.relaxation, medial, 1);
-      ASSERT_EQ(map.medialVoxelCount(), medial_count) << "scan " << s;
-      max_medial = std::max(max_medial, medial_count);
-      std::vector<float> from_medial(window.size());
-      distanceTransform(medial, kVoxelMedial, d, {.threads = 1, .squared = true}, from_medial);
-      for (int k = 0; k < d.z(); ++k)
-        for (int j = 0; j < d.y(); ++j)
-          for (int i = 0; i < d.x(); ++i) {
-            const std::size_t at = static_cast<std::size_t>(i + d.x() * (j + d.y() * k));
-            const Vec3i cell = map.windowLow() + Vec3i(i, j, k);
-            ASSERT_EQ(map.medialCell(cell), (medial[at] & kVoxelMedial) != 0)
-                << "scan " << s << " voxel " << i << " " << j << " " << k;
-            const float m = from_medial[at];
-            ASSERT_EQ(map.squaredMedialDistance(cell),
-                      std::isinf(m) ? kNoSiteSquared : static_cast<std::uint32_t>(m));
-          }
-      for (int k = 0; k < d.z(); ++k)
-        for (int j = 0; j < d.y(); ++j)
-          for (int i = 0; i < d.x(); ++i) {
-            const float v =
-                dist[static_cast<std::size_t>(i + pad + pd.x() * (j + pad + pd.y() * (k + pad)))];
-            const std::uint32_t want =
-                std::isinf(v) ? kNoSiteSquared : static_cast<std::uint32_t>(v);
-            ASSERT_EQ(map.squaredDistance(map.windowLow() + Vec3i(i, j, k)), want)
-                << "scan " << s << " voxel " << i << " " << j << " " << k;
-          }
+      EXPECT_GT(max_medial, 50U) << "the oracle compared medial voxels";
     }
-    EXPECT_GT(max_medial, 50U) << "the oracle compared medial voxels";
-  }
 }
 
 TEST(RollingMap, WorldPointsKeepTheirVoxelAndLeavingSlabsComeBackUnknown) {

@@ -73,6 +73,8 @@ class IncrementalEdt {
   [[nodiscard]] std::uint32_t squared(const Vec3i& v) const { return d_[physical(v)]; }
   /// The same by physical index.
   [[nodiscard]] std::uint32_t squaredAt(std::uint32_t p) const { return d_[p]; }
+  /// The whole field by physical index (squaredAt(p) is squaredData()[p]).
+  [[nodiscard]] const std::uint32_t* squaredData() const { return d_.data(); }
   /// The whole field in logical order (index i + nx (j + ny k)): for tests and output.
   [[nodiscard]] std::vector<std::uint32_t> logicalField() const;
 

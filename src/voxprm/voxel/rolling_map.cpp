@@ -9,7 +9,17 @@
 #include <limits>
 
 #include "voxprm/core/error.h"
+#include "voxprm/voxel/distance.h"
 #include "voxprm/voxel/ray_walk.h"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(VOXPRM_EDT_NO_SIMD)
+#include <immintrin.h>
+#define VOXPRM_ROLLING_AVX512 1
+// Only medialChunk16 uses AVX-512 (F, BW, VL); it runs after a runtime check of the CPU.
+#define VOXPRM_TARGET_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl")))
+#else
+#define VOXPRM_ROLLING_AVX512 0
+#endif
 
 namespace voxprm {
 namespace {
@@ -74,6 +84,111 @@ class SlotTable {
  private:
   std::vector<std::uint32_t> t_[3];
 };
+
+/// The medial test (RollingMap::medialAt's) of the len <= 16 voxels at physical x [x0, x0 + len)
+/// of a physical row, as a bit mask: rows[3 (dz + 1) + dy + 1] is the physical row of the
+/// neighbour row (dy, dz) (null: outside the window), rows[4] the row itself; x neighbours are
+/// the physical ones, cyclic, except that the voxel at seam_l (a bit) has no left neighbour
+/// and the one at seam_r no right one (the window's logical ends along x).
+std::uint32_t medialChunk(const std::uint32_t* const rows[9], std::uint32_t x0, std::uint32_t len,
+                          std::uint32_t nx, std::uint32_t seam_l, std::uint32_t seam_r,
+                          int relaxation) {
+  std::uint32_t flags = 0;
+  for (std::uint32_t b = 0; b < len; ++b) {
+    const std::uint32_t x = x0 + b;
+    const std::uint32_t d = rows[4][x];
+    if (d == 0 || d == kNoSiteSquared) continue;
+    const bool has_l = (seam_l >> b & 1u) == 0, has_h = (seam_r >> b & 1u) == 0;
+    const std::uint32_t xl = x == 0 ? nx - 1 : x - 1, xh = x + 1 == nx ? 0 : x + 1;
+    int uphill = -1;  // the voxel itself is counted below
+    for (int r = 0; r < 9; ++r) {
+      const std::uint32_t* row = rows[r];
+      if (row == nullptr) continue;
+      uphill +=
+          (row[x] >= d ? 1 : 0) + (has_l && row[xl] >= d ? 1 : 0) + (has_h && row[xh] >= d ? 1 : 0);
+    }
+    if (uphill <= relaxation) flags |= 1u << b;
+  }
+  return flags;
+}
+
+#if VOXPRM_ROLLING_AVX512
+// Loads of 16 values of a physical row r at x0 and of their left and right neighbours, cyclic
+// along the row (nx a multiple of 16). The alignr forms are the maskz ones with all lanes on:
+// GCC 12's plain forms trip -Wmaybe-uninitialized (GCC bug 105593).
+VOXPRM_TARGET_AVX512 inline __m512i at16(const std::uint32_t* r, std::uint32_t x0) {
+  return _mm512_loadu_si512(r + x0);
+}
+VOXPRM_TARGET_AVX512 inline __m512i left16(const std::uint32_t* r, std::uint32_t x0,
+                                           std::uint32_t nx) {
+  return x0 > 0 ? _mm512_loadu_si512(r + x0 - 1)
+                : _mm512_maskz_alignr_epi32(0xFFFF, _mm512_loadu_si512(r),
+                                            _mm512_loadu_si512(r + nx - 16), 15);
+}
+VOXPRM_TARGET_AVX512 inline __m512i right16(const std::uint32_t* r, std::uint32_t x0,
+                                            std::uint32_t nx) {
+  return x0 + 16 < nx ? _mm512_loadu_si512(r + x0 + 1)
+                      : _mm512_maskz_alignr_epi32(0xFFFF, _mm512_loadu_si512(r),
+                                                  _mm512_loadu_si512(r + x0), 1);
+}
+
+/// medialChunk for len = 16 with AVX-512, nx a multiple of 16: the 6 face neighbours first
+/// (most voxels of a smooth field have more than `relaxation` of them uphill), the other 20
+/// only for a chunk with a voxel left undecided. The same counts, so the same flags.
+VOXPRM_TARGET_AVX512 std::uint32_t medialChunk16(const std::uint32_t* const rows[9],
+                                                 std::uint32_t x0, std::uint32_t nx,
+                                                 std::uint32_t seam_l, std::uint32_t seam_r,
+                                                 int relaxation) {
+  constexpr __mmask16 kAll = 0xFFFF;
+  const __m512i d = at16(rows[4], x0);
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+  const __mmask16 valid =
+      _mm512_cmpneq_epu32_mask(d, zero) & _mm512_cmpneq_epu32_mask(d, _mm512_set1_epi32(-1));
+  if (valid == 0) return 0;
+  const __mmask16 has_l = static_cast<__mmask16>(~seam_l), has_h = static_cast<__mmask16>(~seam_r);
+  __m512i up = zero;
+#define VOXPRM_COUNT16(keep, v) \
+  up = _mm512_mask_add_epi32(up, _mm512_mask_cmpge_epu32_mask(keep, v, d), up, one)
+  VOXPRM_COUNT16(has_l, left16(rows[4], x0, nx));
+  VOXPRM_COUNT16(has_h, right16(rows[4], x0, nx));
+  constexpr int kFaces[4] = {1, 3, 5, 7}, kCorners[4] = {0, 2, 6, 8};
+  for (int r : kFaces)
+    if (rows[r] != nullptr) VOXPRM_COUNT16(kAll, at16(rows[r], x0));
+  const __m512i k = _mm512_set1_epi32(relaxation);
+  const __mmask16 open = valid & _mm512_cmple_epi32_mask(up, k);
+  if (open == 0) return 0;
+  for (int r : kFaces)
+    if (rows[r] != nullptr) {
+      VOXPRM_COUNT16(has_l, left16(rows[r], x0, nx));
+      VOXPRM_COUNT16(has_h, right16(rows[r], x0, nx));
+    }
+  for (int r : kCorners)
+    if (rows[r] != nullptr) {
+      VOXPRM_COUNT16(kAll, at16(rows[r], x0));
+      VOXPRM_COUNT16(has_l, left16(rows[r], x0, nx));
+      VOXPRM_COUNT16(has_h, right16(rows[r], x0, nx));
+    }
+#undef VOXPRM_COUNT16
+  return open & _mm512_cmple_epi32_mask(up, k);
+}
+#endif
+
+/// Whether medialChunk16 runs for a window of these dimensions on this CPU.
+bool medialChunksSimd(const Vec3i& dims) {
+#if VOXPRM_ROLLING_AVX512
+  return dims.x() % 16 == 0 && detail::edtKernelAvailable(detail::EdtKernel::avx512);
+#else
+  (void)dims;
+  return false;
+#endif
+}
+
+#if !VOXPRM_ROLLING_AVX512
+std::uint32_t medialChunk16(const std::uint32_t* const rows[9], std::uint32_t x0, std::uint32_t nx,
+                            std::uint32_t seam_l, std::uint32_t seam_r, int relaxation) {
+  return medialChunk(rows, x0, 16, nx, seam_l, seam_r, relaxation);
+}
+#endif
 
 /// Amanatides and Woo's walk from a's cell to b's (index space, both cells in the window of
 /// lattice voxels lo + [0, n)), as walkSegment: the same t_max arithmetic, the same tie order
@@ -249,22 +364,12 @@ bool RollingMap::medialAt(const Vec3i& v) const {
 const std::vector<std::uint32_t>& RollingMap::updateDistance() {
   const std::vector<std::uint32_t>& changed = edt_.update();
   // The medial flag is re-tested for the voxels whose distance changed, the faces the window
-  // left, and their 26 neighbours, once each. mark_'s scan bits are 0 between scans, so its
-  // upper bits hold the to-do marks. The test is medialAt's, with the neighbours' slots from
-  // per-axis tables.
+  // left, and their 26 neighbours. With few changes they are listed once each (mark_'s scan
+  // bits are 0 between scans, so an upper bit marks the listed ones), with the neighbours' slots
+  // from per-axis tables; with many, by chunks of 16 voxels of a row (retestChunks). The test is
+  // medialAt's either way.
   const Vec3i& n = config_.dims;
   const SlotTable slot_of(n, edt_.offset());
-  // Sets the medial flag of slot q (logical u) to m, keeping the count and the medial field's
-  // sites.
-  const auto setMedial = [&](std::uint32_t q, const Vec3i& u, std::uint8_t m) {
-    if (medial_[q] == m) return;
-    medial_[q] = m;
-    if (m != 0)
-      ++medial_count_;
-    else
-      --medial_count_;
-    if (medial_edt_) medial_edt_->setSite(u, m != 0);
-  };
   const auto retest = [&](std::uint32_t q, const Vec3i& u) {
     // medialAt(u): a positive, finite distance with at most `relaxation` neighbours in the
     // window at least as far (the outside counts as an obstacle).
@@ -310,101 +415,126 @@ const std::vector<std::uint32_t>& RollingMap::updateDistance() {
       retest(retest_[t], retest_at_[t]);
     }
   } else {
-    // Many changes (a move, a first scan): mark them, dilate the marks by one voxel along each
-    // axis in the physical layout, and sweep. The dilation wraps around the physical ends, so
-    // it also marks across the window's seam (logical 0 next to n - 1): a superset of the
-    // blocks, and re-testing a voxel whose inputs did not change leaves its flag as it is.
-    constexpr std::uint8_t kChanged = 8, kX = 16, kXY = 32, kXYZ = 64;
-    for (std::uint32_t p : changed) mark_[p] = kChanged;
-    for (std::uint32_t p : face_slots_) mark_[p] = kChanged;
-    const std::size_t nx = static_cast<std::size_t>(n.x()), ny = static_cast<std::size_t>(n.y());
-    const std::size_t nz = static_cast<std::size_t>(n.z()), sz = nx * ny;
-    std::uint8_t* m = mark_.data();
-    // Sets bit `out` of m[i] when bit `in` is set in m[i - s], m[i] or m[i + s], for the cells
-    // of `count` consecutive lines of `len` elements `s` apart, cyclic along the line.
-    const auto dilate = [&](std::size_t len, std::size_t s, std::size_t line_step,
-                            std::size_t lines, std::size_t inner, std::uint8_t in,
-                            std::uint8_t out) {
-      const int shift = std::countr_zero(static_cast<unsigned>(out)) -
-                        std::countr_zero(static_cast<unsigned>(in));
-      for (std::size_t l = 0; l < lines; ++l) {
-        std::uint8_t* base = m + l * line_step;
-        for (std::size_t q = 0; q < len; ++q) {
-          std::uint8_t* c = base + q * s;
-          const std::uint8_t* lo = base + (q == 0 ? len - 1 : q - 1) * s;
-          const std::uint8_t* hi = base + (q + 1 == len ? 0 : q + 1) * s;
-          for (std::size_t i = 0; i < inner; ++i)
-            c[i] |= static_cast<std::uint8_t>(((lo[i] | c[i] | hi[i]) & in) << shift);
-        }
-      }
-    };
-    {  // rows, from a copy of each so that the loop vectorises
-      std::vector<std::uint8_t> r(nx + 2);
-      for (std::size_t l = 0; l < ny * nz; ++l) {
-        std::uint8_t* row = m + l * nx;
-        std::copy(row, row + nx, r.begin() + 1);
-        r[0] = row[nx - 1];
-        r[nx + 1] = row[0];
-        for (std::size_t q = 0; q < nx; ++q)
-          row[q] |= static_cast<std::uint8_t>(((r[q] | r[q + 1] | r[q + 2]) & kChanged) << 1);
-      }
-    }
-    dilate(ny, nx, sz, nz, nx, kX, kXY);  // columns, a row of x at a time
-    dilate(nz, sz, 0, 1, sz, kXY, kXYZ);  // lines, a slab at a time
-    // Logical coordinate of each physical one, per axis.
-    std::vector<int> lx(nx), ly(ny), lz(nz);
-    const Vec3i& o = edt_.offset();
-    for (std::size_t i = 0; i < nx; ++i) lx[i] = static_cast<int>((i + nx - o.x()) % nx);
-    for (std::size_t i = 0; i < ny; ++i) ly[i] = static_cast<int>((i + ny - o.y()) % ny);
-    for (std::size_t i = 0; i < nz; ++i) lz[i] = static_cast<int>((i + nz - o.z()) % nz);
-    // The sweep re-tests a row's marked voxels from the physical rows of its (up to) 9
-    // neighbour rows in the window, found once per row: the same test as retest's.
-    std::uint32_t nrow[9];
-    for (std::size_t pz = 0; pz < nz; ++pz)
-      for (std::size_t py = 0; py < ny; ++py) {
-        const std::size_t row = nx * (py + ny * pz);
-        int rows = -1;  // the neighbour rows, found at the row's first marked voxel
-        for (std::size_t px = 0; px < nx; ++px) {
-          if ((m[row + px] & kXYZ) == 0) continue;
-          if (rows < 0) {
-            rows = 0;
-            for (int dz = -1; dz <= 1; ++dz) {
-              const int z = lz[pz] + dz;
-              if (z < 0 || z >= n.z()) continue;
-              for (int dy = -1; dy <= 1; ++dy) {
-                const int y = ly[py] + dy;
-                if (y < 0 || y >= n.y()) continue;
-                nrow[rows++] = slot_of(0, y, z) - static_cast<std::uint32_t>(o.x());  // x = 0
-              }
-            }
-          }
-          const Vec3i u(lx[px], ly[py], lz[pz]);
-          const std::uint32_t q = static_cast<std::uint32_t>(row + px);
-          const std::uint32_t d = edt_.squaredAt(q);
-          std::uint8_t flag = 0;
-          if (d != 0 && d != kNoSiteSquared) {
-            // Physical x of the logical neighbours; one outside the window is left out.
-            const bool has_l = u.x() > 0, has_h = u.x() + 1 < n.x();
-            const std::uint32_t xl = static_cast<std::uint32_t>(px == 0 ? nx - 1 : px - 1);
-            const std::uint32_t xh = static_cast<std::uint32_t>(px + 1 == nx ? 0 : px + 1);
-            const std::uint32_t xc = static_cast<std::uint32_t>(px);
-            int uphill = -1;  // the voxel itself is counted below
-            for (int r = 0; r < rows; ++r) {
-              const std::uint32_t b = nrow[r];
-              uphill += (edt_.squaredAt(b + xc) >= d ? 1 : 0) +
-                        (has_l && edt_.squaredAt(b + xl) >= d ? 1 : 0) +
-                        (has_h && edt_.squaredAt(b + xh) >= d ? 1 : 0);
-            }
-            flag = uphill <= config_.relaxation ? 1 : 0;
-          }
-          setMedial(q, u, flag);
-        }
-      }
-    std::fill(mark_.begin(), mark_.end(), 0);
+    // Many changes (a move, a noisy scan): the voxels to re-test in chunks of 16 along a
+    // physical row. A change marks the chunks of its slot and of its two x neighbours in the
+    // physical layout; the marks are dilated over the 3 x 3 neighbour rows (y, z), and every
+    // voxel of a marked chunk is re-tested (medialChunk). The dilation wraps around the physical
+    // ends, so it also marks across the window's seam (logical 0 next to n - 1): a superset of
+    // the 3 x 3 x 3 blocks, and re-testing a voxel whose neighbourhood did not change leaves its
+    // flag as it was. The faces the window left are re-tested themselves, undilated.
+    retestChunks(changed);
   }
   face_slots_.clear();
   if (medial_edt_) (void)medial_edt_->update();
   return changed;
+}
+
+void RollingMap::setMedial(std::uint32_t q, const Vec3i& u, std::uint8_t m) {
+  if (medial_[q] == m) return;
+  medial_[q] = m;
+  if (m != 0)
+    ++medial_count_;
+  else
+    --medial_count_;
+  if (medial_edt_) medial_edt_->setSite(u, m != 0);
+}
+
+void RollingMap::retestChunks(const std::vector<std::uint32_t>& changed) {
+  const Vec3i& n = config_.dims;
+  const std::uint32_t nx = static_cast<std::uint32_t>(n.x());
+  const std::size_t ny = static_cast<std::size_t>(n.y()), nz = static_cast<std::size_t>(n.z());
+  const std::size_t words = (static_cast<std::size_t>(nx) + 16 * 64 - 1) / (16 * 64);
+  chunk_marks_.assign(ny * nz * words, 0);
+  chunk_dilated_.assign(ny * nz * words, 0);
+  std::uint64_t* cm = chunk_marks_.data();
+  std::uint64_t* cd = chunk_dilated_.data();
+  // The row p / nx by a double reciprocal: (p + 1/2) / nx is at least 1 / (2 nx) >= 2^-13 from
+  // an integer and the product's error below 2^-20, so the floor is exact.
+  const double inv = 1.0 / nx;
+  const auto set = [&](std::uint64_t* m, std::size_t row, std::uint32_t px) {
+    m[row * words + (px >> 10)] |= std::uint64_t{1} << ((px >> 4) & 63);
+  };
+  for (std::uint32_t p : changed) {
+    const std::uint32_t row = static_cast<std::uint32_t>((p + 0.5) * inv);
+    const std::uint32_t px = p - row * nx;
+    set(cm, row, px);
+    set(cm, row, px == 0 ? nx - 1 : px - 1);
+    set(cm, row, px + 1 == nx ? 0 : px + 1);
+  }
+  // Dilation over the rows, y then z (cyclic in the physical layout).
+  for (std::size_t pz = 0; pz < nz; ++pz)
+    for (std::size_t py = 0; py < ny; ++py) {
+      const std::size_t r = py + ny * pz;
+      const std::size_t rl = (py == 0 ? ny - 1 : py - 1) + ny * pz;
+      const std::size_t rh = (py + 1 == ny ? 0 : py + 1) + ny * pz;
+      for (std::size_t w = 0; w < words; ++w)
+        cd[r * words + w] = cm[rl * words + w] | cm[r * words + w] | cm[rh * words + w];
+    }
+  const std::size_t slab = ny * words;
+  for (std::size_t pz = 0; pz < nz; ++pz) {
+    const std::uint64_t* l = cd + (pz == 0 ? nz - 1 : pz - 1) * slab;
+    const std::uint64_t* c = cd + pz * slab;
+    const std::uint64_t* h = cd + (pz + 1 == nz ? 0 : pz + 1) * slab;
+    std::uint64_t* out = cm + pz * slab;
+    for (std::size_t i = 0; i < slab; ++i) out[i] = l[i] | c[i] | h[i];
+  }
+  for (std::uint32_t p : face_slots_) {
+    const std::uint32_t row = static_cast<std::uint32_t>((p + 0.5) * inv);
+    set(cm, row, p - row * nx);
+  }
+  // The sweep: each marked chunk's 16 voxels, from the physical rows of the row's (up to) 9
+  // neighbour rows in the window.
+  const std::uint32_t* D = edt_.squaredData();
+  const Vec3i& o = edt_.offset();
+  const bool simd = medialChunksSimd(n);
+  const std::uint32_t seam_l = static_cast<std::uint32_t>(o.x());  // physical x of logical 0
+  const std::uint32_t seam_r = (seam_l + nx - 1) % nx;             // of logical nx - 1
+  const auto logical = [](std::size_t p, int off, std::size_t len) {
+    return static_cast<int>(p >= static_cast<std::size_t>(off) ? p - off : p + len - off);
+  };
+  const auto physical = [](int l, int off, int len) {
+    return l + off < len ? l + off : l + off - len;
+  };
+  const std::uint32_t* rows[9];
+  for (std::size_t pz = 0; pz < nz; ++pz) {
+    const int lz = logical(pz, o.z(), nz);
+    for (std::size_t py = 0; py < ny; ++py) {
+      const std::size_t r = py + ny * pz;
+      const std::uint64_t* w = cm + r * words;
+      bool any = false;
+      for (std::size_t i = 0; i < words; ++i) any = any || w[i] != 0;
+      if (!any) continue;
+      const int ly = logical(py, o.y(), ny);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = ly + dy, z = lz + dz;
+          rows[(dz + 1) * 3 + dy + 1] =
+              y < 0 || y >= n.y() || z < 0 || z >= n.z()
+                  ? nullptr
+                  : D + static_cast<std::size_t>(nx) *
+                            (static_cast<std::size_t>(physical(y, o.y(), n.y())) +
+                             ny * static_cast<std::size_t>(physical(z, o.z(), n.z())));
+        }
+      for (std::size_t i = 0; i < words; ++i)
+        for (std::uint64_t bits = w[i]; bits != 0; bits &= bits - 1) {
+          const std::uint32_t x0 = static_cast<std::uint32_t>(
+              16 * (64 * i + static_cast<std::size_t>(std::countr_zero(bits))));
+          const std::uint32_t len = std::min<std::uint32_t>(16, nx - x0);
+          const std::uint32_t sl = seam_l - x0 < len ? 1u << (seam_l - x0) : 0;
+          const std::uint32_t sr = seam_r - x0 < len ? 1u << (seam_r - x0) : 0;
+          const std::uint32_t flags =
+              simd ? medialChunk16(rows, x0, nx, sl, sr, config_.relaxation)
+                   : medialChunk(rows, x0, len, nx, sl, sr, config_.relaxation);
+          std::uint8_t* f = medial_.data() + r * nx + x0;
+          for (std::uint32_t b = 0; b < len; ++b) {
+            const std::uint8_t m = static_cast<std::uint8_t>((flags >> b) & 1u);
+            if (f[b] == m) continue;
+            setMedial(static_cast<std::uint32_t>(r * nx + x0 + b),
+                      Vec3i(logical(x0 + b, o.x(), nx), ly, lz), m);
+          }
+        }
+    }
+  }
 }
 
 void RollingMap::setLogOdds(const Vec3i& c, float log_odds) {

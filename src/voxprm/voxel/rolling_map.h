@@ -166,6 +166,12 @@ class RollingMap final : public VoxelField {
   void forEachNeighbour(const Vec3i& v, F&& f) const;
   /// Whether logical voxel v is a relaxed local maximum of the distance field.
   [[nodiscard]] bool medialAt(const Vec3i& v) const;
+  /// updateDistance's re-test of the medial flags by chunks of 16 voxels of a physical row,
+  /// for many changes (`changed`: the field's changed slots).
+  void retestChunks(const std::vector<std::uint32_t>& changed);
+  /// Sets the medial flag of physical slot q (logical u), keeping the count and the medial
+  /// field's sites.
+  void setMedial(std::uint32_t q, const Vec3i& u, std::uint8_t m);
 
   RollingMapConfig config_;
   Vec3i lo_;
@@ -176,11 +182,14 @@ class RollingMap final : public VoxelField {
   std::size_t medial_count_{0};
   std::vector<std::uint32_t> face_slots_;  // the window's new faces after moves (physical)
   std::vector<float> odds_;                // physical layout, NaN = unknown
-  std::vector<std::uint8_t> mark_;         // per scan: 1 passed, 2 hit; bits 4..64 updateDistance's
+  std::vector<std::uint8_t> mark_;         // per scan: 1 passed, 2 hit; bit 4 updateDistance's
   std::vector<std::uint32_t> hits_;        // integrate: the slots of the scan's hits
   // updateDistance's listed voxels to re-test: physical slots and logical coordinates.
   std::vector<std::uint32_t> retest_;
   std::vector<Vec3i> retest_at_;
+  // retestChunks' marks: a bit per chunk of 16 voxels of each physical row, before and after
+  // the dilation over the neighbour rows.
+  std::vector<std::uint64_t> chunk_marks_, chunk_dilated_;
 };
 
 }  // namespace voxprm
