@@ -232,12 +232,19 @@ TEST(IncrementalEdt, AShiftRecomputesOnlyTheEndRunsOfTheLinesAlongIt) {
     model[lin(d, v.x(), v.y(), v.z())] = 1;
   }
   (void)edt.update();
+  // The x rows that lose a site with the slab that leaves are recomputed whole, the others
+  // only at their entering end.
+  std::uint64_t losing = 0;
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 48; ++j)
+      losing += model[lin(d, 0, j, k)] != 0 || model[lin(d, 1, j, k)] != 0 ? 1 : 0;
+  ASSERT_GT(losing, 0U);
   edt.shift({2, 0, 0}, false);
   model = shifted(model, d, {2, 0, 0}, false);
   (void)edt.update();
   const auto& w = edt.lastWork();
-  EXPECT_EQ(w.x_lines, 0U) << "no x row whole";
-  EXPECT_EQ(w.end_lines, 48U * 40U) << "every x row's end runs";
+  EXPECT_EQ(w.x_lines, losing) << "the x rows that lost a site whole";
+  EXPECT_EQ(w.end_lines, 48U * 40U - losing) << "every other x row's end runs";
   EXPECT_EQ(edt.logicalField(), fromScratch(model, d, {.truncation = 4}));
   // Along z: the entering slab's x rows and y columns whole, the z lines' end runs.
   edt.shift({0, 0, -3}, false);

@@ -67,6 +67,11 @@
 // [a + r, n - b - r) only, where the stored outputs are exact envelopes of the old inputs (a
 // convex sequence restricted to an interval is convex, so the walks stay valid); the end runs
 // follow it. Where the runs meet, or without truncation, the lines are recomputed whole.
+// The x rows need less: their input is the sites, and the entering voxels hold none (an
+// entering site, or a site in a slab that leaves, marks its row whole in shift()). A row left
+// unmarked then has, within reach of each voxel that stayed, the same sites before and after
+// (none left, none entered), so only the outputs of the voxels that entered, [0, a) and
+// [n - b, n), are recomputed, from the inputs [0, a + r) and [n - b - r, n).
 //
 // Truncation: clipping every pass's output at T^2
 // gives min(d^2, T^2), because min over q' of [min(in(q'), T^2) + (q - q')^2] =
@@ -79,7 +84,8 @@
 // Cost. Per update: nx per x row recomputed; per y column or z line updated in part, the values
 // its walks read (about the outputs that change, plus the walk to them); ny or nz per line
 // recomputed whole (a raise that held the envelope, a shift without truncation); 2 (a + b) + 4 T
-// per line along an axis the box moved along with truncation T; and a change reaches only the
+// per line along an axis the box moved along with truncation T (a + b + 2 T per x row, and a
+// whole row for each site that left); and a change reaches only the
 // lines within T of it. When more values change in one pass than an eighth of the
 // voxels (a first scan, a large move), the next pass is done whole, which is cheaper than
 // sorting that many changes. Memory: 13 bytes a voxel (sites, g1, g2, d) plus a byte per line
@@ -263,8 +269,8 @@ void IncrementalEdt::markAll(std::vector<std::uint8_t>& marks, std::vector<std::
 }
 
 void IncrementalEdt::markChanged(std::uint32_t p) {
-  if (changed_mark_[p] != 0) return;
-  changed_mark_[p] = 1;
+  if (changed_mark_[p] == changed_stamp_) return;
+  changed_mark_[p] = changed_stamp_;
   changed_.push_back(p);
 }
 
@@ -332,12 +338,16 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
           if (earlier) continue;
           const int px = at[0], py = at[1], pz = at[2];
           const std::uint32_t p = static_cast<std::uint32_t>(px + nx * (py + ny * pz));
+          const bool site_left = sites_[p] != 0;
           site_count_ = site_count_ - sites_[p] + s;
           sites_[p] = s;
           entered_.push_back(p);
           entered.push_back(p);
-          // The line along a through an entering slot of a's slab is covered by its end run.
-          if (a != 0 || !by_ends[0]) mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
+          // The line along a through an entering slot of a's slab is covered by its end run; an
+          // x row that loses a site (or gains one) at its end is recomputed whole instead, since
+          // its end runs are only the entering voxels (see "Shifts").
+          if (a != 0 || !by_ends[0] || site_left || s != 0)
+            mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
           if (a != 1 || !by_ends[1]) mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
           if (a != 2 || !by_ends[2]) mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
         }
@@ -355,7 +365,12 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
 }
 
 const std::vector<std::uint32_t>& IncrementalEdt::update() {
-  for (std::uint32_t p : changed_) changed_mark_[p] = 0;
+  // A new stamp instead of clearing the last update's marks (a random write per change); the
+  // marks are cleared once every 255 updates.
+  if (++changed_stamp_ == 0) {
+    std::fill(changed_mark_.begin(), changed_mark_.end(), 0);
+    changed_stamp_ = 1;
+  }
   changed_.clear();
   work_ = {};
   const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
@@ -385,8 +400,9 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   std::vector<std::uint32_t>* list_of[3] = {&xlist_, &ylist_, &zlist_};
   for (int a = 0; a < 3; ++a) {
     if (!shifted_[a]) continue;
-    lo[a] = in_lo_[a] + reach;
-    hi[a] = in_hi_[a] + reach;
+    // x rows: only the voxels that entered (a row whose sites changed otherwise is marked).
+    lo[a] = in_lo_[a] + (a == 0 ? 0 : reach);
+    hi[a] = in_hi_[a] + (a == 0 ? 0 : reach);
     if (lo[a] + hi[a] < dims_[a])
       ends[a] = true;
     else
@@ -451,10 +467,14 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       if (xmark_[row] != 0) continue;  // recomputed whole below
       ++work_.end_lines;
       const std::size_t base = static_cast<std::size_t>(row) * sy;
-      sweep(base, 0, std::min(nx, lo[0] + reach), 0, lo[0]);
-      emitRow(row, 0, lo[0]);
-      sweep(base, std::max(0, nx - hi[0] - reach), nx, nx - hi[0], nx);
-      emitRow(row, nx - hi[0], nx);
+      if (lo[0] > 0) {
+        sweep(base, 0, std::min(nx, lo[0] + reach), 0, lo[0]);
+        emitRow(row, 0, lo[0]);
+      }
+      if (hi[0] > 0) {
+        sweep(base, std::max(0, nx - hi[0] - reach), nx, nx - hi[0], nx);
+        emitRow(row, nx - hi[0], nx);
+      }
     }
   }
   for (std::uint32_t row : xlist_) {

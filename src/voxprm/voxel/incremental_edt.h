@@ -116,9 +116,10 @@ class IncrementalEdt {
     std::uint32_t old;   ///< the input value before this update
   };
   std::vector<Change> ychanges_, zchanges_;
-  std::vector<Change> sorted_;         // the counting sort's output, kept
-  std::vector<std::uint32_t> bucket_;  // its per-line counts
-  std::vector<std::uint8_t> changed_mark_;
+  std::vector<Change> sorted_;              // the counting sort's output, kept
+  std::vector<std::uint32_t> bucket_;       // its per-line counts
+  std::vector<std::uint8_t> changed_mark_;  // changed_stamp_: in changed_ this update
+  std::uint8_t changed_stamp_{0};
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> entered_;  // physical slots that entered since the last update
   // Per axis, for shifts without a whole-line recompute (truncation, no outside of sites): since
