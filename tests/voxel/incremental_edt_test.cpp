@@ -271,11 +271,15 @@ TEST(IncrementalEdt, ASmallChangeUpdatesOnlyNearbyLines) {
   EXPECT_LE(w.partial_reads, 8 * changed);
   EXPECT_EQ(edt.squared({33, 30, 30}), 9U);
   EXPECT_EQ(edt.squared({40, 30, 30}), 16U);
-  // Removing it again: its parabolas held the envelope, so the lines are recomputed whole.
+  // Removing it again: its parabolas held the envelope, so the lines recompute the window of
+  // outputs they held (with truncation), not the whole line.
   edt.setSite({30, 30, 30}, false);
   (void)edt.update();
-  EXPECT_GT(edt.lastWork().y_lines, 0U);
+  EXPECT_EQ(edt.lastWork().y_lines + edt.lastWork().z_lines, 0U);
+  EXPECT_GT(edt.lastWork().y_windows, 0U);
+  EXPECT_GT(edt.lastWork().z_windows, 0U);
   EXPECT_EQ(edt.squared({33, 30, 30}), 16U);
+  EXPECT_EQ(edt.squared({30, 30, 30}), 16U);
 }
 
 }  // namespace

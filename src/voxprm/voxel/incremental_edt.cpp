@@ -45,9 +45,16 @@
 // where h = (q - i)^2 + v - o < 0, which is written; lowered inputs are applied one after
 // another (min is associative). An input that was raised matters only where its old parabola
 // was the output: the zeros of h = p_old - o >= 0, an interval; if o is below the clip somewhere
-// on it, the line is recomputed whole, else the raise changes nothing. A line with many
-// changes, or whose partial updates read more than 4 n values, is recomputed whole too: that
-// reads only the input, so it is exact whatever partial writes came before. The old value
+// on it, the raise "held the envelope" there, else it changes nothing. Without truncation a
+// line with such a raise is recomputed whole. With truncation T (and no outside of sites) only
+// the union W of the intervals the raises held is recomputed, after the lowered inputs were
+// applied as above: at q outside W no raised parabola attained o (a tie would put q in W), so
+// the new output there is min(o, the lowered parabolas), which the walks wrote; the outputs in
+// W are recomputed from the current inputs within r = T - 1 of them (see Shifts: nothing else
+// reaches them), [min W - r, max W + r), which is exact whatever was written there before. A
+// line whose W spans most of it, with many changes, or whose partial updates read more than 4 n
+// values, is recomputed whole: that reads only the input, so it is exact whatever partial
+// writes came before. The old value
 // recorded for a position is its first one in the update, the one the next pass's stored output
 // was computed from.
 //
@@ -82,8 +89,9 @@
 // outside of sites.
 //
 // Cost. Per update: nx per x row recomputed; per y column or z line updated in part, the values
-// its walks read (about the outputs that change, plus the walk to them); ny or nz per line
-// recomputed whole (a raise that held the envelope, a shift without truncation); 2 (a + b) + 4 T
+// its walks read (about the outputs that change, plus the walk to them), and with truncation
+// |W| + 2 T for its raises that held the envelope; ny or nz per line recomputed whole (such a
+// raise without truncation, a shift without truncation); 2 (a + b) + 4 T
 // per line along an axis the box moved along with truncation T (a + b + 2 T per x row, and a
 // whole row for each site that left); and a change reaches only the
 // lines within T of it. When more values change in one pass than an eighth of the
@@ -394,6 +402,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   // The end runs of the axes the box moved along (see "Shifts" in the opening comment): outputs
   // [0, lo) and [n - hi, n) of every line along the axis, or the whole line where they meet.
   const int reach = static_cast<int>(options_.truncation) - 1;  // an input's reach, T - 1
+  // Raises that held the envelope recompute a window of their line instead of all of it.
+  const bool windows = ends_ok_;
   int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool ends[3] = {false, false, false};
   std::vector<std::uint8_t>* marks_of[3] = {&xmark_, &ymark_, &zmark_};
@@ -635,6 +645,55 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
   };
 
+  // Outputs [lo, hi) of lines updated in part whose raised inputs held the envelope there
+  // (with truncation: see "Partial lines"), recomputed from the inputs within reach of them,
+  // [lo - r, hi + r); blocks of lines adjacent in memory as in `whole`, each block over the
+  // union of its lines' windows (any output recomputed from every input within reach is exact).
+  const auto windowed = [&](std::vector<Window>& wins, int n, int offset, std::size_t step,
+                            const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                            auto&& base_of, auto&& on_change) {
+    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
+    for (std::size_t i = 0; i < wins.size();) {
+      const std::size_t b0 = base_of(wins[i].line);
+      int w = 1;
+      int os = wins[i].lo, oe = wins[i].hi;
+      while (i + w < wins.size() && w < kMax && wins[i + w].line == wins[i].line + w &&
+             base_of(wins[i + w].line) == b0 + w) {
+        os = std::min(os, wins[i + w].lo);
+        oe = std::max(oe, wins[i + w].hi);
+        ++w;
+      }
+      const std::uint32_t line0 = wins[i].line;
+      i += static_cast<std::size_t>(w);
+      const int s = std::max(0, os - reach), e = std::min(n, oe + reach);
+      if (simd) {
+        gatherBlock(src, b0, s, e, n, offset, step, w);
+        simd_env->run(simd_block.data(), kLd, e - s, w);
+        scatterBlock(dst, line0, b0, s, os, oe, n, offset, step, w, on_change);
+        continue;
+      }
+      for (int q = s; q < e; ++q) {
+        const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+        for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
+      }
+      for (int b = 0; b < w; ++b) {
+        const std::size_t at = static_cast<std::size_t>(b) * n;
+        sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
+      }
+      for (int q = os; q < oe; ++q) {
+        const int pq = phys(q, offset, n);
+        std::uint32_t* row = dst.data() + b0 + pq * step;
+        for (int b = 0; b < w; ++b) {
+          const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + (q - s)];
+          if (row[b] == value) continue;
+          on_change(line0 + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
+          row[b] = value;
+        }
+      }
+    }
+    wins.clear();
+  };
+
   // Lines not recomputed whole, from their changed inputs (see the file's opening comment):
   // every change of a line raised to a value whose old parabola was on the envelope (its win
   // region holds a value below the clip) sends the line to `refull`; otherwise each lowered
@@ -643,8 +702,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const auto partial = [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks,
                            int a, int n, int offset, std::size_t step,
                            const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
-                           auto&& base_of, auto&& on_change,
-                           std::vector<std::uint32_t>& refull) -> std::uint64_t {
+                           auto&& base_of, auto&& on_change, std::vector<std::uint32_t>& refull,
+                           std::vector<Window>& rewin) -> std::uint64_t {
     // With end runs, only the outputs between them, which no input in them reaches; the runs
     // are recomputed from the inputs afterwards.
     const int first = ends[a] ? lo[a] : 0, last = ends[a] ? n - hi[a] : n;
@@ -687,6 +746,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       // after some partial writes is still exact, since it reads only the input.
       const std::uint64_t budget = work_.partial_reads + 4 * static_cast<std::uint64_t>(n);
       bool whole_line = j - i > static_cast<std::size_t>(n) / 8;
+      int rlo = last, rhi = first;  // with truncation: the raised win regions to recompute
       for (std::size_t c = i; c < j && !whole_line; ++c) {
         if (c > i && changes[c].q == changes[c - 1].q) continue;  // first old value counts
         const int q0 = static_cast<int>(changes[c].q);
@@ -699,18 +759,29 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         };
         // h >= 0: its zeros, the old win region
         const auto [zlo, zhi] = sublevel(first, last, q0, h, 1);
-        for (int q = zlo; q < zhi && !whole_line; ++q)
-          if (out(q) < clip_) whole_line = true;
+        bool held = false;
+        for (int q = zlo; q < zhi && !held; ++q)
+          if (out(q) < clip_) held = true;
+        if (held && windows) {
+          rlo = std::min(rlo, zlo);
+          rhi = std::max(rhi, zhi);
+        } else if (held) {
+          whole_line = true;
+        }
         if (work_.partial_reads > budget) whole_line = true;
       }
+      // A window that reads most of the line: the whole line.
+      if (rlo < rhi && (rhi - rlo) + 2 * reach >= n) whole_line = true;
       if (whole_line) {
         refull.push_back(line);
         i = j;
         continue;
       }
+      bool sent_whole = false;
       for (std::size_t c = i; c < j; ++c) {
         if (work_.partial_reads > budget) {
           refull.push_back(line);
+          sent_whole = true;
           break;
         }
         if (c > i && changes[c].q == changes[c - 1].q) continue;
@@ -731,6 +802,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
           on_change(line, q, p, old_out);
         }
       }
+      if (rlo < rhi && !sent_whole) rewin.push_back({line, rlo, rhi});
       i = j;
     }
     changes.clear();
@@ -757,9 +829,12 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   };
   whole(ylist_, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
   std::vector<std::uint32_t> refull;
+  std::vector<Window> rewin;
   work_.y_partial =
-      partial(ychanges_, ymark_, 1, ny, offset_.y(), sy, g1_, g2_, ybase, ychange, refull);
+      partial(ychanges_, ymark_, 1, ny, offset_.y(), sy, g1_, g2_, ybase, ychange, refull, rewin);
   whole(refull, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
+  work_.y_windows = rewin.size();
+  windowed(rewin, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
   if (ends[1]) {
     for (std::uint32_t col : refull) ymark_[col] = 1;
     endRuns(static_cast<std::uint32_t>(ymark_.size()), 1, ny, offset_.y(), sy, g1_, g2_, ymark_,
@@ -778,8 +853,10 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   };
   whole(zlist_, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
   work_.z_partial =
-      partial(zchanges_, zmark_, 2, nz, offset_.z(), sz, g2_, d_, zbase, zchange, refull);
+      partial(zchanges_, zmark_, 2, nz, offset_.z(), sz, g2_, d_, zbase, zchange, refull, rewin);
   whole(refull, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
+  work_.z_windows = rewin.size();
+  windowed(rewin, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
   if (ends[2]) {
     for (std::uint32_t line : refull) zmark_[line] = 1;
     endRuns(static_cast<std::uint32_t>(zmark_.size()), 2, nz, offset_.z(), sz, g2_, d_, zmark_,

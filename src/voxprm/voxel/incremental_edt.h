@@ -86,6 +86,9 @@ class IncrementalEdt {
     std::uint64_t partial_reads{0};
     /// Lines of the passes along the axes the box moved along that recomputed only their ends.
     std::uint64_t end_lines{0};
+    /// Lines of the y and z passes updated in part that recomputed a window of their outputs
+    /// (raised inputs that held the envelope there).
+    std::uint64_t y_windows{0}, z_windows{0};
   };
   [[nodiscard]] const Work& lastWork() const { return work_; }
   /// Bytes of storage per voxel (sites, two intermediate passes, the field).
@@ -116,6 +119,10 @@ class IncrementalEdt {
     std::uint32_t old;   ///< the input value before this update
   };
   std::vector<Change> ychanges_, zchanges_;
+  struct Window {
+    std::uint32_t line;  ///< the y column or z line
+    int lo, hi;          ///< logical outputs [lo, hi) to recompute
+  };
   std::vector<Change> sorted_;              // the counting sort's output, kept
   std::vector<std::uint32_t> bucket_;       // its per-line counts
   std::vector<std::uint8_t> changed_mark_;  // changed_stamp_: in changed_ this update
