@@ -52,9 +52,10 @@
 // the new output there is min(o, the lowered parabolas), which the walks wrote; the outputs in
 // W are recomputed from the current inputs within r = T - 1 of them (see Shifts: nothing else
 // reaches them), [min W - r, max W + r), which is exact whatever was written there before. A
-// line whose W spans most of it, with many changes, or whose partial updates read more than 4 n
-// values, is recomputed whole: that reads only the input, so it is exact whatever partial
-// writes came before. The old value
+// line with many changes (more than n / 8) recomputes, with truncation, the outputs within r of
+// them, the only ones they reach. A line whose window spans most of it, with many changes and
+// no truncation, or whose partial updates read more than 4 n values, is recomputed whole: that
+// reads only the input, so it is exact whatever partial writes came before. The old value
 // recorded for a position is its first one in the update, the one the next pass's stored output
 // was computed from.
 //
@@ -101,12 +102,23 @@
 #include "voxprm/voxel/incremental_edt.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 #include <limits>
 #include <utility>
 
 #include "voxprm/core/error.h"
 #include "voxprm/voxel/distance.h"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(VOXPRM_EDT_NO_SIMD)
+#include <immintrin.h>
+#define VOXPRM_IEDT_AVX512 1
+// Only the block gather and scatter use AVX-512 (F, BW, VL); they run only with the AVX-512
+// envelope (LineEnvelopes::available(), a runtime check of the CPU).
+#define VOXPRM_TARGET_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl")))
+#else
+#define VOXPRM_IEDT_AVX512 0
+#endif
 
 namespace voxprm {
 namespace {
@@ -140,6 +152,51 @@ std::pair<int, int> sublevel(int first, int last, int q0, H&& h, std::int64_t t)
   while (hi < last && h(hi) < t) ++hi;
   return {lo, hi};
 }
+
+#if VOXPRM_IEDT_AVX512
+/// One row of the envelope's block from w <= 32 values of `row`: to[b] = row[b] as a float
+/// (exact below 2^24), kInf as +inf; lanes from w on are left as they are.
+VOXPRM_TARGET_AVX512 void gatherRow32(const std::uint32_t* row, float* to, int w) {
+  const __m512 inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
+  const __m512i none = _mm512_set1_epi32(-1);
+  for (int h = 0; h < 2; ++h) {
+    const int wh = std::clamp(w - 16 * h, 0, 16);
+    if (wh == 0) break;
+    const __mmask16 m = static_cast<__mmask16>(wh == 16 ? 0xFFFF : (1u << wh) - 1u);
+    const __m512i v = _mm512_maskz_loadu_epi32(m, row + 16 * h);
+    const __m512 f = _mm512_mask_mov_ps(_mm512_maskz_cvtepu32_ps(0xFFFF, v),
+                                        _mm512_cmpeq_epi32_mask(v, none), inf);
+    _mm512_mask_storeu_ps(to + 16 * h, m, f);
+  }
+}
+
+/// The block's row `from` back into w <= 32 values of `row`: min(value, clip) as an integer
+/// (clip_u where the float is at or above clip); old[b] gets the replaced values. @return the
+/// lanes that changed (bit b: row[b])
+VOXPRM_TARGET_AVX512 std::uint32_t scatterRow32(const float* from, std::uint32_t* row, int w,
+                                                float clip, std::uint32_t clip_u,
+                                                std::uint32_t* old) {
+  std::uint32_t changed = 0;
+  const __m512 clipf = _mm512_set1_ps(clip);
+  const __m512i clipi = _mm512_set1_epi32(static_cast<int>(clip_u));
+  for (int h = 0; h < 2; ++h) {
+    const int wh = std::clamp(w - 16 * h, 0, 16);
+    if (wh == 0) break;
+    const __mmask16 m = static_cast<__mmask16>(wh == 16 ? 0xFFFF : (1u << wh) - 1u);
+    const __m512 f = _mm512_maskz_loadu_ps(m, from + 16 * h);
+    const __mmask16 high = _mm512_cmp_ps_mask(f, clipf, _CMP_GE_OQ);
+    const __m512i v = _mm512_mask_mov_epi32(
+        _mm512_maskz_cvttps_epu32(static_cast<__mmask16>(~high), f), high, clipi);
+    const __m512i o = _mm512_maskz_loadu_epi32(m, row + 16 * h);
+    const __mmask16 diff = _mm512_mask_cmpneq_epi32_mask(m, v, o);
+    if (diff == 0) continue;
+    _mm512_mask_storeu_epi32(old + 16 * h, diff, o);
+    _mm512_mask_storeu_epi32(row + 16 * h, diff, v);
+    changed |= static_cast<std::uint32_t>(diff) << (16 * h);
+  }
+  return changed;
+}
+#endif
 
 /// Floor of a / b for b > 0.
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
@@ -497,22 +554,35 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
 
   // The AVX-512 envelope's block: logical [s, e) of w lines adjacent in memory from b0 (`step`
   // apart element to element), value q of line b at (q - s) * kLines + b, as floats (exact: the
-  // values are below 2^24), kInf as +inf; with truncation no value is kInf.
+  // values are below 2^24), kInf as +inf; with truncation no value is kInf. The gather and the
+  // scatter convert a row of the block at a time in AVX-512 (the envelope's runs imply it).
   constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
+#if VOXPRM_IEDT_AVX512
+  constexpr int kAhead = 8;  // rows prefetched ahead by the gather and the scatter
+#endif
   const auto gatherBlock = [&](const std::vector<std::uint32_t>& src, std::size_t b0, int s, int e,
                                int n, int offset, std::size_t step, int w) {
     float* blk = simd_block.data();
-    const bool finite = clip_ != kInf;
     for (int q = s; q < e; ++q) {
       const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
       float* to = blk + static_cast<std::size_t>(q - s) * kLd;
-      if (finite && w == static_cast<int>(kLd)) {
+#if VOXPRM_IEDT_AVX512
+      // Rows are a grid row or slab apart: no hardware prefetcher follows that stride.
+      if (q + kAhead < e) {
+        const std::uint32_t* ahead = src.data() + b0 + phys(q + kAhead, offset, n) * step;
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + 16);
+      }
+      gatherRow32(row, to, w);
+#else
+      if (clip_ != kInf && w == static_cast<int>(kLd)) {
         for (std::size_t b = 0; b < kLd; ++b) to[b] = static_cast<float>(row[b]);
       } else {
         for (int b = 0; b < w; ++b)
           to[b] =
               row[b] == kInf ? std::numeric_limits<float>::infinity() : static_cast<float>(row[b]);
       }
+#endif
     }
   };
   // Writes the block's outputs [os, oe) (clipped) into dst; on_change(line0 + b, q, physical
@@ -527,6 +597,19 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       const int pq = phys(q, offset, n);
       std::uint32_t* row = dst.data() + b0 + static_cast<std::size_t>(pq) * step;
       const float* from = blk + static_cast<std::size_t>(q - s) * kLd;
+#if VOXPRM_IEDT_AVX512
+      if (q + kAhead < oe) {
+        std::uint32_t* ahead = dst.data() + b0 + phys(q + kAhead, offset, n) * step;
+        __builtin_prefetch(ahead, 1);
+        __builtin_prefetch(ahead + 16, 1);
+      }
+      for (std::uint32_t bits = scatterRow32(from, row, w, clip, clip_, vals); bits != 0;
+           bits &= bits - 1) {
+        const int b = std::countr_zero(bits);
+        on_change(line0 + static_cast<std::uint32_t>(b), q,
+                  b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, vals[b]);
+      }
+#else
       bool any = false;
       if (w == static_cast<int>(kLd)) {
         for (std::size_t b = 0; b < kLd; ++b) {
@@ -546,6 +629,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
                   b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, row[b]);
         row[b] = vals[b];
       }
+#endif
     }
   };
 
@@ -746,6 +830,20 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       // after some partial writes is still exact, since it reads only the input.
       const std::uint64_t budget = work_.partial_reads + 4 * static_cast<std::uint64_t>(n);
       bool whole_line = j - i > static_cast<std::size_t>(n) / 8;
+      if (whole_line && windows) {
+        // Many changes: with truncation only the outputs within reach of them can change.
+        int qlo = n, qhi = -1;
+        for (std::size_t c = i; c < j; ++c) {
+          qlo = std::min(qlo, static_cast<int>(changes[c].q));
+          qhi = std::max(qhi, static_cast<int>(changes[c].q));
+        }
+        const int wlo = std::max(first, qlo - reach), whi = std::min(last, qhi + reach + 1);
+        if ((whi - wlo) + 2 * reach < n) {
+          if (wlo < whi) rewin.push_back({line, wlo, whi});
+          i = j;
+          continue;
+        }
+      }
       int rlo = last, rhi = first;  // with truncation: the raised win regions to recompute
       for (std::size_t c = i; c < j && !whole_line; ++c) {
         if (c > i && changes[c].q == changes[c - 1].q) continue;  // first old value counts
