@@ -173,6 +173,48 @@ VOXPRM_TARGET_AVX512 std::uint32_t medialChunk16(const std::uint32_t* const rows
 }
 #endif
 
+#if VOXPRM_ROLLING_AVX512
+/// integrate's update of 64 voxels from their marks (1 passed, 2 hit, 0 untouched), as its
+/// scalar apply: the same float operations (std::min and std::max's choices, not vminps's), so
+/// the same log-odds. Clears the marks; counts hits and passes. @return the voxels whose site
+/// flag (siteOf) changed
+VOXPRM_TARGET_AVX512 std::uint64_t applyMarks64(std::uint8_t* mark, float* odds,
+                                                const RollingMapConfig& c, std::uint64_t& hits,
+                                                std::uint64_t& passes) {
+  const __m512i m = _mm512_loadu_si512(mark);
+  const __mmask64 touched = _mm512_test_epi8_mask(m, m);
+  if (touched == 0) return 0;
+  const __mmask64 hit = _mm512_mask_cmpeq_epi8_mask(touched, m, _mm512_set1_epi8(2));
+  hits += static_cast<std::uint64_t>(std::popcount(hit));
+  passes += static_cast<std::uint64_t>(std::popcount(touched & ~hit));
+  _mm512_storeu_si512(mark, _mm512_setzero_si512());
+  const __m512 add_hit = _mm512_set1_ps(c.hit), add_miss = _mm512_set1_ps(c.miss);
+  const __m512 cmax = _mm512_set1_ps(c.clamp_max), cmin = _mm512_set1_ps(c.clamp_min);
+  const __m512 above = _mm512_set1_ps(c.occupied_above);
+  const __mmask16 unknown_site = c.unknown_is_occupied ? 0xFFFF : 0;
+  std::uint64_t flips = 0;
+  for (int k = 0; k < 4; ++k) {
+    const __mmask16 t = static_cast<__mmask16>(touched >> (16 * k));
+    if (t == 0) continue;
+    const __mmask16 h = static_cast<__mmask16>(hit >> (16 * k));
+    float* o = odds + 16 * k;
+    const __m512 v = _mm512_loadu_ps(o);
+    const __mmask16 nan = _mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q);
+    const __mmask16 was = (nan & unknown_site) | _mm512_cmp_ps_mask(v, above, _CMP_GT_OQ);
+    const __m512 base = _mm512_mask_mov_ps(v, nan, _mm512_setzero_ps());
+    // Hit: std::min(base + hit, clamp_max); passed: std::max(base + miss, clamp_min).
+    const __m512 up = _mm512_add_ps(base, add_hit), down = _mm512_add_ps(base, add_miss);
+    const __m512 hv = _mm512_mask_mov_ps(up, _mm512_cmp_ps_mask(cmax, up, _CMP_LT_OQ), cmax);
+    const __m512 pv = _mm512_mask_mov_ps(down, _mm512_cmp_ps_mask(down, cmin, _CMP_LT_OQ), cmin);
+    const __m512 nv = _mm512_mask_mov_ps(pv, h, hv);
+    _mm512_mask_storeu_ps(o, t, nv);
+    const __mmask16 is = _mm512_cmp_ps_mask(nv, above, _CMP_GT_OQ);
+    flips |= static_cast<std::uint64_t>(static_cast<__mmask16>((was ^ is) & t)) << (16 * k);
+  }
+  return flips;
+}
+#endif
+
 /// Whether medialChunk16 runs for a window of these dimensions on this CPU.
 bool medialChunksSimd(const Vec3i& dims) {
 #if VOXPRM_ROLLING_AVX512
@@ -657,6 +699,23 @@ ScanStats RollingMap::integrate(const Pose& sensor, std::span<const Vec3> points
     }
   };
   std::size_t p = 0;
+#if VOXPRM_ROLLING_AVX512
+  if (detail::edtKernelAvailable(detail::EdtKernel::avx512)) {
+    // 64 at a time in AVX-512 (the same operations); the site changes one by one.
+    std::uint64_t hits = 0, passes = 0;
+    for (; p + 64 <= voxels; p += 64)
+      for (std::uint64_t flips =
+               applyMarks64(mark_.data() + p, odds_.data() + p, config_, hits, passes);
+           flips != 0; flips &= flips - 1) {
+        const std::uint32_t q =
+            static_cast<std::uint32_t>(p) + static_cast<std::uint32_t>(std::countr_zero(flips));
+        edt_.setSite(edt_.logical(q), siteOf(odds_[q]));
+        ++st.site_changes;
+      }
+    st.hit_voxels += hits;
+    st.free_voxels += passes;
+  }
+#endif
   for (; p + 8 <= voxels; p += 8) {
     std::uint64_t word;
     std::memcpy(&word, mark_.data() + p, 8);
