@@ -174,6 +174,12 @@ VOXPRM_TARGET_AVX512 std::uint32_t medialChunk16(const std::uint32_t* const rows
 #endif
 
 #if VOXPRM_ROLLING_AVX512
+/// Bit b: flag byte f[b] is nonzero, for 16 bytes.
+VOXPRM_TARGET_AVX512 std::uint32_t flags16(const std::uint8_t* f) {
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(f));
+  return _mm_test_epi8_mask(v, v);
+}
+
 /// integrate's update of 64 voxels from their marks (1 passed, 2 hit, 0 untouched), as its
 /// scalar apply: the same float operations (std::min and std::max's choices, not vminps's), so
 /// the same log-odds. Clears the marks; counts hits and passes. @return the voxels whose site
@@ -568,6 +574,17 @@ void RollingMap::retestChunks(const std::vector<std::uint32_t>& changed) {
               simd ? medialChunk16(rows, x0, nx, sl, sr, config_.relaxation)
                    : medialChunk(rows, x0, len, nx, sl, sr, config_.relaxation);
           std::uint8_t* f = medial_.data() + r * nx + x0;
+#if VOXPRM_ROLLING_AVX512
+          if (simd) {  // only the flags that change
+            for (std::uint32_t diff = flags ^ flags16(f); diff != 0; diff &= diff - 1) {
+              const std::uint32_t b = static_cast<std::uint32_t>(std::countr_zero(diff));
+              setMedial(static_cast<std::uint32_t>(r * nx + x0 + b),
+                        Vec3i(logical(x0 + b, o.x(), nx), ly, lz),
+                        static_cast<std::uint8_t>((flags >> b) & 1u));
+            }
+            continue;
+          }
+#endif
           for (std::uint32_t b = 0; b < len; ++b) {
             const std::uint8_t m = static_cast<std::uint8_t>((flags >> b) & 1u);
             if (f[b] == m) continue;
