@@ -81,6 +81,11 @@
 // (none left, none entered), so only the outputs of the voxels that entered, [0, a) and
 // [n - b, n), are recomputed, from the inputs [0, a + r) and [n - b - r, n).
 //
+// Rows. With truncation, an x row whose sites changed at logical x in [lo, hi] (setSite keeps
+// the span; a row marked by a shift, or any row after a move along x, is taken whole) changes
+// only at outputs within r of them, [lo - r, hi + r], which are recomputed from the inputs within
+// r of those.
+//
 // Truncation: clipping every pass's output at T^2
 // gives min(d^2, T^2), because min over q' of [min(in(q'), T^2) + (q - q')^2] =
 // min(out(q), T^2) (the q' = q term bounds it by T^2, and every other term is at least the
@@ -277,6 +282,8 @@ IncrementalEdt::IncrementalEdt(const Vec3i& dims, IncrementalEdtOptions options)
   g2_.assign(n, clip_);
   d_.assign(n, clip_);
   xmark_.assign(static_cast<std::size_t>(dims.y()) * dims.z(), 0);
+  xspan_lo_.assign(xmark_.size(), kNoSpan);
+  xspan_hi_.assign(xmark_.size(), 0);
   ymark_.assign(static_cast<std::size_t>(dims.x()) * dims.z(), 0);
   zmark_.assign(static_cast<std::size_t>(dims.x()) * dims.y(), 0);
   changed_mark_.assign(n, 0);
@@ -349,7 +356,10 @@ void IncrementalEdt::setSite(const Vec3i& v, bool site) {
   else
     --site_count_;
   const std::uint32_t nx = static_cast<std::uint32_t>(dims_.x());
-  mark(xmark_, xlist_, p / nx);  // the row (py, pz)
+  const std::uint32_t row = p / nx;  // the row (py, pz)
+  mark(xmark_, xlist_, row);
+  xspan_lo_[row] = std::min(xspan_lo_[row], static_cast<std::uint16_t>(v.x()));
+  xspan_hi_[row] = std::max(xspan_hi_[row], static_cast<std::uint16_t>(v.x()));
 }
 
 std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
@@ -362,6 +372,7 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
   // Whether the lines along each axis keep their stored values away from their ends (see
   // "Shifts" in the opening comment) or are recomputed whole.
   bool by_ends[3] = {false, false, false};
+  if (by.x() != 0) x_moved_ = true;
   for (int a = 0; a < 3; ++a) {
     in_slab[a].assign(static_cast<std::size_t>(dims_[a]), 0);
     if (by[a] == 0) continue;
@@ -411,8 +422,12 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
           // The line along a through an entering slot of a's slab is covered by its end run; an
           // x row that loses a site (or gains one) at its end is recomputed whole instead, since
           // its end runs are only the entering voxels (see "Shifts").
-          if (a != 0 || !by_ends[0] || site_left || s != 0)
-            mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
+          if (a != 0 || !by_ends[0] || site_left || s != 0) {
+            const std::uint32_t row = static_cast<std::uint32_t>(py + ny * pz);
+            mark(xmark_, xlist_, row);
+            xspan_lo_[row] = 0;  // the whole row
+            xspan_hi_[row] = static_cast<std::uint16_t>(nx - 1);
+          }
           if (a != 1 || !by_ends[1]) mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
           if (a != 2 || !by_ends[2]) mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
         }
@@ -544,8 +559,21 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       }
     }
   }
+  // With truncation and no move along x since the last update, a row whose sites changed in
+  // logical [lo, hi] recomputes only the outputs within reach of them (see "Rows").
+  const bool spans = options_.truncation > 0 && !x_moved_;
   for (std::uint32_t row : xlist_) {
     xmark_[row] = 0;
+    const int slo = xspan_lo_[row], shi = xspan_hi_[row];
+    xspan_lo_[row] = kNoSpan;
+    xspan_hi_[row] = 0;
+    if (spans && slo <= shi) {
+      const int os = std::max(0, slo - reach), oe = std::min(nx, shi + reach + 1);
+      sweep(static_cast<std::size_t>(row) * sy, std::max(0, os - reach), std::min(nx, oe + reach),
+            os, oe);
+      emitRow(row, os, oe);
+      continue;
+    }
     sweep(static_cast<std::size_t>(row) * sy, 0, nx, 0, nx);
     emitRow(row, 0, nx);
   }
@@ -971,6 +999,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     shifted_[a] = false;
     in_lo_[a] = in_hi_[a] = 0;
   }
+  x_moved_ = false;
   return changed_;
 }
 

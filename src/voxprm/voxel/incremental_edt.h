@@ -112,6 +112,10 @@ class IncrementalEdt {
   // x rows are always recomputed whole; y columns and z lines whole when marked (a shift, an
   // entering slab), else from the list of their input values that changed.
   std::vector<std::uint8_t> xmark_, ymark_, zmark_;
+  // Per x row marked by setSite: the span of logical x its site changes took (lo > hi: none).
+  static constexpr std::uint16_t kNoSpan = 0xFFFF;
+  std::vector<std::uint16_t> xspan_lo_, xspan_hi_;
+  bool x_moved_{false};  // a shift along x since the last update
   std::vector<std::uint32_t> xlist_, ylist_, zlist_;
   struct Change {
     std::uint32_t line;  ///< the y column or z line
