@@ -45,8 +45,16 @@
 // where h = (q - i)^2 + v - o < 0, which is written; lowered inputs are applied one after
 // another (min is associative). An input that was raised matters only where its old parabola
 // was the output: the zeros of h = p_old - o >= 0, an interval; if o is below the clip somewhere
-// on it, the line is recomputed whole, else the raise changes nothing. A line with many
-// changes, or whose partial updates read more than 4 n values, is recomputed whole too: that
+// on it, the raise "held the envelope" there, else it changes nothing. Without truncation a
+// line with such a raise is recomputed whole. With truncation T (and no outside of sites) only
+// the union W of the intervals the raises held is recomputed, after the lowered inputs were
+// applied as above: at q outside W no raised parabola attained o (a tie would put q in W), so
+// the new output there is min(o, the lowered parabolas), which the walks wrote; the outputs in
+// W are recomputed from the current inputs within r = T - 1 of them (see Shifts: nothing else
+// reaches them), [min W - r, max W + r), which is exact whatever was written there before. A
+// line with many changes (more than n / 8) recomputes, with truncation, the outputs within r of
+// them, the only ones they reach. A line whose window spans most of it, with many changes and
+// no truncation, or whose partial updates read more than 4 n values, is recomputed whole: that
 // reads only the input, so it is exact whatever partial writes came before. The old value
 // recorded for a position is its first one in the update, the one the next pass's stored output
 // was computed from.
@@ -67,6 +75,16 @@
 // [a + r, n - b - r) only, where the stored outputs are exact envelopes of the old inputs (a
 // convex sequence restricted to an interval is convex, so the walks stay valid); the end runs
 // follow it. Where the runs meet, or without truncation, the lines are recomputed whole.
+// The x rows need less: their input is the sites, and the entering voxels hold none (an
+// entering site, or a site in a slab that leaves, marks its row whole in shift()). A row left
+// unmarked then has, within reach of each voxel that stayed, the same sites before and after
+// (none left, none entered), so only the outputs of the voxels that entered, [0, a) and
+// [n - b, n), are recomputed, from the inputs [0, a + r) and [n - b - r, n).
+//
+// Rows. With truncation, an x row whose sites changed at logical x in [lo, hi] (setSite keeps
+// the span; a row marked by a shift, or any row after a move along x, is taken whole) changes
+// only at outputs within r of them, [lo - r, hi + r], which are recomputed from the inputs within
+// r of those.
 //
 // Truncation: clipping every pass's output at T^2
 // gives min(d^2, T^2), because min over q' of [min(in(q'), T^2) + (q - q')^2] =
@@ -77,9 +95,11 @@
 // outside of sites.
 //
 // Cost. Per update: nx per x row recomputed; per y column or z line updated in part, the values
-// its walks read (about the outputs that change, plus the walk to them); ny or nz per line
-// recomputed whole (a raise that held the envelope, a shift without truncation); 2 (a + b) + 4 T
-// per line along an axis the box moved along with truncation T; and a change reaches only the
+// its walks read (about the outputs that change, plus the walk to them), and with truncation
+// |W| + 2 T for its raises that held the envelope; ny or nz per line recomputed whole (such a
+// raise without truncation, a shift without truncation); 2 (a + b) + 4 T
+// per line along an axis the box moved along with truncation T (a + b + 2 T per x row, and a
+// whole row for each site that left); and a change reaches only the
 // lines within T of it. When more values change in one pass than an eighth of the
 // voxels (a first scan, a large move), the next pass is done whole, which is cheaper than
 // sorting that many changes. Memory: 13 bytes a voxel (sites, g1, g2, d) plus a byte per line
@@ -87,12 +107,23 @@
 #include "voxprm/voxel/incremental_edt.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 #include <limits>
 #include <utility>
 
 #include "voxprm/core/error.h"
 #include "voxprm/voxel/distance.h"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(VOXPRM_EDT_NO_SIMD)
+#include <immintrin.h>
+#define VOXPRM_IEDT_AVX512 1
+// Only the block gather and scatter use AVX-512 (F, BW, VL); they run only with the AVX-512
+// envelope (LineEnvelopes::available(), a runtime check of the CPU).
+#define VOXPRM_TARGET_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl")))
+#else
+#define VOXPRM_IEDT_AVX512 0
+#endif
 
 namespace voxprm {
 namespace {
@@ -126,6 +157,51 @@ std::pair<int, int> sublevel(int first, int last, int q0, H&& h, std::int64_t t)
   while (hi < last && h(hi) < t) ++hi;
   return {lo, hi};
 }
+
+#if VOXPRM_IEDT_AVX512
+/// One row of the envelope's block from w <= 32 values of `row`: to[b] = row[b] as a float
+/// (exact below 2^24), kInf as +inf; lanes from w on are left as they are.
+VOXPRM_TARGET_AVX512 void gatherRow32(const std::uint32_t* row, float* to, int w) {
+  const __m512 inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
+  const __m512i none = _mm512_set1_epi32(-1);
+  for (int h = 0; h < 2; ++h) {
+    const int wh = std::clamp(w - 16 * h, 0, 16);
+    if (wh == 0) break;
+    const __mmask16 m = static_cast<__mmask16>(wh == 16 ? 0xFFFF : (1u << wh) - 1u);
+    const __m512i v = _mm512_maskz_loadu_epi32(m, row + 16 * h);
+    const __m512 f = _mm512_mask_mov_ps(_mm512_maskz_cvtepu32_ps(0xFFFF, v),
+                                        _mm512_cmpeq_epi32_mask(v, none), inf);
+    _mm512_mask_storeu_ps(to + 16 * h, m, f);
+  }
+}
+
+/// The block's row `from` back into w <= 32 values of `row`: min(value, clip) as an integer
+/// (clip_u where the float is at or above clip); old[b] gets the replaced values. @return the
+/// lanes that changed (bit b: row[b])
+VOXPRM_TARGET_AVX512 std::uint32_t scatterRow32(const float* from, std::uint32_t* row, int w,
+                                                float clip, std::uint32_t clip_u,
+                                                std::uint32_t* old) {
+  std::uint32_t changed = 0;
+  const __m512 clipf = _mm512_set1_ps(clip);
+  const __m512i clipi = _mm512_set1_epi32(static_cast<int>(clip_u));
+  for (int h = 0; h < 2; ++h) {
+    const int wh = std::clamp(w - 16 * h, 0, 16);
+    if (wh == 0) break;
+    const __mmask16 m = static_cast<__mmask16>(wh == 16 ? 0xFFFF : (1u << wh) - 1u);
+    const __m512 f = _mm512_maskz_loadu_ps(m, from + 16 * h);
+    const __mmask16 high = _mm512_cmp_ps_mask(f, clipf, _CMP_GE_OQ);
+    const __m512i v = _mm512_mask_mov_epi32(
+        _mm512_maskz_cvttps_epu32(static_cast<__mmask16>(~high), f), high, clipi);
+    const __m512i o = _mm512_maskz_loadu_epi32(m, row + 16 * h);
+    const __mmask16 diff = _mm512_mask_cmpneq_epi32_mask(m, v, o);
+    if (diff == 0) continue;
+    _mm512_mask_storeu_epi32(old + 16 * h, diff, o);
+    _mm512_mask_storeu_epi32(row + 16 * h, diff, v);
+    changed |= static_cast<std::uint32_t>(diff) << (16 * h);
+  }
+  return changed;
+}
+#endif
 
 /// Floor of a / b for b > 0.
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
@@ -206,6 +282,8 @@ IncrementalEdt::IncrementalEdt(const Vec3i& dims, IncrementalEdtOptions options)
   g2_.assign(n, clip_);
   d_.assign(n, clip_);
   xmark_.assign(static_cast<std::size_t>(dims.y()) * dims.z(), 0);
+  xspan_lo_.assign(xmark_.size(), kNoSpan);
+  xspan_hi_.assign(xmark_.size(), 0);
   ymark_.assign(static_cast<std::size_t>(dims.x()) * dims.z(), 0);
   zmark_.assign(static_cast<std::size_t>(dims.x()) * dims.y(), 0);
   changed_mark_.assign(n, 0);
@@ -263,8 +341,8 @@ void IncrementalEdt::markAll(std::vector<std::uint8_t>& marks, std::vector<std::
 }
 
 void IncrementalEdt::markChanged(std::uint32_t p) {
-  if (changed_mark_[p] != 0) return;
-  changed_mark_[p] = 1;
+  if (changed_mark_[p] == changed_stamp_) return;
+  changed_mark_[p] = changed_stamp_;
   changed_.push_back(p);
 }
 
@@ -278,7 +356,10 @@ void IncrementalEdt::setSite(const Vec3i& v, bool site) {
   else
     --site_count_;
   const std::uint32_t nx = static_cast<std::uint32_t>(dims_.x());
-  mark(xmark_, xlist_, p / nx);  // the row (py, pz)
+  const std::uint32_t row = p / nx;  // the row (py, pz)
+  mark(xmark_, xlist_, row);
+  xspan_lo_[row] = std::min(xspan_lo_[row], static_cast<std::uint16_t>(v.x()));
+  xspan_hi_[row] = std::max(xspan_hi_[row], static_cast<std::uint16_t>(v.x()));
 }
 
 std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_site) {
@@ -291,6 +372,7 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
   // Whether the lines along each axis keep their stored values away from their ends (see
   // "Shifts" in the opening comment) or are recomputed whole.
   bool by_ends[3] = {false, false, false};
+  if (by.x() != 0) x_moved_ = true;
   for (int a = 0; a < 3; ++a) {
     in_slab[a].assign(static_cast<std::size_t>(dims_[a]), 0);
     if (by[a] == 0) continue;
@@ -332,12 +414,20 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
           if (earlier) continue;
           const int px = at[0], py = at[1], pz = at[2];
           const std::uint32_t p = static_cast<std::uint32_t>(px + nx * (py + ny * pz));
+          const bool site_left = sites_[p] != 0;
           site_count_ = site_count_ - sites_[p] + s;
           sites_[p] = s;
           entered_.push_back(p);
           entered.push_back(p);
-          // The line along a through an entering slot of a's slab is covered by its end run.
-          if (a != 0 || !by_ends[0]) mark(xmark_, xlist_, static_cast<std::uint32_t>(py + ny * pz));
+          // The line along a through an entering slot of a's slab is covered by its end run; an
+          // x row that loses a site (or gains one) at its end is recomputed whole instead, since
+          // its end runs are only the entering voxels (see "Shifts").
+          if (a != 0 || !by_ends[0] || site_left || s != 0) {
+            const std::uint32_t row = static_cast<std::uint32_t>(py + ny * pz);
+            mark(xmark_, xlist_, row);
+            xspan_lo_[row] = 0;  // the whole row
+            xspan_hi_[row] = static_cast<std::uint16_t>(nx - 1);
+          }
           if (a != 1 || !by_ends[1]) mark(ymark_, ylist_, static_cast<std::uint32_t>(px + nx * pz));
           if (a != 2 || !by_ends[2]) mark(zmark_, zlist_, static_cast<std::uint32_t>(px + nx * py));
         }
@@ -355,7 +445,12 @@ std::vector<std::uint32_t> IncrementalEdt::shift(const Vec3i& by, bool entering_
 }
 
 const std::vector<std::uint32_t>& IncrementalEdt::update() {
-  for (std::uint32_t p : changed_) changed_mark_[p] = 0;
+  // A new stamp instead of clearing the last update's marks (a random write per change); the
+  // marks are cleared once every 255 updates.
+  if (++changed_stamp_ == 0) {
+    std::fill(changed_mark_.begin(), changed_mark_.end(), 0);
+    changed_stamp_ = 1;
+  }
   changed_.clear();
   work_ = {};
   const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
@@ -379,14 +474,17 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   // The end runs of the axes the box moved along (see "Shifts" in the opening comment): outputs
   // [0, lo) and [n - hi, n) of every line along the axis, or the whole line where they meet.
   const int reach = static_cast<int>(options_.truncation) - 1;  // an input's reach, T - 1
+  // Raises that held the envelope recompute a window of their line instead of all of it.
+  const bool windows = ends_ok_;
   int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool ends[3] = {false, false, false};
   std::vector<std::uint8_t>* marks_of[3] = {&xmark_, &ymark_, &zmark_};
   std::vector<std::uint32_t>* list_of[3] = {&xlist_, &ylist_, &zlist_};
   for (int a = 0; a < 3; ++a) {
     if (!shifted_[a]) continue;
-    lo[a] = in_lo_[a] + reach;
-    hi[a] = in_hi_[a] + reach;
+    // x rows: only the voxels that entered (a row whose sites changed otherwise is marked).
+    lo[a] = in_lo_[a] + (a == 0 ? 0 : reach);
+    hi[a] = in_hi_[a] + (a == 0 ? 0 : reach);
     if (lo[a] + hi[a] < dims_[a])
       ends[a] = true;
     else
@@ -451,14 +549,31 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       if (xmark_[row] != 0) continue;  // recomputed whole below
       ++work_.end_lines;
       const std::size_t base = static_cast<std::size_t>(row) * sy;
-      sweep(base, 0, std::min(nx, lo[0] + reach), 0, lo[0]);
-      emitRow(row, 0, lo[0]);
-      sweep(base, std::max(0, nx - hi[0] - reach), nx, nx - hi[0], nx);
-      emitRow(row, nx - hi[0], nx);
+      if (lo[0] > 0) {
+        sweep(base, 0, std::min(nx, lo[0] + reach), 0, lo[0]);
+        emitRow(row, 0, lo[0]);
+      }
+      if (hi[0] > 0) {
+        sweep(base, std::max(0, nx - hi[0] - reach), nx, nx - hi[0], nx);
+        emitRow(row, nx - hi[0], nx);
+      }
     }
   }
+  // With truncation and no move along x since the last update, a row whose sites changed in
+  // logical [lo, hi] recomputes only the outputs within reach of them (see "Rows").
+  const bool spans = options_.truncation > 0 && !x_moved_;
   for (std::uint32_t row : xlist_) {
     xmark_[row] = 0;
+    const int slo = xspan_lo_[row], shi = xspan_hi_[row];
+    xspan_lo_[row] = kNoSpan;
+    xspan_hi_[row] = 0;
+    if (spans && slo <= shi) {
+      const int os = std::max(0, slo - reach), oe = std::min(nx, shi + reach + 1);
+      sweep(static_cast<std::size_t>(row) * sy, std::max(0, os - reach), std::min(nx, oe + reach),
+            os, oe);
+      emitRow(row, os, oe);
+      continue;
+    }
     sweep(static_cast<std::size_t>(row) * sy, 0, nx, 0, nx);
     emitRow(row, 0, nx);
   }
@@ -467,22 +582,35 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
 
   // The AVX-512 envelope's block: logical [s, e) of w lines adjacent in memory from b0 (`step`
   // apart element to element), value q of line b at (q - s) * kLines + b, as floats (exact: the
-  // values are below 2^24), kInf as +inf; with truncation no value is kInf.
+  // values are below 2^24), kInf as +inf; with truncation no value is kInf. The gather and the
+  // scatter convert a row of the block at a time in AVX-512 (the envelope's runs imply it).
   constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
+#if VOXPRM_IEDT_AVX512
+  constexpr int kAhead = 8;  // rows prefetched ahead by the gather and the scatter
+#endif
   const auto gatherBlock = [&](const std::vector<std::uint32_t>& src, std::size_t b0, int s, int e,
                                int n, int offset, std::size_t step, int w) {
     float* blk = simd_block.data();
-    const bool finite = clip_ != kInf;
     for (int q = s; q < e; ++q) {
       const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
       float* to = blk + static_cast<std::size_t>(q - s) * kLd;
-      if (finite && w == static_cast<int>(kLd)) {
+#if VOXPRM_IEDT_AVX512
+      // Rows are a grid row or slab apart: no hardware prefetcher follows that stride.
+      if (q + kAhead < e) {
+        const std::uint32_t* ahead = src.data() + b0 + phys(q + kAhead, offset, n) * step;
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + 16);
+      }
+      gatherRow32(row, to, w);
+#else
+      if (clip_ != kInf && w == static_cast<int>(kLd)) {
         for (std::size_t b = 0; b < kLd; ++b) to[b] = static_cast<float>(row[b]);
       } else {
         for (int b = 0; b < w; ++b)
           to[b] =
               row[b] == kInf ? std::numeric_limits<float>::infinity() : static_cast<float>(row[b]);
       }
+#endif
     }
   };
   // Writes the block's outputs [os, oe) (clipped) into dst; on_change(line0 + b, q, physical
@@ -497,6 +625,19 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       const int pq = phys(q, offset, n);
       std::uint32_t* row = dst.data() + b0 + static_cast<std::size_t>(pq) * step;
       const float* from = blk + static_cast<std::size_t>(q - s) * kLd;
+#if VOXPRM_IEDT_AVX512
+      if (q + kAhead < oe) {
+        std::uint32_t* ahead = dst.data() + b0 + phys(q + kAhead, offset, n) * step;
+        __builtin_prefetch(ahead, 1);
+        __builtin_prefetch(ahead + 16, 1);
+      }
+      for (std::uint32_t bits = scatterRow32(from, row, w, clip, clip_, vals); bits != 0;
+           bits &= bits - 1) {
+        const int b = std::countr_zero(bits);
+        on_change(line0 + static_cast<std::uint32_t>(b), q,
+                  b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, vals[b]);
+      }
+#else
       bool any = false;
       if (w == static_cast<int>(kLd)) {
         for (std::size_t b = 0; b < kLd; ++b) {
@@ -516,6 +657,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
                   b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, row[b]);
         row[b] = vals[b];
       }
+#endif
     }
   };
 
@@ -615,6 +757,55 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
   };
 
+  // Outputs [lo, hi) of lines updated in part whose raised inputs held the envelope there
+  // (with truncation: see "Partial lines"), recomputed from the inputs within reach of them,
+  // [lo - r, hi + r); blocks of lines adjacent in memory as in `whole`, each block over the
+  // union of its lines' windows (any output recomputed from every input within reach is exact).
+  const auto windowed = [&](std::vector<Window>& wins, int n, int offset, std::size_t step,
+                            const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                            auto&& base_of, auto&& on_change) {
+    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
+    for (std::size_t i = 0; i < wins.size();) {
+      const std::size_t b0 = base_of(wins[i].line);
+      int w = 1;
+      int os = wins[i].lo, oe = wins[i].hi;
+      while (i + w < wins.size() && w < kMax && wins[i + w].line == wins[i].line + w &&
+             base_of(wins[i + w].line) == b0 + w) {
+        os = std::min(os, wins[i + w].lo);
+        oe = std::max(oe, wins[i + w].hi);
+        ++w;
+      }
+      const std::uint32_t line0 = wins[i].line;
+      i += static_cast<std::size_t>(w);
+      const int s = std::max(0, os - reach), e = std::min(n, oe + reach);
+      if (simd) {
+        gatherBlock(src, b0, s, e, n, offset, step, w);
+        simd_env->run(simd_block.data(), kLd, e - s, w);
+        scatterBlock(dst, line0, b0, s, os, oe, n, offset, step, w, on_change);
+        continue;
+      }
+      for (int q = s; q < e; ++q) {
+        const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+        for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
+      }
+      for (int b = 0; b < w; ++b) {
+        const std::size_t at = static_cast<std::size_t>(b) * n;
+        sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
+      }
+      for (int q = os; q < oe; ++q) {
+        const int pq = phys(q, offset, n);
+        std::uint32_t* row = dst.data() + b0 + pq * step;
+        for (int b = 0; b < w; ++b) {
+          const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + (q - s)];
+          if (row[b] == value) continue;
+          on_change(line0 + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
+          row[b] = value;
+        }
+      }
+    }
+    wins.clear();
+  };
+
   // Lines not recomputed whole, from their changed inputs (see the file's opening comment):
   // every change of a line raised to a value whose old parabola was on the envelope (its win
   // region holds a value below the clip) sends the line to `refull`; otherwise each lowered
@@ -623,8 +814,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const auto partial = [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks,
                            int a, int n, int offset, std::size_t step,
                            const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
-                           auto&& base_of, auto&& on_change,
-                           std::vector<std::uint32_t>& refull) -> std::uint64_t {
+                           auto&& base_of, auto&& on_change, std::vector<std::uint32_t>& refull,
+                           std::vector<Window>& rewin) -> std::uint64_t {
     // With end runs, only the outputs between them, which no input in them reaches; the runs
     // are recomputed from the inputs afterwards.
     const int first = ends[a] ? lo[a] : 0, last = ends[a] ? n - hi[a] : n;
@@ -667,6 +858,21 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       // after some partial writes is still exact, since it reads only the input.
       const std::uint64_t budget = work_.partial_reads + 4 * static_cast<std::uint64_t>(n);
       bool whole_line = j - i > static_cast<std::size_t>(n) / 8;
+      if (whole_line && windows) {
+        // Many changes: with truncation only the outputs within reach of them can change.
+        int qlo = n, qhi = -1;
+        for (std::size_t c = i; c < j; ++c) {
+          qlo = std::min(qlo, static_cast<int>(changes[c].q));
+          qhi = std::max(qhi, static_cast<int>(changes[c].q));
+        }
+        const int wlo = std::max(first, qlo - reach), whi = std::min(last, qhi + reach + 1);
+        if ((whi - wlo) + 2 * reach < n) {
+          if (wlo < whi) rewin.push_back({line, wlo, whi});
+          i = j;
+          continue;
+        }
+      }
+      int rlo = last, rhi = first;  // with truncation: the raised win regions to recompute
       for (std::size_t c = i; c < j && !whole_line; ++c) {
         if (c > i && changes[c].q == changes[c - 1].q) continue;  // first old value counts
         const int q0 = static_cast<int>(changes[c].q);
@@ -679,18 +885,29 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         };
         // h >= 0: its zeros, the old win region
         const auto [zlo, zhi] = sublevel(first, last, q0, h, 1);
-        for (int q = zlo; q < zhi && !whole_line; ++q)
-          if (out(q) < clip_) whole_line = true;
+        bool held = false;
+        for (int q = zlo; q < zhi && !held; ++q)
+          if (out(q) < clip_) held = true;
+        if (held && windows) {
+          rlo = std::min(rlo, zlo);
+          rhi = std::max(rhi, zhi);
+        } else if (held) {
+          whole_line = true;
+        }
         if (work_.partial_reads > budget) whole_line = true;
       }
+      // A window that reads most of the line: the whole line.
+      if (rlo < rhi && (rhi - rlo) + 2 * reach >= n) whole_line = true;
       if (whole_line) {
         refull.push_back(line);
         i = j;
         continue;
       }
+      bool sent_whole = false;
       for (std::size_t c = i; c < j; ++c) {
         if (work_.partial_reads > budget) {
           refull.push_back(line);
+          sent_whole = true;
           break;
         }
         if (c > i && changes[c].q == changes[c - 1].q) continue;
@@ -711,6 +928,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
           on_change(line, q, p, old_out);
         }
       }
+      if (rlo < rhi && !sent_whole) rewin.push_back({line, rlo, rhi});
       i = j;
     }
     changes.clear();
@@ -737,9 +955,12 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   };
   whole(ylist_, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
   std::vector<std::uint32_t> refull;
+  std::vector<Window> rewin;
   work_.y_partial =
-      partial(ychanges_, ymark_, 1, ny, offset_.y(), sy, g1_, g2_, ybase, ychange, refull);
+      partial(ychanges_, ymark_, 1, ny, offset_.y(), sy, g1_, g2_, ybase, ychange, refull, rewin);
   whole(refull, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
+  work_.y_windows = rewin.size();
+  windowed(rewin, ny, offset_.y(), sy, g1_, g2_, ybase, ychange);
   if (ends[1]) {
     for (std::uint32_t col : refull) ymark_[col] = 1;
     endRuns(static_cast<std::uint32_t>(ymark_.size()), 1, ny, offset_.y(), sy, g1_, g2_, ymark_,
@@ -758,8 +979,10 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   };
   whole(zlist_, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
   work_.z_partial =
-      partial(zchanges_, zmark_, 2, nz, offset_.z(), sz, g2_, d_, zbase, zchange, refull);
+      partial(zchanges_, zmark_, 2, nz, offset_.z(), sz, g2_, d_, zbase, zchange, refull, rewin);
   whole(refull, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
+  work_.z_windows = rewin.size();
+  windowed(rewin, nz, offset_.z(), sz, g2_, d_, zbase, zchange);
   if (ends[2]) {
     for (std::uint32_t line : refull) zmark_[line] = 1;
     endRuns(static_cast<std::uint32_t>(zmark_.size()), 2, nz, offset_.z(), sz, g2_, d_, zmark_,
@@ -776,6 +999,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     shifted_[a] = false;
     in_lo_[a] = in_hi_[a] = 0;
   }
+  x_moved_ = false;
   return changed_;
 }
 

@@ -73,6 +73,8 @@ class IncrementalEdt {
   [[nodiscard]] std::uint32_t squared(const Vec3i& v) const { return d_[physical(v)]; }
   /// The same by physical index.
   [[nodiscard]] std::uint32_t squaredAt(std::uint32_t p) const { return d_[p]; }
+  /// The whole field by physical index (squaredAt(p) is squaredData()[p]).
+  [[nodiscard]] const std::uint32_t* squaredData() const { return d_.data(); }
   /// The whole field in logical order (index i + nx (j + ny k)): for tests and output.
   [[nodiscard]] std::vector<std::uint32_t> logicalField() const;
 
@@ -84,6 +86,9 @@ class IncrementalEdt {
     std::uint64_t partial_reads{0};
     /// Lines of the passes along the axes the box moved along that recomputed only their ends.
     std::uint64_t end_lines{0};
+    /// Lines of the y and z passes updated in part that recomputed a window of their outputs
+    /// (raised inputs that held the envelope there).
+    std::uint64_t y_windows{0}, z_windows{0};
   };
   [[nodiscard]] const Work& lastWork() const { return work_; }
   /// Bytes of storage per voxel (sites, two intermediate passes, the field).
@@ -107,6 +112,10 @@ class IncrementalEdt {
   // x rows are always recomputed whole; y columns and z lines whole when marked (a shift, an
   // entering slab), else from the list of their input values that changed.
   std::vector<std::uint8_t> xmark_, ymark_, zmark_;
+  // Per x row marked by setSite: the span of logical x its site changes took (lo > hi: none).
+  static constexpr std::uint16_t kNoSpan = 0xFFFF;
+  std::vector<std::uint16_t> xspan_lo_, xspan_hi_;
+  bool x_moved_{false};  // a shift along x since the last update
   std::vector<std::uint32_t> xlist_, ylist_, zlist_;
   struct Change {
     std::uint32_t line;  ///< the y column or z line
@@ -114,9 +123,14 @@ class IncrementalEdt {
     std::uint32_t old;   ///< the input value before this update
   };
   std::vector<Change> ychanges_, zchanges_;
-  std::vector<Change> sorted_;         // the counting sort's output, kept
-  std::vector<std::uint32_t> bucket_;  // its per-line counts
-  std::vector<std::uint8_t> changed_mark_;
+  struct Window {
+    std::uint32_t line;  ///< the y column or z line
+    int lo, hi;          ///< logical outputs [lo, hi) to recompute
+  };
+  std::vector<Change> sorted_;              // the counting sort's output, kept
+  std::vector<std::uint32_t> bucket_;       // its per-line counts
+  std::vector<std::uint8_t> changed_mark_;  // changed_stamp_: in changed_ this update
+  std::uint8_t changed_stamp_{0};
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> entered_;  // physical slots that entered since the last update
   // Per axis, for shifts without a whole-line recompute (truncation, no outside of sites): since
