@@ -706,6 +706,38 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
   };
 
+  // Outputs [os, oe) of the w lines line0, line0 + 1, ... of a block stored from b0 (line b at
+  // b0 + b), recomputed from the inputs [s, e) of each, which must hold every input within reach
+  // of them: by the AVX-512 envelope, else the scalar one; changed outputs go to on_change.
+  const auto span = [&](const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                        std::uint32_t line0, std::size_t b0, int w, int s, int e, int os, int oe,
+                        int n, int offset, std::size_t step, auto&& on_change) {
+    if (simd) {
+      gatherBlock(src, b0, s, e, n, offset, step, w);
+      simd_env->run(simd_block.data(), kLd, e - s, w);
+      scatterBlock(dst, line0, b0, s, os, oe, n, offset, step, w, on_change);
+      return;
+    }
+    for (int q = s; q < e; ++q) {
+      const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
+      for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
+    }
+    for (int b = 0; b < w; ++b) {
+      const std::size_t at = static_cast<std::size_t>(b) * n;
+      sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
+    }
+    for (int q = os; q < oe; ++q) {
+      const int pq = phys(q, offset, n);
+      std::uint32_t* row = dst.data() + b0 + pq * step;
+      for (int b = 0; b < w; ++b) {
+        const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + (q - s)];
+        if (row[b] == value) continue;
+        on_change(line0 + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
+        row[b] = value;
+      }
+    }
+  };
+
   // The end runs of every unmarked line of a pass along an axis the box moved along: outputs
   // [0, lo) from the inputs [0, lo + reach) and [n - hi, n) from [n - hi - reach, n), which are
   // all the inputs within reach of them; blocks of lines adjacent in memory as in `whole`.
@@ -727,31 +759,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       work_.end_lines += static_cast<std::uint64_t>(w);
       for (const auto& sg : segs) {
         const int s = sg[0], e = sg[1], os = sg[2], oe = sg[3];
-        if (os >= oe) continue;
-        if (simd) {
-          gatherBlock(src, b0, s, e, n, offset, step, w);
-          simd_env->run(simd_block.data(), kLd, e - s, w);
-          scatterBlock(dst, l, b0, s, os, oe, n, offset, step, w, on_change);
-          continue;
-        }
-        for (int q = s; q < e; ++q) {
-          const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
-          for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
-        }
-        for (int b = 0; b < w; ++b) {
-          const std::size_t at = static_cast<std::size_t>(b) * n;
-          sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
-        }
-        for (int q = os; q < oe; ++q) {
-          const int pq = phys(q, offset, n);
-          std::uint32_t* row = dst.data() + b0 + pq * step;
-          for (int b = 0; b < w; ++b) {
-            const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + (q - s)];
-            if (row[b] == value) continue;
-            on_change(l + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
-            row[b] = value;
-          }
-        }
+        if (os < oe) span(src, dst, l, b0, w, s, e, os, oe, n, offset, step, on_change);
       }
       l += static_cast<std::uint32_t>(w);
     }
@@ -778,30 +786,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       const std::uint32_t line0 = wins[i].line;
       i += static_cast<std::size_t>(w);
       const int s = std::max(0, os - reach), e = std::min(n, oe + reach);
-      if (simd) {
-        gatherBlock(src, b0, s, e, n, offset, step, w);
-        simd_env->run(simd_block.data(), kLd, e - s, w);
-        scatterBlock(dst, line0, b0, s, os, oe, n, offset, step, w, on_change);
-        continue;
-      }
-      for (int q = s; q < e; ++q) {
-        const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
-        for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
-      }
-      for (int b = 0; b < w; ++b) {
-        const std::size_t at = static_cast<std::size_t>(b) * n;
-        sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
-      }
-      for (int q = os; q < oe; ++q) {
-        const int pq = phys(q, offset, n);
-        std::uint32_t* row = dst.data() + b0 + pq * step;
-        for (int b = 0; b < w; ++b) {
-          const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + (q - s)];
-          if (row[b] == value) continue;
-          on_change(line0 + static_cast<std::uint32_t>(b), q, b0 + b + pq * step, row[b]);
-          row[b] = value;
-        }
-      }
+      span(src, dst, line0, b0, w, s, e, os, oe, n, offset, step, on_change);
     }
     wins.clear();
   };
