@@ -116,9 +116,9 @@ DensityReport computeDensity(const DensityOptions& o) {
     series.push_back({name, r.bin_centres_m, s.density});
     r.samplers.push_back(std::move(s));
   }
-  const std::string png =
-      renderLinePlotPng(series, pb.name + ": sample density vs clearance",
-                        "clearance of the sample's voxel (world units)", "density relative to uniform");
+  const std::string png = renderLinePlotPng(series, pb.name + ": sample density vs clearance",
+                                            "clearance of the sample's voxel (world units)",
+                                            "density relative to uniform");
   writeOutput("--out", [&] { writeFileAtomic(o.out, png); });
   return r;
 }

@@ -36,8 +36,8 @@ struct Rgb8 {
 struct PointSet {
   std::string name{};             ///< shown in the viewer's toggles; unique within a scene
   std::vector<Vec3> positions{};  ///< world frame
-  std::vector<double> scalars{};  ///< optional per-point value, e.g. clearance in metres
-  std::string scalar_name{};      ///< the value's label in the legend, e.g. "clearance (world units)"
+  std::vector<double> scalars{};  ///< optional per-point value, e.g. clearance
+  std::string scalar_name{};      ///< its legend label, e.g. "clearance (world units)"
   std::vector<Rgb8> colors{};     ///< optional per-point colour
   Rgb8 color{40, 90, 220};        ///< colour of every point when neither of the above is set
   double point_size_px{3.0};      ///< on-screen size in the HTML viewer
