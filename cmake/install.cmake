@@ -1,7 +1,7 @@
 # Install rules: the layer libraries with their headers (voxprm_add_layer), the umbrella target,
-# the CLI, the bundled problems, and the CMake package that find_package(voxprm CONFIG) reads. The package records
-# what this build made: the layers built (the OMPL adapter only when OMPL was found), static or
-# shared libraries, and the dependencies a consumer needs for them.
+# the CLI, the bundled problems, and the CMake package that find_package(voxprm CONFIG) reads.
+# The package records what this build made: the layers built (the OMPL adapter only when OMPL
+# was found), static or shared libraries, and the dependencies a consumer needs for them.
 include(CMakePackageConfigHelpers)
 
 set(VOXPRM_BUILT_LAYERS)
