@@ -585,6 +585,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   // values are below 2^24), kInf as +inf; with truncation no value is kInf. The gather and the
   // scatter convert a row of the block at a time in AVX-512 (the envelope's runs imply it).
   constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
+  // Lines a block of the y and z passes takes at once.
+  const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
 #if VOXPRM_IEDT_AVX512
   constexpr int kAhead = 8;  // rows prefetched ahead by the gather and the scatter
 #endif
@@ -661,54 +663,11 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
   };
 
-  // Whole lines of the y and z passes: `step` apart element to element, taken in sorted order
-  // in blocks of up to kBlock lines adjacent in memory (line l + b starts at base(l) + b).
-  // on_change(line, logical q, physical index, old value) for every output that changes.
-  const auto whole = [&](std::vector<std::uint32_t>& list, int n, int offset, std::size_t step,
-                         const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
-                         auto&& base_of, auto&& on_change) {
-    std::sort(list.begin(), list.end());
-    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
-    for (std::size_t i = 0; i < list.size();) {
-      const std::size_t b0 = base_of(list[i]);
-      int w = 1;
-      while (i + w < list.size() && w < kMax && list[i + w] == list[i] + w &&
-             base_of(list[i + w]) == b0 + w)
-        ++w;
-      if (simd) {
-        // The AVX-512 envelope on the block gathered in logical order; its squared distances
-        // are exact integers in float, clipped on the way back.
-        gatherBlock(src, b0, 0, n, n, offset, step, w);
-        simd_env->run(simd_block.data(), kLd, n, w);
-        scatterBlock(dst, list[i], b0, 0, 0, n, n, offset, step, w, on_change);
-        i += static_cast<std::size_t>(w);
-        continue;
-      }
-      for (int q = 0; q < n; ++q) {
-        const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
-        for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + q] = row[b];
-      }
-      for (int b = 0; b < w; ++b) {
-        const std::size_t at = static_cast<std::size_t>(b) * n;
-        sc.envelope(sc.in.data() + at, sc.out.data() + at, n, border, clip_);
-      }
-      for (int q = 0; q < n; ++q) {
-        const int pq = phys(q, offset, n);
-        std::uint32_t* row = dst.data() + b0 + pq * step;
-        for (int b = 0; b < w; ++b) {
-          const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + q];
-          if (row[b] == value) continue;
-          on_change(list[i + b], q, b0 + b + pq * step, row[b]);
-          row[b] = value;
-        }
-      }
-      i += static_cast<std::size_t>(w);
-    }
-  };
-
   // Outputs [os, oe) of the w lines line0, line0 + 1, ... of a block stored from b0 (line b at
   // b0 + b), recomputed from the inputs [s, e) of each, which must hold every input within reach
-  // of them: by the AVX-512 envelope, else the scalar one; changed outputs go to on_change.
+  // of them (the border's parabolas count only for a whole line: with end runs or windows there
+  // is no outside of sites): by the AVX-512 envelope, else the scalar one; on_change(line, logical
+  // q, physical index, old value) for every output that changes.
   const auto span = [&](const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
                         std::uint32_t line0, std::size_t b0, int w, int s, int e, int os, int oe,
                         int n, int offset, std::size_t step, auto&& on_change) {
@@ -724,7 +683,7 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
     for (int b = 0; b < w; ++b) {
       const std::size_t at = static_cast<std::size_t>(b) * n;
-      sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
+      sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, border, clip_);
     }
     for (int q = os; q < oe; ++q) {
       const int pq = phys(q, offset, n);
@@ -738,6 +697,23 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
   };
 
+  // Whole lines of the y and z passes: `step` apart element to element, taken in sorted order
+  // in blocks of up to kMax lines adjacent in memory (line l + b starts at base(l) + b).
+  const auto whole = [&](std::vector<std::uint32_t>& list, int n, int offset, std::size_t step,
+                         const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                         auto&& base_of, auto&& on_change) {
+    std::sort(list.begin(), list.end());
+    for (std::size_t i = 0; i < list.size();) {
+      const std::size_t b0 = base_of(list[i]);
+      int w = 1;
+      while (i + w < list.size() && w < kMax && list[i + w] == list[i] + w &&
+             base_of(list[i + w]) == b0 + w)
+        ++w;
+      span(src, dst, list[i], b0, w, 0, n, 0, n, n, offset, step, on_change);
+      i += static_cast<std::size_t>(w);
+    }
+  };
+
   // The end runs of every unmarked line of a pass along an axis the box moved along: outputs
   // [0, lo) from the inputs [0, lo + reach) and [n - hi, n) from [n - hi - reach, n), which are
   // all the inputs within reach of them; blocks of lines adjacent in memory as in `whole`.
@@ -747,7 +723,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
                            auto&& on_change) {
     const int segs[2][4] = {{0, std::min(n, lo[a] + reach), 0, lo[a]},
                             {std::max(0, n - hi[a] - reach), n, n - hi[a], n}};
-    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
     for (std::uint32_t l = 0; l < lines;) {
       if (marks[l] != 0) {
         ++l;
@@ -772,7 +747,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const auto windowed = [&](std::vector<Window>& wins, int n, int offset, std::size_t step,
                             const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
                             auto&& base_of, auto&& on_change) {
-    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
     for (std::size_t i = 0; i < wins.size();) {
       const std::size_t b0 = base_of(wins[i].line);
       int w = 1;
