@@ -459,7 +459,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   Scratch sc(std::max({nx, ny, nz}));
   detail::LineEnvelopes* simd_env = simd_env_.get();
   const bool simd = simd_env != nullptr;
-  std::vector<float>& simd_block = simd_block_;
   // Logical q along an axis of n voxels with offset o is physical q + o, wrapped once.
   const auto phys = [](int q, int o, int n) { return q + o < n ? q + o : q + o - n; };
 
@@ -580,23 +579,23 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   work_.x_lines = xlist_.size();
   xlist_.clear();
 
-  // The AVX-512 envelope's block: logical [s, e) of w lines adjacent in memory from b0 (`step`
-  // apart element to element), value q of line b at (q - s) * kLines + b, as floats (exact: the
-  // values are below 2^24), kInf as +inf; with truncation no value is kInf. The gather and the
-  // scatter convert a row of the block at a time in AVX-512 (the envelope's runs imply it).
-  constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
   // Lines a block of the y and z passes takes at once.
   const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
 #if VOXPRM_IEDT_AVX512
+  // The AVX-512 envelope's block (only with simd, which needs an AVX-512 build and CPU:
+  // LineEnvelopes::available()): logical [s, e) of w lines adjacent in memory from b0 (`step`
+  // apart element to element), value q of line b at (q - s) * kLines + b, as floats (exact: the
+  // values are below 2^24), kInf as +inf; with truncation no value is kInf. The gather and the
+  // scatter convert a row of the block at a time.
+  constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
   constexpr int kAhead = 8;  // rows prefetched ahead by the gather and the scatter
-#endif
+  std::vector<float>& simd_block = simd_block_;
   const auto gatherBlock = [&](const std::vector<std::uint32_t>& src, std::size_t b0, int s, int e,
                                int n, int offset, std::size_t step, int w) {
     float* blk = simd_block.data();
     for (int q = s; q < e; ++q) {
       const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
       float* to = blk + static_cast<std::size_t>(q - s) * kLd;
-#if VOXPRM_IEDT_AVX512
       // Rows are a grid row or slab apart: no hardware prefetcher follows that stride.
       if (q + kAhead < e) {
         const std::uint32_t* ahead = src.data() + b0 + phys(q + kAhead, offset, n) * step;
@@ -604,15 +603,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         __builtin_prefetch(ahead + 16);
       }
       gatherRow32(row, to, w);
-#else
-      if (clip_ != kInf && w == static_cast<int>(kLd)) {
-        for (std::size_t b = 0; b < kLd; ++b) to[b] = static_cast<float>(row[b]);
-      } else {
-        for (int b = 0; b < w; ++b)
-          to[b] =
-              row[b] == kInf ? std::numeric_limits<float>::infinity() : static_cast<float>(row[b]);
-      }
-#endif
     }
   };
   // Writes the block's outputs [os, oe) (clipped) into dst; on_change(line0 + b, q, physical
@@ -627,7 +617,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       const int pq = phys(q, offset, n);
       std::uint32_t* row = dst.data() + b0 + static_cast<std::size_t>(pq) * step;
       const float* from = blk + static_cast<std::size_t>(q - s) * kLd;
-#if VOXPRM_IEDT_AVX512
       if (q + kAhead < oe) {
         std::uint32_t* ahead = dst.data() + b0 + phys(q + kAhead, offset, n) * step;
         __builtin_prefetch(ahead, 1);
@@ -639,29 +628,9 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         on_change(line0 + static_cast<std::uint32_t>(b), q,
                   b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, vals[b]);
       }
-#else
-      bool any = false;
-      if (w == static_cast<int>(kLd)) {
-        for (std::size_t b = 0; b < kLd; ++b) {
-          vals[b] = from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
-          any |= vals[b] != row[b];
-        }
-      } else {
-        for (int b = 0; b < w; ++b) {
-          vals[b] = from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
-          any |= vals[b] != row[b];
-        }
-      }
-      if (!any) continue;
-      for (int b = 0; b < w; ++b) {
-        if (row[b] == vals[b]) continue;
-        on_change(line0 + static_cast<std::uint32_t>(b), q,
-                  b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, row[b]);
-        row[b] = vals[b];
-      }
-#endif
     }
   };
+#endif
 
   // Outputs [os, oe) of the w lines line0, line0 + 1, ... of a block stored from b0 (line b at
   // b0 + b), recomputed from the inputs [s, e) of each, which must hold every input within reach
@@ -671,12 +640,14 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const auto span = [&](const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
                         std::uint32_t line0, std::size_t b0, int w, int s, int e, int os, int oe,
                         int n, int offset, std::size_t step, auto&& on_change) {
+#if VOXPRM_IEDT_AVX512
     if (simd) {
       gatherBlock(src, b0, s, e, n, offset, step, w);
       simd_env->run(simd_block.data(), kLd, e - s, w);
       scatterBlock(dst, line0, b0, s, os, oe, n, offset, step, w, on_change);
       return;
     }
+#endif
     for (int q = s; q < e; ++q) {
       const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
       for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
