@@ -15,7 +15,8 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(VOXPRM_EDT_NO_SIMD)
 #include <immintrin.h>
 #define VOXPRM_ROLLING_AVX512 1
-// Only medialChunk16 uses AVX-512 (F, BW, VL); it runs after a runtime check of the CPU.
+// Only the functions marked VOXPRM_TARGET_AVX512 use AVX-512 (F, BW, VL); they run after a
+// runtime check of the CPU (edtKernelAvailable).
 #define VOXPRM_TARGET_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl")))
 #else
 #define VOXPRM_ROLLING_AVX512 0
@@ -171,9 +172,7 @@ VOXPRM_TARGET_AVX512 std::uint32_t medialChunk16(const std::uint32_t* const rows
 #undef VOXPRM_COUNT16
   return open & _mm512_cmple_epi32_mask(up, k);
 }
-#endif
 
-#if VOXPRM_ROLLING_AVX512
 /// Bit b: flag byte f[b] is nonzero, for 16 bytes.
 VOXPRM_TARGET_AVX512 std::uint32_t flags16(const std::uint8_t* f) {
   const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(f));
@@ -218,23 +217,6 @@ VOXPRM_TARGET_AVX512 std::uint64_t applyMarks64(std::uint8_t* mark, float* odds,
     flips |= static_cast<std::uint64_t>(static_cast<__mmask16>((was ^ is) & t)) << (16 * k);
   }
   return flips;
-}
-#endif
-
-/// Whether medialChunk16 runs for a window of these dimensions on this CPU.
-bool medialChunksSimd(const Vec3i& dims) {
-#if VOXPRM_ROLLING_AVX512
-  return dims.x() % 16 == 0 && detail::edtKernelAvailable(detail::EdtKernel::avx512);
-#else
-  (void)dims;
-  return false;
-#endif
-}
-
-#if !VOXPRM_ROLLING_AVX512
-std::uint32_t medialChunk16(const std::uint32_t* const rows[9], std::uint32_t x0, std::uint32_t nx,
-                            std::uint32_t seam_l, std::uint32_t seam_r, int relaxation) {
-  return medialChunk(rows, x0, 16, nx, seam_l, seam_r, relaxation);
 }
 #endif
 
@@ -493,7 +475,7 @@ void RollingMap::retestChunks(const std::vector<std::uint32_t>& changed) {
   const std::size_t ny = static_cast<std::size_t>(n.y()), nz = static_cast<std::size_t>(n.z());
   const std::size_t words = (static_cast<std::size_t>(nx) + 16 * 64 - 1) / (16 * 64);
   chunk_marks_.assign(ny * nz * words, 0);
-  chunk_dilated_.assign(ny * nz * words, 0);
+  chunk_dilated_.resize(ny * nz * words);  // every word written below
   std::uint64_t* cm = chunk_marks_.data();
   std::uint64_t* cd = chunk_dilated_.data();
   // The row p / nx by a double reciprocal: (p + 1/2) / nx is at least 1 / (2 nx) >= 2^-13 from
@@ -533,66 +515,51 @@ void RollingMap::retestChunks(const std::vector<std::uint32_t>& changed) {
   // The sweep: each marked chunk's 16 voxels, from the physical rows of the row's (up to) 9
   // neighbour rows in the window.
   const std::uint32_t* D = edt_.squaredData();
-  const Vec3i& o = edt_.offset();
-  const bool simd = medialChunksSimd(n);
-  const std::uint32_t seam_l = static_cast<std::uint32_t>(o.x());  // physical x of logical 0
-  const std::uint32_t seam_r = (seam_l + nx - 1) % nx;             // of logical nx - 1
-  const auto logical = [](std::size_t p, int off, std::size_t len) {
-    return static_cast<int>(p >= static_cast<std::size_t>(off) ? p - off : p + len - off);
-  };
-  const auto physical = [](int l, int off, int len) {
-    return l + off < len ? l + off : l + off - len;
-  };
-  const std::uint32_t* rows[9];
-  for (std::size_t pz = 0; pz < nz; ++pz) {
-    const int lz = logical(pz, o.z(), nz);
-    for (std::size_t py = 0; py < ny; ++py) {
-      const std::size_t r = py + ny * pz;
-      const std::uint64_t* w = cm + r * words;
-      bool any = false;
-      for (std::size_t i = 0; i < words; ++i) any = any || w[i] != 0;
-      if (!any) continue;
-      const int ly = logical(py, o.y(), ny);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int y = ly + dy, z = lz + dz;
-          rows[(dz + 1) * 3 + dy + 1] =
-              y < 0 || y >= n.y() || z < 0 || z >= n.z()
-                  ? nullptr
-                  : D + static_cast<std::size_t>(nx) *
-                            (static_cast<std::size_t>(physical(y, o.y(), n.y())) +
-                             ny * static_cast<std::size_t>(physical(z, o.z(), n.z())));
-        }
-      for (std::size_t i = 0; i < words; ++i)
-        for (std::uint64_t bits = w[i]; bits != 0; bits &= bits - 1) {
-          const std::uint32_t x0 = static_cast<std::uint32_t>(
-              16 * (64 * i + static_cast<std::size_t>(std::countr_zero(bits))));
-          const std::uint32_t len = std::min<std::uint32_t>(16, nx - x0);
-          const std::uint32_t sl = seam_l - x0 < len ? 1u << (seam_l - x0) : 0;
-          const std::uint32_t sr = seam_r - x0 < len ? 1u << (seam_r - x0) : 0;
-          const std::uint32_t flags =
-              simd ? medialChunk16(rows, x0, nx, sl, sr, config_.relaxation)
-                   : medialChunk(rows, x0, len, nx, sl, sr, config_.relaxation);
-          std::uint8_t* f = medial_.data() + r * nx + x0;
 #if VOXPRM_ROLLING_AVX512
-          if (simd) {  // only the flags that change
-            for (std::uint32_t diff = flags ^ flags16(f); diff != 0; diff &= diff - 1) {
-              const std::uint32_t b = static_cast<std::uint32_t>(std::countr_zero(diff));
-              setMedial(static_cast<std::uint32_t>(r * nx + x0 + b),
-                        Vec3i(logical(x0 + b, o.x(), nx), ly, lz),
-                        static_cast<std::uint8_t>((flags >> b) & 1u));
-            }
-            continue;
-          }
+  const bool simd = nx % 16 == 0 && detail::edtKernelAvailable(detail::EdtKernel::avx512);
 #endif
-          for (std::uint32_t b = 0; b < len; ++b) {
-            const std::uint8_t m = static_cast<std::uint8_t>((flags >> b) & 1u);
-            if (f[b] == m) continue;
-            setMedial(static_cast<std::uint32_t>(r * nx + x0 + b),
-                      Vec3i(logical(x0 + b, o.x(), nx), ly, lz), m);
-          }
+  // The physical x of logical x 0 and of logical nx - 1.
+  const std::uint32_t seam_l = static_cast<std::uint32_t>(edt_.offset().x());
+  const std::uint32_t seam_r = (seam_l + nx - 1) % nx;
+  const std::uint32_t* rows[9];
+  for (std::size_t r = 0; r < ny * nz; ++r) {
+    const std::uint64_t* w = cm + r * words;
+    bool any = false;
+    for (std::size_t i = 0; i < words; ++i) any = any || w[i] != 0;
+    if (!any) continue;
+    const Vec3i at = edt_.logical(static_cast<std::uint32_t>(r * nx));  // y and z of the row
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = at.y() + dy, z = at.z() + dz;
+        rows[(dz + 1) * 3 + dy + 1] = y < 0 || y >= n.y() || z < 0 || z >= n.z()
+                                          ? nullptr
+                                          : D + (edt_.physical(Vec3i(0, y, z)) - seam_l);
+      }
+    for (std::size_t i = 0; i < words; ++i)
+      for (std::uint64_t bits = w[i]; bits != 0; bits &= bits - 1) {
+        const std::uint32_t x0 = static_cast<std::uint32_t>(
+            16 * (64 * i + static_cast<std::size_t>(std::countr_zero(bits))));
+        const std::uint32_t len = std::min<std::uint32_t>(16, nx - x0);
+        const std::uint32_t sl = seam_l - x0 < len ? 1u << (seam_l - x0) : 0;
+        const std::uint32_t sr = seam_r - x0 < len ? 1u << (seam_r - x0) : 0;
+        const std::uint32_t q0 = static_cast<std::uint32_t>(r * nx + x0);
+        const std::uint8_t* f = medial_.data() + q0;
+        std::uint32_t flags = 0, now = 0;  // the chunk's new and current medial flags
+#if VOXPRM_ROLLING_AVX512
+        if (simd) {
+          flags = medialChunk16(rows, x0, nx, sl, sr, config_.relaxation);
+          now = flags16(f);
+        } else
+#endif
+        {
+          flags = medialChunk(rows, x0, len, nx, sl, sr, config_.relaxation);
+          for (std::uint32_t b = 0; b < len; ++b) now |= (f[b] != 0 ? 1u : 0u) << b;
         }
-    }
+        for (std::uint32_t diff = flags ^ now; diff != 0; diff &= diff - 1) {
+          const std::uint32_t b = static_cast<std::uint32_t>(std::countr_zero(diff));
+          setMedial(q0 + b, edt_.logical(q0 + b), static_cast<std::uint8_t>((flags >> b) & 1u));
+        }
+      }
   }
 }
 
