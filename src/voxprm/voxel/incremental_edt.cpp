@@ -11,7 +11,8 @@
 // row; in the y and z passes the outside voxels have g = 0 at every coordinate, and a parabola
 // of value 0 just beyond the face is the lowest of them). This class keeps g1, g2 and d, and on
 // update() brings up to date exactly the lines whose input may have changed:
-//   - x rows holding a site that changed, whole;
+//   - x rows holding a site that changed: whole, or with truncation only the outputs within
+//     reach of the changes (Rows, below);
 //   - y columns holding a g1 value that the x pass changed: in part, from those changes (below);
 //   - z lines holding a g2 value that the y pass changed, likewise;
 //   - the rows, columns and lines through the slabs that entered the box, whole;
@@ -94,16 +95,17 @@
 // after seeded random sequences of site changes and shifts, with and without truncation and an
 // outside of sites.
 //
-// Cost. Per update: nx per x row recomputed; per y column or z line updated in part, the values
+// Cost. Per update: nx per x row recomputed whole, and with truncation about hi - lo + 4 T per
+// row whose sites changed in [lo, hi] (Rows); per y column or z line updated in part, the values
 // its walks read (about the outputs that change, plus the walk to them), and with truncation
 // |W| + 2 T for its raises that held the envelope; ny or nz per line recomputed whole (such a
 // raise without truncation, a shift without truncation); 2 (a + b) + 4 T
 // per line along an axis the box moved along with truncation T (a + b + 2 T per x row, and a
-// whole row for each site that left); and a change reaches only the
+// whole row for each site that left or entered); and a change reaches only the
 // lines within T of it. When more values change in one pass than an eighth of the
 // voxels (a first scan, a large move), the next pass is done whole, which is cheaper than
 // sorting that many changes. Memory: 13 bytes a voxel (sites, g1, g2, d) plus a byte per line
-// and per voxel for marks, and the change lists.
+// and per voxel for marks, 4 bytes per x row for its span, and the change lists.
 #include "voxprm/voxel/incremental_edt.h"
 
 #include <algorithm>
@@ -738,7 +740,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
 
   // Lines not recomputed whole, from their changed inputs (see the file's opening comment):
   // every change of a line raised to a value whose old parabola was on the envelope (its win
-  // region holds a value below the clip) sends the line to `refull`; otherwise each lowered
+  // region holds a value below the clip) sends the line to `refull`, or with truncation its win
+  // region to `rewin` (as do many changes, with the outputs they reach); otherwise each lowered
   // input q' of new value v lowers the output to (q - q')^2 + v on the interval where that is
   // below the output, found by walking the convex h(q) = (q - q')^2 + v - out(q) downhill.
   const auto partial = [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks,

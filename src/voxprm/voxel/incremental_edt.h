@@ -26,9 +26,9 @@ struct IncrementalEdtOptions {
   /// Whether everything outside the box counts as a site (an unknown outside treated as
   /// occupied); otherwise the outside is empty space.
   bool outside_is_site{false};
-  /// Whole lines of the y and z passes by the AVX-512 envelope (LineEnvelopes) where the CPU
-  /// has it and there is no outside of sites: the same values; false keeps the scalar envelope
-  /// (tests compare the two).
+  /// The y and z passes' recomputed lines (whole, their end runs, their windows) by the
+  /// AVX-512 envelope (LineEnvelopes) where the CPU has it and there is no outside of sites: the
+  /// same values; false keeps the scalar envelope (tests compare the two).
   bool simd{true};
 };
 
@@ -78,8 +78,9 @@ class IncrementalEdt {
   /// The whole field in logical order (index i + nx (j + ny k)): for tests and output.
   [[nodiscard]] std::vector<std::uint32_t> logicalField() const;
 
-  /// The last update()'s work: lines each pass recomputed whole, lines it updated in part
-  /// from their changed inputs, and the values those partial updates read.
+  /// The last update()'s work: lines each pass recomputed (x rows whole or over the span of
+  /// their changed sites, y columns and z lines whole), lines it updated in part from their
+  /// changed inputs, and the values those partial updates read.
   struct Work {
     std::uint64_t x_lines{0}, y_lines{0}, z_lines{0};
     std::uint64_t y_partial{0}, z_partial{0};
@@ -109,8 +110,9 @@ class IncrementalEdt {
   std::size_t site_count_{0};
   std::vector<std::uint32_t> g1_, g2_, d_;  // after the x pass, the y pass, the z pass
   // Lines to recompute per pass: x rows by (py, pz), y columns by (px, pz), z lines by (px, py).
-  // x rows are always recomputed whole; y columns and z lines whole when marked (a shift, an
-  // entering slab), else from the list of their input values that changed.
+  // x rows are recomputed whole, or with truncation over their span (xspan_); y columns and
+  // z lines whole when marked (a shift, an entering slab), else from the list of their input
+  // values that changed.
   std::vector<std::uint8_t> xmark_, ymark_, zmark_;
   // Per x row marked by setSite: the span of logical x its site changes took (lo > hi: none).
   static constexpr std::uint16_t kNoSpan = 0xFFFF;
