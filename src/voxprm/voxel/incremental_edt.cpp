@@ -11,7 +11,8 @@
 // row; in the y and z passes the outside voxels have g = 0 at every coordinate, and a parabola
 // of value 0 just beyond the face is the lowest of them). This class keeps g1, g2 and d, and on
 // update() brings up to date exactly the lines whose input may have changed:
-//   - x rows holding a site that changed, whole;
+//   - x rows holding a site that changed: whole, or with truncation only the outputs within
+//     reach of the changes (Rows, below);
 //   - y columns holding a g1 value that the x pass changed: in part, from those changes (below);
 //   - z lines holding a g2 value that the y pass changed, likewise;
 //   - the rows, columns and lines through the slabs that entered the box, whole;
@@ -94,16 +95,17 @@
 // after seeded random sequences of site changes and shifts, with and without truncation and an
 // outside of sites.
 //
-// Cost. Per update: nx per x row recomputed; per y column or z line updated in part, the values
+// Cost. Per update: nx per x row recomputed whole, and with truncation about hi - lo + 4 T per
+// row whose sites changed in [lo, hi] (Rows); per y column or z line updated in part, the values
 // its walks read (about the outputs that change, plus the walk to them), and with truncation
 // |W| + 2 T for its raises that held the envelope; ny or nz per line recomputed whole (such a
 // raise without truncation, a shift without truncation); 2 (a + b) + 4 T
 // per line along an axis the box moved along with truncation T (a + b + 2 T per x row, and a
-// whole row for each site that left); and a change reaches only the
+// whole row for each site that left or entered); and a change reaches only the
 // lines within T of it. When more values change in one pass than an eighth of the
 // voxels (a first scan, a large move), the next pass is done whole, which is cheaper than
 // sorting that many changes. Memory: 13 bytes a voxel (sites, g1, g2, d) plus a byte per line
-// and per voxel for marks, and the change lists.
+// and per voxel for marks, 4 bytes per x row for its span, and the change lists.
 #include "voxprm/voxel/incremental_edt.h"
 
 #include <algorithm>
@@ -459,7 +461,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   Scratch sc(std::max({nx, ny, nz}));
   detail::LineEnvelopes* simd_env = simd_env_.get();
   const bool simd = simd_env != nullptr;
-  std::vector<float>& simd_block = simd_block_;
   // Logical q along an axis of n voxels with offset o is physical q + o, wrapped once.
   const auto phys = [](int q, int o, int n) { return q + o < n ? q + o : q + o - n; };
 
@@ -580,21 +581,23 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   work_.x_lines = xlist_.size();
   xlist_.clear();
 
-  // The AVX-512 envelope's block: logical [s, e) of w lines adjacent in memory from b0 (`step`
+  // Lines a block of the y and z passes takes at once.
+  const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
+#if VOXPRM_IEDT_AVX512
+  // The AVX-512 envelope's block (only with simd, which needs an AVX-512 build and CPU:
+  // LineEnvelopes::available()): logical [s, e) of w lines adjacent in memory from b0 (`step`
   // apart element to element), value q of line b at (q - s) * kLines + b, as floats (exact: the
   // values are below 2^24), kInf as +inf; with truncation no value is kInf. The gather and the
-  // scatter convert a row of the block at a time in AVX-512 (the envelope's runs imply it).
+  // scatter convert a row of the block at a time.
   constexpr std::size_t kLd = detail::LineEnvelopes::kLines;
-#if VOXPRM_IEDT_AVX512
   constexpr int kAhead = 8;  // rows prefetched ahead by the gather and the scatter
-#endif
+  std::vector<float>& simd_block = simd_block_;
   const auto gatherBlock = [&](const std::vector<std::uint32_t>& src, std::size_t b0, int s, int e,
                                int n, int offset, std::size_t step, int w) {
     float* blk = simd_block.data();
     for (int q = s; q < e; ++q) {
       const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
       float* to = blk + static_cast<std::size_t>(q - s) * kLd;
-#if VOXPRM_IEDT_AVX512
       // Rows are a grid row or slab apart: no hardware prefetcher follows that stride.
       if (q + kAhead < e) {
         const std::uint32_t* ahead = src.data() + b0 + phys(q + kAhead, offset, n) * step;
@@ -602,15 +605,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         __builtin_prefetch(ahead + 16);
       }
       gatherRow32(row, to, w);
-#else
-      if (clip_ != kInf && w == static_cast<int>(kLd)) {
-        for (std::size_t b = 0; b < kLd; ++b) to[b] = static_cast<float>(row[b]);
-      } else {
-        for (int b = 0; b < w; ++b)
-          to[b] =
-              row[b] == kInf ? std::numeric_limits<float>::infinity() : static_cast<float>(row[b]);
-      }
-#endif
     }
   };
   // Writes the block's outputs [os, oe) (clipped) into dst; on_change(line0 + b, q, physical
@@ -625,7 +619,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
       const int pq = phys(q, offset, n);
       std::uint32_t* row = dst.data() + b0 + static_cast<std::size_t>(pq) * step;
       const float* from = blk + static_cast<std::size_t>(q - s) * kLd;
-#if VOXPRM_IEDT_AVX512
       if (q + kAhead < oe) {
         std::uint32_t* ahead = dst.data() + b0 + phys(q + kAhead, offset, n) * step;
         __builtin_prefetch(ahead, 1);
@@ -637,94 +630,33 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
         on_change(line0 + static_cast<std::uint32_t>(b), q,
                   b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, vals[b]);
       }
-#else
-      bool any = false;
-      if (w == static_cast<int>(kLd)) {
-        for (std::size_t b = 0; b < kLd; ++b) {
-          vals[b] = from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
-          any |= vals[b] != row[b];
-        }
-      } else {
-        for (int b = 0; b < w; ++b) {
-          vals[b] = from[b] >= clip ? clip_ : static_cast<std::uint32_t>(from[b]);
-          any |= vals[b] != row[b];
-        }
-      }
-      if (!any) continue;
-      for (int b = 0; b < w; ++b) {
-        if (row[b] == vals[b]) continue;
-        on_change(line0 + static_cast<std::uint32_t>(b), q,
-                  b0 + static_cast<std::size_t>(b) + static_cast<std::size_t>(pq) * step, row[b]);
-        row[b] = vals[b];
-      }
+    }
+  };
 #endif
-    }
-  };
-
-  // Whole lines of the y and z passes: `step` apart element to element, taken in sorted order
-  // in blocks of up to kBlock lines adjacent in memory (line l + b starts at base(l) + b).
-  // on_change(line, logical q, physical index, old value) for every output that changes.
-  const auto whole = [&](std::vector<std::uint32_t>& list, int n, int offset, std::size_t step,
-                         const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
-                         auto&& base_of, auto&& on_change) {
-    std::sort(list.begin(), list.end());
-    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
-    for (std::size_t i = 0; i < list.size();) {
-      const std::size_t b0 = base_of(list[i]);
-      int w = 1;
-      while (i + w < list.size() && w < kMax && list[i + w] == list[i] + w &&
-             base_of(list[i + w]) == b0 + w)
-        ++w;
-      if (simd) {
-        // The AVX-512 envelope on the block gathered in logical order; its squared distances
-        // are exact integers in float, clipped on the way back.
-        gatherBlock(src, b0, 0, n, n, offset, step, w);
-        simd_env->run(simd_block.data(), kLd, n, w);
-        scatterBlock(dst, list[i], b0, 0, 0, n, n, offset, step, w, on_change);
-        i += static_cast<std::size_t>(w);
-        continue;
-      }
-      for (int q = 0; q < n; ++q) {
-        const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
-        for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + q] = row[b];
-      }
-      for (int b = 0; b < w; ++b) {
-        const std::size_t at = static_cast<std::size_t>(b) * n;
-        sc.envelope(sc.in.data() + at, sc.out.data() + at, n, border, clip_);
-      }
-      for (int q = 0; q < n; ++q) {
-        const int pq = phys(q, offset, n);
-        std::uint32_t* row = dst.data() + b0 + pq * step;
-        for (int b = 0; b < w; ++b) {
-          const std::uint32_t value = sc.out[static_cast<std::size_t>(b) * n + q];
-          if (row[b] == value) continue;
-          on_change(list[i + b], q, b0 + b + pq * step, row[b]);
-          row[b] = value;
-        }
-      }
-      i += static_cast<std::size_t>(w);
-    }
-  };
 
   // Outputs [os, oe) of the w lines line0, line0 + 1, ... of a block stored from b0 (line b at
   // b0 + b), recomputed from the inputs [s, e) of each, which must hold every input within reach
-  // of them: by the AVX-512 envelope, else the scalar one; changed outputs go to on_change.
+  // of them (the border's parabolas count only for a whole line: with end runs or windows there
+  // is no outside of sites): by the AVX-512 envelope, else the scalar one; on_change(line, logical
+  // q, physical index, old value) for every output that changes.
   const auto span = [&](const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
                         std::uint32_t line0, std::size_t b0, int w, int s, int e, int os, int oe,
                         int n, int offset, std::size_t step, auto&& on_change) {
+#if VOXPRM_IEDT_AVX512
     if (simd) {
       gatherBlock(src, b0, s, e, n, offset, step, w);
       simd_env->run(simd_block.data(), kLd, e - s, w);
       scatterBlock(dst, line0, b0, s, os, oe, n, offset, step, w, on_change);
       return;
     }
+#endif
     for (int q = s; q < e; ++q) {
       const std::uint32_t* row = src.data() + b0 + phys(q, offset, n) * step;
       for (int b = 0; b < w; ++b) sc.in[static_cast<std::size_t>(b) * n + (q - s)] = row[b];
     }
     for (int b = 0; b < w; ++b) {
       const std::size_t at = static_cast<std::size_t>(b) * n;
-      sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, false, clip_);
+      sc.envelope(sc.in.data() + at, sc.out.data() + at, e - s, border, clip_);
     }
     for (int q = os; q < oe; ++q) {
       const int pq = phys(q, offset, n);
@@ -738,6 +670,23 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
     }
   };
 
+  // Whole lines of the y and z passes: `step` apart element to element, taken in sorted order
+  // in blocks of up to kMax lines adjacent in memory (line l + b starts at base(l) + b).
+  const auto whole = [&](std::vector<std::uint32_t>& list, int n, int offset, std::size_t step,
+                         const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
+                         auto&& base_of, auto&& on_change) {
+    std::sort(list.begin(), list.end());
+    for (std::size_t i = 0; i < list.size();) {
+      const std::size_t b0 = base_of(list[i]);
+      int w = 1;
+      while (i + w < list.size() && w < kMax && list[i + w] == list[i] + w &&
+             base_of(list[i + w]) == b0 + w)
+        ++w;
+      span(src, dst, list[i], b0, w, 0, n, 0, n, n, offset, step, on_change);
+      i += static_cast<std::size_t>(w);
+    }
+  };
+
   // The end runs of every unmarked line of a pass along an axis the box moved along: outputs
   // [0, lo) from the inputs [0, lo + reach) and [n - hi, n) from [n - hi - reach, n), which are
   // all the inputs within reach of them; blocks of lines adjacent in memory as in `whole`.
@@ -747,7 +696,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
                            auto&& on_change) {
     const int segs[2][4] = {{0, std::min(n, lo[a] + reach), 0, lo[a]},
                             {std::max(0, n - hi[a] - reach), n, n - hi[a], n}};
-    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
     for (std::uint32_t l = 0; l < lines;) {
       if (marks[l] != 0) {
         ++l;
@@ -772,7 +720,6 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
   const auto windowed = [&](std::vector<Window>& wins, int n, int offset, std::size_t step,
                             const std::vector<std::uint32_t>& src, std::vector<std::uint32_t>& dst,
                             auto&& base_of, auto&& on_change) {
-    const int kMax = simd ? detail::LineEnvelopes::kLines : Scratch::kBlock;
     for (std::size_t i = 0; i < wins.size();) {
       const std::size_t b0 = base_of(wins[i].line);
       int w = 1;
@@ -793,7 +740,8 @@ const std::vector<std::uint32_t>& IncrementalEdt::update() {
 
   // Lines not recomputed whole, from their changed inputs (see the file's opening comment):
   // every change of a line raised to a value whose old parabola was on the envelope (its win
-  // region holds a value below the clip) sends the line to `refull`; otherwise each lowered
+  // region holds a value below the clip) sends the line to `refull`, or with truncation its win
+  // region to `rewin` (as do many changes, with the outputs they reach); otherwise each lowered
   // input q' of new value v lowers the output to (q - q')^2 + v on the interval where that is
   // below the output, found by walking the convex h(q) = (q - q')^2 + v - out(q) downhill.
   const auto partial = [&](std::vector<Change>& changes, const std::vector<std::uint8_t>& marks,
