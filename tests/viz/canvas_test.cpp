@@ -50,7 +50,6 @@ TEST(CanvasText, WidthIsZeroForNothingAndGrowsWithTheString) {
 }
 
 TEST(CanvasText, TheEmbeddedProportionalFontIsUsed) {
-  EXPECT_EQ(Canvas::fontName(), "DejaVu Sans Book");
   // DejaVu Sans: 'W' is 2025 units wide, 'i' 569 (of 2048 per em). stb_easy_font's are 7 and 3
   // pixels, a monospaced font's equal: both fail these.
   EXPECT_GE(Canvas::textWidth("W"), 3 * Canvas::textWidth("i"));

@@ -104,10 +104,6 @@ class Font {
     const FT_Size_Metrics& m = face_->size->metrics;
     return {static_cast<int>((m.ascender + 63) >> 6), static_cast<int>((-m.descender + 63) >> 6)};
   }
-  // With the mutex held.
-  std::string name() const {
-    return std::string(face_->family_name) + " " + std::string(face_->style_name);
-  }
 
  private:
   Font() {
@@ -259,12 +255,6 @@ int Canvas::textHeight(int px) {
   const std::lock_guard lock(font.mutex);
   const auto [ascent, descent] = font.extent(px);
   return ascent + descent;
-}
-
-std::string Canvas::fontName() {
-  Font& font = Font::get();
-  const std::lock_guard lock(font.mutex);
-  return font.name();
 }
 
 }  // namespace voxprm

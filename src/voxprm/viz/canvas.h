@@ -37,8 +37,6 @@ class Canvas {
   [[nodiscard]] static int textWidth(const std::string& s, int px = kTextPx);
   /// The height of a text box at `px`: the font's ascent plus descent.
   [[nodiscard]] static int textHeight(int px = kTextPx);
-  /// The embedded font's family and style ("DejaVu Sans Book").
-  [[nodiscard]] static std::string fontName();
 
   [[nodiscard]] const SliceImage& image() const { return image_; }
   /// Hands the image over (the canvas is left empty).
