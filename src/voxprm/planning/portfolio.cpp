@@ -1,48 +1,41 @@
 // A portfolio planner: voxprm's PRM and RRT-Connect take turns on one query, each with its own
 // sampler from the same prepared one (one voxel map), until one of them returns a path.
 //
-// Why. Neither planner is the faster on every problem, and which one wins is not known before
-// planning. Measured side by side (docs/benchmarks.md, "voxprm's planners against OMPL's best",
-// 1 thread): the PRM is 7x faster than RRT-Connect on cubicles and 3x on Apartment, solves
-// bugtrap and Twistycool where RRT-Connect mostly does not, and is 9x slower on alpha-1.5, where
-// the two trees meet after a few hundred vertices while the PRM needs thousands of samples.
-// Running both in turns bounds the loss: with equal shares, the query costs at most about twice
-// the time of the member that needs less (an algorithm portfolio: Huberman, Lukose and Hogg,
-// "An economics approach to hard computational problems", Science 1997; Gomes and Selman,
-// "Algorithm portfolios", AIJ 2001).
+// Why. Neither planner is the faster on every problem, and which one a problem favours is not
+// known before planning (docs/benchmarks.md, "voxprm's planners against OMPL's best"). Running
+// both in turns bounds the loss: with equal shares, the query costs at most about twice the
+// time of the member that needs less (an algorithm portfolio: Huberman, Lukose and Hogg, "An
+// economics approach to hard computational problems", Science 1997; Gomes and Selman,
+// "Algorithm portfolios", AIJ 2001). docs/design.md, "Two planners in turns", has the design.
 //
 // Method. A turn is one batch of the member whose work so far is smaller, RRT-Connect on a tie
 // (so it has the first turn: its batch is the cheaper one, and it solves an easy query before
-// the PRM has drawn a sample; docs/benchmarks.md measures the choice):
-// for the PRM, config's batch size of samples, connected, then the query (Prm::solve with a
-// budget of one batch); for RRT-Connect, batch size iterations (RrtConnect::solve likewise).
-// Work is the turn's estimated cost, from the shared checker's counters over the turn: FCL
-// calls plus a tenth of the state checks (a state the distance-field certificate settles costs
-// a small fraction of an FCL call), times 1.6 for RRT-Connect, whose nearest-neighbour query per
-// step and targets cost time the checks do not count: measured over the bundled problems (10
-// seeds, 1 thread; docs/benchmarks.md, "Two planners in turns"), RRT-Connect's solve time per
-// unit was 1.15-2.1 times the PRM's on the same problem (median 1.6). So equal work is about
-// equal time, and a query costs at most about twice the time of the faster member alone. That
-// bound is for one thread: with T threads the PRM's batches run on T threads and RRT-Connect's
-// iterations on one, so equal work gives RRT-Connect up to T times the PRM's wall time. Work,
-// not time, stays the unit, so that the result does not depend on the thread count.
-// The clock itself would balance better but would make the turns, and so the path, depend on
-// the machine's load. Each member keeps its own state between turns
+// the PRM has drawn a sample): for the PRM, config's batch size of samples, connected, then the
+// query (Prm::solve with a budget of one batch); for RRT-Connect, batch size iterations
+// (RrtConnect::solve likewise). Work is the turn's estimated cost, from the shared checker's
+// counters over the turn (work()): FCL calls plus a tenth of the state checks (a state the
+// distance-field certificate settles costs a small fraction of an FCL call), times 1.6 for
+// RRT-Connect, whose nearest-neighbour query per step and targets cost time the checks do not
+// count (the weight is the median of its measured time per unit against the PRM's,
+// docs/benchmarks.md, "Two planners in turns"). So equal work is about equal time at one
+// thread; with T threads the PRM's batches run on T threads and RRT-Connect's iterations on
+// one. Work, not the clock, is the unit, so that the turns, and so the path, depend neither on
+// the thread count nor on the machine's load. Each member keeps its own state between turns
 // (roadmap, trees, streams), exactly as across two calls of its own solve(). RRT-Connect's seed
 // is drawn from the configured one (Rng(seed).fork(2)), so that its streams are not the PRM's.
 //
 // Correctness. Every path returned is a member's returned path, so it has that member's
 // guarantees: valid at the motion resolution and re-validated at the fine scale
 // (revalidate_scale) before it is returned (prm.cpp, rrt_connect.cpp). Each turn goes to the
-// member with less work, so neither falls behind the other by more than one turn,
-// and every turn does work (a batch draws and checks samples, an iteration checks a target or a
-// step). Both members are probabilistically complete (PRM: Kavraki et al. 1996; RRT-Connect:
-// Kuffner and LaValle 2000), and each runs as it would alone, so the portfolio is too.
+// member with less work, so neither falls behind the other by more than one turn, and every
+// turn does work (a batch draws and checks samples, an iteration checks a target or a step).
+// Both members are probabilistically complete (PRM: Kavraki et al. 1996; RRT-Connect: Kuffner
+// and LaValle 2000), and each runs as it would alone, so the portfolio is too.
 //
-// Determinism. A turn's work is that of one whole batch, which is a function of the seed and the
-// settings, not of the thread count or the clock (each member's batches are deterministic), so
-// the order of the turns, and with it the path and the counters but times, depends only on the
-// seed and the settings. The clock decides only where a timed-out run stops.
+// Determinism. A turn's work is that of one whole batch, a function of the seed and the
+// settings (each member's batches are deterministic), so the order of the turns, and with it
+// the path and the counters (not the times), depends only on the seed and the settings. The
+// clock decides only where a timed-out run stops.
 //
 // Cost: the members' own, plus one comparison per turn; the voxel map is prepared once by the
 // caller and shared. Memory: both members' (the roadmap, and two trees).
