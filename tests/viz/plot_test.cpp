@@ -1,6 +1,9 @@
 #include "voxprm/viz/plot.h"
 
 #include <gtest/gtest.h>
+#include <png.h>
+
+#include <algorithm>
 
 #include "voxprm/viz/canvas.h"
 
@@ -11,6 +14,31 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
   return (std::uint32_t(std::uint8_t(s[at])) << 24) |
          (std::uint32_t(std::uint8_t(s[at + 1])) << 16) |
          (std::uint32_t(std::uint8_t(s[at + 2])) << 8) | std::uint32_t(std::uint8_t(s[at + 3]));
+}
+
+// The RGB pixels of PNG bytes (libpng's simplified reader; viz links libpng).
+SliceImage decodePng(const std::string& png) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  SliceImage out;
+  if (png_image_begin_read_from_memory(&image, png.data(), png.size()) == 0) return out;
+  image.format = PNG_FORMAT_RGB;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  if (png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr) == 0) out = {};
+  return out;
+}
+
+// The leftmost column with a coloured (not grey: not text, grid or frame) pixel; -1 if none.
+int leftmostColour(const SliceImage& img) {
+  int left = img.width;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < left; ++x) {
+      const Rgb p = img.pixel(x, y);
+      if (p[0] != p[1] || p[1] != p[2]) left = x;
+    }
+  return left == img.width ? -1 : left;
 }
 
 TEST(Canvas, DrawsRectanglesLinesAndText) {
@@ -47,7 +75,11 @@ TEST(Plot, AnIsolatedPointIsDrawn) {
   };
   EXPECT_NE(plot({0, 0, 5, 0, 0}), plot({0, 0, 0, 0, 0}));
   EXPECT_NE(plot({1, 2, 0, 5, 0}), plot({1, 2, 0, 0, 0}));
-  EXPECT_EQ(plot({1, 2, 0, 0, 0}), plot({1, 2, 0, 0, 0}));
+  // The same axes either way (y in one decade): the line from x = 0 starts at the plot's left
+  // edge, while the marker of a lone point there reaches 2 pixels further left.
+  const int marker = leftmostColour(decodePng(plot({1, 0, 0, 0, 0})));
+  ASSERT_GT(marker, 0);
+  EXPECT_EQ(leftmostColour(decodePng(plot({1, 2, 0, 0, 0}))), marker + 2);
 }
 
 TEST(Plot, CanvasGrowsToFitLongLabels) {
