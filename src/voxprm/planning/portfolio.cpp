@@ -95,7 +95,7 @@ void Portfolio::clear() {
   last_work_ = {};
   last_ = {};
   solved_by_.reset();
-  solution_.reset();
+  solution_.clear();
 }
 
 PlanResult Portfolio::solve(const Deadline& deadline) {
@@ -110,13 +110,16 @@ PlanResult Portfolio::solve(const Deadline& deadline) {
     s.solve_s = watch.seconds();
     return std::move(result);
   };
-  if (solution_) {  // solved before: the members hold it still
-    result.path = *solution_;
-    result.stats.path_states = result.path.size();
-    result.stats.path_length = last_[*solved_by_].path_length;
-    result.stats.roadmap_path_length = last_[*solved_by_].roadmap_path_length;
+  // The winner's path, with the path's stats of its winning (and last) turn.
+  auto solved = [&] {
+    const PlanStats& won = last_[*solved_by_];
+    result.path = solution_;
+    result.stats.path_states = solution_.size();
+    result.stats.path_length = won.path_length;
+    result.stats.roadmap_path_length = won.roadmap_path_length;
     return finish(PlanStatus::kSolved);
-  }
+  };
+  if (solved_by_) return solved();  // solved before: the members hold it still
   do {
     const int m = work_[1] <= work_[0] ? 1 : 0;
     PlanResult turn = m == 0 ? prm_.solve(deadline, 1) : rrt_.solve(deadline, 1);
@@ -131,12 +134,8 @@ PlanResult Portfolio::solve(const Deadline& deadline) {
     }
     if (turn.solved()) {
       solved_by_ = m;
-      solution_ = turn.path;
-      result.path = std::move(turn.path);
-      result.stats.path_states = turn.stats.path_states;
-      result.stats.path_length = turn.stats.path_length;
-      result.stats.roadmap_path_length = turn.stats.roadmap_path_length;
-      return finish(PlanStatus::kSolved);
+      solution_ = std::move(turn.path);
+      return solved();
     }
   } while (!deadline.expired());
   return finish(PlanStatus::kTimeout);

@@ -43,8 +43,8 @@ class Portfolio final : public Planner {
   std::array<double, 2> work_{};
   std::array<double, 2> last_work_{};
   std::array<PlanStats, 2> last_{};  // each member's stats of its last turn (its sizes)
-  std::optional<int> solved_by_;
-  std::optional<std::vector<Pose>> solution_;
+  std::optional<int> solved_by_;     // set with solution_, the path that member returned
+  std::vector<Pose> solution_;
 };
 
 }  // namespace voxprm
